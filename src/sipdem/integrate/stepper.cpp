@@ -1,0 +1,42 @@
+#include "sipdem/integrate/stepper.hpp"
+
+#include "sipdem/integrate/host_integration.hpp"
+
+namespace sipdem {
+
+namespace {
+void compute_forces(World& w, Stepper& s) {
+  compute_contact_forces(w, s.list, s.contact, s.dt, s.pair_forces);
+  gather_subsphere_forces(w, s.list, s.pair_forces);
+  gather_host_forces(w, s.drag);
+}
+
+void place_all_subspheres(World& w) {
+  const long n = static_cast<long>(w.hosts.size());
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) place_subspheres_rigidly(w, static_cast<size_t>(i), static_cast<size_t>(i) + 1);
+}
+}  // namespace
+
+void rebuild_neighbors(World& w, Stepper& s, const std::vector<int32_t>* sub_map) {
+  build_neighbor_list(w, s.neighbor, s.list, sub_map);
+}
+
+void prepare(World& w, Stepper& s) {
+  place_all_subspheres(w);
+  rebuild_neighbors(w, s);
+  compute_forces(w, s);
+}
+
+void step(World& w, Stepper& s) {
+  Hosts& h = w.hosts;
+  kick_hosts(h, 0.5 * s.dt);
+  drift_hosts(h, s.dt);
+  place_all_subspheres(w);
+  if (needs_rebuild(w, s.list)) rebuild_neighbors(w, s);
+  compute_forces(w, s);
+  kick_hosts(h, 0.5 * s.dt);
+  w.time += s.dt;
+}
+
+}  // namespace sipdem

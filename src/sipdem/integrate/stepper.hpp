@@ -1,0 +1,34 @@
+#pragma once
+// One time step as a sequence of named stages over the arrays:
+//   kick hosts (dt/2) -> drift hosts (dt) -> place sub-spheres (model) -> broad phase
+//   (rebuild if needed) -> contact forces (eq. 1-3) -> gather onto sub-spheres and hosts
+//   (eq. 2, 5-6) -> kick hosts (dt/2).
+#include "sipdem/neighbor/neighbor_list.hpp"
+#include "sipdem/physics/contact_forces.hpp"
+#include "sipdem/world/world.hpp"
+
+namespace sipdem {
+
+enum class Model { rigid, siphpm };
+
+struct Stepper {
+  Model model = Model::rigid;
+  double dt = 1e-5;          // s
+  double drag = 0.0;         // N s/m on every host, used while filling
+  ContactModel contact;
+  NeighborSettings neighbor;
+  NeighborList list;
+  PairForces pair_forces;
+};
+
+// Places sub-spheres, builds the neighbour list and computes the forces of the initial
+// state, so the first step's opening kick uses them.
+void prepare(World& w, Stepper& s);
+
+// Advances the world by one step of s.dt.
+void step(World& w, Stepper& s);
+
+// Forces a neighbour-list rebuild now (after walls change); `sub_map` after removals.
+void rebuild_neighbors(World& w, Stepper& s, const std::vector<int32_t>* sub_map = nullptr);
+
+}  // namespace sipdem

@@ -1,0 +1,33 @@
+#include "sipdem/integrate/time_step.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "sipdem/physics/restitution.hpp"
+
+namespace sipdem {
+
+TimeStepLimits time_step_limits(const TimeStepInputs& in) {
+  TimeStepLimits l;
+  l.contact_time = contact_time(in.k_c, 0.5 * in.host_mass, in.zeta);
+  l.contact_limit = l.contact_time / 25.0;
+  const double face = 2.0 * std::max(1, in.per_side) / in.host_mass;
+  const double lever = 2.0 * (1.0 / in.host_mass + in.reach * in.reach / in.host_inertia);
+  l.w_max = std::sqrt(in.k_c * std::max(face, lever));
+  l.stiffest_limit = 0.3 / l.w_max;
+  l.stability_limit = 2.0 / l.w_max;
+  if (l.contact_limit <= l.stiffest_limit) {
+    l.dt = l.contact_limit;
+    l.reason = fmt::format("contact time t_c = {:.3g} s of one sub-sphere pair, resolved by 25 steps", l.contact_time);
+  } else {
+    l.dt = l.stiffest_limit;
+    l.reason = fmt::format("stiffest contact mode w_max = {:.3g} rad/s ({}), dt = 0.3 / w_max", l.w_max,
+                           face >= lever ? fmt::format("{} sub-spheres of a face in parallel", in.per_side)
+                                         : std::string("a vertex contact at full lever arm"));
+  }
+  return l;
+}
+
+}  // namespace sipdem

@@ -1,0 +1,406 @@
+#include "sipdem/io/case_file.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "sipdem/scenario/hopper_geometry.hpp"
+
+namespace sipdem {
+
+std::string CaseError::text() const { return fmt::format("{}: {}: {}", where, key, message); }
+
+namespace {
+
+// Edit distance, for "did you mean" on unknown keys.
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+std::string node_text(const toml::node& n) {
+  std::ostringstream os;
+  if (const auto* s = n.as_string()) os << '"' << s->get() << '"';
+  else if (n.is_table()) os << "a table";
+  else if (n.is_array()) os << "an array";
+  else n.visit([&](auto&& v) { os << v; });
+  return os.str();
+}
+
+// The schema: for each section, its keys in the order they are documented.
+const std::vector<std::pair<std::string, std::vector<std::string>>>& schema() {
+  static const std::vector<std::pair<std::string, std::vector<std::string>>> s = {
+      {"simulation", {"seed", "dt", "end_time", "threads"}},
+      {"particles", {"shape", "sides", "area", "count", "density", "thickness"}},
+      {"subspheres", {"model", "diameter", "placement"}},
+      {"contact", {"stiffness", "restitution", "friction", "wall_friction"}},
+      {"hopper", {"width", "height", "base_angle", "orifice", "clog_time"}},
+      {"output", {"dir", "series_interval", "frame_interval"}},
+  };
+  return s;
+}
+
+class Reader {
+ public:
+  Reader(const toml::table& root, std::string file, const std::map<std::string, std::string>& set_origin,
+         std::vector<CaseError>& errors)
+      : root_(root), file_(std::move(file)), set_origin_(set_origin), errors_(errors) {}
+
+  std::string where(const std::string& key, const toml::node* n) const {
+    if (auto it = set_origin_.find(key); it != set_origin_.end()) return it->second;
+    if (n && n->source().begin.line > 0) return fmt::format("{}:{}", file_, n->source().begin.line);
+    return file_;
+  }
+
+  void error(const std::string& key, const toml::node* n, std::string message) {
+    errors_.push_back({where(key, n), key, std::move(message)});
+  }
+
+  const toml::node* find(const std::string& section, const std::string& key) const {
+    const toml::table* t = root_[section].as_table();
+    return t ? t->get(key) : nullptr;
+  }
+  static std::string path(const std::string& section, const std::string& key) { return section + "." + key; }
+
+  // A number with a range check. `auto_ok` allows the string "auto" (returns nullopt).
+  std::optional<double> number(const std::string& sec, const std::string& key, std::optional<double> fallback,
+                               const std::function<bool(double)>& valid, const std::string& expected,
+                               const std::string& example, bool auto_ok = false) {
+    const toml::node* n = find(sec, key);
+    if (!n) return fallback;
+    const std::string k = path(sec, key);
+    if (auto_ok && n->is_string() && n->as_string()->get() == "auto") return std::nullopt;
+    if (!n->is_number()) {
+      error(k, n, fmt::format("found {}; expected {}{}. Write for example {} = {}", node_text(*n), expected,
+                              auto_ok ? " or \"auto\"" : "", key, example));
+      return fallback;
+    }
+    const double v = *n->value<double>();
+    if (!std::isfinite(v) || !valid(v)) {
+      error(k, n, fmt::format("{} is out of range; expected {}. Write for example {} = {}", node_text(*n), expected,
+                              key, example));
+      return fallback;
+    }
+    return v;
+  }
+
+  double number_or(const std::string& sec, const std::string& key, double fallback,
+                   const std::function<bool(double)>& valid, const std::string& expected, const std::string& example) {
+    return number(sec, key, fallback, valid, expected, example).value_or(fallback);
+  }
+
+  int64_t integer(const std::string& sec, const std::string& key, int64_t fallback, int64_t lo, int64_t hi,
+                  const std::string& example) {
+    const toml::node* n = find(sec, key);
+    if (!n) return fallback;
+    const std::string expected = fmt::format("a whole number from {} to {}", lo, hi);
+    if (!n->is_integer()) {
+      error(path(sec, key), n, fmt::format("found {}; expected {}. Write for example {} = {}", node_text(*n), expected,
+                                           key, example));
+      return fallback;
+    }
+    const int64_t v = *n->value<int64_t>();
+    if (v < lo || v > hi) {
+      error(path(sec, key), n,
+            fmt::format("{} is out of range; expected {}. Write for example {} = {}", v, expected, key, example));
+      return fallback;
+    }
+    return v;
+  }
+
+  std::string choice(const std::string& sec, const std::string& key, const std::string& fallback,
+                     const std::vector<std::string>& options) {
+    const toml::node* n = find(sec, key);
+    if (!n) return fallback;
+    std::vector<std::string> quoted;
+    for (const auto& o : options) quoted.push_back("\"" + o + "\"");
+    if (!n->is_string() || std::find(options.begin(), options.end(), n->as_string()->get()) == options.end()) {
+      error(path(sec, key), n,
+            fmt::format("found {}; expected one of {}. Write for example {} = \"{}\"", node_text(*n), join(quoted), key,
+                        fallback));
+      return fallback;
+    }
+    return n->as_string()->get();
+  }
+
+  std::string text(const std::string& sec, const std::string& key, const std::string& fallback) {
+    const toml::node* n = find(sec, key);
+    if (!n) return fallback;
+    if (!n->is_string() || n->as_string()->get().empty()) {
+      error(path(sec, key), n,
+            fmt::format("found {}; expected a non-empty string. Write for example {} = \"{}\"", node_text(*n), key,
+                        fallback));
+      return fallback;
+    }
+    return n->as_string()->get();
+  }
+
+  void unknown_keys() {
+    std::vector<std::string> sections;
+    for (const auto& [s, keys] : schema()) sections.push_back(s);
+    for (auto&& [k, v] : root_) {
+      const std::string name(k.str());
+      auto it = std::find_if(schema().begin(), schema().end(), [&](auto& e) { return e.first == name; });
+      if (it == schema().end()) {
+        error(name, &v, fmt::format("unknown section [{}]{}; the sections are [{}]", name, suggest(name, sections),
+                                    join(sections)));
+        continue;
+      }
+      const toml::table* t = v.as_table();
+      if (!t) {
+        error(name, &v, fmt::format("found {}; expected a table: write [{}] on its own line, then its keys", node_text(v), name));
+        continue;
+      }
+      for (auto&& [kk, vv] : *t) {
+        const std::string key(kk.str());
+        if (std::find(it->second.begin(), it->second.end(), key) == it->second.end())
+          error(path(name, key), &vv,
+                fmt::format("unknown key{}; the keys of [{}] are {}", suggest(key, it->second), name, join(it->second)));
+      }
+    }
+  }
+
+ private:
+  static std::string suggest(const std::string& name, const std::vector<std::string>& options) {
+    for (const auto& o : options)
+      if (edit_distance(name, o) <= 2) return fmt::format(" (did you mean {}?)", o);
+    return "";
+  }
+
+  const toml::table& root_;
+  std::string file_;
+  const std::map<std::string, std::string>& set_origin_;
+  std::vector<CaseError>& errors_;
+};
+
+auto positive = [](double v) { return v > 0.0; };
+
+HopperCase read_case(Reader& rd) {
+  HopperCase c;
+  auto& s = c.simulation;
+  s.seed = static_cast<uint64_t>(rd.integer("simulation", "seed", 1, 0, INT64_MAX, "1"));
+  s.dt = rd.number("simulation", "dt", std::nullopt, positive, "a time step in seconds > 0", "\"auto\"", true);
+  s.end_time = rd.number_or("simulation", "end_time", s.end_time, positive, "a time in seconds > 0", "20.0");
+  s.threads = static_cast<int>(rd.integer("simulation", "threads", 0, 0, 1024, "0"));
+
+  auto& p = c.particles;
+  p.circle = rd.choice("particles", "shape", "polygon", {"polygon", "circle"}) == "circle";
+  p.sides = static_cast<int>(rd.integer("particles", "sides", p.sides, 3, 64, "6"));
+  p.area = rd.number_or("particles", "area", p.area, positive, "an area in m^2 > 0", "6.5e-6");
+  p.count = static_cast<int>(rd.integer("particles", "count", p.count, 1, 10000000, "2000"));
+  p.density = rd.number_or("particles", "density", p.density, positive, "a density in kg/m^3 > 0", "2500.0");
+  p.thickness = rd.number_or("particles", "thickness", p.thickness, positive, "a thickness in m > 0", "2.877e-3");
+
+  auto& b = c.subspheres;
+  const std::string model = rd.choice("subspheres", "model", "rigid", {"rigid", "siphpm"});
+  if (model == "siphpm")
+    rd.error("subspheres.model", rd.find("subspheres", "model"),
+             "\"siphpm\" (free sub-spheres on restoring springs, eq. 4, 7-8) is not in this version; use model = "
+             "\"rigid\"");
+  b.model = Model::rigid;
+  b.diameter = rd.number_or("subspheres", "diameter", b.diameter, positive, "a sub-sphere diameter d_s in m > 0", "3.6e-4");
+  b.placement = rd.choice("subspheres", "placement", "on_border", {"on_border", "inset"}) == "inset" ? Placement::inset
+                                                                                                  : Placement::on_border;
+
+  auto& k = c.contact;
+  k.stiffness = rd.number("contact", "stiffness", std::nullopt, positive, "a stiffness k_c in N/m > 0", "\"auto\"", true);
+  k.restitution = rd.number_or("contact", "restitution", k.restitution, [](double v) { return v > 0.0 && v <= 1.0; },
+                               "a coefficient of restitution in (0, 1]", "0.5");
+  auto non_negative = [](double v) { return v >= 0.0; };
+  k.friction = rd.number_or("contact", "friction", k.friction, non_negative, "a friction coefficient >= 0", "0.5");
+  k.wall_friction = rd.number_or("contact", "wall_friction", k.wall_friction, non_negative, "a friction coefficient >= 0", "0.5");
+
+  auto& h = c.hopper;
+  h.width = rd.number_or("hopper", "width", h.width, positive, "a bin width in m > 0", "0.2");
+  h.height = rd.number_or("hopper", "height", h.height, positive, "a bin height in m > 0", "0.65");
+  h.base_angle = rd.number_or("hopper", "base_angle", h.base_angle, [](double v) { return v > 0.0 && v < 90.0; },
+                              "an angle in degrees from the horizontal, strictly between 0 and 90", "70.0");
+  h.orifice = rd.number_or("hopper", "orifice", h.orifice, positive, "an orifice width D_o in m > 0", "0.025");
+  h.clog_time = rd.number_or("hopper", "clog_time", h.clog_time, positive, "a time in seconds > 0", "2.0");
+
+  auto& o = c.output;
+  o.dir = rd.text("output", "dir", o.dir);
+  o.series_interval = rd.number_or("output", "series_interval", o.series_interval, positive, "a time in seconds > 0", "0.01");
+  o.frame_interval = rd.number_or("output", "frame_interval", o.frame_interval, [](double v) { return v >= 0.0; },
+                                  "a time in seconds >= 0 (0 = no frames)", "0.1");
+  return c;
+}
+
+// Checks between keys, and those that need the resolved case.
+void check_consistency(Reader& rd, const HopperCase& c, std::vector<CaseError>& errors) {
+  const auto& h = c.hopper;
+  if (h.orifice >= h.width)
+    rd.error("hopper.orifice", rd.find("hopper", "orifice"),
+             fmt::format("orifice {} m is not narrower than the bin width {} m; make orifice smaller than width",
+                         h.orifice, h.width));
+  if (!errors.empty()) return;
+  const HopperGeometry g(h);
+  if (g.y_shoulder >= h.height)
+    rd.error("hopper.height", rd.find("hopper", "height"),
+             fmt::format("the inclined walls reach y = {:.4f} m, above the bin height {} m at base angle {} deg; "
+                         "raise height or lower base_angle",
+                         g.y_shoulder, h.height, h.base_angle));
+  const ShapeProperties props = shape_properties({c.particles.circle ? 0 : c.particles.sides, c.particles.area});
+  if (!c.particles.circle && c.subspheres.diameter >= 2.0 * props.inradius)
+    rd.error("subspheres.diameter", rd.find("subspheres", "diameter"),
+             fmt::format("d_s = {} m is not smaller than the particle (inscribed diameter {:.4g} m); use a "
+                         "diameter below {:.3g} m, such as d_eq/8 = {:.3g} m",
+                         c.subspheres.diameter, 2.0 * props.inradius, 0.5 * props.inradius, props.equivalent_diameter / 8));
+  if (!errors.empty()) return;
+  const ResolvedCase r = resolve(c);
+  if (c.particles.count > r.capacity)
+    rd.error("particles.count", rd.find("particles", "count"),
+             fmt::format("{} particles cannot fit in the hopper: the pour lattice holds {} below height {} m; "
+                         "lower count or raise hopper.height",
+                         c.particles.count, r.capacity, h.height));
+  if (c.simulation.dt && *c.simulation.dt > r.limits.stability_limit)
+    rd.error("simulation.dt", rd.find("simulation", "dt"),
+             fmt::format("dt = {:.3g} s is above the stability limit {:.3g} s (2 / w_max, w_max = {:.3g} rad/s for "
+                         "k_c = {:.4g} N/m); use dt = \"auto\" ({:.3g} s) or a value below the limit",
+                         *c.simulation.dt, r.limits.stability_limit, r.limits.w_max, r.k_c, r.limits.dt));
+}
+
+// Applies "a.b=value" to the table; the value is parsed as TOML, or taken as a bare string.
+void apply_override(toml::table& root, const std::string& arg, std::map<std::string, std::string>& origin,
+                    std::vector<CaseError>& errors) {
+  const std::string where = "--set " + arg;
+  const size_t eq = arg.find('=');
+  const size_t dot = arg.find('.');
+  if (eq == std::string::npos || dot == std::string::npos || dot > eq || dot == 0 || dot + 1 == eq) {
+    errors.push_back({where, arg, "expected section.key=value, for example --set contact.friction=0.3"});
+    return;
+  }
+  const std::string section = arg.substr(0, dot), key = arg.substr(dot + 1, eq - dot - 1), value = arg.substr(eq + 1);
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value, where);
+  } catch (const toml::parse_error&) {
+    parsed = toml::table{{"v", value}};
+  }
+  if (!root.contains(section)) root.insert(section, toml::table{});
+  toml::table* t = root[section].as_table();
+  if (!t) {
+    errors.push_back({where, section, "is not a table in the case file"});
+    return;
+  }
+  parsed["v"].visit([&](auto&& n) { t->insert_or_assign(key, n); });
+  origin[section + "." + key] = where;
+}
+
+template <class... A>
+void append_line(std::string& s, fmt::format_string<A...> f, A&&... a) {
+  s += fmt::format(f, std::forward<A>(a)...);
+  s += '\n';
+}
+
+}  // namespace
+
+LoadedCase parse_case(const std::string& text, const std::string& source_name,
+                      const std::vector<std::string>& overrides) {
+  LoadedCase out;
+  if (text.find('\0') != std::string::npos) {
+    out.errors.push_back({source_name, "(file)", "is a binary file, not a TOML case file; start from examples/hopper_hexagon.toml"});
+    return out;
+  }
+  toml::table root;
+  try {
+    root = toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    out.errors.push_back({fmt::format("{}:{}", source_name, e.source().begin.line), "(syntax)",
+                          fmt::format("{}; see examples/hopper_hexagon.toml for the format", e.description())});
+    return out;
+  }
+  if (root.empty()) {
+    out.errors.push_back({source_name, "(file)",
+                          "the case file has no settings; start from examples/hopper_hexagon.toml"});
+    return out;
+  }
+  std::map<std::string, std::string> origin;
+  for (const auto& o : overrides) apply_override(root, o, origin, out.errors);
+  Reader rd(root, source_name, origin, out.errors);
+  rd.unknown_keys();
+  out.def = read_case(rd);
+  if (out.errors.empty()) check_consistency(rd, out.def, out.errors);
+  if (out.errors.empty()) out.resolved = resolve(out.def);
+  return out;
+}
+
+LoadedCase load_case(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    LoadedCase out;
+    out.errors.push_back({path, "(file)", "cannot be read: check the path; examples/ holds ready cases"});
+    return out;
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_case(ss.str(), path, overrides);
+}
+
+std::string describe_resolved(const ResolvedCase& r) {
+  const HopperCase& c = r.def;
+  std::string s;
+  append_line(s, "[simulation]");
+  append_line(s, "seed = {}", c.simulation.seed);
+  append_line(s, "dt = {:.6g}            # {}", r.dt, r.dt_reason);
+  append_line(s, "end_time = {}", c.simulation.end_time);
+  append_line(s, "threads = {}", c.simulation.threads);
+  append_line(s, "\n[particles]");
+  append_line(s, "shape = \"{}\"", c.particles.circle ? "circle" : "polygon");
+  if (!c.particles.circle) append_line(s, "sides = {}", c.particles.sides);
+  append_line(s, "area = {:.6g}", c.particles.area);
+  append_line(s, "count = {}            # the pour lattice holds {}", c.particles.count, r.capacity);
+  append_line(s, "density = {}", c.particles.density);
+  append_line(s, "thickness = {:.6g}", c.particles.thickness);
+  append_line(s, "# mass M = {:.6g} kg, moment of inertia I = {:.6g} kg m^2", r.mass, r.inertia);
+  append_line(s, "# circumradius {:.6g} m, side {:.6g} m, perimeter {:.6g} m, d_eq {:.6g} m, D_h {:.6g} m, roundness {:.6f}",
+       r.props.circumradius, r.props.side, r.props.perimeter, r.props.equivalent_diameter,
+       r.props.hydraulic_diameter, r.props.roundness);
+  append_line(s, "\n[subspheres]");
+  append_line(s, "model = \"{}\"", to_string(c.subspheres.model));
+  append_line(s, "diameter = {:.6g}", c.subspheres.diameter);
+  append_line(s, "placement = \"{}\"", to_string(c.subspheres.placement));
+  append_line(s, "# {} sub-spheres per particle ({} per side), bounding radius {:.6g} m", r.decoration.subspheres.size(),
+       r.decoration.per_side, r.decoration.max_reach);
+  append_line(s, "\n[contact]");
+  append_line(s, "stiffness = {:.6g}     # {}", r.k_c, r.k_c_reason);
+  append_line(s, "restitution = {}      # damping ratio zeta = {:.6f} (no-tension law)", c.contact.restitution, r.zeta);
+  append_line(s, "friction = {}", c.contact.friction);
+  append_line(s, "wall_friction = {}", c.contact.wall_friction);
+  append_line(s, "\n[hopper]");
+  append_line(s, "width = {}", c.hopper.width);
+  append_line(s, "height = {}", c.hopper.height);
+  append_line(s, "base_angle = {}", c.hopper.base_angle);
+  append_line(s, "orifice = {}", c.hopper.orifice);
+  append_line(s, "clog_time = {}", c.hopper.clog_time);
+  append_line(s, "# estimated settled bed height {:.4f} m (solid fraction {})", r.bed_height, assumed_solid_fraction);
+  append_line(s, "\n[output]");
+  append_line(s, "dir = \"{}\"", c.output.dir);
+  append_line(s, "series_interval = {}", c.output.series_interval);
+  append_line(s, "frame_interval = {}", c.output.frame_interval);
+  return s;
+}
+
+}  // namespace sipdem

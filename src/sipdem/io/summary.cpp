@@ -1,0 +1,81 @@
+#include "sipdem/io/summary.hpp"
+
+#include "sipdem/measure/discharge.hpp"
+
+namespace sipdem {
+
+namespace {
+nlohmann::json optional_number(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); }
+}  // namespace
+
+nlohmann::json resolved_inputs_json(const ResolvedCase& r) {
+  const HopperCase& c = r.def;
+  nlohmann::json j;
+  j["simulation"] = {{"seed", c.simulation.seed}, {"dt", r.dt}, {"end_time", c.simulation.end_time},
+                     {"threads", c.simulation.threads}};
+  j["particles"] = {{"shape", c.particles.circle ? "circle" : "polygon"}, {"sides", c.particles.circle ? 0 : c.particles.sides},
+                    {"area", c.particles.area}, {"count", c.particles.count}, {"density", c.particles.density},
+                    {"thickness", c.particles.thickness}};
+  j["subspheres"] = {{"model", to_string(c.subspheres.model)}, {"diameter", c.subspheres.diameter},
+                     {"placement", to_string(c.subspheres.placement)}};
+  j["contact"] = {{"stiffness", r.k_c}, {"restitution", c.contact.restitution}, {"friction", c.contact.friction},
+                  {"wall_friction", c.contact.wall_friction}};
+  j["hopper"] = {{"width", c.hopper.width}, {"height", c.hopper.height}, {"base_angle", c.hopper.base_angle},
+                 {"orifice", c.hopper.orifice}, {"clog_time", c.hopper.clog_time}};
+  j["output"] = {{"dir", c.output.dir}, {"series_interval", c.output.series_interval},
+                 {"frame_interval", c.output.frame_interval}};
+  return j;
+}
+
+nlohmann::json summary_json(const ResolvedCase& r, const HopperResult& res, const RunInfo& info) {
+  nlohmann::json j;
+  j["inputs"] = resolved_inputs_json(r);
+  j["model"] = to_string(r.def.subspheres.model);
+  j["dt"] = r.dt;
+  j["dt_reason"] = r.dt_reason;
+  j["dt_limits"] = {{"contact_time", r.limits.contact_time}, {"contact_limit", r.limits.contact_limit},
+                    {"stiffest_mode_limit", r.limits.stiffest_limit}, {"stability_limit", r.limits.stability_limit}};
+  j["stiffness"] = r.k_c;
+  j["stiffness_reason"] = r.k_c_reason;
+  j["damping_ratio"] = r.zeta;
+  j["shape"] = {{"sides", r.props.sides},
+                {"area", r.props.area},
+                {"circumradius", r.props.circumradius},
+                {"side", r.props.side},
+                {"perimeter", r.props.perimeter},
+                {"equivalent_diameter", r.props.equivalent_diameter},
+                {"hydraulic_diameter", r.props.hydraulic_diameter},
+                {"roundness", r.props.roundness},
+                {"mass", r.mass},
+                {"moment_of_inertia", r.inertia},
+                {"subspheres_per_particle", r.decoration.subspheres.size()}};
+  j["steps"] = res.steps;
+  j["simulated_time"] = res.t_end;
+  j["opening_time"] = res.t_open >= 0.0 ? nlohmann::json(res.t_open) : nlohmann::json();
+  j["wall_seconds"] = info.wall_seconds;
+  j["performance"] = {{"subsphere_steps_per_second", info.wall_seconds > 0 ? res.subsphere_steps / info.wall_seconds : 0.0},
+                      {"subsphere_steps", res.subsphere_steps},
+                      {"threads", info.threads},
+                      {"subspheres_at_start", info.subspheres_at_start},
+                      {"neighbor_list_builds", res.neighbor_builds}};
+  const int total = res.inserted;
+  const auto fit = fit_flow_rate(res.exit_times, total);
+  j["flow_rate_particles_per_second"] = fit ? nlohmann::json(fit->particles_per_second) : nlohmann::json();
+  // Mass per second per metre of depth: M / t per particle.
+  j["flow_rate_kg_per_second_per_metre"] =
+      fit ? nlohmann::json(fit->particles_per_second * r.mass / r.def.particles.thickness) : nlohmann::json();
+  j["flow_rate_fit"] = {{"from_fraction", 0.2}, {"to_fraction", 0.8}, {"points", fit ? fit->points : 0}};
+  j["discharge_time"] = res.exit_times.empty() ? nlohmann::json() : nlohmann::json(res.exit_times.back());
+  j["time_to_50_percent"] = optional_number(time_to_fraction(res.exit_times, total, 0.5));
+  j["time_to_90_percent"] = optional_number(time_to_fraction(res.exit_times, total, 0.9));
+  j["clogged"] = res.clogged;
+  j["stop_reason"] = res.stop_reason;
+  j["counts"] = {{"inserted", res.inserted}, {"discharged", res.discharged}, {"in_bed", res.in_bed}};
+  j["discharged_fraction"] = total > 0 ? static_cast<double>(res.discharged) / total : 0.0;
+  j["voidage_at_opening"] = res.voidage_at_opening;
+  j["rms_speed_at_opening"] = res.settle_rms_speed;
+  j["max_overlap_over_ds"] = res.max_overlap_ds;
+  return j;
+}
+
+}  // namespace sipdem

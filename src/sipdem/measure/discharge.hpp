@@ -1,0 +1,24 @@
+#pragma once
+// The discharge curve (exit time of every discharged particle) and the flow rate as the
+// slope of a least-squares line through the steady part of it.
+#include <optional>
+#include <vector>
+
+namespace sipdem {
+
+struct FlowRateFit {
+  double particles_per_second = 0.0;
+  double intercept = 0.0;   // particles at t = 0 of the fit line
+  int points = 0;           // exits inside the fitted window
+};
+
+// exit_times: ascending times (s since opening) of the discharged particles; total: the
+// particles in the bed at opening. Fits count(t) on the exits with fraction in [lo, hi].
+// Empty if fewer than 3 exits fall in the window.
+std::optional<FlowRateFit> fit_flow_rate(const std::vector<double>& exit_times, int total, double lo = 0.2,
+                                         double hi = 0.8);
+
+// Time (s since opening) at which the discharged fraction first reaches f; empty if never.
+std::optional<double> time_to_fraction(const std::vector<double>& exit_times, int total, double f);
+
+}  // namespace sipdem

@@ -1,0 +1,57 @@
+#pragma once
+// Broad phase: a cell list over sub-spheres feeding a Verlet neighbour list with a skin.
+//
+// Pairs are stored as a half list in CSR form: row i holds the partners j > i (sorted)
+// whose centres were within r_i + r_j + skin at the last build, excluding pairs within
+// one host (a host never collides with itself). The list stays valid until some
+// sub-sphere has moved more than skin/2 since the build, which `needs_rebuild` checks.
+//
+// Tangential contact history lives in arrays parallel to the pair list (one scalar per
+// pair, see contact_law.hpp). A rebuild carries every history over to the new list by a
+// merge of the sorted old and new rows: no hash lookup, and the same result for any
+// thread count. When hosts are removed, `sub_map` (old -> new sub-sphere index) lets the
+// merge follow the renumbering.
+//
+// The transpose (for each sub-sphere, the pairs in which it is the j side) is built with
+// the list, so forces can be gathered per sub-sphere in a fixed order: the sum, and so
+// the trajectory, is bitwise the same for any number of threads.
+#include <cstdint>
+#include <vector>
+
+#include "sipdem/world/world.hpp"
+
+namespace sipdem {
+
+struct NeighborSettings {
+  double skin = 1e-4;  // m, added to the contact distance
+  Vec2 lo, hi;         // box of the cell grid; sub-spheres outside are clamped to its rim
+};
+
+struct NeighborList {
+  std::vector<int32_t> row_begin;   // size n_sub + 1
+  std::vector<int32_t> partner;     // j of each pair (j > i)
+  std::vector<double> history;      // tangential spring xi of each pair, m
+  std::vector<int32_t> col_begin;   // size n_sub + 1: transpose, pairs where the sub-sphere is j
+  std::vector<int32_t> col_pair;
+  std::vector<int32_t> wall_begin;  // size n_sub + 1: walls near each sub-sphere
+  std::vector<int32_t> wall;        // wall index
+  std::vector<double> wall_history; // tangential spring of each sub-sphere-wall pair, m
+  std::vector<double> x_ref, y_ref; // sub-sphere positions at the build
+  double skin = 0.0;
+  int64_t builds = 0;
+
+  size_t pair_count() const { return partner.size(); }
+};
+
+// Builds the list for the current positions. If `sub_map` is given, the previous list
+// used old sub-sphere numbers and sub_map[old] is the new number (-1: removed).
+void build_neighbor_list(const World& w, const NeighborSettings& s, NeighborList& list,
+                         const std::vector<int32_t>* sub_map = nullptr);
+
+// True once any sub-sphere has moved more than skin/2 since the last build.
+bool needs_rebuild(const World& w, const NeighborList& list);
+
+// Distance from point p to the segment [a, b], and the closest point.
+Vec2 closest_point_on_segment(Vec2 p, Vec2 a, Vec2 b);
+
+}  // namespace sipdem

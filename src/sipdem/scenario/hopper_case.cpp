@@ -1,0 +1,55 @@
+#include "sipdem/scenario/hopper_case.hpp"
+
+#include <fmt/format.h>
+
+#include "sipdem/physics/restitution.hpp"
+#include "sipdem/scenario/hopper_geometry.hpp"
+#include "sipdem/scenario/pour.hpp"
+
+namespace sipdem {
+
+std::string to_string(Model m) { return m == Model::siphpm ? "siphpm" : "rigid"; }
+
+ResolvedCase resolve(const HopperCase& c) {
+  ResolvedCase r;
+  r.def = c;
+  r.shape = {c.particles.circle ? 0 : c.particles.sides, c.particles.area};
+  r.props = shape_properties(r.shape);
+  r.decoration = decorate(r.shape, c.subspheres.diameter, c.subspheres.placement);
+  r.mass = c.particles.density * c.particles.area * c.particles.thickness;
+  r.inertia = c.particles.density * c.particles.thickness * c.particles.area * r.props.polar_moment_per_area;
+
+  const HopperGeometry g(c.hopper);
+  r.capacity = static_cast<int>(pour_sites(g, r.decoration.max_reach, c.simulation.seed).size());
+  r.bed_height = g.height_for_area(c.particles.count * c.particles.area / assumed_solid_fraction);
+
+  const double g_abs = 9.81;
+  if (c.contact.stiffness) {
+    r.k_c = *c.contact.stiffness;
+    r.k_c_reason = "set in the case file";
+  } else {
+    const double column_weight = assumed_solid_fraction * c.particles.density * g_abs * r.bed_height *
+                                 r.props.equivalent_diameter * c.particles.thickness;
+    r.k_c = column_weight / (2.0 * auto_stiffness_overlap * c.subspheres.diameter);
+    r.k_c_reason = fmt::format(
+        "auto: bed column weight {:.3g} N (phi {} x rho g h, h = {:.3f} m, over d_eq x t) on two contacts "
+        "compresses each by {} % of d_s",
+        column_weight, assumed_solid_fraction, r.bed_height, 100.0 * auto_stiffness_overlap);
+  }
+  r.zeta = damping_ratio_for_restitution(c.contact.restitution);
+  r.zeta_wall = r.zeta;
+
+  r.limits = time_step_limits({r.mass, r.inertia, r.decoration.max_reach,
+                               r.decoration.per_side > 0 ? r.decoration.per_side : 1, r.k_c, r.zeta});
+  if (c.simulation.dt) {
+    r.dt = *c.simulation.dt;
+    r.dt_reason = fmt::format("set in the case file ({:.3g} of the stability limit {:.3g} s)",
+                              r.dt / r.limits.stability_limit, r.limits.stability_limit);
+  } else {
+    r.dt = r.limits.dt;
+    r.dt_reason = "auto: " + r.limits.reason;
+  }
+  return r;
+}
+
+}  // namespace sipdem

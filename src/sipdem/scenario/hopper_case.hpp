@@ -1,0 +1,100 @@
+#pragma once
+// The hopper case as plain definitions with defaults (the case-file sections of
+// DESIGN.md sec. 4), and its resolution into the numbers a run uses: mass properties,
+// "auto" stiffness and time step, with the reason for each.
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "sipdem/geometry/decoration.hpp"
+#include "sipdem/geometry/polygon.hpp"
+#include "sipdem/integrate/stepper.hpp"
+#include "sipdem/integrate/time_step.hpp"
+
+namespace sipdem {
+
+struct SimulationDef {
+  uint64_t seed = 1;
+  std::optional<double> dt;   // s; empty = "auto"
+  double end_time = 20.0;     // s of simulated time since the start of filling
+  int threads = 0;            // 0 = all cores
+};
+
+struct ParticlesDef {
+  bool circle = false;        // shape = "circle" (else "polygon")
+  int sides = 6;              // polygon sides, 3..64
+  double area = 6.5e-6;       // m^2, every particle (the paper's A_p)
+  int count = 2000;
+  double density = 2500.0;    // kg/m^3
+  double thickness = 2.877e-3;  // m, out of plane: M = rho A t
+};
+
+struct SubspheresDef {
+  Model model = Model::rigid;
+  double diameter = 3.6e-4;   // d_s, m (d_eq / 8)
+  Placement placement = Placement::on_border;
+};
+
+struct ContactDef {
+  std::optional<double> stiffness;  // k_c, N/m; empty = "auto"
+  double restitution = 0.5;         // e, (0, 1]
+  double friction = 0.5;            // mu particle-particle
+  double wall_friction = 0.5;       // mu particle-wall
+};
+
+struct HopperDef {
+  double width = 0.2;         // W, m
+  double height = 0.65;       // H, m, from the orifice plane to the top of the bin
+  double base_angle = 70.0;   // alpha, degrees from the horizontal
+  double orifice = 0.025;     // D_o, m
+  double clog_time = 2.0;     // s without an exit (while particles remain) that means a clog
+};
+
+struct OutputDef {
+  std::string dir = "out/hopper";
+  double series_interval = 0.01;  // s between series.csv rows
+  double frame_interval = 0.1;    // s between frames (0 = none)
+};
+
+struct HopperCase {
+  SimulationDef simulation;
+  ParticlesDef particles;
+  SubspheresDef subspheres;
+  ContactDef contact;
+  HopperDef hopper;
+  OutputDef output;
+};
+
+struct ResolvedCase {
+  HopperCase def;
+  ShapeDef shape;
+  ShapeProperties props;
+  Decoration decoration;
+  double mass = 0.0;       // M, kg
+  double inertia = 0.0;    // I, kg m^2
+  double bed_height = 0.0; // estimated settled bed height, m
+  int capacity = 0;        // particles the pour lattice can place in the bin
+  double k_c = 0.0;
+  std::string k_c_reason;
+  double zeta = 0.0;       // particle-particle damping ratio from e
+  double zeta_wall = 0.0;  // particle-wall damping ratio from e
+  TimeStepLimits limits;
+  double dt = 0.0;
+  std::string dt_reason;
+};
+
+// Packing fraction assumed for the settled bed when estimating its height (2D random
+// packings of frictional discs and polygons lie at 0.76-0.82).
+inline constexpr double assumed_solid_fraction = 0.8;
+
+// Computes every derived quantity; assumes the definition passed validation.
+ResolvedCase resolve(const HopperCase& c);
+
+// The overlap budget of "auto" stiffness: the weight of the full bed column above one
+// particle (hydrostatic, phi rho g h over the particle's width d_eq and thickness t),
+// shared by the two contacts it rests on, compresses each by at most this fraction of d_s.
+inline constexpr double auto_stiffness_overlap = 0.01;
+
+std::string to_string(Model m);
+
+}  // namespace sipdem

@@ -1,0 +1,108 @@
+#include "sipdem/world/world.hpp"
+
+#include <cmath>
+
+namespace sipdem {
+
+void add_host(World& w, int32_t shape, Vec2 position, double angle, int32_t layer) {
+  const HostShape& s = w.shapes[static_cast<size_t>(shape)];
+  Hosts& h = w.hosts;
+  h.x.push_back(position.x);
+  h.y.push_back(position.y);
+  h.angle.push_back(angle);
+  h.vx.push_back(0.0);
+  h.vy.push_back(0.0);
+  h.omega.push_back(0.0);
+  h.fx.push_back(0.0);
+  h.fy.push_back(0.0);
+  h.torque.push_back(0.0);
+  h.inv_mass.push_back(1.0 / s.mass);
+  h.inv_inertia.push_back(1.0 / s.inertia);
+  h.sub_begin.push_back(static_cast<int32_t>(w.subs.size()));
+  h.sub_count.push_back(static_cast<int32_t>(s.decoration.subspheres.size()));
+  h.mass.push_back(s.mass);
+  h.reach.push_back(s.decoration.max_reach);
+  h.id.push_back(static_cast<int32_t>(h.id.size()));
+  h.layer.push_back(layer);
+  h.shape.push_back(shape);
+
+  SubSpheres& b = w.subs;
+  const int32_t host = static_cast<int32_t>(h.size() - 1);
+  for (const SubSphere& m : s.decoration.subspheres) {
+    const Vec2 p = position + rotate(m.offset, angle);
+    b.x.push_back(p.x);
+    b.y.push_back(p.y);
+    b.vx.push_back(0.0);
+    b.vy.push_back(0.0);
+    b.fx.push_back(0.0);
+    b.fy.push_back(0.0);
+    b.torque.push_back(0.0);
+    b.ox.push_back(m.offset.x);
+    b.oy.push_back(m.offset.y);
+    b.radius.push_back(m.radius);
+    b.host.push_back(host);
+  }
+}
+
+namespace {
+template <class T>
+void compact(std::vector<T>& v, const std::vector<char>& keep) {
+  size_t out = 0;
+  for (size_t i = 0; i < v.size(); ++i)
+    if (keep[i]) v[out++] = v[i];
+  v.resize(out);
+}
+}  // namespace
+
+void remove_hosts(World& w, const std::vector<char>& remove, std::vector<int32_t>& sub_map) {
+  Hosts& h = w.hosts;
+  SubSpheres& b = w.subs;
+  std::vector<char> keep_host(h.size());
+  std::vector<int32_t> host_map(h.size(), -1);
+  int32_t next_host = 0;
+  for (size_t i = 0; i < h.size(); ++i) {
+    keep_host[i] = !remove[i];
+    if (keep_host[i]) host_map[i] = next_host++;
+  }
+  std::vector<char> keep_sub(b.size());
+  sub_map.assign(b.size(), -1);
+  int32_t next_sub = 0;
+  for (size_t m = 0; m < b.size(); ++m) {
+    keep_sub[m] = keep_host[static_cast<size_t>(b.host[m])];
+    if (keep_sub[m]) sub_map[m] = next_sub++;
+  }
+  for (size_t m = 0; m < b.size(); ++m)
+    if (keep_sub[m]) b.host[m] = host_map[static_cast<size_t>(b.host[m])];
+  for (size_t i = 0; i < h.size(); ++i)
+    if (keep_host[i]) h.sub_begin[i] = sub_map[static_cast<size_t>(h.sub_begin[i])];
+
+  for (auto* v : {&h.x, &h.y, &h.angle, &h.vx, &h.vy, &h.omega, &h.fx, &h.fy, &h.torque, &h.inv_mass,
+                  &h.inv_inertia, &h.mass, &h.reach})
+    compact(*v, keep_host);
+  for (auto* v : {&h.sub_begin, &h.sub_count, &h.id, &h.layer, &h.shape}) compact(*v, keep_host);
+  for (auto* v : {&b.x, &b.y, &b.vx, &b.vy, &b.fx, &b.fy, &b.torque, &b.ox, &b.oy, &b.radius})
+    compact(*v, keep_sub);
+  compact(b.host, keep_sub);
+}
+
+void place_subspheres_rigidly(World& w, size_t host_begin, size_t host_end) {
+  const Hosts& h = w.hosts;
+  SubSpheres& b = w.subs;
+  for (size_t i = host_begin; i < host_end; ++i) {
+    const Vec2 X{h.x[i], h.y[i]};
+    const Vec2 V{h.vx[i], h.vy[i]};
+    const double om = h.omega[i];
+    const double c = std::cos(h.angle[i]), s = std::sin(h.angle[i]);
+    const size_t end = static_cast<size_t>(h.sub_begin[i] + h.sub_count[i]);
+    for (size_t m = static_cast<size_t>(h.sub_begin[i]); m < end; ++m) {
+      const Vec2 r = rotate(Vec2{b.ox[m], b.oy[m]}, c, s);
+      const Vec2 v = V + cross(om, r);
+      b.x[m] = X.x + r.x;
+      b.y[m] = X.y + r.y;
+      b.vx[m] = v.x;
+      b.vy[m] = v.y;
+    }
+  }
+}
+
+}  // namespace sipdem

@@ -1,0 +1,81 @@
+#pragma once
+// Particle storage as structure of arrays (one contiguous array per field), in the
+// paper's terms: hosts Omega_i (the polygons) and their sub-spheres S_{i,m}, with the
+// sub-spheres of one host contiguous and each carrying its owner's index.
+#include <cstdint>
+#include <vector>
+
+#include "sipdem/geometry/decoration.hpp"
+#include "sipdem/geometry/vec2.hpp"
+
+namespace sipdem {
+
+struct Hosts {
+  // hot state, SI units
+  std::vector<double> x, y;           // centroid X_i, m
+  std::vector<double> angle;          // phi_i, rad
+  std::vector<double> vx, vy;         // V_i, m/s
+  std::vector<double> omega;          // Omega_i, rad/s
+  std::vector<double> fx, fy;         // sum of sub-sphere forces + body forces, N
+  std::vector<double> torque;         // about the centroid, N m
+  std::vector<double> inv_mass;       // 1/M_i, 1/kg
+  std::vector<double> inv_inertia;    // 1/I_i, 1/(kg m^2)
+  std::vector<int32_t> sub_begin;     // first sub-sphere index
+  std::vector<int32_t> sub_count;     // number of sub-spheres
+  // cold data
+  std::vector<double> mass;           // M_i, kg
+  std::vector<double> reach;          // bounding radius about the centroid, m
+  std::vector<int32_t> id;            // insertion index, stable across removals
+  std::vector<int32_t> layer;         // initial height layer (for colouring), 0 = bottom
+  std::vector<int32_t> shape;         // index into World::shapes
+
+  size_t size() const { return x.size(); }
+};
+
+struct SubSpheres {
+  std::vector<double> x, y;           // centre x_m, m
+  std::vector<double> vx, vy;         // centre velocity, m/s
+  std::vector<double> fx, fy;         // sum of contact forces F_{i,m}, N
+  std::vector<double> torque;         // moment of the contact forces about the centre, N m
+  std::vector<double> ox, oy;         // body-frame offset s_m from the host centroid, m
+  std::vector<double> radius;         // m
+  std::vector<int32_t> host;          // owner i
+
+  size_t size() const { return x.size(); }
+};
+
+// A rigid wall: a line segment from a to b. Walls do not move; a plug is switched off.
+struct Wall {
+  Vec2 a, b;
+  double friction = 0.5;
+  bool active = true;
+};
+
+struct HostShape {
+  ShapeDef shape;
+  Decoration decoration;
+  double mass = 0.0;      // kg
+  double inertia = 0.0;   // kg m^2
+};
+
+struct World {
+  Hosts hosts;
+  SubSpheres subs;
+  std::vector<Wall> walls;
+  std::vector<HostShape> shapes;
+  Vec2 gravity{0.0, -9.81};  // m/s^2
+  double time = 0.0;         // s
+};
+
+// Appends a host of shape s at pose (position, angle) at rest; sub-spheres placed rigidly.
+void add_host(World& w, int32_t shape, Vec2 position, double angle, int32_t layer);
+
+// Removes the hosts flagged in `remove` (and their sub-spheres), keeping the order of
+// the others. Fills sub_map with the new index of each old sub-sphere (-1 if removed).
+void remove_hosts(World& w, const std::vector<char>& remove, std::vector<int32_t>& sub_map);
+
+// Places every sub-sphere of hosts [begin, end) at X_i + R(phi_i) s_m with the rigid-body
+// velocity V_i + Omega_i x (x_m - X_i): the `rigid` model's slaving.
+void place_subspheres_rigidly(World& w, size_t host_begin, size_t host_end);
+
+}  // namespace sipdem
