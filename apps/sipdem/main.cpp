@@ -129,6 +129,7 @@ int print_shape(int sides, bool circle, double area, double ds, const std::strin
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // keep our lines in order with the progress on stderr
   CLI::App app{"sipdem: discrete element simulation of 2D polygon and disc flows (SIPHPM)", "sipdem"};
   app.require_subcommand(1);
 

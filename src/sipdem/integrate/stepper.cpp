@@ -7,8 +7,7 @@ namespace sipdem {
 namespace {
 void compute_forces(World& w, Stepper& s) {
   compute_contact_forces(w, s.list, s.contact, s.dt, s.pair_forces);
-  gather_subsphere_forces(w, s.list, s.pair_forces);
-  gather_host_forces(w, s.drag);
+  gather_forces(w, s.list, s.pair_forces, s.drag);
 }
 
 void place_all_subspheres(World& w) {
@@ -19,7 +18,8 @@ void place_all_subspheres(World& w) {
 }  // namespace
 
 void rebuild_neighbors(World& w, Stepper& s, const std::vector<int32_t>* sub_map) {
-  build_neighbor_list(w, s.neighbor, s.list, sub_map);
+  std::swap(s.list, s.spare);
+  build_neighbor_list(w, s.neighbor, s.spare, s.list, sub_map);
 }
 
 void prepare(World& w, Stepper& s) {

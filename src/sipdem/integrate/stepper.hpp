@@ -18,6 +18,7 @@ struct Stepper {
   ContactModel contact;
   NeighborSettings neighbor;
   NeighborList list;
+  NeighborList spare;  // the previous list, whose storage the next build reuses
   PairForces pair_forces;
 };
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <omp.h>
+
 namespace sipdem {
 
 Vec2 closest_point_on_segment(Vec2 p, Vec2 a, Vec2 b) {
@@ -74,16 +76,16 @@ void prefix_sum(std::vector<int32_t>& v) {
 
 }  // namespace
 
-void build_neighbor_list(const World& w, const NeighborSettings& s, NeighborList& list,
+void build_neighbor_list(const World& w, const NeighborSettings& s, const NeighborList& old, NeighborList& list,
                          const std::vector<int32_t>* sub_map) {
   const SubSpheres& b = w.subs;
+  const Hosts& h = w.hosts;
   const long n = static_cast<long>(b.size());
   double r_max = 0.0;
   for (double r : b.radius) r_max = std::max(r_max, r);
   const CellGrid g = bin_subspheres(b, s, std::max(2.0 * r_max + s.skin, 1e-12));
 
-  // Old list, renumbered into the new sub-sphere numbering, kept for the history merge.
-  NeighborList old = std::move(list);
+  // The old list in the new numbering, for the history merge.
   const size_t old_n = old.row_begin.empty() ? 0 : old.row_begin.size() - 1;
   std::vector<int32_t> old_of_new(static_cast<size_t>(n), -1);
   for (size_t o = 0; o < old_n; ++o) {
@@ -92,36 +94,47 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, NeighborList
   }
   auto renumber = [&](int32_t o) { return sub_map ? (*sub_map)[static_cast<size_t>(o)] : o; };
 
-  list = NeighborList{};
   list.skin = s.skin;
   list.builds = old.builds + 1;
   list.row_begin.assign(static_cast<size_t>(n) + 1, 0);
 
-#pragma omp parallel for schedule(static)
-  for (long i = 0; i < n; ++i) {
-    int32_t count = 0;
-    for_each_candidate(b, g, s.skin, static_cast<size_t>(i), [&](int32_t) { ++count; });
-    list.row_begin[static_cast<size_t>(i)] = count;
+  // One search pass: each thread takes a contiguous block of rows and appends its
+  // partners to its own buffer; the blocks are then concatenated in row order, so the
+  // list is the same for any thread count.
+  std::vector<std::vector<int32_t>> block_partners;
+#pragma omp parallel
+  {
+#pragma omp single
+    block_partners.resize(static_cast<size_t>(omp_get_num_threads()));
+    const int tid = omp_get_thread_num(), nt = omp_get_num_threads();
+    const long lo = n * tid / nt, hi = n * (tid + 1) / nt;
+    std::vector<int32_t>& mine = block_partners[static_cast<size_t>(tid)];
+    mine.clear();
+    for (long i = lo; i < hi; ++i) {
+      const size_t start = mine.size();
+      for_each_candidate(b, g, s.skin, static_cast<size_t>(i), [&](int32_t j) { mine.push_back(j); });
+      std::sort(mine.begin() + static_cast<long>(start), mine.end());
+      list.row_begin[static_cast<size_t>(i)] = static_cast<int32_t>(mine.size() - start);
+    }
   }
   prefix_sum(list.row_begin);
-  list.partner.resize(static_cast<size_t>(list.row_begin.back()));
+  list.partner.clear();
+  for (const auto& block : block_partners) list.partner.insert(list.partner.end(), block.begin(), block.end());
   list.history.assign(list.partner.size(), 0.0);
 
+  // Carry the tangential springs over: merge each new row with the old row of the same
+  // sub-sphere, both sorted by partner.
 #pragma omp parallel for schedule(static)
   for (long i = 0; i < n; ++i) {
-    const size_t r0 = static_cast<size_t>(list.row_begin[static_cast<size_t>(i)]);
-    size_t out = r0;
-    for_each_candidate(b, g, s.skin, static_cast<size_t>(i), [&](int32_t j) { list.partner[out++] = j; });
-    std::sort(list.partner.begin() + static_cast<long>(r0), list.partner.begin() + static_cast<long>(out));
-    // Merge with the old row of the same sub-sphere: both sorted by partner.
     const int32_t o = old_of_new[static_cast<size_t>(i)];
     if (o < 0) continue;
     int32_t k_old = old.row_begin[static_cast<size_t>(o)];
     const int32_t k_end = old.row_begin[static_cast<size_t>(o) + 1];
-    for (size_t k = r0; k < out; ++k) {
-      while (k_old < k_end && renumber(old.partner[static_cast<size_t>(k_old)]) < list.partner[k]) ++k_old;
-      if (k_old < k_end && renumber(old.partner[static_cast<size_t>(k_old)]) == list.partner[k])
-        list.history[k] = old.history[static_cast<size_t>(k_old)];
+    for (int32_t k = list.row_begin[static_cast<size_t>(i)]; k < list.row_begin[static_cast<size_t>(i) + 1]; ++k) {
+      const int32_t j = list.partner[static_cast<size_t>(k)];
+      while (k_old < k_end && renumber(old.partner[static_cast<size_t>(k_old)]) < j) ++k_old;
+      if (k_old < k_end && renumber(old.partner[static_cast<size_t>(k_old)]) == j)
+        list.history[static_cast<size_t>(k)] = old.history[static_cast<size_t>(k_old)];
     }
   }
 
@@ -131,52 +144,63 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, NeighborList
   prefix_sum(list.col_begin);
   list.col_pair.resize(list.partner.size());
   {
-    std::vector<int32_t> fill(list.col_begin.begin(), list.col_begin.end() - 1);
+    std::vector<int32_t> next(list.col_begin.begin(), list.col_begin.end() - 1);
     for (size_t k = 0; k < list.partner.size(); ++k)
-      list.col_pair[static_cast<size_t>(fill[static_cast<size_t>(list.partner[k])]++)] = static_cast<int32_t>(k);
+      list.col_pair[static_cast<size_t>(next[static_cast<size_t>(list.partner[k])]++)] = static_cast<int32_t>(k);
   }
 
-  // Walls near each sub-sphere (walls are few: a linear pass per wall).
-  list.wall_begin.assign(static_cast<size_t>(n) + 1, 0);
-  auto near_wall = [&](size_t m, const Wall& wl) {
-    const Vec2 p{b.x[m], b.y[m]};
-    const Vec2 d = p - closest_point_on_segment(p, wl.a, wl.b);
-    const double cut = b.radius[m] + s.skin;
-    return wl.active && dot(d, d) < cut * cut;
+  // Walls near each sub-sphere. Walls are few; a host farther than reach + skin from a
+  // wall has no sub-sphere near it, which skips most sub-spheres at once. Calls f(m, wall)
+  // with the walls of each sub-sphere in index order.
+  auto for_each_near_wall = [&](auto&& f) {
+    for (size_t i = 0; i < h.size(); ++i) {
+      const Vec2 X{h.x[i], h.y[i]};
+      const size_t m0 = static_cast<size_t>(h.sub_begin[i]), m1 = m0 + static_cast<size_t>(h.sub_count[i]);
+      for (size_t wi = 0; wi < w.walls.size(); ++wi) {
+        const Wall& wl = w.walls[wi];
+        const Vec2 dh = X - closest_point_on_segment(X, wl.a, wl.b);
+        const double host_cut = h.reach[i] + s.skin;
+        if (!wl.active || dot(dh, dh) >= host_cut * host_cut) continue;
+        for (size_t m = m0; m < m1; ++m) {
+          const Vec2 p{b.x[m], b.y[m]};
+          const Vec2 d = p - closest_point_on_segment(p, wl.a, wl.b);
+          const double cut = b.radius[m] + s.skin;
+          if (dot(d, d) < cut * cut) f(m, static_cast<int32_t>(wi));
+        }
+      }
+    }
   };
-  for (long m = 0; m < n; ++m)
-    for (const Wall& wl : w.walls) list.wall_begin[static_cast<size_t>(m)] += near_wall(static_cast<size_t>(m), wl);
+  list.wall_begin.assign(static_cast<size_t>(n) + 1, 0);
+  for_each_near_wall([&](size_t m, int32_t) { ++list.wall_begin[m]; });
   prefix_sum(list.wall_begin);
   list.wall.resize(static_cast<size_t>(list.wall_begin.back()));
   list.wall_history.assign(list.wall.size(), 0.0);
-  for (long m = 0; m < n; ++m) {
-    size_t out = static_cast<size_t>(list.wall_begin[static_cast<size_t>(m)]);
-    const int32_t o = old_of_new[static_cast<size_t>(m)];
-    for (size_t wi = 0; wi < w.walls.size(); ++wi) {
-      if (!near_wall(static_cast<size_t>(m), w.walls[wi])) continue;
-      list.wall[out] = static_cast<int32_t>(wi);
-      if (o >= 0)
-        for (int32_t k = old.wall_begin[static_cast<size_t>(o)]; k < old.wall_begin[static_cast<size_t>(o) + 1]; ++k)
-          if (old.wall[static_cast<size_t>(k)] == static_cast<int32_t>(wi)) list.wall_history[out] = old.wall_history[static_cast<size_t>(k)];
-      ++out;
-    }
-  }
+  std::vector<int32_t> fill(list.wall_begin.begin(), list.wall_begin.end() - 1);
+  for_each_near_wall([&](size_t m, int32_t wi) {
+    const size_t out = static_cast<size_t>(fill[m]++);
+    list.wall[out] = wi;
+    const int32_t o = old_of_new[m];
+    if (o < 0) return;
+    for (int32_t k = old.wall_begin[static_cast<size_t>(o)]; k < old.wall_begin[static_cast<size_t>(o) + 1]; ++k)
+      if (old.wall[static_cast<size_t>(k)] == wi) list.wall_history[out] = old.wall_history[static_cast<size_t>(k)];
+  });
 
-  list.x_ref = b.x;
-  list.y_ref = b.y;
+  list.x_ref = h.x;
+  list.y_ref = h.y;
+  list.angle_ref = h.angle;
 }
 
 bool needs_rebuild(const World& w, const NeighborList& list) {
-  const SubSpheres& b = w.subs;
-  if (list.x_ref.size() != b.size()) return true;
-  const double limit = 0.25 * list.skin * list.skin;  // (skin/2)^2
-  const long n = static_cast<long>(b.size());
+  const Hosts& h = w.hosts;
+  if (list.x_ref.size() != h.size()) return true;
+  const double limit = 0.5 * list.skin;
+  const long n = static_cast<long>(h.size());
   double worst = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : worst)
-  for (long m = 0; m < n; ++m) {
-    const double dx = b.x[static_cast<size_t>(m)] - list.x_ref[static_cast<size_t>(m)];
-    const double dy = b.y[static_cast<size_t>(m)] - list.y_ref[static_cast<size_t>(m)];
-    worst = std::max(worst, dx * dx + dy * dy);
+  for (long il = 0; il < n; ++il) {
+    const size_t i = static_cast<size_t>(il);
+    const double dx = h.x[i] - list.x_ref[i], dy = h.y[i] - list.y_ref[i];
+    worst = std::max(worst, std::sqrt(dx * dx + dy * dy) + h.reach[i] * std::abs(h.angle[i] - list.angle_ref[i]));
   }
   return worst > limit;
 }

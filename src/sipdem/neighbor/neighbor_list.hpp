@@ -36,19 +36,23 @@ struct NeighborList {
   std::vector<int32_t> wall_begin;  // size n_sub + 1: walls near each sub-sphere
   std::vector<int32_t> wall;        // wall index
   std::vector<double> wall_history; // tangential spring of each sub-sphere-wall pair, m
-  std::vector<double> x_ref, y_ref; // sub-sphere positions at the build
+  std::vector<double> x_ref, y_ref, angle_ref;  // host poses at the build
   double skin = 0.0;
   int64_t builds = 0;
 
   size_t pair_count() const { return partner.size(); }
 };
 
-// Builds the list for the current positions. If `sub_map` is given, the previous list
-// used old sub-sphere numbers and sub_map[old] is the new number (-1: removed).
-void build_neighbor_list(const World& w, const NeighborSettings& s, NeighborList& list,
+// Builds `out` for the current positions, carrying the contact histories over from
+// `old` (the previous list; `out`'s storage is reused). If `sub_map` is given, `old` used
+// old sub-sphere numbers and sub_map[old] is the new number (-1: removed).
+void build_neighbor_list(const World& w, const NeighborSettings& s, const NeighborList& old, NeighborList& out,
                          const std::vector<int32_t>* sub_map = nullptr);
 
-// True once any sub-sphere has moved more than skin/2 since the last build.
+// True once any sub-sphere may have moved more than skin/2 since the last build. For
+// sub-spheres slaved to their host the displacement is bounded by |dX| + reach |dphi|
+// (a rotation by dphi moves a point at lever s by 2 |s| sin(dphi/2) <= |s| dphi), so the
+// check runs over hosts, not sub-spheres.
 bool needs_rebuild(const World& w, const NeighborList& list);
 
 // Distance from point p to the segment [a, b], and the closest point.

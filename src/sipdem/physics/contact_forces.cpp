@@ -7,7 +7,7 @@
 
 namespace sipdem {
 
-void compute_contact_forces(const World& w, NeighborList& list, const ContactModel& model, double dt,
+void compute_contact_forces(World& w, NeighborList& list, const ContactModel& model, double dt,
                             PairForces& out) {
   const SubSpheres& b = w.subs;
   const Hosts& h = w.hosts;
@@ -15,11 +15,8 @@ void compute_contact_forces(const World& w, NeighborList& list, const ContactMod
   const size_t pairs = list.pair_count();
   out.fx.resize(pairs);
   out.fy.resize(pairs);
-  out.ti.resize(pairs);
   out.tj.resize(pairs);
-  out.wfx.resize(list.wall.size());
-  out.wfy.resize(list.wall.size());
-  out.wt.resize(list.wall.size());
+  SubSpheres& sum = w.subs;  // only the force fields are written
   const double two_zeta_sqrt_k = 2.0 * model.zeta * std::sqrt(model.k_n);
   const double two_zeta_wall_sqrt_k = 2.0 * model.zeta_wall * std::sqrt(model.k_n);
 
@@ -32,6 +29,8 @@ void compute_contact_forces(const World& w, NeighborList& list, const ContactMod
     const size_t hi = static_cast<size_t>(b.host[si]);
     const double om_i = h.omega[hi];
     const double mi = h.mass[hi];
+    Vec2 f_sum;
+    double t_sum = 0.0;
     for (int32_t k = list.row_begin[si]; k < list.row_begin[si + 1]; ++k) {
       const size_t sk = static_cast<size_t>(k);
       const size_t j = static_cast<size_t>(list.partner[sk]);
@@ -40,7 +39,7 @@ void compute_contact_forces(const World& w, NeighborList& list, const ContactMod
       const double dist2 = dot(d, d);
       if (dist2 >= rsum * rsum || dist2 == 0.0) {
         list.history[sk] = 0.0;
-        out.fx[sk] = out.fy[sk] = out.ti[sk] = out.tj[sk] = 0.0;
+        out.fx[sk] = out.fy[sk] = out.tj[sk] = 0.0;
         continue;
       }
       const double dist = std::sqrt(dist2);
@@ -55,9 +54,10 @@ void compute_contact_forces(const World& w, NeighborList& list, const ContactMod
       const double eta = two_zeta_sqrt_k * std::sqrt(mi * mj / (mi + mj));
       const ContactCoefficients c{model.k_n, model.k_t, eta, eta, model.mu};
       const ContactForce f = contact_force(c, nrm, overlap, v_rel, dt, list.history[sk]);
-      out.fx[sk] = f.force.x;
-      out.fy[sk] = f.force.y;
-      out.ti[sk] = cross(li, f.force);
+      f_sum += f.force;
+      t_sum += cross(li, f.force);
+      out.fx[sk] = -f.force.x;
+      out.fy[sk] = -f.force.y;
       out.tj[sk] = cross(lj, -f.force);
     }
     for (int32_t k = list.wall_begin[si]; k < list.wall_begin[si + 1]; ++k) {
@@ -67,7 +67,6 @@ void compute_contact_forces(const World& w, NeighborList& list, const ContactMod
       const double dist2 = dot(d, d);
       if (!wl.active || dist2 >= ri * ri || dist2 == 0.0) {
         list.wall_history[sk] = 0.0;
-        out.wfx[sk] = out.wfy[sk] = out.wt[sk] = 0.0;
         continue;
       }
       const double dist = std::sqrt(dist2);
@@ -78,45 +77,18 @@ void compute_contact_forces(const World& w, NeighborList& list, const ContactMod
       const double eta = two_zeta_wall_sqrt_k * std::sqrt(mi);
       const ContactCoefficients c{model.k_n, model.k_t, eta, eta, wl.friction};
       const ContactForce f = contact_force(c, nrm, overlap, v_rel, dt, list.wall_history[sk]);
-      out.wfx[sk] = f.force.x;
-      out.wfy[sk] = f.force.y;
-      out.wt[sk] = cross(li, f.force);
+      f_sum += f.force;
+      t_sum += cross(li, f.force);
     }
+    sum.fx[si] = f_sum.x;
+    sum.fy[si] = f_sum.y;
+    sum.torque[si] = t_sum;
   }
 }
 
-void gather_subsphere_forces(World& w, const NeighborList& list, const PairForces& pf) {
-  SubSpheres& b = w.subs;
-  const long n = static_cast<long>(b.size());
-#pragma omp parallel for schedule(static)
-  for (long m = 0; m < n; ++m) {
-    const size_t sm = static_cast<size_t>(m);
-    double fx = 0.0, fy = 0.0, t = 0.0;
-    for (int32_t k = list.row_begin[sm]; k < list.row_begin[sm + 1]; ++k) {
-      fx += pf.fx[static_cast<size_t>(k)];
-      fy += pf.fy[static_cast<size_t>(k)];
-      t += pf.ti[static_cast<size_t>(k)];
-    }
-    for (int32_t c = list.col_begin[sm]; c < list.col_begin[sm + 1]; ++c) {
-      const size_t k = static_cast<size_t>(list.col_pair[static_cast<size_t>(c)]);
-      fx -= pf.fx[k];
-      fy -= pf.fy[k];
-      t += pf.tj[k];
-    }
-    for (int32_t k = list.wall_begin[sm]; k < list.wall_begin[sm + 1]; ++k) {
-      fx += pf.wfx[static_cast<size_t>(k)];
-      fy += pf.wfy[static_cast<size_t>(k)];
-      t += pf.wt[static_cast<size_t>(k)];
-    }
-    b.fx[sm] = fx;
-    b.fy[sm] = fy;
-    b.torque[sm] = t;
-  }
-}
-
-void gather_host_forces(World& w, double drag) {
+void gather_forces(World& w, const NeighborList& list, const PairForces& pf, double drag) {
   Hosts& h = w.hosts;
-  const SubSpheres& b = w.subs;
+  SubSpheres& b = w.subs;
   const long n = static_cast<long>(h.size());
 #pragma omp parallel for schedule(static)
   for (long il = 0; il < n; ++il) {
@@ -127,9 +99,18 @@ void gather_host_forces(World& w, double drag) {
     double t = -drag * h.omega[i] / (h.mass[i] * h.inv_inertia[i]);
     const size_t end = static_cast<size_t>(h.sub_begin[i] + h.sub_count[i]);
     for (size_t m = static_cast<size_t>(h.sub_begin[i]); m < end; ++m) {
-      const Vec2 fm{b.fx[m], b.fy[m]};
+      Vec2 fm{b.fx[m], b.fy[m]};
+      double tm = b.torque[m];
+      for (int32_t c = list.col_begin[m]; c < list.col_begin[m + 1]; ++c) {
+        const size_t k = static_cast<size_t>(list.col_pair[static_cast<size_t>(c)]);
+        fm += Vec2{pf.fx[k], pf.fy[k]};
+        tm += pf.tj[k];
+      }
+      b.fx[m] = fm.x;
+      b.fy[m] = fm.y;
+      b.torque[m] = tm;
       f += fm;
-      t += cross(Vec2{b.x[m], b.y[m]} - X, fm) + b.torque[m];
+      t += cross(Vec2{b.x[m], b.y[m]} - X, fm) + tm;
     }
     h.fx[i] = f.x;
     h.fy[i] = f.y;

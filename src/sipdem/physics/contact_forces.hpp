@@ -2,9 +2,10 @@
 // The contact stage of a step: eq. 1-3 for every listed sub-sphere pair and
 // sub-sphere-wall pair, then the sums of eq. 2 and eq. 5-6 onto sub-spheres and hosts.
 //
-// Each pair writes its force into its own slot (parallel, no atomics); the gather then
-// sums the slots of each sub-sphere in list order, so the result does not depend on how
-// the work was split between threads.
+// A pair (i, j) with i < j is computed once, by the thread that owns row i: it adds its
+// force to i's running sum and writes the reaction on j into the pair's own slot. The
+// gather then adds to each sub-sphere the slots where it is j, in list order. No atomics,
+// and the sums do not depend on how the work was split between threads.
 #include <cstdint>
 #include <vector>
 
@@ -24,11 +25,10 @@ struct ContactModel {
   double mu = 0.5;            // particle-particle friction
 };
 
-// Per-pair results of the last contact stage.
+// Reactions on the j side of each pair, from the last contact stage.
 struct PairForces {
-  std::vector<double> fx, fy;    // force on the i side, N (j gets the negative)
-  std::vector<double> ti, tj;    // moment about the i and j centres, N m
-  std::vector<double> wfx, wfy, wt;  // per sub-sphere-wall pair: force and moment on the sub-sphere
+  std::vector<double> fx, fy;    // force on j, N
+  std::vector<double> tj;        // its moment about j's centre, N m
 };
 
 struct ContactStats {
@@ -37,20 +37,19 @@ struct ContactStats {
   double max_overlap = 0.0;  // m
 };
 
-// Computes every pair force at the sub-spheres' current positions and velocities; the
+// Computes every pair force at the sub-spheres' current positions and velocities, and
+// the i-side and wall sums into subs.fx, fy, torque (completed by the gather); the
 // contact-point velocity is the sub-sphere velocity plus the host spin times the lever
 // from the sub-sphere centre (never a free sub-sphere spin: that would make the
 // sub-spheres ball bearings and friction would vanish).
-void compute_contact_forces(const World& w, NeighborList& list, const ContactModel& model, double dt,
+void compute_contact_forces(World& w, NeighborList& list, const ContactModel& model, double dt,
                             PairForces& out);
 
-// Sums the pair forces onto each sub-sphere (subs.fx, fy, torque about its centre).
-void gather_subsphere_forces(World& w, const NeighborList& list, const PairForces& pf);
-
-// Eq. 5-6 right-hand sides: host force = sum of its sub-sphere forces + M g, torque =
-// sum of r_{i,m} x F_{i,m} plus the sub-spheres' own moments (eq. 2 with the true
-// contact point). `drag` adds -c V and -c (I/M) Omega (used only while filling).
-void gather_host_forces(World& w, double drag);
+// Completes each sub-sphere's force F_{i,m} with the reactions where it is the j side,
+// and sums the right-hand sides of eq. 5-6: host force = sum of its sub-sphere forces
+// + M g, torque = sum of r_{i,m} x F_{i,m} plus the sub-spheres' own moments (eq. 2 with
+// the true contact point). `drag` adds -c V and -c (I/M) Omega (used only while filling).
+void gather_forces(World& w, const NeighborList& list, const PairForces& pf, double drag);
 
 // Counts and the largest overlap of the current configuration (serial, for series rows).
 ContactStats contact_stats(const World& w, const NeighborList& list);

@@ -1,5 +1,7 @@
 #include "sipdem/scenario/hopper_case.hpp"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 
 #include "sipdem/physics/restitution.hpp"
@@ -30,11 +32,20 @@ ResolvedCase resolve(const HopperCase& c) {
   } else {
     const double column_weight = assumed_solid_fraction * c.particles.density * g_abs * r.bed_height *
                                  r.props.equivalent_diameter * c.particles.thickness;
-    r.k_c = column_weight / (2.0 * auto_stiffness_overlap * c.subspheres.diameter);
-    r.k_c_reason = fmt::format(
-        "auto: bed column weight {:.3g} N (phi {} x rho g h, h = {:.3f} m, over d_eq x t) on two contacts "
-        "compresses each by {} % of d_s",
-        column_weight, assumed_solid_fraction, r.bed_height, 100.0 * auto_stiffness_overlap);
+    const double k_weight = column_weight / (2.0 * auto_stiffness_overlap * c.subspheres.diameter);
+    const double impact_overlap = auto_stiffness_impact_overlap * c.subspheres.diameter;
+    const double k_impact = 0.5 * r.mass * g_abs * r.props.equivalent_diameter / (impact_overlap * impact_overlap);
+    r.k_c = std::max(k_weight, k_impact);
+    if (k_weight >= k_impact)
+      r.k_c_reason = fmt::format(
+          "auto: bed column weight {:.3g} N (phi {} x rho g h, h = {:.3f} m, over d_eq x t) on two contacts "
+          "compresses each by {} % of d_s",
+          column_weight, assumed_solid_fraction, r.bed_height, 100.0 * auto_stiffness_overlap);
+    else
+      r.k_c_reason = fmt::format(
+          "auto: shallow bed (h = {:.3f} m); one sub-sphere pair stops a host arriving at sqrt(g d_eq) within {} % "
+          "of d_s (the bed weight alone would ask {:.4g} N/m)",
+          r.bed_height, 100.0 * auto_stiffness_impact_overlap, k_weight);
   }
   r.zeta = damping_ratio_for_restitution(c.contact.restitution);
   r.zeta_wall = r.zeta;

@@ -94,6 +94,10 @@ ResolvedCase resolve(const HopperCase& c);
 // particle (hydrostatic, phi rho g h over the particle's width d_eq and thickness t),
 // shared by the two contacts it rests on, compresses each by at most this fraction of d_s.
 inline constexpr double auto_stiffness_overlap = 0.01;
+// ... and, for shallow beds where impacts rather than weight set the overlap, no less than
+// the stiffness with which one sub-sphere pair stops a host arriving at sqrt(g d_eq)
+// (m_eff = M/2) within this fraction of d_s.
+inline constexpr double auto_stiffness_impact_overlap = 0.05;
 
 std::string to_string(Model m);
 

@@ -60,7 +60,7 @@ HopperResult run_hopper(const ResolvedCase& c, const HopperCallbacks& cb) {
   s.contact = {c.k_c, c.k_c, c.zeta, c.zeta_wall, d.contact.friction};
   s.drag = c.mass * 9.81 / fill_terminal_speed;
   double r_min = c.decoration.subspheres.front().radius;
-  s.neighbor.skin = r_min;  // half a sub-sphere diameter
+  s.neighbor.skin = 2.0 * r_min;  // one sub-sphere diameter: fewest rebuilds for the pairs it adds
   const double margin = 4.0 * c.decoration.max_reach;
   s.neighbor.lo = {-0.5 * g.width - margin, y_exit - margin};
   s.neighbor.hi = {0.5 * g.width + margin, g.height + margin};
