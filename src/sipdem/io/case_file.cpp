@@ -1,9 +1,13 @@
 #include "sipdem/io/case_file.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <sstream>
 
@@ -43,6 +47,11 @@ std::string join(const std::vector<std::string>& v) {
 std::string node_text(const toml::node& n) {
   std::ostringstream os;
   if (const auto* s = n.as_string()) os << '"' << s->get() << '"';
+  else if (const auto* f = n.as_floating_point()) {  // shortest form, but still visibly a float: 6.0, 1e-05
+    std::string t = fmt::format("{}", f->get());
+    if (t.find_first_of(".eni") == std::string::npos) t += ".0";
+    os << t;
+  }
   else if (n.is_table()) os << "a table";
   else if (n.is_array()) os << "an array";
   else n.visit([&](auto&& v) { os << v; });
@@ -70,12 +79,34 @@ class Reader {
 
   std::string where(const std::string& key, const toml::node* n) const {
     if (auto it = set_origin_.find(key); it != set_origin_.end()) return it->second;
+    // A section that only a --set brought in ("--set nosuch.key=1") has no line in the file.
+    if (key.find('.') == std::string::npos && !(n && n->source().begin.line > 0))
+      for (const auto& [k, arg] : set_origin_)
+        if (k.rfind(key + ".", 0) == 0) return arg;
     if (n && n->source().begin.line > 0) return fmt::format("{}:{}", file_, n->source().begin.line);
     return file_;
   }
 
   void error(const std::string& key, const toml::node* n, std::string message) {
     errors_.push_back({where(key, n), key, std::move(message)});
+  }
+
+  // An error between keys, placed at the first of `at` that the file (or a --set) gives;
+  // an empty `key` names that one.
+  void error_near(std::string key, std::initializer_list<std::pair<const char*, const char*>> at,
+                  std::string message) {
+    for (const auto& [sec, k] : at)  // a --set first: it is the newest word on the matter
+      if (set_origin_.count(path(sec, k))) {
+        errors_.push_back({set_origin_.at(path(sec, k)), key.empty() ? path(sec, k) : key, message});
+        return;
+      }
+    for (const auto& [sec, k] : at)
+      if (const toml::node* n = find(sec, k)) {
+        const std::string p = path(sec, k);
+        errors_.push_back({where(p, n), key.empty() ? p : key, std::move(message)});
+        return;
+      }
+    errors_.push_back({file_, key.empty() ? path(at.begin()->first, at.begin()->second) : key, std::move(message)});
   }
 
   const toml::node* find(const std::string& section, const std::string& key) const {
@@ -164,28 +195,53 @@ class Reader {
       const std::string name(k.str());
       auto it = std::find_if(schema().begin(), schema().end(), [&](auto& e) { return e.first == name; });
       if (it == schema().end()) {
-        error(name, &v, fmt::format("unknown section [{}]{}; the sections are [{}]", name, suggest(name, sections),
-                                    join(sections)));
+        if (!v.is_table()) {  // a key above the first [section] line
+          std::string home = home_of(name, "");
+          if (home.empty()) home = fmt::format("; put it below one of [{}] or remove it", join(sections));
+          error(name, &v, fmt::format("unknown top-level key {} = {}; expected every key inside a section{}", name,
+                                      node_text(v), home));
+          continue;
+        }
+        error(name, &v, fmt::format("unknown section [{}]{}; expected one of the sections [{}]: fix the spelling or "
+                                    "remove the section",
+                                    name, suggest(name, sections), join(sections)));
         continue;
       }
       const toml::table* t = v.as_table();
       if (!t) {
-        error(name, &v, fmt::format("found {}; expected a table: write [{}] on its own line, then its keys", node_text(v), name));
+        error(name, &v, fmt::format("found {} = {}; expected a section: write [{}] on its own line, then its keys",
+                                    name, node_text(v), name));
         continue;
       }
       for (auto&& [kk, vv] : *t) {
         const std::string key(kk.str());
-        if (std::find(it->second.begin(), it->second.end(), key) == it->second.end())
-          error(path(name, key), &vv,
-                fmt::format("unknown key{}; the keys of [{}] are {}", suggest(key, it->second), name, join(it->second)));
+        if (std::find(it->second.begin(), it->second.end(), key) != it->second.end()) continue;
+        std::string hint = suggest(key, it->second);
+        if (hint.empty()) hint = home_of(key, name);
+        error(path(name, key), &vv,
+              fmt::format("unknown key {}{}; expected one of the keys of [{}]: {}; fix the spelling or remove the line",
+                          key, hint, name, join(it->second)));
       }
     }
   }
 
  private:
+  // " (did you mean X?)" for the nearest option within two edits (and fewer edits than the name has letters).
   static std::string suggest(const std::string& name, const std::vector<std::string>& options) {
-    for (const auto& o : options)
-      if (edit_distance(name, o) <= 2) return fmt::format(" (did you mean {}?)", o);
+    const std::string* best = nullptr;
+    size_t best_d = std::min<size_t>(2, name.size() > 1 ? name.size() - 1 : 0);
+    for (const auto& o : options) {
+      const size_t d = edit_distance(name, o);
+      if (d <= best_d && (!best || d < best_d)) best = &o, best_d = d;
+    }
+    return best ? fmt::format(" (did you mean {}?)", *best) : "";
+  }
+
+  // " (it belongs in [S]; move it below the [S] line)" where `key` is a key of another section.
+  static std::string home_of(const std::string& key, const std::string& here) {
+    for (const auto& [sec, keys] : schema())
+      if (sec != here && std::find(keys.begin(), keys.end(), key) != keys.end())
+        return fmt::format(" ({} belongs in [{}]; move it below the [{}] line)", key, sec, sec);
     return "";
   }
 
@@ -217,8 +273,8 @@ HopperCase read_case(Reader& rd) {
   const std::string model = rd.choice("subspheres", "model", "rigid", {"rigid", "siphpm"});
   if (model == "siphpm")
     rd.error("subspheres.model", rd.find("subspheres", "model"),
-             "\"siphpm\" (free sub-spheres on restoring springs, eq. 4, 7-8) is not in this version; use model = "
-             "\"rigid\"");
+             "found \"siphpm\" (free sub-spheres on restoring springs, eq. 4, 7-8), which is not in this version; "
+             "expected \"rigid\": write model = \"rigid\"");
   b.model = Model::rigid;
   b.diameter = rd.number_or("subspheres", "diameter", b.diameter, positive, "a sub-sphere diameter d_s in m > 0", "3.6e-4");
   b.placement = rd.choice("subspheres", "placement", "on_border", {"on_border", "inset"}) == "inset" ? Placement::inset
@@ -248,38 +304,67 @@ HopperCase read_case(Reader& rd) {
   return c;
 }
 
-// Checks between keys, and those that need the resolved case.
+// Checks between keys, and those that need the resolved case. An error is placed at the
+// first of its keys that the file (or a --set) gives, so that a clash with a default
+// still points at a line.
 void check_consistency(Reader& rd, const HopperCase& c, std::vector<CaseError>& errors) {
   const auto& h = c.hopper;
   if (h.orifice >= h.width)
-    rd.error("hopper.orifice", rd.find("hopper", "orifice"),
-             fmt::format("orifice {} m is not narrower than the bin width {} m; make orifice smaller than width",
-                         h.orifice, h.width));
+    rd.error_near(
+        "hopper.orifice", {{"hopper", "orifice"}, {"hopper", "width"}},
+        fmt::format("orifice {} m is not narrower than the bin: expected orifice < width = {} m; make orifice "
+                    "smaller or width larger",
+                    h.orifice, h.width));
   if (!errors.empty()) return;
   const HopperGeometry g(h);
   if (g.y_shoulder >= h.height)
-    rd.error("hopper.height", rd.find("hopper", "height"),
-             fmt::format("the inclined walls reach y = {:.4f} m, above the bin height {} m at base angle {} deg; "
-                         "raise height or lower base_angle",
-                         g.y_shoulder, h.height, h.base_angle));
+    rd.error_near("hopper.height", {{"hopper", "height"}, {"hopper", "base_angle"}, {"hopper", "width"}},
+                  fmt::format("the inclined walls reach y = {:.4f} m, above the bin height {} m at base angle {} deg; "
+                              "expected height > {:.4f} m: raise height or lower base_angle",
+                              g.y_shoulder, h.height, h.base_angle, g.y_shoulder));
   const ShapeProperties props = shape_properties({c.particles.circle ? 0 : c.particles.sides, c.particles.area});
-  if (!c.particles.circle && c.subspheres.diameter >= 2.0 * props.inradius)
-    rd.error("subspheres.diameter", rd.find("subspheres", "diameter"),
-             fmt::format("d_s = {} m is not smaller than the particle (inscribed diameter {:.4g} m); use a "
-                         "diameter below {:.3g} m, such as d_eq/8 = {:.3g} m",
-                         c.subspheres.diameter, 2.0 * props.inradius, 0.5 * props.inradius, props.equivalent_diameter / 8));
+  const double d_s = c.subspheres.diameter;
+  const std::initializer_list<std::pair<const char*, const char*>> ds_at = {
+      {"subspheres", "diameter"}, {"particles", "area"}, {"particles", "sides"}};
+  if (!c.particles.circle && d_s >= 2.0 * props.inradius)
+    rd.error_near(
+        "subspheres.diameter", ds_at,
+        fmt::format("d_s = {} m is not smaller than the particle: expected d_s < {:.4g} m (the inscribed "
+                    "diameter of the {}-gon of area {} m^2); use a smaller diameter, such as d_eq/8 = {:.3g} m",
+                    d_s, 2.0 * props.inradius, c.particles.sides, c.particles.area, props.equivalent_diameter / 8));
+  // The decoration and the pour lattice are built while resolving: bound their sizes
+  // first, so that an absurd value is an error and not an exhausted memory.
+  constexpr double max_subspheres = 10000, max_sites = 1e7;
+  if (!c.particles.circle && errors.empty()) {
+    const double per_particle = c.particles.sides * std::ceil(props.side / d_s);
+    if (per_particle > max_subspheres)
+      rd.error_near(
+          "subspheres.diameter", ds_at,
+          fmt::format("d_s = {} m gives {:.3g} sub-spheres per particle of side {:.4g} m; expected at most {}: "
+                      "use a larger diameter, such as d_eq/8 = {:.3g} m",
+                      d_s, per_particle, props.side, max_subspheres, props.equivalent_diameter / 8));
+  }
+  const double spacing = 2.2 * props.circumradius;  // at most the pour lattice's spacing
+  const double sites = (h.width / spacing + 1.0) * (h.height / spacing + 1.0);
+  if (sites > max_sites)
+    rd.error_near("", {{"hopper", "width"}, {"hopper", "height"}, {"particles", "area"}},
+                  fmt::format("a bin of {} m x {} m holds about {:.3g} sites for particles of area {} m^2; expected at "
+                              "most {:.0e}: make the hopper smaller or the particles larger",
+                              h.width, h.height, sites, c.particles.area, max_sites));
   if (!errors.empty()) return;
   const ResolvedCase r = resolve(c);
   if (c.particles.count > r.capacity)
-    rd.error("particles.count", rd.find("particles", "count"),
-             fmt::format("{} particles cannot fit in the hopper: the pour lattice holds {} below height {} m; "
-                         "lower count or raise hopper.height",
-                         c.particles.count, r.capacity, h.height));
+    rd.error_near(
+        "particles.count", {{"particles", "count"}, {"hopper", "height"}},
+        fmt::format("{} particles cannot fit in the hopper: expected at most {}, the pour lattice's sites below "
+                    "height {} m; lower count or raise hopper.height",
+                    c.particles.count, r.capacity, h.height));
   if (c.simulation.dt && *c.simulation.dt > r.limits.stability_limit)
-    rd.error("simulation.dt", rd.find("simulation", "dt"),
-             fmt::format("dt = {:.3g} s is above the stability limit {:.3g} s (2 / w_max, w_max = {:.3g} rad/s for "
-                         "k_c = {:.4g} N/m); use dt = \"auto\" ({:.3g} s) or a value below the limit",
-                         *c.simulation.dt, r.limits.stability_limit, r.limits.w_max, r.k_c, r.limits.dt));
+    rd.error_near(
+        "simulation.dt", {{"simulation", "dt"}},
+        fmt::format("dt = {:.3g} s is above the stability limit: expected dt <= {:.3g} s (2 / w_max, w_max = "
+                    "{:.3g} rad/s for k_c = {:.4g} N/m); use dt = \"auto\" ({:.3g} s) or a value below the limit",
+                    *c.simulation.dt, r.limits.stability_limit, r.limits.w_max, r.k_c, r.limits.dt));
 }
 
 // Applies "a.b=value" to the table; the value is parsed as TOML, or taken as a bare string.
@@ -289,7 +374,9 @@ void apply_override(toml::table& root, const std::string& arg, std::map<std::str
   const size_t eq = arg.find('=');
   const size_t dot = arg.find('.');
   if (eq == std::string::npos || dot == std::string::npos || dot > eq || dot == 0 || dot + 1 == eq) {
-    errors.push_back({where, arg, "expected section.key=value, for example --set contact.friction=0.3"});
+    errors.push_back({where, arg,
+                      fmt::format("found \"{}\"; expected section.key=value, for example --set contact.friction=0.3",
+                                  arg)});
     return;
   }
   const std::string section = arg.substr(0, dot), key = arg.substr(dot + 1, eq - dot - 1), value = arg.substr(eq + 1);
@@ -302,7 +389,9 @@ void apply_override(toml::table& root, const std::string& arg, std::map<std::str
   if (!root.contains(section)) root.insert(section, toml::table{});
   toml::table* t = root[section].as_table();
   if (!t) {
-    errors.push_back({where, section, "is not a table in the case file"});
+    errors.push_back({where, section,
+                      fmt::format("the case file gives {} as a value, not a section; expected [{}]: fix the case file",
+                                  section, section)});
     return;
   }
   parsed["v"].visit([&](auto&& n) { t->insert_or_assign(key, n); });
@@ -320,21 +409,46 @@ void append_line(std::string& s, fmt::format_string<A...> f, A&&... a) {
 LoadedCase parse_case(const std::string& text, const std::string& source_name,
                       const std::vector<std::string>& overrides) {
   LoadedCase out;
-  if (text.find('\0') != std::string::npos) {
-    out.errors.push_back({source_name, "(file)", "is a binary file, not a TOML case file; start from examples/hopper_hexagon.toml"});
+  // TOML allows no control characters but tab and line ends, anywhere: one of them means
+  // a binary file (or one saved as UTF-16), which the parser would describe obscurely.
+  const auto bad = std::find_if(text.begin(), text.end(), [](char ch) {
+    const auto u = static_cast<unsigned char>(ch);
+    return (u < 0x20 && u != '\t' && u != '\n' && u != '\r') || u == 0x7f;
+  });
+  if (bad != text.end()) {
+    const auto line = 1 + std::count(text.begin(), bad, '\n');
+    out.errors.push_back({fmt::format("{}:{}", source_name, line), "(file)",
+                          fmt::format("found byte 0x{:02x}, which a TOML file cannot hold: expected a text case file, "
+                                      "and this looks binary; check the path, or start from "
+                                      "examples/hopper_hexagon.toml",
+                                      static_cast<unsigned char>(*bad))});
     return out;
   }
   toml::table root;
   try {
     root = toml::parse(text, source_name);
   } catch (const toml::parse_error& e) {
-    out.errors.push_back({fmt::format("{}:{}", source_name, e.source().begin.line), "(syntax)",
-                          fmt::format("{}; see examples/hopper_hexagon.toml for the format", e.description())});
+    const auto& at = e.source().begin;
+    std::string shown;  // the line the parser stopped on
+    if (at.line > 0) {
+      std::istringstream lines(text);
+      for (uint32_t i = 0; i < at.line && std::getline(lines, shown); ++i) {
+      }
+      if (!shown.empty() && shown.back() == '\r') shown.pop_back();
+      if (shown.size() > 60) shown = shown.substr(0, 57) + "...";
+    }
+    out.errors.push_back(
+        {fmt::format("{}:{}", source_name, at.line), "(syntax)",
+         fmt::format("{} (column {}{}); expected TOML such as key = value under a [section] line: fix this line or "
+                     "the one before it, and see examples/hopper_hexagon.toml for the format",
+                     e.description(), at.column, shown.empty() ? "" : fmt::format(" of `{}`", shown))});
     return out;
   }
   if (root.empty()) {
     out.errors.push_back({source_name, "(file)",
-                          "the case file has no settings; start from examples/hopper_hexagon.toml"});
+                          fmt::format("found no settings in {} bytes; expected a case file with [section] lines and "
+                                      "keys: start from examples/hopper_hexagon.toml",
+                                      text.size())});
     return out;
   }
   std::map<std::string, std::string> origin;
@@ -348,15 +462,36 @@ LoadedCase parse_case(const std::string& text, const std::string& source_name,
 }
 
 LoadedCase load_case(const std::string& path, const std::vector<std::string>& overrides) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  auto fail = [&](std::string message) {
     LoadedCase out;
-    out.errors.push_back({path, "(file)", "cannot be read: check the path; examples/ holds ready cases"});
+    out.errors.push_back({path, "(file)", std::move(message)});
     return out;
-  }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_case(ss.str(), path, overrides);
+  };
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (st.type() == fs::file_type::not_found)
+    return fail("no such file; expected the path of a case file: check the path (examples/ holds ready cases)");
+  if (st.type() == fs::file_type::none)
+    return fail(fmt::format("cannot be read ({}); expected a readable case file: check the path and its permissions",
+                            ec.message()));
+  if (fs::is_directory(st))
+    return fail("is a directory; expected the path of a case file, such as examples/hopper_hexagon.toml");
+  if (!fs::is_regular_file(st))
+    return fail("is not a regular file; expected the path of a case file, such as examples/hopper_hexagon.toml");
+  constexpr std::uintmax_t max_size = 1 << 20;
+  if (const std::uintmax_t size = fs::file_size(path, ec); !ec && size > max_size)
+    return fail(
+        fmt::format("is {} bytes; expected a case file of at most {} bytes (a few kB is usual): check "
+                    "the path",
+                    size, max_size));
+  std::ifstream in(path, std::ios::binary);
+  std::string text;
+  if (in) text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  if (!in.is_open() || in.bad())
+    return fail(
+        fmt::format("cannot be read ({}); expected a readable case file: check its permissions", std::strerror(errno)));
+  return parse_case(text, path, overrides);
 }
 
 std::string describe_resolved(const ResolvedCase& r) {

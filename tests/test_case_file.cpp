@@ -1,0 +1,487 @@
+// Bad input: every malformed case is refused with exit code 2 and one message naming the
+// file, line and key, what was found and expected, and what to do; nothing is written.
+// Two levels: the library (parse_case / load_case) and the sipdem program itself.
+#include <gtest/gtest.h>
+#include <stdlib.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sipdem/io/case_file.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using sipdem::CaseError;
+using sipdem::LoadedCase;
+using sipdem::parse_case;
+
+const std::string example_path = std::string(SIPDEM_EXAMPLES_DIR) + "/hopper_hexagon.toml";
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string all_errors(const LoadedCase& c) {
+  std::string s;
+  for (const CaseError& e : c.errors) s += e.text() + "\n";
+  return s;
+}
+
+// One malformed class: a small case text (every key it leaves out takes its default, so
+// each row is otherwise valid), the key the first error names and the line it gives
+// (0: the file as a whole, no line), and a piece of the "what was expected" part.
+struct BadCase {
+  const char* name;
+  std::string text;
+  const char* key;
+  int line;
+  const char* expected;
+};
+
+const std::vector<BadCase>& bad_cases() {
+  static const std::vector<BadCase> rows = {
+      // Unknown names: the message suggests the near key, or the section a key belongs in.
+      {"unknown_key", "[contact]\nrestitution = 0.5\nfrction = 0.3\n", "contact.frction", 3, "did you mean friction?"},
+      {"unknown_key_far", "[hopper]\nwidth = 0.2\nlength = 1.0\n", "hopper.length", 3, "keys of [hopper]: width"},
+      {"unknown_section", "[simulation]\nseed = 1\n\n[hoper]\nwidth = 0.2\n", "hoper", 4, "did you mean hopper?"},
+      {"unknown_subtable", "[hopper.extra]\nx = 1\n", "hopper.extra", 1, "keys of [hopper]"},
+      {"key_in_wrong_section", "[hopper]\nfriction = 0.3\n", "hopper.friction", 2, "belongs in [contact]"},
+      {"key_above_sections", "dt = 1e-5\n[particles]\nsides = 6\n", "dt", 1, "belongs in [simulation]"},
+      {"section_as_value", "hopper = 0.2\n", "hopper", 1, "expected a section: write [hopper]"},
+      // Wrong types.
+      {"string_for_number", "[particles]\narea = \"big\"\n", "particles.area", 2, "expected an area in m^2 > 0"},
+      {"bool_for_number", "[contact]\n\nfriction = true\n", "contact.friction", 3, "expected a friction coefficient"},
+      {"float_for_integer", "[particles]\nsides = 6.0\n", "particles.sides", 2, "expected a whole number from 3 to 64"},
+      {"float_for_count", "[particles]\ncount = 2e3\n", "particles.count", 2, "expected a whole number"},
+      {"string_for_integer", "[simulation]\nseed = \"one\"\n", "simulation.seed", 2, "expected a whole number"},
+      {"bad_auto_word", "[simulation]\ndt = \"fast\"\n", "simulation.dt", 2, "or \"auto\""},
+      {"bad_choice", "[particles]\nshape = \"square\"\n", "particles.shape", 2,
+       "expected one of \"polygon\", \"circle\""},
+      {"number_for_string", "[output]\ndir = 5\n", "output.dir", 2, "expected a non-empty string"},
+      {"empty_string", "[output]\ndir = \"\"\n", "output.dir", 2, "expected a non-empty string"},
+      // Out of range.
+      {"sides_below_3", "[particles]\nsides = 2\n", "particles.sides", 2, "from 3 to 64"},
+      {"sides_above_64", "[particles]\nsides = 65\n", "particles.sides", 2, "from 3 to 64"},
+      {"count_zero", "[particles]\ncount = 0\n", "particles.count", 2, "a whole number from 1"},
+      {"area_zero", "[particles]\narea = 0\n", "particles.area", 2, "> 0"},
+      {"area_nan", "[particles]\narea = nan\n", "particles.area", 2, "> 0"},
+      {"density_negative", "[particles]\ndensity = -2500.0\n", "particles.density", 2, "> 0"},
+      {"thickness_zero", "[particles]\nthickness = 0.0\n", "particles.thickness", 2, "> 0"},
+      {"diameter_negative", "[subspheres]\ndiameter = -3.6e-4\n", "subspheres.diameter", 2, "> 0"},
+      {"width_zero", "[hopper]\nwidth = 0.0\n", "hopper.width", 2, "> 0"},
+      {"height_negative", "[hopper]\nheight = -0.65\n", "hopper.height", 2, "> 0"},
+      {"orifice_zero", "[hopper]\norifice = 0\n", "hopper.orifice", 2, "> 0"},
+      {"end_time_zero", "[simulation]\nend_time = 0.0\n", "simulation.end_time", 2, "> 0"},
+      {"dt_negative", "[simulation]\ndt = -1e-6\n", "simulation.dt", 2, "> 0"},
+      {"stiffness_zero", "[contact]\nstiffness = 0\n", "contact.stiffness", 2, "> 0"},
+      {"restitution_zero", "[contact]\nrestitution = 0.0\n", "contact.restitution", 2, "in (0, 1]"},
+      {"restitution_above_1", "[contact]\nrestitution = 1.5\n", "contact.restitution", 2, "in (0, 1]"},
+      {"friction_negative", "[contact]\nfriction = -0.1\n", "contact.friction", 2, ">= 0"},
+      {"wall_friction_negative", "[contact]\nwall_friction = -1\n", "contact.wall_friction", 2, ">= 0"},
+      {"base_angle_zero", "[hopper]\nbase_angle = 0.0\n", "hopper.base_angle", 2, "strictly between 0 and 90"},
+      {"base_angle_90", "[hopper]\nbase_angle = 90\n", "hopper.base_angle", 2, "strictly between 0 and 90"},
+      {"base_angle_negative", "[hopper]\nbase_angle = -30.0\n", "hopper.base_angle", 2, "strictly between 0 and 90"},
+      {"threads_negative", "[simulation]\nthreads = -1\n", "simulation.threads", 2, "a whole number from 0"},
+      {"frame_interval_negative", "[output]\nframe_interval = -0.1\n", "output.frame_interval", 2, ">= 0"},
+      // Inconsistent values (checks between keys).
+      {"orifice_wider_than_bin", "[hopper]\nwidth = 0.2\norifice = 0.3\n", "hopper.orifice", 3,
+       "expected orifice < width"},
+      {"orifice_equal_to_bin", "[hopper]\nwidth = 0.05\norifice = 0.05\n", "hopper.orifice", 3,
+       "expected orifice < width"},
+      {"bin_narrower_than_default_orifice", "[hopper]\nwidth = 0.02\n", "hopper.orifice", 2,
+       "expected orifice < width"},
+      {"walls_above_bin", "[hopper]\nheight = 0.65\nbase_angle = 89.0\n", "hopper.height", 2, "expected height >"},
+      {"subsphere_not_smaller", "[subspheres]\ndiameter = 3.0e-3\n", "subspheres.diameter", 2, "expected d_s <"},
+      {"particle_smaller_than_subsphere", "[particles]\nsides = 3\narea = 1e-7\n", "subspheres.diameter", 3,
+       "expected d_s <"},
+      {"subspheres_too_many", "[subspheres]\ndiameter = 1e-9\n", "subspheres.diameter", 2, "expected at most 10000"},
+      {"hopper_too_large", "[hopper]\nwidth = 100.0\nheight = 500.0\n", "hopper.width", 2, "expected at most"},
+      {"count_cannot_fit", "[particles]\ncount = 1000000\n", "particles.count", 2, "cannot fit"},
+      {"dt_above_stability", "[simulation]\ndt = 1e-2\n[contact]\nstiffness = 4000.0\n", "simulation.dt", 2,
+       "stability limit: expected dt <="},
+      // Syntax errors, with the line the parser stopped on.
+      {"syntax_missing_equals", "[hopper]\nwidth = 0.2\nheight 0.65\n", "(syntax)", 3, "expected '='"},
+      {"syntax_duplicate_key", "[hopper]\nwidth = 0.2\nwidth = 0.3\n", "(syntax)", 3, "width"},
+      {"syntax_duplicate_section", "[hopper]\nwidth = 0.2\n[contact]\n[hopper]\nheight = 1.0\n", "(syntax)", 4,
+       "hopper"},
+      {"syntax_unclosed_string", "[output]\n\ndir = \"out/x\n", "(syntax)", 3, "string"},
+      {"syntax_unclosed_header", "[simulation]\nseed = 1\n[particles\nsides = 6\n", "(syntax)", 3, "key = value"},
+      {"syntax_bare_word", "[particles]\nshape = polygon\n", "(syntax)", 2, "key = value"},
+      // Not case files at all.
+      {"empty_file", "", "(file)", 0, "found no settings in 0 bytes"},
+      {"comments_only", "# a case file\n\n# with nothing in it\n", "(file)", 0, "found no settings"},
+      {"binary_elf", std::string("\x7f\x45LF\x02\x01\x01\0\0\0\0\0", 12), "(file)", 1, "expected a text case file"},
+      {"binary_after_text", std::string("[hopper]\nwidth = 0.2\n\x01\x02\x03", 24), "(file)", 3,
+       "expected a text case file"},
+      {"utf16_text", std::string("\xff\xfe[\0h\0o\0p\0p\0e\0r\0]\0", 18), "(file)", 1, "expected a text case file"},
+  };
+  return rows;
+}
+
+std::string row_name(const testing::TestParamInfo<BadCase>& info) { return info.param.name; }
+void PrintTo(const BadCase& row, std::ostream* os) { *os << row.name; }
+
+// --- library level -----------------------------------------------------------------------
+
+class CaseFileBadInput : public testing::TestWithParam<BadCase> {};
+
+TEST_P(CaseFileBadInput, RefusedWithKeyLineAndExpectation) {
+  const BadCase& row = GetParam();
+  const LoadedCase c = parse_case(row.text, "case.toml");
+  ASSERT_FALSE(c.ok()) << "accepted:\n" << row.text;
+  const CaseError& e = c.errors.front();
+  SCOPED_TRACE(e.text());
+  EXPECT_EQ(e.key, row.key);
+  EXPECT_EQ(e.where, row.line > 0 ? "case.toml:" + std::to_string(row.line) : std::string("case.toml"));
+  EXPECT_NE(e.message.find(row.expected), std::string::npos) << "the message lacks: " << row.expected;
+  EXPECT_NE(e.message.find("expected"), std::string::npos) << "the message does not say what was expected";
+  EXPECT_EQ(e.text(), e.where + ": " + e.key + ": " + e.message);
+  EXPECT_EQ(e.text().find('\n'), std::string::npos) << "one line per error";
+}
+
+INSTANTIATE_TEST_SUITE_P(CaseFile, CaseFileBadInput, testing::ValuesIn(bad_cases()), row_name);
+
+// The same classes inside the full example case: one key changed, the rest valid.
+TEST(CaseFile, ExampleParsesCleanly) {
+  const LoadedCase c = parse_case(read_text(example_path), "case.toml");
+  ASSERT_TRUE(c.ok()) << all_errors(c);
+  EXPECT_EQ(c.def.particles.sides, 6);
+  EXPECT_GT(c.resolved.dt, 0.0);
+  EXPECT_GE(c.resolved.capacity, c.def.particles.count);
+}
+
+TEST(CaseFile, LoadCaseReadsTheExample) {
+  const LoadedCase c = sipdem::load_case(example_path);
+  EXPECT_TRUE(c.ok()) << all_errors(c);
+}
+
+TEST(CaseFile, ErrorInsideExampleNamesItsLine) {
+  const std::string text = read_text(example_path);
+  std::istringstream in(text);
+  std::string line, edited;
+  int n = 0, friction_line = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.rfind("friction =", 0) == 0) {
+      friction_line = n;
+      line = "friction = -0.5";
+    }
+    edited += line + "\n";
+  }
+  ASSERT_GT(friction_line, 0) << "the example has no friction line";
+  const LoadedCase c = parse_case(edited, "case.toml");
+  ASSERT_EQ(c.errors.size(), 1u) << all_errors(c);
+  EXPECT_EQ(c.errors[0].where, "case.toml:" + std::to_string(friction_line));
+  EXPECT_EQ(c.errors[0].key, "contact.friction");
+  EXPECT_NE(c.errors[0].message.find("-0.5"), std::string::npos) << "the message names what was found";
+  EXPECT_NE(c.errors[0].message.find("friction = 0.5"), std::string::npos) << "the message gives an example";
+}
+
+TEST(CaseFile, EveryIndependentErrorIsReported) {
+  const LoadedCase c = parse_case("[particles]\nsides = 2\n[contact]\nfriction = -1\nbogus = 1\n", "case.toml");
+  ASSERT_EQ(c.errors.size(), 3u) << all_errors(c);
+  std::string keys;
+  for (const auto& e : c.errors) keys += e.key + " ";
+  EXPECT_NE(keys.find("particles.sides"), std::string::npos);
+  EXPECT_NE(keys.find("contact.friction"), std::string::npos);
+  EXPECT_NE(keys.find("contact.bogus"), std::string::npos);
+}
+
+TEST(CaseFile, MessageShowsTheValueFound) {
+  const LoadedCase c = parse_case("[particles]\nsides = 6.0\n", "case.toml");
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.errors[0].message.find("found 6.0"), std::string::npos) << c.errors[0].text();
+  const LoadedCase d = parse_case("[hopper]\norifice = 0.3\n", "case.toml");
+  ASSERT_FALSE(d.ok());
+  EXPECT_NE(d.errors[0].message.find("0.3"), std::string::npos) << d.errors[0].text();
+  EXPECT_NE(d.errors[0].message.find("0.2"), std::string::npos) << d.errors[0].text();
+}
+
+TEST(CaseFile, SyntaxErrorQuotesTheLine) {
+  const LoadedCase c = parse_case("[hopper]\nwidth = 0.2\nheight 0.65\n", "case.toml");
+  ASSERT_EQ(c.errors.size(), 1u);
+  EXPECT_NE(c.errors[0].message.find("height 0.65"), std::string::npos) << c.errors[0].text();
+  EXPECT_NE(c.errors[0].message.find("examples/hopper_hexagon.toml"), std::string::npos);
+}
+
+TEST(CaseFile, MissingFileAndDirectory) {
+  const LoadedCase missing = sipdem::load_case("/nonexistent/dir/case.toml");
+  ASSERT_EQ(missing.errors.size(), 1u);
+  EXPECT_EQ(missing.errors[0].where, "/nonexistent/dir/case.toml");
+  EXPECT_EQ(missing.errors[0].key, "(file)");
+  EXPECT_NE(missing.errors[0].message.find("no such file"), std::string::npos) << missing.errors[0].text();
+  const LoadedCase dir = sipdem::load_case(SIPDEM_EXAMPLES_DIR);
+  ASSERT_EQ(dir.errors.size(), 1u);
+  EXPECT_NE(dir.errors[0].message.find("is a directory"), std::string::npos) << dir.errors[0].text();
+}
+
+// --set overrides.
+
+TEST(CaseFile, SetOverrideChangesValues) {
+  const std::string text = read_text(example_path);
+  const LoadedCase c = parse_case(text, "case.toml",
+                                  {"hopper.base_angle=65", "particles.count=500", "contact.friction=0.3",
+                                   "output.dir=out/elsewhere", "particles.shape=\"circle\"", "simulation.dt=auto"});
+  ASSERT_TRUE(c.ok()) << all_errors(c);
+  EXPECT_DOUBLE_EQ(c.def.hopper.base_angle, 65.0);
+  EXPECT_EQ(c.def.particles.count, 500);
+  EXPECT_DOUBLE_EQ(c.def.contact.friction, 0.3);
+  EXPECT_EQ(c.def.output.dir, "out/elsewhere");
+  EXPECT_TRUE(c.def.particles.circle);
+  EXPECT_FALSE(c.def.simulation.dt.has_value());
+  EXPECT_DOUBLE_EQ(c.resolved.def.hopper.base_angle, 65.0);
+}
+
+TEST(CaseFile, SetOverrideAddsAMissingSection) {
+  const LoadedCase c = parse_case("[particles]\nsides = 5\n", "case.toml", {"hopper.orifice=0.03"});
+  ASSERT_TRUE(c.ok()) << all_errors(c);
+  EXPECT_DOUBLE_EQ(c.def.hopper.orifice, 0.03);
+  EXPECT_EQ(c.def.particles.sides, 5);
+}
+
+TEST(CaseFile, LaterSetWins) {
+  const LoadedCase c = parse_case("[particles]\nsides = 5\n", "case.toml", {"particles.sides=7", "particles.sides=8"});
+  ASSERT_TRUE(c.ok()) << all_errors(c);
+  EXPECT_EQ(c.def.particles.sides, 8);
+}
+
+struct BadSet {
+  const char* name;
+  const char* arg;
+  const char* key;
+  const char* expected;
+};
+
+void PrintTo(const BadSet& row, std::ostream* os) { *os << "--set " << row.arg; }
+
+class CaseFileBadSet : public testing::TestWithParam<BadSet> {};
+
+TEST_P(CaseFileBadSet, MessageNamesTheSetArgument) {
+  const BadSet& row = GetParam();
+  const LoadedCase c = parse_case(read_text(example_path), "case.toml", {row.arg});
+  ASSERT_FALSE(c.ok()) << "accepted --set " << row.arg;
+  const CaseError& e = c.errors.front();
+  SCOPED_TRACE(e.text());
+  EXPECT_EQ(e.where, std::string("--set ") + row.arg);
+  EXPECT_EQ(e.key, row.key);
+  EXPECT_NE(e.message.find(row.expected), std::string::npos) << "the message lacks: " << row.expected;
+  EXPECT_NE(e.message.find("expected"), std::string::npos);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    CaseFile, CaseFileBadSet,
+    testing::Values(BadSet{"no_equals", "contact.friction", "contact.friction", "expected section.key=value"},
+                    BadSet{"no_dot", "friction=0.3", "friction=0.3", "expected section.key=value"},
+                    BadSet{"empty_section", ".friction=0.3", ".friction=0.3", "expected section.key=value"},
+                    BadSet{"empty_key", "contact.=0.3", "contact.=0.3", "expected section.key=value"},
+                    BadSet{"unknown_key", "contact.frction=0.3", "contact.frction", "did you mean friction?"},
+                    BadSet{"unknown_section", "contakt.friction=0.3", "contakt", "did you mean contact?"},
+                    BadSet{"out_of_range", "contact.friction=-1", "contact.friction", ">= 0"},
+                    BadSet{"not_a_number", "contact.friction=abc", "contact.friction", "a friction coefficient"},
+                    BadSet{"float_for_integer", "particles.sides=2.5", "particles.sides", "a whole number"},
+                    BadSet{"empty_value", "hopper.width=", "hopper.width", "a bin width"},
+                    BadSet{"inconsistent", "hopper.width=0.01", "hopper.orifice", "expected orifice < width"}),
+    [](const testing::TestParamInfo<BadSet>& row) { return std::string(row.param.name); });
+
+// --- process level: the sipdem program ------------------------------------------------
+
+struct Outcome {
+  int status = -1;  // exit status, or -1 when it did not exit normally
+  std::string out, err;
+};
+
+std::string quoted(const std::string& s) {
+  std::string q = "'";
+  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
+// A fresh directory per test, removed afterwards.
+class TempDir {
+ public:
+  TempDir() {
+    std::string tmpl = (fs::temp_directory_path() / "sipdem_cli_XXXXXX").string();
+    if (!mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
+    path_ = tmpl;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const fs::path& path() const { return path_; }
+  fs::path write(const std::string& name, const std::string& text) const {
+    std::ofstream(path_ / name, std::ios::binary) << text;
+    return path_ / name;
+  }
+  std::vector<std::string> listing() const {
+    std::vector<std::string> names;
+    for (const auto& e : fs::recursive_directory_iterator(path_)) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+
+ private:
+  fs::path path_;
+};
+
+// Runs sipdem with `args` (already quoted) from directory `cwd`, capturing both streams.
+// `timeout` guards against a case that is wrongly accepted and starts simulating.
+Outcome run_sipdem(const TempDir& tmp, const std::string& args, const fs::path& cwd) {
+  const fs::path out = tmp.path() / ".stdout", err = tmp.path() / ".stderr";
+  const std::string cmd = "cd " + quoted(cwd.string()) + " && timeout 60 " + quoted(SIPDEM_BINARY) + " " + args + " >" +
+                          quoted(out.string()) + " 2>" + quoted(err.string());
+  const int raw = std::system(cmd.c_str());
+  Outcome o;
+  if (raw != -1 && WIFEXITED(raw)) o.status = WEXITSTATUS(raw);
+  o.out = read_text(out);
+  o.err = read_text(err);
+  fs::remove(out);
+  fs::remove(err);
+  return o;
+}
+
+// A subset of the rows, one per class, through the program: run (with --out at a
+// directory that does not exist yet) and check both refuse with 2.
+const std::vector<BadCase> cli_rows() {
+  const std::vector<std::string> names = {
+      "unknown_key",      "unknown_section",    "float_for_integer",     "string_for_number",
+      "sides_below_3",    "restitution_zero",   "base_angle_90",         "orifice_wider_than_bin",
+      "count_cannot_fit", "dt_above_stability", "subsphere_not_smaller", "syntax_missing_equals",
+      "empty_file",       "binary_elf"};
+  std::vector<BadCase> rows;
+  for (const auto& n : names)
+    for (const auto& r : bad_cases())
+      if (n == r.name) rows.push_back(r);
+  return rows;
+}
+
+class CliBadInput : public testing::TestWithParam<BadCase> {};
+
+TEST_P(CliBadInput, RunExitsTwoAndWritesNothing) {
+  const BadCase& row = GetParam();
+  TempDir tmp;
+  const fs::path case_path = tmp.write("case.toml", row.text);
+  const fs::path out_dir = tmp.path() / "results" / "run1";
+  const Outcome o =
+      run_sipdem(tmp, "run " + quoted(case_path.string()) + " --out " + quoted(out_dir.string()), tmp.path());
+  SCOPED_TRACE(o.err);
+  EXPECT_EQ(o.status, 2);
+  const std::string where = case_path.string() + (row.line > 0 ? ":" + std::to_string(row.line) : "");
+  EXPECT_NE(o.err.find(where + ": " + row.key + ": "), std::string::npos)
+      << "stderr lacks " << where << ": " << row.key;
+  EXPECT_NE(o.err.find(row.expected), std::string::npos);
+  EXPECT_FALSE(fs::exists(out_dir));
+  EXPECT_FALSE(fs::exists(tmp.path() / "results"));
+  EXPECT_EQ(tmp.listing(), std::vector<std::string>{"case.toml"}) << "something was written";
+  EXPECT_EQ(o.out, "") << "nothing on stdout for bad input";
+}
+
+TEST_P(CliBadInput, CheckExitsTwo) {
+  const BadCase& row = GetParam();
+  TempDir tmp;
+  const fs::path case_path = tmp.write("case.toml", row.text);
+  const Outcome o = run_sipdem(tmp, "check " + quoted(case_path.string()), tmp.path());
+  EXPECT_EQ(o.status, 2) << o.err;
+  EXPECT_NE(o.err.find(row.key), std::string::npos) << o.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(Cli, CliBadInput, testing::ValuesIn(cli_rows()), row_name);
+
+TEST(CaseFile, OversizedFileIsNotRead) {
+  TempDir tmp;
+  const fs::path big = tmp.write("big.toml", std::string(2 << 20, '#'));
+  const LoadedCase c = sipdem::load_case(big.string());
+  ASSERT_EQ(c.errors.size(), 1u);
+  EXPECT_EQ(c.errors[0].key, "(file)");
+  EXPECT_NE(c.errors[0].message.find("expected a case file of at most"), std::string::npos) << c.errors[0].text();
+}
+
+TEST(Cli, CheckAcceptsTheExample) {
+  TempDir tmp;
+  const Outcome o = run_sipdem(tmp, "check " + quoted(example_path), tmp.path());
+  EXPECT_EQ(o.status, 0) << o.err;
+  EXPECT_NE(o.out.find("is valid"), std::string::npos);
+}
+
+TEST(Cli, RunWithoutOutWritesNothingOnBadInput) {
+  // No --out: output.dir of the case (relative to the working directory) must not appear.
+  TempDir tmp;
+  const fs::path case_path = tmp.write("case.toml", "[output]\ndir = \"out/here\"\n[particles]\nsides = 1\n");
+  const Outcome o = run_sipdem(tmp, "run case.toml", tmp.path());
+  EXPECT_EQ(o.status, 2) << o.err;
+  EXPECT_NE(o.err.find("case.toml:4: particles.sides: "), std::string::npos) << o.err;
+  EXPECT_EQ(tmp.listing(), std::vector<std::string>{"case.toml"});
+}
+
+TEST(Cli, MissingCaseFile) {
+  TempDir tmp;
+  const fs::path out_dir = tmp.path() / "out";
+  const std::string missing = (tmp.path() / "no_such_case.toml").string();
+  const Outcome o = run_sipdem(tmp, "run " + quoted(missing) + " --out " + quoted(out_dir.string()), tmp.path());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.err.find(missing + ": (file): no such file"), std::string::npos) << o.err;
+  EXPECT_FALSE(fs::exists(out_dir));
+  EXPECT_EQ(run_sipdem(tmp, "check " + quoted(missing), tmp.path()).status, 2);
+}
+
+TEST(Cli, DirectoryAsCaseFile) {
+  TempDir tmp;
+  const Outcome o = run_sipdem(tmp, "check " + quoted(tmp.path().string()), tmp.path());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.err.find("is a directory"), std::string::npos) << o.err;
+}
+
+TEST(Cli, BadSetNamesTheArgument) {
+  TempDir tmp;
+  const fs::path out_dir = tmp.path() / "out";
+  struct Row {
+    const char* arg;
+    const char* shown;
+  };
+  for (const Row& r : {Row{"contact.friction", "--set contact.friction: contact.friction: "},
+                       Row{"contact.frction=0.3", "--set contact.frction=0.3: contact.frction: "},
+                       Row{"contact.friction=-1", "--set contact.friction=-1: contact.friction: "}}) {
+    SCOPED_TRACE(r.arg);
+    const Outcome o = run_sipdem(
+        tmp, "run " + quoted(example_path) + " --out " + quoted(out_dir.string()) + " --set " + quoted(r.arg),
+        tmp.path());
+    EXPECT_EQ(o.status, 2) << o.err;
+    EXPECT_NE(o.err.find(r.shown), std::string::npos) << o.err;
+    EXPECT_FALSE(fs::exists(out_dir));
+  }
+  const Outcome c = run_sipdem(tmp, "check " + quoted(example_path) + " --set contact.friction=abc", tmp.path());
+  EXPECT_EQ(c.status, 2);
+  EXPECT_NE(c.err.find("--set contact.friction=abc: contact.friction: found \"abc\""), std::string::npos) << c.err;
+}
+
+TEST(Cli, CommandLineErrorsExitTwo) {
+  TempDir tmp;
+  const fs::path out_dir = tmp.path() / "out";
+  const std::string ex = quoted(example_path), out = quoted(out_dir.string());
+  const std::vector<std::string> cases = {"run",
+                                          "",
+                                          "frobnicate",
+                                          "run " + ex + " --out " + out + " --threads -2",
+                                          "run " + ex + " --out " + out + " --threads many",
+                                          "run " + ex + " --out " + out + " --bogus",
+                                          "shape --sides 2"};
+  for (const std::string& args : cases) {
+    SCOPED_TRACE(args);
+    const Outcome o = run_sipdem(tmp, args, tmp.path());
+    EXPECT_EQ(o.status, 2) << o.err;
+    EXPECT_FALSE(fs::exists(out_dir));
+  }
+}
+
+}  // namespace
