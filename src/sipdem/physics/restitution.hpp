@@ -8,6 +8,8 @@
 // delta(t) = (v0/w) exp(-beta t) sin(w t) and the force vanishes at
 //   w t_c = pi - atan(2 beta w / (w0^2 - 2 beta^2))     (atan2 form, valid for any beta < w0)
 // so that  e = exp(-beta t_c) |cos(w t_c) - (beta/w) sin(w t_c)|.
+// For beta >= w0 (overdamped, needed for e < exp(-2) = 0.135) the continuation is
+// t_c = 2 acosh(zeta) / (w0 sqrt(zeta^2 - 1)); on both branches e = exp(-beta t_c).
 // The textbook pair e = exp(-pi zeta / sqrt(1 - zeta^2)), t_c = pi / w holds only when the
 // dashpot may pull; with e = 0.5 it would miss the realised restitution by several per cent.
 // We invert the exact no-tension e(zeta) by bisection, so the configured e is what a
