@@ -39,6 +39,7 @@ add_library(sipdem_core
   src/sipdem/integrate/time_step.cpp
   src/sipdem/integrate/host_integration.cpp
   src/sipdem/integrate/stepper.cpp
+  src/sipdem/integrate/siphpm.cpp
   src/sipdem/scenario/hopper_case.cpp
   src/sipdem/scenario/hopper_geometry.cpp
   src/sipdem/scenario/pour.cpp

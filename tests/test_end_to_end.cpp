@@ -1,9 +1,8 @@
 // End to end: the sipdem program runs the small hopper (300 hexagons) through filling,
 // settling and discharge, and the files it writes obey the invariants of the scenario.
+// The runs themselves are CTest fixtures (tests/CMakeLists.txt): each runs once, into
+// SIPDEM_E2E_DIR/<name>, and these tests read what it wrote.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -45,35 +44,27 @@ size_t column(const std::vector<std::string>& header, const std::string& name) {
 // force chains and the impacts of the discharge reach several times those.
 constexpr double overlap_bound = 0.25;
 
-class EndToEnd : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    out_ = fs::temp_directory_path() / "sipdem_e2e_small_hopper";
-    fs::remove_all(out_);
-    const std::string cmd = std::string(SIPDEM_BINARY) + " run " + SIPDEM_EXAMPLES_DIR + "/small_hopper.toml --out " +
-                            out_.string() + " --threads 2 > " + (fs::temp_directory_path() / "sipdem_e2e.log").string() +
-                            " 2>&1";
-    const int status = std::system(cmd.c_str());
-    exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-  static fs::path out_;
-  static int exit_code_;
-};
-fs::path EndToEnd::out_;
-int EndToEnd::exit_code_ = -1;
 
-TEST_F(EndToEnd, RunSucceedsAndWritesItsFiles) {
-  ASSERT_EQ(exit_code_, 0);
+fs::path run_dir(const std::string& name) { return fs::path(SIPDEM_E2E_DIR) / name; }
+
+nlohmann::json summary_of(const std::string& name) {
+  std::ifstream in(run_dir(name) / "summary.json");
+  return nlohmann::json::parse(in);
+}
+
+// The invariants every run must obey, for each model.
+class EndToEnd : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EndToEnd, WritesItsFiles) {
   for (const char* f : {"summary.json", "discharge.csv", "series.csv"}) {
-    EXPECT_TRUE(fs::exists(out_ / f)) << f;
-    EXPECT_GT(fs::file_size(out_ / f), 0u) << f;
+    EXPECT_TRUE(fs::exists(run_dir(GetParam()) / f)) << f;
+    EXPECT_GT(fs::file_size(run_dir(GetParam()) / f), 0u) << f;
   }
 }
 
-TEST_F(EndToEnd, DischargedFractionIsNonDecreasingAndReachesTheBed) {
-  ASSERT_EQ(exit_code_, 0);
+TEST_P(EndToEnd, DischargedFractionIsNonDecreasing) {
   std::vector<std::string> h;
-  const auto rows = read_csv(out_ / "discharge.csv", h);
+  const auto rows = read_csv(run_dir(GetParam()) / "discharge.csv", h);
   ASSERT_GT(rows.size(), 10u);
   const size_t t = column(h, "t"), n = column(h, "discharged"), f = column(h, "fraction");
   for (size_t i = 1; i < rows.size(); ++i) {
@@ -81,31 +72,29 @@ TEST_F(EndToEnd, DischargedFractionIsNonDecreasingAndReachesTheBed) {
     EXPECT_GE(std::stod(rows[i][f]), std::stod(rows[i - 1][f]));
     EXPECT_EQ(std::stoi(rows[i][n]), std::stoi(rows[i - 1][n]) + 1);
   }
+  EXPECT_DOUBLE_EQ(std::stod(rows.back()[f]), 1.0);
 }
 
-TEST_F(EndToEnd, CountIsConservedAndOverlapBoundedAtEveryRow) {
-  ASSERT_EQ(exit_code_, 0);
+TEST_P(EndToEnd, CountIsConservedAndOverlapBoundedAtEveryRow) {
   std::vector<std::string> h;
-  const auto rows = read_csv(out_ / "series.csv", h);
+  const auto rows = read_csv(run_dir(GetParam()) / "series.csv", h);
   ASSERT_GT(rows.size(), 20u);
   const size_t bed = column(h, "in_bed"), dis = column(h, "discharged"), ov = column(h, "max_overlap_over_ds");
   const size_t ph = column(h, "phase");
-  bool saw_fill = false, saw_discharge = false;
+  bool saw_fill = false, saw_settle = false, saw_discharge = false;
   for (const auto& r : rows) {
     EXPECT_EQ(std::stoi(r[bed]) + std::stoi(r[dis]), 300) << "in bed + discharged = inserted";
     EXPECT_LT(std::stod(r[ov]), overlap_bound);
     saw_fill |= r[ph] == "fill";
+    saw_settle |= r[ph] == "settle";
     saw_discharge |= r[ph] == "discharge";
   }
-  EXPECT_TRUE(saw_fill);
-  EXPECT_TRUE(saw_discharge);
+  EXPECT_TRUE(saw_fill && saw_settle && saw_discharge);
 }
 
-TEST_F(EndToEnd, SummaryReportsAPositiveFlowRateAndConsistentCounts) {
-  ASSERT_EQ(exit_code_, 0);
-  std::ifstream in(out_ / "summary.json");
-  const nlohmann::json s = nlohmann::json::parse(in);
-  EXPECT_EQ(s["model"], "rigid");
+TEST_P(EndToEnd, SummaryReportsAPositiveFlowRateAndConsistentCounts) {
+  const nlohmann::json s = summary_of(GetParam());
+  EXPECT_EQ(s["model"], GetParam() == "rigid" ? "rigid" : "siphpm");
   EXPECT_GT(s["dt"].get<double>(), 0.0);
   EXPECT_FALSE(s["dt_reason"].get<std::string>().empty());
   EXPECT_GT(s["steps"].get<int64_t>(), 0);
@@ -120,6 +109,35 @@ TEST_F(EndToEnd, SummaryReportsAPositiveFlowRateAndConsistentCounts) {
   EXPECT_EQ(s["stop_reason"], "empty");
   EXPECT_LT(s["max_overlap_over_ds"].get<double>(), overlap_bound);
   EXPECT_EQ(s["inputs"]["particles"]["sides"].get<int>(), 6);
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, EndToEnd, ::testing::Values("rigid", "siphpm"));
+
+// Pseudo-rigidity with the auto restoring parameters: in the settled bed (the settle
+// phase before opening) no sub-sphere stands off its anchor by more than 2 % of d_s.
+TEST(EndToEndSiphpm, SettledBedIsPseudoRigid) {
+  std::vector<std::string> h;
+  const auto rows = read_csv(run_dir("siphpm") / "series.csv", h);
+  const size_t ph = column(h, "phase"), dz = column(h, "max_dzeta_over_ds");
+  int settle_rows = 0;
+  for (const auto& r : rows) {
+    if (r[ph] != "settle") continue;
+    ++settle_rows;
+    EXPECT_LT(std::stod(r[dz]), 0.02);
+  }
+  EXPECT_GT(settle_rows, 3);
+  const nlohmann::json s = summary_of("siphpm");
+  EXPECT_EQ(s["restoring"]["integrator"], "exact");
+  EXPECT_GT(s["restoring"]["stiffness"].get<double>(), 0.0);
+}
+
+// With a stiff restoring spring (k_r = 100 k_c) siphpm is nearly a rigid clump: the flow
+// rate of the small hopper agrees with the rigid one within 15 %.
+TEST(EndToEndSiphpm, StiffSkinFlowRateMatchesRigid) {
+  const double rigid = summary_of("rigid")["flow_rate_particles_per_second"].get<double>();
+  const double stiff = summary_of("siphpm_stiff")["flow_rate_particles_per_second"].get<double>();
+  std::printf("  flow rate rigid %.1f /s, siphpm (k_r = 100 k_c) %.1f /s, ratio %.3f\n", rigid, stiff, stiff / rigid);
+  EXPECT_NEAR(stiff / rigid, 1.0, 0.15);
 }
 
 }  // namespace

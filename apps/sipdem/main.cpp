@@ -50,14 +50,16 @@ int run_case(const std::string& path, const std::string& out_dir, const std::vec
   try {
     make_output_dir(dir);
     CsvFile series(dir + "/series.csv",
-                   "t,phase,kinetic_energy,contacts,wall_contacts,max_overlap_over_ds,voidage,in_bed,discharged");
+                   "t,phase,kinetic_energy,contacts,wall_contacts,max_overlap_over_ds,voidage,in_bed,discharged,"
+                   "max_dzeta_over_ds,mean_dzeta_over_ds");
     CsvFile discharge(dir + "/discharge.csv", "t,discharged,discharged_mass,fraction");
     discharge.row("0,0,0,0");
     ProgressPrinter progress(stderr, r.def.simulation.end_time);
     HopperCallbacks cb;
     cb.series = [&](const SeriesRow& s) {
-      series.row(fmt::format("{:.6f},{},{:.9g},{},{},{:.6g},{:.6f},{},{}", s.t, to_string(s.phase), s.kinetic_energy,
-                             s.contacts, s.wall_contacts, s.max_overlap_ds, s.voidage, s.in_bed, s.discharged));
+      series.row(fmt::format("{:.6f},{},{:.9g},{},{},{:.6g},{:.6f},{},{},{:.6g},{:.6g}", s.t, to_string(s.phase),
+                             s.kinetic_energy, s.contacts, s.wall_contacts, s.max_overlap_ds, s.voidage, s.in_bed,
+                             s.discharged, s.max_dzeta_ds, s.mean_dzeta_ds));
     };
     cb.exit = [&](const ExitEvent& e) {
       discharge.row(fmt::format("{:.6f},{},{:.9g},{:.6f}", e.t, e.discharged, e.mass, e.fraction));

@@ -7,7 +7,7 @@ namespace sipdem {
 namespace {
 void compute_forces(World& w, Stepper& s) {
   compute_contact_forces(w, s.list, s.contact, s.dt, s.pair_forces);
-  gather_forces(w, s.list, s.pair_forces, s.drag);
+  gather_forces(w, s.list, s.pair_forces, s.drag, s.model == Model::siphpm && s.siphpm.reaction);
 }
 
 void place_all_subspheres(World& w) {
@@ -20,6 +20,7 @@ void place_all_subspheres(World& w) {
 void rebuild_neighbors(World& w, Stepper& s, const std::vector<int32_t>* sub_map) {
   std::swap(s.list, s.spare);
   build_neighbor_list(w, s.neighbor, s.spare, s.list, sub_map);
+  s.list.deviation_ref = s.max_deviation;
 }
 
 void prepare(World& w, Stepper& s) {
@@ -32,8 +33,11 @@ void step(World& w, Stepper& s) {
   Hosts& h = w.hosts;
   kick_hosts(h, 0.5 * s.dt);
   drift_hosts(h, s.dt);
-  place_all_subspheres(w);
-  if (needs_rebuild(w, s.list)) rebuild_neighbors(w, s);
+  if (s.model == Model::rigid)
+    place_all_subspheres(w);
+  else
+    s.max_deviation = advance_subspheres_siphpm(w, s.siphpm, s.dt);
+  if (needs_rebuild(w, s.list, s.max_deviation)) rebuild_neighbors(w, s);
   compute_forces(w, s);
   kick_hosts(h, 0.5 * s.dt);
   w.time += s.dt;

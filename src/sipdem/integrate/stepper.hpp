@@ -1,8 +1,11 @@
 #pragma once
 // One time step as a sequence of named stages over the arrays:
-//   kick hosts (dt/2) -> drift hosts (dt) -> place sub-spheres (model) -> broad phase
-//   (rebuild if needed) -> contact forces (eq. 1-3) -> gather onto sub-spheres and hosts
-//   (eq. 2, 5-6) -> kick hosts (dt/2).
+//   kick hosts (dt/2) -> drift hosts (dt) -> place sub-spheres (rigid: slaved to the
+//   host; siphpm: eq. 4, 7 about their anchors) -> broad phase (rebuild if needed) ->
+//   contact forces (eq. 1-3) -> gather onto sub-spheres and hosts (eq. 2, 5-6) ->
+//   kick hosts (dt/2).
+// The model is chosen once per step, never per contact.
+#include "sipdem/integrate/siphpm.hpp"
 #include "sipdem/neighbor/neighbor_list.hpp"
 #include "sipdem/physics/contact_forces.hpp"
 #include "sipdem/world/world.hpp"
@@ -16,10 +19,12 @@ struct Stepper {
   double dt = 1e-5;          // s
   double drag = 0.0;         // N s/m on every host, used while filling
   ContactModel contact;
+  SiphpmParams siphpm;       // used when model == siphpm
   NeighborSettings neighbor;
   NeighborList list;
-  NeighborList spare;  // the previous list, whose storage the next build reuses
+  NeighborList spare;        // the previous list, whose storage the next build reuses
   PairForces pair_forces;
+  double max_deviation = 0.0;  // largest |dzeta| after the last step (siphpm), m
 };
 
 // Places sub-spheres, builds the neighbour list and computes the forces of the initial

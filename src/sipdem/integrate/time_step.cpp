@@ -27,6 +27,23 @@ TimeStepLimits time_step_limits(const TimeStepInputs& in) {
                            face >= lever ? fmt::format("{} sub-spheres of a face in parallel", in.per_side)
                                          : std::string("a vertex contact at full lever arm"));
   }
+  if (in.m_p > 0.0) {
+    const double w_p = std::sqrt((in.k_r + std::max(1, in.per_side) * in.k_c) / in.m_p);
+    l.restoring_period = 2.0 * M_PI * std::sqrt(in.m_p / in.k_r);
+    l.restoring_limit = 0.3 / w_p;
+    if (in.restoring_binds) {
+      l.stability_limit = std::min(l.stability_limit, 2.0 / w_p);
+      if (l.restoring_limit < l.dt) {
+        l.dt = l.restoring_limit;
+        l.reason = fmt::format("restoring spring of the sub-spheres, explicit: w_p = {:.3g} rad/s (period {:.3g} s), "
+                               "dt = 0.3 / w_p",
+                               w_p, 2.0 * M_PI / w_p);
+      }
+    } else {
+      l.reason += fmt::format("; the restoring period {:.3g} s is integrated exactly and does not limit dt",
+                              l.restoring_period);
+    }
+  }
   return l;
 }
 

@@ -11,6 +11,11 @@
 //     w_max^2 = k_c max(2 per_side / M, 2 (1/M + R^2/I)) we take dt <= 0.3 / w_max,
 //     well inside the velocity-Verlet stability bound 2 / w_max.
 // A fixed dt is accepted up to the stability bound 2 / w_max.
+// For siphpm the sub-sphere on its restoring spring adds the mode
+// w_p = sqrt((k_r + per_side k_c) / m_p) (PHYSICS: a sub-sphere pressed by up to a face's
+// worth of contacts) with period 2 pi / w_p. Integrated explicitly it is a third limit,
+// dt <= 0.3 / w_p, and its bound 2 / w_p; the exact restoring integrator removes it
+// (siphpm.hpp), and the limit is then reported but does not bind.
 #include <string>
 
 namespace sipdem {
@@ -22,6 +27,10 @@ struct TimeStepInputs {
   int per_side;          // sub-spheres along one side (1 for a circle)
   double k_c;            // N/m
   double zeta;           // damping ratio of particle-particle contacts
+  // siphpm (m_p = 0: rigid)
+  double m_p = 0.0;      // kg
+  double k_r = 0.0;      // N/m
+  bool restoring_binds = false;  // explicit restoring integration
 };
 
 struct TimeStepLimits {
@@ -29,7 +38,9 @@ struct TimeStepLimits {
   double contact_limit;     // t_c / 25, s
   double w_max;             // stiffest mode, rad/s
   double stiffest_limit;    // 0.3 / w_max, s
-  double stability_limit;   // 2 / w_max, s
+  double stability_limit;   // 2 / w_max (and 2 / w_p when the restoring mode binds), s
+  double restoring_period = 0.0;  // 2 pi sqrt(m_p / k_r), s (siphpm)
+  double restoring_limit = 0.0;   // 0.3 / w_p, s (siphpm)
   double dt;                // the chosen step, s
   std::string reason;       // which limit won, in words
 };

@@ -63,7 +63,8 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& schema() {
   static const std::vector<std::pair<std::string, std::vector<std::string>>> s = {
       {"simulation", {"seed", "dt", "end_time", "threads"}},
       {"particles", {"shape", "sides", "area", "count", "density", "thickness"}},
-      {"subspheres", {"model", "diameter", "placement"}},
+      {"subspheres", {"model", "diameter", "placement", "mass_fraction", "restoring_stiffness", "restoring_damping",
+                      "restoring_reaction", "restoring_integrator"}},
       {"contact", {"stiffness", "restitution", "friction", "wall_friction"}},
       {"hopper", {"width", "height", "base_angle", "orifice", "clog_time"}},
       {"output", {"dir", "series_interval", "frame_interval"}},
@@ -159,6 +160,17 @@ class Reader {
       return fallback;
     }
     return v;
+  }
+
+  bool flag(const std::string& sec, const std::string& key, bool fallback) {
+    const toml::node* n = find(sec, key);
+    if (!n) return fallback;
+    if (!n->is_boolean()) {
+      error(path(sec, key), n,
+            fmt::format("found {}; expected true or false. Write for example {} = {}", node_text(*n), key, fallback));
+      return fallback;
+    }
+    return *n->value<bool>();
   }
 
   std::string choice(const std::string& sec, const std::string& key, const std::string& fallback,
@@ -270,15 +282,20 @@ HopperCase read_case(Reader& rd) {
   p.thickness = rd.number_or("particles", "thickness", p.thickness, positive, "a thickness in m > 0", "2.877e-3");
 
   auto& b = c.subspheres;
-  const std::string model = rd.choice("subspheres", "model", "rigid", {"rigid", "siphpm"});
-  if (model == "siphpm")
-    rd.error("subspheres.model", rd.find("subspheres", "model"),
-             "found \"siphpm\" (free sub-spheres on restoring springs, eq. 4, 7-8), which is not in this version; "
-             "expected \"rigid\": write model = \"rigid\"");
-  b.model = Model::rigid;
+  b.model = rd.choice("subspheres", "model", "rigid", {"rigid", "siphpm"}) == "siphpm" ? Model::siphpm : Model::rigid;
   b.diameter = rd.number_or("subspheres", "diameter", b.diameter, positive, "a sub-sphere diameter d_s in m > 0", "3.6e-4");
   b.placement = rd.choice("subspheres", "placement", "on_border", {"on_border", "inset"}) == "inset" ? Placement::inset
                                                                                                   : Placement::on_border;
+  b.mass_fraction = rd.number_or("subspheres", "mass_fraction", b.mass_fraction, [](double v) { return v > 0.0 && v <= 1.0; },
+                                 "a fraction in (0, 1] (m_p = mass_fraction M / N_s)", "0.05");
+  b.restoring_stiffness = rd.number("subspheres", "restoring_stiffness", std::nullopt, positive,
+                                    "a restoring stiffness k_r in N/m > 0", "\"auto\"", true);
+  b.restoring_damping = rd.number("subspheres", "restoring_damping", std::nullopt, [](double v) { return v >= 0.0; },
+                                  "a restoring damping eta_r in N s/m >= 0", "\"auto\"", true);
+  b.restoring_reaction = rd.flag("subspheres", "restoring_reaction", b.restoring_reaction);
+  b.restoring_integrator = rd.choice("subspheres", "restoring_integrator", "exact", {"exact", "explicit"}) == "explicit"
+                               ? RestoringIntegrator::explicit_
+                               : RestoringIntegrator::exact;
 
   auto& k = c.contact;
   k.stiffness = rd.number("contact", "stiffness", std::nullopt, positive, "a stiffness k_c in N/m > 0", "\"auto\"", true);
@@ -517,6 +534,14 @@ std::string describe_resolved(const ResolvedCase& r) {
   append_line(s, "model = \"{}\"", to_string(c.subspheres.model));
   append_line(s, "diameter = {:.6g}", c.subspheres.diameter);
   append_line(s, "placement = \"{}\"", to_string(c.subspheres.placement));
+  if (c.subspheres.model == Model::siphpm) {
+    append_line(s, "mass_fraction = {}      # sub-sphere mass m_p = {:.4g} kg", c.subspheres.mass_fraction, r.siphpm.m_p);
+    append_line(s, "restoring_stiffness = {:.6g}     # {}", r.siphpm.k_r, r.k_r_reason);
+    append_line(s, "restoring_damping = {:.6g}     # {}", r.siphpm.eta_r, r.eta_r_reason);
+    append_line(s, "restoring_reaction = {}", r.siphpm.reaction);
+    append_line(s, "restoring_integrator = \"{}\"   # restoring period {:.3g} s", to_string(r.siphpm.integrator),
+                r.limits.restoring_period);
+  }
   append_line(s, "# {} sub-spheres per particle ({} per side), bounding radius {:.6g} m", r.decoration.subspheres.size(),
        r.decoration.per_side, r.decoration.max_reach);
   append_line(s, "\n[contact]");

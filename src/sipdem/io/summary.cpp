@@ -18,6 +18,13 @@ nlohmann::json resolved_inputs_json(const ResolvedCase& r) {
                     {"thickness", c.particles.thickness}};
   j["subspheres"] = {{"model", to_string(c.subspheres.model)}, {"diameter", c.subspheres.diameter},
                      {"placement", to_string(c.subspheres.placement)}};
+  if (c.subspheres.model == Model::siphpm) {
+    j["subspheres"]["mass_fraction"] = c.subspheres.mass_fraction;
+    j["subspheres"]["restoring_stiffness"] = r.siphpm.k_r;
+    j["subspheres"]["restoring_damping"] = r.siphpm.eta_r;
+    j["subspheres"]["restoring_reaction"] = r.siphpm.reaction;
+    j["subspheres"]["restoring_integrator"] = to_string(r.siphpm.integrator);
+  }
   j["contact"] = {{"stiffness", r.k_c}, {"restitution", c.contact.restitution}, {"friction", c.contact.friction},
                   {"wall_friction", c.contact.wall_friction}};
   j["hopper"] = {{"width", c.hopper.width}, {"height", c.hopper.height}, {"base_angle", c.hopper.base_angle},
@@ -75,6 +82,21 @@ nlohmann::json summary_json(const ResolvedCase& r, const HopperResult& res, cons
   j["voidage_at_opening"] = res.voidage_at_opening;
   j["rms_speed_at_opening"] = res.settle_rms_speed;
   j["max_overlap_over_ds"] = res.max_overlap_ds;
+  if (r.def.subspheres.model == Model::siphpm) {
+    const SiphpmParams& p = r.siphpm;
+    j["restoring"] = {{"mass_fraction", r.def.subspheres.mass_fraction},
+                      {"subsphere_mass", p.m_p},
+                      {"stiffness", p.k_r},
+                      {"stiffness_reason", r.k_r_reason},
+                      {"damping", p.eta_r},
+                      {"damping_reason", r.eta_r_reason},
+                      {"reaction", p.reaction},
+                      {"integrator", to_string(p.integrator)},
+                      {"period", r.limits.restoring_period},
+                      {"explicit_limit", r.limits.restoring_limit}};
+    j["max_dzeta_over_ds"] = res.max_dzeta_ds;
+  }
+  j["dt_limited_by"] = r.limits.reason;
   return j;
 }
 

@@ -190,7 +190,7 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
   list.angle_ref = h.angle;
 }
 
-bool needs_rebuild(const World& w, const NeighborList& list) {
+bool needs_rebuild(const World& w, const NeighborList& list, double deviation) {
   const Hosts& h = w.hosts;
   if (list.x_ref.size() != h.size()) return true;
   const double limit = 0.5 * list.skin;
@@ -202,7 +202,7 @@ bool needs_rebuild(const World& w, const NeighborList& list) {
     const double dx = h.x[i] - list.x_ref[i], dy = h.y[i] - list.y_ref[i];
     worst = std::max(worst, std::sqrt(dx * dx + dy * dy) + h.reach[i] * std::abs(h.angle[i] - list.angle_ref[i]));
   }
-  return worst > limit;
+  return worst + deviation + list.deviation_ref > limit;
 }
 
 }  // namespace sipdem

@@ -38,6 +38,7 @@ struct NeighborList {
   std::vector<double> wall_history; // tangential spring of each sub-sphere-wall pair, m
   std::vector<double> x_ref, y_ref, angle_ref;  // host poses at the build
   double skin = 0.0;
+  double deviation_ref = 0.0;       // largest |dzeta| at the build (siphpm), m
   int64_t builds = 0;
 
   size_t pair_count() const { return partner.size(); }
@@ -52,8 +53,9 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
 // True once any sub-sphere may have moved more than skin/2 since the last build. For
 // sub-spheres slaved to their host the displacement is bounded by |dX| + reach |dphi|
 // (a rotation by dphi moves a point at lever s by 2 |s| sin(dphi/2) <= |s| dphi), so the
-// check runs over hosts, not sub-spheres.
-bool needs_rebuild(const World& w, const NeighborList& list);
+// check runs over hosts, not sub-spheres. Sub-spheres that deviate from their anchors
+// (siphpm) add at most `deviation` (the largest |dzeta| now) plus the largest at the build.
+bool needs_rebuild(const World& w, const NeighborList& list, double deviation = 0.0);
 
 // Distance from point p to the segment [a, b], and the closest point.
 Vec2 closest_point_on_segment(Vec2 p, Vec2 a, Vec2 b);

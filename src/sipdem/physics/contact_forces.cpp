@@ -31,6 +31,7 @@ void compute_contact_forces(World& w, NeighborList& list, const ContactModel& mo
     const double mi = h.mass[hi];
     Vec2 f_sum;
     double t_sum = 0.0;
+    int32_t touching = 0;
     for (int32_t k = list.row_begin[si]; k < list.row_begin[si + 1]; ++k) {
       const size_t sk = static_cast<size_t>(k);
       const size_t j = static_cast<size_t>(list.partner[sk]);
@@ -56,6 +57,7 @@ void compute_contact_forces(World& w, NeighborList& list, const ContactModel& mo
       const ContactForce f = contact_force(c, nrm, overlap, v_rel, dt, list.history[sk]);
       f_sum += f.force;
       t_sum += cross(li, f.force);
+      touching += f.normal > 0.0;
       out.fx[sk] = -f.force.x;
       out.fy[sk] = -f.force.y;
       out.tj[sk] = cross(lj, -f.force);
@@ -79,14 +81,16 @@ void compute_contact_forces(World& w, NeighborList& list, const ContactModel& mo
       const ContactForce f = contact_force(c, nrm, overlap, v_rel, dt, list.wall_history[sk]);
       f_sum += f.force;
       t_sum += cross(li, f.force);
+      touching += f.normal > 0.0;
     }
+    sum.touching[si] = touching;
     sum.fx[si] = f_sum.x;
     sum.fy[si] = f_sum.y;
     sum.torque[si] = t_sum;
   }
 }
 
-void gather_forces(World& w, const NeighborList& list, const PairForces& pf, double drag) {
+void gather_forces(World& w, const NeighborList& list, const PairForces& pf, double drag, bool restoring_reaction) {
   Hosts& h = w.hosts;
   SubSpheres& b = w.subs;
   const long n = static_cast<long>(h.size());
@@ -101,16 +105,25 @@ void gather_forces(World& w, const NeighborList& list, const PairForces& pf, dou
     for (size_t m = static_cast<size_t>(h.sub_begin[i]); m < end; ++m) {
       Vec2 fm{b.fx[m], b.fy[m]};
       double tm = b.torque[m];
+      int32_t touching = b.touching[m];
       for (int32_t c = list.col_begin[m]; c < list.col_begin[m + 1]; ++c) {
         const size_t k = static_cast<size_t>(list.col_pair[static_cast<size_t>(c)]);
         fm += Vec2{pf.fx[k], pf.fy[k]};
         tm += pf.tj[k];
+        touching += pf.fx[k] != 0.0 || pf.fy[k] != 0.0;
       }
       b.fx[m] = fm.x;
       b.fy[m] = fm.y;
       b.torque[m] = tm;
+      b.touching[m] = touching;
+      const Vec2 xm{b.x[m], b.y[m]};
       f += fm;
-      t += cross(Vec2{b.x[m], b.y[m]} - X, fm) + tm;
+      t += cross(xm - X, fm) + tm;
+      if (restoring_reaction) {  // -R at the anchor x_m - dzeta
+        const Vec2 R{b.rx[m], b.ry[m]};
+        f -= R;
+        t -= cross(xm - Vec2{b.zx[m], b.zy[m]} - X, R);
+      }
     }
     h.fx[i] = f.x;
     h.fy[i] = f.y;

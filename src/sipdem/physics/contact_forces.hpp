@@ -49,7 +49,10 @@ void compute_contact_forces(World& w, NeighborList& list, const ContactModel& mo
 // and sums the right-hand sides of eq. 5-6: host force = sum of its sub-sphere forces
 // + M g, torque = sum of r_{i,m} x F_{i,m} plus the sub-spheres' own moments (eq. 2 with
 // the true contact point). `drag` adds -c V and -c (I/M) Omega (used only while filling).
-void gather_forces(World& w, const NeighborList& list, const PairForces& pf, double drag);
+// With `restoring_reaction` (siphpm), each host also receives -R of its sub-spheres at
+// their anchors, so the restoring springs conserve momentum. Also completes
+// subs.touching, the count of touching contacts of each sub-sphere.
+void gather_forces(World& w, const NeighborList& list, const PairForces& pf, double drag, bool restoring_reaction);
 
 // Counts and the largest overlap of the current configuration (serial, for series rows).
 ContactStats contact_stats(const World& w, const NeighborList& list);

@@ -1,6 +1,7 @@
 #include "sipdem/scenario/hopper_case.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include <fmt/format.h>
 
@@ -11,6 +12,7 @@
 namespace sipdem {
 
 std::string to_string(Model m) { return m == Model::siphpm ? "siphpm" : "rigid"; }
+std::string to_string(RestoringIntegrator i) { return i == RestoringIntegrator::exact ? "exact" : "explicit"; }
 
 ResolvedCase resolve(const HopperCase& c) {
   ResolvedCase r;
@@ -50,8 +52,29 @@ ResolvedCase resolve(const HopperCase& c) {
   r.zeta = damping_ratio_for_restitution(c.contact.restitution);
   r.zeta_wall = r.zeta;
 
-  r.limits = time_step_limits({r.mass, r.inertia, r.decoration.max_reach,
-                               r.decoration.per_side > 0 ? r.decoration.per_side : 1, r.k_c, r.zeta});
+  const SubspheresDef& sd = c.subspheres;
+  const bool siphpm = sd.model == Model::siphpm;
+  if (siphpm) {
+    SiphpmParams& p = r.siphpm;
+    p.m_p = sd.mass_fraction * r.mass / static_cast<double>(r.decoration.subspheres.size());
+    p.k_c = r.k_c;
+    p.reaction = sd.restoring_reaction;
+    p.integrator = sd.restoring_integrator;
+    p.k_r = sd.restoring_stiffness.value_or(auto_restoring_stiffness_factor * r.k_c);
+    r.k_r_reason = sd.restoring_stiffness ? "set in the case file"
+                                          : fmt::format("auto: {} k_c", auto_restoring_stiffness_factor);
+    p.eta_r = sd.restoring_damping.value_or(2.0 * std::sqrt(p.k_r * p.m_p));
+    r.eta_r_reason = sd.restoring_damping ? "set in the case file"
+                                          : "auto: critical damping of the sub-sphere oscillator, 2 sqrt(k_r m_p)";
+  }
+  TimeStepInputs ts{r.mass, r.inertia, r.decoration.max_reach, r.decoration.per_side > 0 ? r.decoration.per_side : 1,
+                    r.k_c, r.zeta};
+  if (siphpm) {
+    ts.m_p = r.siphpm.m_p;
+    ts.k_r = r.siphpm.k_r;
+    ts.restoring_binds = r.siphpm.integrator == RestoringIntegrator::explicit_;
+  }
+  r.limits = time_step_limits(ts);
   if (c.simulation.dt) {
     r.dt = *c.simulation.dt;
     r.dt_reason = fmt::format("set in the case file ({:.3g} of the stability limit {:.3g} s)",

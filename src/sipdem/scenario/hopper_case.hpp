@@ -33,6 +33,12 @@ struct SubspheresDef {
   Model model = Model::rigid;
   double diameter = 3.6e-4;   // d_s, m (d_eq / 8)
   Placement placement = Placement::on_border;
+  // siphpm only:
+  double mass_fraction = 0.05;  // m_p = mass_fraction * M / N_s: the skin weighs this fraction of the host
+  std::optional<double> restoring_stiffness;  // k_r, N/m; empty = "auto" (10 k_c)
+  std::optional<double> restoring_damping;    // eta_r, N s/m; empty = "auto" (critical)
+  bool restoring_reaction = false;            // the host receives -R (conservative variant)
+  RestoringIntegrator restoring_integrator = RestoringIntegrator::exact;
 };
 
 struct ContactDef {
@@ -78,10 +84,16 @@ struct ResolvedCase {
   std::string k_c_reason;
   double zeta = 0.0;       // particle-particle damping ratio from e
   double zeta_wall = 0.0;  // particle-wall damping ratio from e
+  SiphpmParams siphpm;     // m_p, k_r, eta_r as resolved (siphpm)
+  std::string k_r_reason, eta_r_reason;
   TimeStepLimits limits;
   double dt = 0.0;
   std::string dt_reason;
 };
+
+// "auto" restoring spring: k_r = this multiple of k_c. In the quasi-static limit the skin
+// acts as springs in series, 1/k_eff = 1/k_c + 2/k_r, so 10 k_c keeps 83 % of k_c.
+inline constexpr double auto_restoring_stiffness_factor = 10.0;
 
 // Packing fraction assumed for the settled bed when estimating its height (2D random
 // packings of frictional discs and polygons lie at 0.76-0.82).
@@ -100,5 +112,6 @@ inline constexpr double auto_stiffness_overlap = 0.01;
 inline constexpr double auto_stiffness_impact_overlap = 0.05;
 
 std::string to_string(Model m);
+std::string to_string(RestoringIntegrator i);
 
 }  // namespace sipdem

@@ -58,6 +58,7 @@ HopperResult run_hopper(const ResolvedCase& c, const HopperCallbacks& cb) {
   s.model = d.subspheres.model;
   s.dt = c.dt;
   s.contact = {c.k_c, c.k_c, c.zeta, c.zeta_wall, d.contact.friction};
+  s.siphpm = c.siphpm;
   s.drag = c.mass * 9.81 / fill_terminal_speed;
   double r_min = c.decoration.subspheres.front().radius;
   s.neighbor.skin = 2.0 * r_min;  // one sub-sphere diameter: fewest rebuilds for the pairs it adds
@@ -79,10 +80,12 @@ HopperResult run_hopper(const ResolvedCase& c, const HopperCallbacks& cb) {
   auto emit_series = [&](const BedState& bed) {
     const ContactStats st = contact_stats(w, s.list);
     const double area = g.interior_area_below(bed.surface);
+    const SkinDeviation dz = skin_deviation(w.subs);
     SeriesRow row{w.time, phase, bed.kinetic_energy, st.contacts, st.wall_contacts, st.max_overlap / d_s,
                   area > 0.0 ? 1.0 - bed.hosts * d.particles.area / area : 1.0,
-                  r.inserted - r.discharged, r.discharged};
+                  r.inserted - r.discharged, r.discharged, dz.max / d_s, dz.mean / d_s};
     r.max_overlap_ds = std::max(r.max_overlap_ds, row.max_overlap_ds);
+    r.max_dzeta_ds = std::max(r.max_dzeta_ds, row.max_dzeta_ds);
     if (!std::isfinite(bed.kinetic_energy))
       throw NumericalFailure(fmt::format("non-finite kinetic energy at t = {:.6f} s (step {}): the integration "
                                          "blew up; use dt = \"auto\" or a smaller dt",

@@ -40,6 +40,8 @@ struct SeriesRow {
   double voidage;        // 1 - solid area / hopper area below the free surface
   int in_bed;
   int discharged;
+  double max_dzeta_ds;   // largest |dzeta| / d_s of the sub-spheres (siphpm)
+  double mean_dzeta_ds;  // mean |dzeta| / d_s
 };
 
 struct ExitEvent {
@@ -77,6 +79,7 @@ struct HopperResult {
   std::string stop_reason;       // "empty", "clogged", "end_time"
   std::vector<double> exit_times;  // s since opening, ascending
   double max_overlap_ds = 0.0;   // over all series rows
+  double max_dzeta_ds = 0.0;     // over all series rows (siphpm)
 };
 
 // Thrown when the guard finds non-finite state or an overlap beyond the bound.

@@ -41,6 +41,8 @@ void add_host(World& w, int32_t shape, Vec2 position, double angle, int32_t laye
     b.oy.push_back(m.offset.y);
     b.radius.push_back(m.radius);
     b.host.push_back(host);
+    b.touching.push_back(0);
+    for (auto* v : {&b.zx, &b.zy, &b.zvx, &b.zvy, &b.rx, &b.ry}) v->push_back(0.0);
   }
 }
 
@@ -80,9 +82,11 @@ void remove_hosts(World& w, const std::vector<char>& remove, std::vector<int32_t
                   &h.inv_inertia, &h.mass, &h.reach})
     compact(*v, keep_host);
   for (auto* v : {&h.sub_begin, &h.sub_count, &h.id, &h.layer, &h.shape}) compact(*v, keep_host);
-  for (auto* v : {&b.x, &b.y, &b.vx, &b.vy, &b.fx, &b.fy, &b.torque, &b.ox, &b.oy, &b.radius})
+  for (auto* v : {&b.x, &b.y, &b.vx, &b.vy, &b.fx, &b.fy, &b.torque, &b.ox, &b.oy, &b.radius, &b.zx, &b.zy,
+                  &b.zvx, &b.zvy, &b.rx, &b.ry})
     compact(*v, keep_sub);
   compact(b.host, keep_sub);
+  compact(b.touching, keep_sub);
 }
 
 void place_subspheres_rigidly(World& w, size_t host_begin, size_t host_end) {

@@ -40,6 +40,12 @@ struct SubSpheres {
   std::vector<double> ox, oy;         // body-frame offset s_m from the host centroid, m
   std::vector<double> radius;         // m
   std::vector<int32_t> host;          // owner i
+  std::vector<int32_t> touching;      // touching contacts at the last contact stage
+  // siphpm only (zero under `rigid`): deviation from the anchor on the border and its
+  // rate (eq. 4), and the restoring force R of the last step.
+  std::vector<double> zx, zy;         // dzeta, m
+  std::vector<double> zvx, zvy;       // dzeta_dot, m/s
+  std::vector<double> rx, ry;         // R, N
 
   size_t size() const { return x.size(); }
 };

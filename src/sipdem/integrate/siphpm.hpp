@@ -1,0 +1,37 @@
+#pragma once
+// The SIPHPM sub-sphere stage (paper eq. 4, 7): every sub-sphere is its own particle of
+// mass m_p, held to its anchor on the host border by the damped restoring spring.
+// Hosts still move by eq. 5-6 with the contact forces on their sub-spheres (the contact
+// and gather stages are shared with `rigid`).
+//
+// Eq. 8 (the sub-sphere spin) is not integrated: by design the tangential slip at a
+// contact is taken from the host spin plus the sub-sphere's deviation rate, never from
+// a free sub-sphere spin (free spins would act as ball bearings and friction would
+// vanish), so the spin would feed nothing.
+#include "sipdem/world/world.hpp"
+
+namespace sipdem {
+
+enum class RestoringIntegrator {
+  exact,     // exact damped-oscillator solution over the step (stable at any dt)
+  explicit_, // symplectic Euler of eq. 7 (reference; needs dt well below 2 / w_r)
+};
+
+struct SiphpmParams {
+  double m_p = 0.0;      // sub-sphere mass, kg
+  double k_r = 0.0;      // restoring stiffness, N/m
+  double eta_r = 0.0;    // restoring damping, N s/m
+  double k_c = 0.0;      // contact stiffness, for the linearisation of the drive, N/m
+  bool reaction = false; // restoring_reaction: the host receives -R (conserves momentum)
+  RestoringIntegrator integrator = RestoringIntegrator::exact;
+};
+
+// Advances the deviation of every sub-sphere over dt and places it at anchor + dzeta,
+// with velocity u_m + dzeta_dot. Call after the hosts drifted (poses at t + dt,
+// velocities at the half step); uses the contact forces of the sub-spheres and the
+// forces of the hosts from the end of the previous step as the frozen drive. Stores
+// the effective restoring force of the step in subs.rx, ry (the impulse of R over the
+// step divided by dt) and returns the largest |dzeta|.
+double advance_subspheres_siphpm(World& w, const SiphpmParams& p, double dt);
+
+}  // namespace sipdem
