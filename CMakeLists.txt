@@ -60,7 +60,11 @@ add_library(sipdem_io
 target_compile_options(sipdem_io PRIVATE ${SIPDEM_FLAGS})
 target_link_libraries(sipdem_io PUBLIC sipdem_core tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 
-add_executable(sipdem apps/sipdem/main.cpp)
+add_executable(sipdem
+  apps/sipdem/main.cpp
+  apps/sipdem/cmd_run.cpp
+  apps/sipdem/cmd_check.cpp
+)
 target_compile_options(sipdem PRIVATE ${SIPDEM_FLAGS})
 target_link_libraries(sipdem PRIVATE sipdem_io CLI11::CLI11)
 

@@ -40,50 +40,65 @@ void assign_layers(Hosts& h, double surface) {
 
 }  // namespace
 
-HopperResult run_hopper(const ResolvedCase& c, const HopperCallbacks& cb) {
-  const HopperCase& d = c.def;
-  const HopperGeometry g(d.hopper);
-  const double d_eq = c.props.equivalent_diameter;
-  const double y_exit = -exit_depth_diameters * d_eq;
-  const double v_rest = rest_speed_fraction * std::sqrt(9.81 * d_eq);
-  const double d_s = d.subspheres.diameter;
+namespace {
 
-  World w;
+// The fixed quantities of a run derived from the case.
+struct HopperFrame {
+  HopperGeometry geometry;
+  double y_exit;  // exit line, m
+  double v_rest;  // rest criterion, m/s
+  double d_s;
+
+  explicit HopperFrame(const ResolvedCase& c)
+      : geometry(c.def.hopper),
+        y_exit(-exit_depth_diameters * c.props.equivalent_diameter),
+        v_rest(rest_speed_fraction * std::sqrt(9.81 * c.props.equivalent_diameter)),
+        d_s(c.def.subspheres.diameter) {}
+};
+
+}  // namespace
+
+HopperState start_hopper(const ResolvedCase& c) {
+  const HopperCase& d = c.def;
+  const HopperFrame f(c);
+  HopperState st;
+  World& w = st.world;
   w.shapes.push_back({c.shape, c.decoration, c.mass, c.inertia});
-  w.walls = g.walls(d.contact.wall_friction);
-  for (const PourSite& site : pour_sites(g, c.decoration.max_reach, d.simulation.seed, d.particles.count))
+  w.walls = f.geometry.walls(d.contact.wall_friction);
+  for (const PourSite& site : pour_sites(f.geometry, c.decoration.max_reach, d.simulation.seed, d.particles.count))
     add_host(w, 0, site.position, site.angle, 0);
 
-  Stepper s;
+  Stepper& s = st.stepper;
   s.model = d.subspheres.model;
   s.dt = c.dt;
   s.contact = {c.k_c, c.k_c, c.zeta, c.zeta_wall, d.contact.friction};
   s.siphpm = c.siphpm;
   s.drag = c.mass * 9.81 / fill_terminal_speed;
-  double r_min = c.decoration.subspheres.front().radius;
+  const double r_min = c.decoration.subspheres.front().radius;
   s.neighbor.skin = 2.0 * r_min;  // one sub-sphere diameter: fewest rebuilds for the pairs it adds
   const double margin = 4.0 * c.decoration.max_reach;
-  s.neighbor.lo = {-0.5 * g.width - margin, y_exit - margin};
-  s.neighbor.hi = {0.5 * g.width + margin, g.height + margin};
+  s.neighbor.lo = {-0.5 * f.geometry.width - margin, f.y_exit - margin};
+  s.neighbor.hi = {0.5 * f.geometry.width + margin, f.geometry.height + margin};
   prepare(w, s);
+  st.result.inserted = static_cast<int>(w.hosts.size());
+  return st;
+}
 
-  HopperResult r;
-  r.inserted = static_cast<int>(w.hosts.size());
-  Phase phase = Phase::fill;
-  double phase_start = 0.0;
-  double next_series = 0.0;
-  double last_exit = 0.0;
-  int in_bed_at_open = 0;
-  int64_t pending_since = -1;  // step at which the oldest not yet removed exit happened
-  std::vector<char> counted;   // per host: its exit was already recorded
+void advance_hopper(HopperState& st, const ResolvedCase& c, const HopperCallbacks& cb, int64_t max_steps) {
+  const HopperCase& d = c.def;
+  const HopperFrame f(c);
+  const HopperGeometry& g = f.geometry;
+  World& w = st.world;
+  Stepper& s = st.stepper;
+  HopperResult& r = st.result;
 
   auto emit_series = [&](const BedState& bed) {
-    const ContactStats st = contact_stats(w, s.list);
+    const ContactStats cs = contact_stats(w, s.list);
     const double area = g.interior_area_below(bed.surface);
     const SkinDeviation dz = skin_deviation(w.subs);
-    SeriesRow row{w.time, phase, bed.kinetic_energy, st.contacts, st.wall_contacts, st.max_overlap / d_s,
+    SeriesRow row{w.time, st.phase, bed.kinetic_energy, cs.contacts, cs.wall_contacts, cs.max_overlap / f.d_s,
                   area > 0.0 ? 1.0 - bed.hosts * d.particles.area / area : 1.0,
-                  r.inserted - r.discharged, r.discharged, dz.max / d_s, dz.mean / d_s};
+                  r.inserted - r.discharged, r.discharged, dz.max / f.d_s, dz.mean / f.d_s};
     r.max_overlap_ds = std::max(r.max_overlap_ds, row.max_overlap_ds);
     r.max_dzeta_ds = std::max(r.max_dzeta_ds, row.max_dzeta_ds);
     if (!std::isfinite(bed.kinetic_energy))
@@ -99,31 +114,37 @@ HopperResult run_hopper(const ResolvedCase& c, const HopperCallbacks& cb) {
     return row;
   };
 
-  while (true) {
-    if (w.time >= next_series - 1e-12) {
-      next_series += d.output.series_interval;
+  const int64_t stop_at = max_steps < 0 ? INT64_MAX : r.steps + max_steps;
+  while (!st.done && r.steps < stop_at) {
+    if (d.output.frame_interval > 0.0 && w.time >= st.next_frame - 1e-12) {
+      st.next_frame += d.output.frame_interval;
+      if (cb.frame) cb.frame(w, {st.next_frame_index, w.time, st.phase, r.t_open, r.discharged, r.inserted});
+      ++st.next_frame_index;
+    }
+    if (w.time >= st.next_series - 1e-12) {
+      st.next_series += d.output.series_interval;
       const BedState bed = bed_state(w.hosts, 0.0);
       const SeriesRow row = emit_series(bed);
-      const double in_phase = w.time - phase_start;
-      if (phase == Phase::fill && ((in_phase >= fill_min_time && bed.rms_speed < v_rest) || in_phase >= fill_max_time)) {
+      const double in_phase = w.time - st.phase_start;
+      if (st.phase == Phase::fill &&
+          ((in_phase >= fill_min_time && bed.rms_speed < f.v_rest) || in_phase >= fill_max_time)) {
         if (in_phase >= fill_max_time && cb.note)
           cb.note(fmt::format("filling: bed not at rest after {} s (rms speed {:.3g} m/s); continuing", fill_max_time,
                               bed.rms_speed));
-        phase = Phase::settle;
-        phase_start = w.time;
+        st.phase = Phase::settle;
+        st.phase_start = w.time;
         s.drag = 0.0;
-      } else if (phase == Phase::settle &&
-                 ((in_phase >= settle_min_time && bed.rms_speed < v_rest) || in_phase >= settle_max_time)) {
+      } else if (st.phase == Phase::settle &&
+                 ((in_phase >= settle_min_time && bed.rms_speed < f.v_rest) || in_phase >= settle_max_time)) {
         if (in_phase >= settle_max_time && cb.note)
           cb.note(fmt::format("settling: bed not at rest after {} s (rms speed {:.3g} m/s); opening anyway",
                               settle_max_time, bed.rms_speed));
-        phase = Phase::discharge;
-        phase_start = w.time;
+        st.phase = Phase::discharge;
+        st.phase_start = w.time;
         r.t_open = w.time;
         r.settle_rms_speed = bed.rms_speed;
         r.voidage_at_opening = row.voidage;
-        last_exit = w.time;
-        in_bed_at_open = r.inserted;
+        st.last_exit = w.time;
         assign_layers(w.hosts, bed.surface);
         w.walls[HopperGeometry::plug_wall].active = false;
         rebuild_neighbors(w, s);
@@ -134,47 +155,56 @@ HopperResult run_hopper(const ResolvedCase& c, const HopperCallbacks& cb) {
       }
     }
     const int in_bed = r.inserted - r.discharged;
-    if (phase == Phase::discharge && in_bed == 0) { r.stop_reason = "empty"; break; }
-    if (phase == Phase::discharge && w.time - last_exit > d.hopper.clog_time) {
+    if (st.phase == Phase::discharge && in_bed == 0) {
+      r.stop_reason = "empty";
+    } else if (st.phase == Phase::discharge && w.time - st.last_exit > d.hopper.clog_time) {
       r.stop_reason = "clogged";
       r.clogged = true;
+    } else if (w.time >= d.simulation.end_time) {
+      r.stop_reason = "end_time";
+    }
+    if (!r.stop_reason.empty()) {
+      emit_series(bed_state(w.hosts, 0.0));
+      r.in_bed = r.inserted - r.discharged;
+      r.t_end = w.time;
+      r.neighbor_builds = s.list.builds;
+      st.done = true;
       break;
     }
-    if (w.time >= d.simulation.end_time) { r.stop_reason = "end_time"; break; }
 
     step(w, s);
     ++r.steps;
     r.subsphere_steps += static_cast<int64_t>(w.subs.size());
 
-    if (phase == Phase::discharge) {
-      counted.resize(w.hosts.size(), 0);
+    if (st.phase == Phase::discharge) {
+      st.counted.resize(w.hosts.size(), 0);
       for (size_t i = 0; i < w.hosts.size(); ++i) {
-        if (counted[i] || w.hosts.y[i] >= y_exit) continue;
-        counted[i] = 1;
+        if (st.counted[i] || w.hosts.y[i] >= f.y_exit) continue;
+        st.counted[i] = 1;
         ++r.discharged;
-        last_exit = w.time;
+        st.last_exit = w.time;
         r.exit_times.push_back(w.time - r.t_open);
-        if (pending_since < 0) pending_since = r.steps;
+        if (st.pending_since < 0) st.pending_since = r.steps;
         if (cb.exit)
           cb.exit({w.time - r.t_open, r.discharged, r.discharged * c.mass,
-                   static_cast<double>(r.discharged) / in_bed_at_open});
+                   static_cast<double>(r.discharged) / r.inserted});
       }
       // Exited hosts keep falling freely below the exit line; remove them in batches.
-      if (pending_since >= 0 && r.steps - pending_since >= 50) {
-        remove_exited(w, s, y_exit);
-        counted.assign(w.hosts.size(), 0);
-        pending_since = -1;
+      if (st.pending_since >= 0 && r.steps - st.pending_since >= 50) {
+        remove_exited(w, s, f.y_exit);
+        st.counted.assign(w.hosts.size(), 0);
+        st.pending_since = -1;
       }
     }
     if (cb.progress && r.steps % 256 == 0)
-      cb.progress({phase, w.time, r.t_open, r.inserted - r.discharged, r.discharged, r.inserted, r.steps});
+      cb.progress({st.phase, w.time, r.t_open, r.inserted - r.discharged, r.discharged, r.inserted, r.steps});
   }
-  const BedState bed = bed_state(w.hosts, 0.0);
-  emit_series(bed);
-  r.in_bed = r.inserted - r.discharged;
-  r.t_end = w.time;
-  r.neighbor_builds = s.list.builds;
-  return r;
+}
+
+HopperResult run_hopper(const ResolvedCase& c, const HopperCallbacks& cb) {
+  HopperState st = start_hopper(c);
+  advance_hopper(st, c, cb);
+  return st.result;
 }
 
 }  // namespace sipdem

@@ -59,8 +59,18 @@ struct Progress {
   int64_t steps;
 };
 
+// A snapshot of the world handed to the frame writers every output.frame_interval.
+struct FrameInfo {
+  int index;          // 0, 1, 2, ...
+  double t;           // s since the start of filling
+  Phase phase;
+  double t_open;      // s, < 0 before opening
+  int discharged, inserted;
+};
+
 struct HopperCallbacks {
   std::function<void(const SeriesRow&)> series;
+  std::function<void(const World&, const FrameInfo&)> frame;  // every output.frame_interval (if > 0)
   std::function<void(const ExitEvent&)> exit;
   std::function<void(const Progress&)> progress;   // every few hundred steps
   std::function<void(const std::string&)> note;    // a line worth telling the user
@@ -87,6 +97,31 @@ struct NumericalFailure : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The complete state of a hopper run between two steps: what a checkpoint must hold to
+// continue the run bit for bit.
+struct HopperState {
+  World world;
+  Stepper stepper;
+  Phase phase = Phase::fill;
+  double phase_start = 0.0;    // s
+  double next_series = 0.0;    // s, time of the next series row
+  double next_frame = 0.0;     // s, time of the next frame
+  int next_frame_index = 0;
+  double last_exit = 0.0;      // s, time of the latest exit (or of opening)
+  int64_t pending_since = -1;  // step of the oldest exit not yet removed from the world
+  std::vector<char> counted;   // per host: its exit has been recorded
+  HopperResult result;         // counts, exit times and figures so far
+  bool done = false;
+};
+
+// Builds the hopper, pours the charge and prepares the first step.
+HopperState start_hopper(const ResolvedCase& c);
+
+// Runs until the stop rules end the run (state.done) or `max_steps` more steps have
+// been taken (< 0: no limit), emitting series rows, exits, frames and progress.
+void advance_hopper(HopperState& state, const ResolvedCase& c, const HopperCallbacks& cb, int64_t max_steps = -1);
+
+// start_hopper + advance_hopper to the end.
 HopperResult run_hopper(const ResolvedCase& c, const HopperCallbacks& cb);
 
 }  // namespace sipdem
