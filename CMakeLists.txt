@@ -17,6 +17,9 @@ find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(ZLIB REQUIRED)        # compressed VTK frames
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # snapshots and heat maps
 
 # Reproducible floating point: no fused multiply-add contraction, so the same source
 # gives the same bits whatever the compiler decides to fuse.
@@ -44,8 +47,13 @@ add_library(sipdem_core
   src/sipdem/scenario/hopper_geometry.cpp
   src/sipdem/scenario/pour.cpp
   src/sipdem/scenario/hopper_run.cpp
+  src/sipdem/scenario/state_guard.cpp
   src/sipdem/measure/discharge.cpp
   src/sipdem/measure/bed.cpp
+  src/sipdem/measure/outline.cpp
+  src/sipdem/measure/fields.cpp
+  src/sipdem/measure/coordination.cpp
+  src/sipdem/measure/fingerprint.cpp
 )
 target_include_directories(sipdem_core PUBLIC src)
 target_compile_options(sipdem_core PRIVATE ${SIPDEM_FLAGS})
@@ -56,17 +64,65 @@ add_library(sipdem_io
   src/sipdem/io/output_files.cpp
   src/sipdem/io/summary.cpp
   src/sipdem/io/progress.cpp
+  src/sipdem/io/byte_codec.cpp
+  src/sipdem/io/checkpoint.cpp
+  src/sipdem/io/checkpoint_files.cpp
+  src/sipdem/io/output_dir.cpp
+  src/sipdem/io/vtk_format.cpp
+  src/sipdem/io/snapshot.cpp
+  src/sipdem/io/frame_output.cpp
 )
 target_compile_options(sipdem_io PRIVATE ${SIPDEM_FLAGS})
 target_link_libraries(sipdem_io PUBLIC sipdem_core tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+target_link_libraries(sipdem_io PRIVATE ZLIB::ZLIB PkgConfig::CAIRO)
 
 add_executable(sipdem
   apps/sipdem/main.cpp
   apps/sipdem/cmd_run.cpp
   apps/sipdem/cmd_check.cpp
+  apps/sipdem/stop_signals.cpp
+  apps/sipdem/run_checkpoints.cpp
+  apps/sipdem/cmd_render.cpp
 )
 target_compile_options(sipdem PRIVATE ${SIPDEM_FLAGS})
 target_link_libraries(sipdem PRIVATE sipdem_io CLI11::CLI11)
+
+# sipdem study: plans, aggregation and Beverloo fits as a plain library, and the
+# subcommand that runs the cases as child processes and calls the plot script.
+add_library(sipdem_study
+  src/sipdem/study/study_plan.cpp
+  src/sipdem/study/study_results.cpp
+  src/sipdem/study/beverloo.cpp
+  src/sipdem/study/beverloo_summary.cpp
+)
+target_include_directories(sipdem_study PUBLIC src)
+target_compile_options(sipdem_study PRIVATE ${SIPDEM_FLAGS})
+target_link_libraries(sipdem_study PUBLIC tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
+target_sources(sipdem PRIVATE
+  apps/sipdem/cmd_study.cpp
+  apps/sipdem/study_driver.cpp
+  apps/sipdem/study_processes.cpp
+  apps/sipdem/study_ranks.cpp
+)
+target_link_libraries(sipdem PRIVATE sipdem_study)
+# The plots need matplotlib, which Debian's python3-matplotlib gives /usr/bin/python3 (a
+# python3 earlier in PATH, e.g. pyenv's, may lack it). $SIPDEM_PYTHON overrides at run time.
+if(EXISTS /usr/bin/python3)
+  set(SIPDEM_PYTHON_DEFAULT /usr/bin/python3)
+else()
+  set(SIPDEM_PYTHON_DEFAULT python3)
+endif()
+set(SIPDEM_PYTHON ${SIPDEM_PYTHON_DEFAULT} CACHE STRING "Python with matplotlib for the study plots")
+target_compile_definitions(sipdem PRIVATE SIPDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SIPDEM_PYTHON="${SIPDEM_PYTHON}")
+# MPI is optional: with it, `mpirun -np K sipdem study ...` spreads the cases over the ranks.
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI COMPONENTS CXX)
+if(MPI_CXX_FOUND)
+  target_link_libraries(sipdem PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(sipdem PRIVATE SIPDEM_HAVE_MPI)
+endif()
+install(TARGETS sipdem)
+install(FILES scripts/study_plots.py DESTINATION share/sipdem)
 
 if(PROJECT_IS_TOP_LEVEL)
   include(CTest)

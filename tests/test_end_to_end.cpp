@@ -140,4 +140,28 @@ TEST(EndToEndSiphpm, StiffSkinFlowRateMatchesRigid) {
   EXPECT_NEAR(stiff / rigid, 1.0, 0.15);
 }
 
+// Same seed, same result, bitwise, for any thread count: the runs on two threads give
+// the same fingerprint (every exit time and the final state, bit for bit) and the same
+// files as those on one.
+class Determinism : public ::testing::TestWithParam<std::string> {};
+
+std::string file_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST_P(Determinism, TwoThreadsGiveTheResultOfOne) {
+  const std::string one = GetParam(), two = GetParam() + "_2threads";
+  EXPECT_EQ(summary_of(one)["performance"]["threads"], 1);
+  EXPECT_EQ(summary_of(two)["performance"]["threads"], 2);
+  EXPECT_EQ(summary_of(one)["fingerprint"], summary_of(two)["fingerprint"]);
+  EXPECT_EQ(summary_of(one)["steps"], summary_of(two)["steps"]);
+  for (const char* f : {"discharge.csv", "series.csv"})
+    EXPECT_EQ(file_text(run_dir(one) / f), file_text(run_dir(two) / f)) << f;
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, Determinism, ::testing::Values("rigid", "siphpm"));
+
 }  // namespace

@@ -1,5 +1,7 @@
 #include "sipdem/io/summary.hpp"
 
+#include <fmt/format.h>
+
 #include "sipdem/measure/discharge.hpp"
 
 namespace sipdem {
@@ -82,6 +84,7 @@ nlohmann::json summary_json(const ResolvedCase& r, const HopperResult& res, cons
   j["voidage_at_opening"] = res.voidage_at_opening;
   j["rms_speed_at_opening"] = res.settle_rms_speed;
   j["max_overlap_over_ds"] = res.max_overlap_ds;
+  j["fingerprint"] = fmt::format("{:016x}", res.fingerprint);
   if (r.def.subspheres.model == Model::siphpm) {
     const SiphpmParams& p = r.siphpm;
     j["restoring"] = {{"mass_fraction", r.def.subspheres.mass_fraction},

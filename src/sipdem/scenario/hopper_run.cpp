@@ -6,9 +6,12 @@
 
 #include "sipdem/integrate/stepper.hpp"
 #include "sipdem/measure/bed.hpp"
+#include "sipdem/measure/fields.hpp"
+#include "sipdem/measure/fingerprint.hpp"
 #include "sipdem/physics/contact_forces.hpp"
 #include "sipdem/scenario/hopper_geometry.hpp"
 #include "sipdem/scenario/pour.hpp"
+#include "sipdem/scenario/state_guard.hpp"
 
 namespace sipdem {
 
@@ -99,6 +102,7 @@ void advance_hopper(HopperState& st, const ResolvedCase& c, const HopperCallback
     SeriesRow row{w.time, st.phase, bed.kinetic_energy, cs.contacts, cs.wall_contacts, cs.max_overlap / f.d_s,
                   area > 0.0 ? 1.0 - bed.hosts * d.particles.area / area : 1.0,
                   r.inserted - r.discharged, r.discharged, dz.max / f.d_s, dz.mean / f.d_s};
+    row.orifice_voidage = orifice_voidage(w, d.hopper.orifice);
     r.max_overlap_ds = std::max(r.max_overlap_ds, row.max_overlap_ds);
     r.max_dzeta_ds = std::max(r.max_dzeta_ds, row.max_dzeta_ds);
     if (!std::isfinite(bed.kinetic_energy))
@@ -168,6 +172,7 @@ void advance_hopper(HopperState& st, const ResolvedCase& c, const HopperCallback
       r.in_bed = r.inserted - r.discharged;
       r.t_end = w.time;
       r.neighbor_builds = s.list.builds;
+      r.fingerprint = run_fingerprint(w, r.exit_times);
       st.done = true;
       break;
     }
@@ -175,6 +180,8 @@ void advance_hopper(HopperState& st, const ResolvedCase& c, const HopperCallback
     step(w, s);
     ++r.steps;
     r.subsphere_steps += static_cast<int64_t>(w.subs.size());
+    // Before the exit count: a NaN centroid would otherwise count as an exit.
+    if (r.steps % guard_interval == 0) check_state(w, r.steps, c);
 
     if (st.phase == Phase::discharge) {
       st.counted.resize(w.hosts.size(), 0);
@@ -199,6 +206,8 @@ void advance_hopper(HopperState& st, const ResolvedCase& c, const HopperCallback
     if (cb.progress && r.steps % 256 == 0)
       cb.progress({st.phase, w.time, r.t_open, r.inserted - r.discharged, r.discharged, r.inserted, r.steps});
   }
+  // The caller may checkpoint this state: make sure it is a good one.
+  if (!st.done) check_state(w, r.steps, c);
 }
 
 HopperResult run_hopper(const ResolvedCase& c, const HopperCallbacks& cb) {

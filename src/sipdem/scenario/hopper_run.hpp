@@ -42,6 +42,7 @@ struct SeriesRow {
   int discharged;
   double max_dzeta_ds;   // largest |dzeta| / d_s of the sub-spheres (siphpm)
   double mean_dzeta_ds;  // mean |dzeta| / d_s
+  double orifice_voidage = 1.0;  // voidage of the box |x| < D_o/2, 0 < y < D_o (measure/fields.hpp)
 };
 
 struct ExitEvent {
@@ -90,6 +91,7 @@ struct HopperResult {
   std::vector<double> exit_times;  // s since opening, ascending
   double max_overlap_ds = 0.0;   // over all series rows
   double max_dzeta_ds = 0.0;     // over all series rows (siphpm)
+  uint64_t fingerprint = 0;      // of the exit times and the final state (measure/fingerprint.hpp)
 };
 
 // Thrown when the guard finds non-finite state or an overlap beyond the bound.
@@ -98,7 +100,8 @@ struct NumericalFailure : std::runtime_error {
 };
 
 // The complete state of a hopper run between two steps: what a checkpoint must hold to
-// continue the run bit for bit.
+// continue the run bit for bit. io/checkpoint.cpp writes every field (and those of World
+// and Stepper) one by one: a new field must be added there too, with a new format version.
 struct HopperState {
   World world;
   Stepper stepper;
