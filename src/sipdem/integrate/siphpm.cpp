@@ -47,10 +47,12 @@ double advance_subspheres_siphpm(World& w, const SiphpmParams& p, double dt) {
         zv += (drive + restoring_force(p.k_r, p.eta_r, z, zv)) * (dt / p.m_p);
         z += zv * dt;
       }
-      const Vec2 v_old{b.vx[m], b.vy[m]};
       const Vec2 x = X + r + z, v = u + zv;
-      // Effective R of the step: m_p dv = (F + R + m_p g) dt.
-      const Vec2 R = (v - v_old) * (p.m_p / dt) - f_c - g * p.m_p;
+      if (p.reaction) {  // effective R of the step, m_p dv = (F + R + m_p g) dt, for the host's reaction
+        const Vec2 R = (v - Vec2{b.vx[m], b.vy[m]}) * (p.m_p / dt) - f_c - g * p.m_p;
+        b.rx[m] = R.x;
+        b.ry[m] = R.y;
+      }
       b.x[m] = x.x;
       b.y[m] = x.y;
       b.vx[m] = v.x;
@@ -59,8 +61,6 @@ double advance_subspheres_siphpm(World& w, const SiphpmParams& p, double dt) {
       b.zy[m] = z.y;
       b.zvx[m] = zv.x;
       b.zvy[m] = zv.y;
-      b.rx[m] = R.x;
-      b.ry[m] = R.y;
       worst = std::max(worst, norm(z));
     }
   }

@@ -29,9 +29,9 @@ struct SiphpmParams {
 // Advances the deviation of every sub-sphere over dt and places it at anchor + dzeta,
 // with velocity u_m + dzeta_dot. Call after the hosts drifted (poses at t + dt,
 // velocities at the half step); uses the contact forces of the sub-spheres and the
-// forces of the hosts from the end of the previous step as the frozen drive. Stores
-// the effective restoring force of the step in subs.rx, ry (the impulse of R over the
-// step divided by dt) and returns the largest |dzeta|.
+// forces of the hosts from the end of the previous step as the frozen drive. With the
+// reaction on, stores the effective restoring force of the step in subs.rx, ry (the
+// impulse of R over the step divided by dt) for the hosts. Returns the largest |dzeta|.
 double advance_subspheres_siphpm(World& w, const SiphpmParams& p, double dt);
 
 }  // namespace sipdem

@@ -6,8 +6,9 @@ namespace sipdem {
 
 namespace {
 void compute_forces(World& w, Stepper& s) {
-  compute_contact_forces(w, s.list, s.contact, s.dt, s.pair_forces);
-  gather_forces(w, s.list, s.pair_forces, s.drag, s.model == Model::siphpm && s.siphpm.reaction);
+  const bool siphpm = s.model == Model::siphpm;
+  compute_contact_forces(w, s.list, s.contact, s.dt, s.drag, siphpm ? SubSphereMotion::free : SubSphereMotion::slaved,
+                         siphpm && s.siphpm.reaction, s.pair_forces);
 }
 
 void place_all_subspheres(World& w) {

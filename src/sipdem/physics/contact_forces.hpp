@@ -1,11 +1,14 @@
 #pragma once
 // The contact stage of a step: eq. 1-3 for every listed sub-sphere pair and
-// sub-sphere-wall pair, then the sums of eq. 2 and eq. 5-6 onto sub-spheres and hosts.
+// sub-sphere-wall pair, summed onto the hosts by eq. 2 and 5-6 (and, for siphpm, onto
+// the sub-spheres themselves, the F_{i,m} of eq. 7).
 //
-// A pair (i, j) with i < j is computed once, by the thread that owns row i: it adds its
-// force to i's running sum and writes the reaction on j into the pair's own slot. The
-// gather then adds to each sub-sphere the slots where it is j, in list order. No atomics,
-// and the sums do not depend on how the work was split between threads.
+// The loop runs over hosts. A pair (i, j) of sub-spheres, i < j, is computed once, by
+// the thread that owns i's host: it adds the force to that host's running sums and
+// writes the reaction on j's host (force and torque about j's centroid) into the pair's
+// own slot. The gather then adds to each host the slots where one of its sub-spheres is
+// j, in list order. No atomics, and the sums do not depend on how the work was split
+// between threads.
 #include <cstdint>
 #include <vector>
 
@@ -28,7 +31,8 @@ struct ContactModel {
 // Reactions on the j side of each pair, from the last contact stage.
 struct PairForces {
   std::vector<double> fx, fy;    // force on j, N
-  std::vector<double> tj;        // its moment about j's centre, N m
+  std::vector<double> t_host;    // its torque about j's host centroid, N m
+  std::vector<double> t_sub;     // its moment about j's centre, N m (free sub-spheres only)
 };
 
 struct ContactStats {
@@ -37,22 +41,23 @@ struct ContactStats {
   double max_overlap = 0.0;  // m
 };
 
-// Computes every pair force at the sub-spheres' current positions and velocities, and
-// the i-side and wall sums into subs.fx, fy, torque (completed by the gather); the
-// contact-point velocity is the sub-sphere velocity plus the host spin times the lever
-// from the sub-sphere centre (never a free sub-sphere spin: that would make the
-// sub-spheres ball bearings and friction would vanish).
-void compute_contact_forces(World& w, NeighborList& list, const ContactModel& model, double dt,
-                            PairForces& out);
+// How the sub-spheres move, which decides what the contact stage reads and writes:
+// slaved sub-spheres (rigid) take their velocity from the host, V + Omega x r, and need
+// no force sums of their own; free sub-spheres (siphpm) carry their own velocity and
+// receive their own F_{i,m}, moments and touching counts (subs.fx, fy, torque, touching).
+enum class SubSphereMotion { slaved, free };
 
-// Completes each sub-sphere's force F_{i,m} with the reactions where it is the j side,
-// and sums the right-hand sides of eq. 5-6: host force = sum of its sub-sphere forces
-// + M g, torque = sum of r_{i,m} x F_{i,m} plus the sub-spheres' own moments (eq. 2 with
-// the true contact point). `drag` adds -c V and -c (I/M) Omega (used only while filling).
-// With `restoring_reaction` (siphpm), each host also receives -R of its sub-spheres at
-// their anchors, so the restoring springs conserve momentum. Also completes
-// subs.touching, the count of touching contacts of each sub-sphere.
-void gather_forces(World& w, const NeighborList& list, const PairForces& pf, double drag, bool restoring_reaction);
+// Computes every pair force at the sub-spheres' current positions and velocities and
+// sums the right-hand sides of eq. 5-6 into hosts.fx, fy, torque: the contact forces on
+// the host's sub-spheres, their torques r x F about the centroid with the lever to the
+// contact point (eq. 2), plus M g, and `drag` (-c V, -c (I/M) Omega; filling only).
+// The slip velocity at a contact is the sub-sphere's velocity plus the host spin times
+// the lever from the sub-sphere centre, never a free sub-sphere spin (that would make
+// the sub-spheres ball bearings, and friction would vanish). With `restoring_reaction`
+// (siphpm) each host also receives -R of its sub-spheres at their anchors, so the
+// restoring springs conserve momentum.
+void compute_contact_forces(World& w, NeighborList& list, const ContactModel& model, double dt, double drag,
+                            SubSphereMotion motion, bool restoring_reaction, PairForces& out);
 
 // Counts and the largest overlap of the current configuration (serial, for series rows).
 ContactStats contact_stats(const World& w, const NeighborList& list);

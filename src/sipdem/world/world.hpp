@@ -45,7 +45,7 @@ struct SubSpheres {
   // rate (eq. 4), and the restoring force R of the last step.
   std::vector<double> zx, zy;         // dzeta, m
   std::vector<double> zvx, zvy;       // dzeta_dot, m/s
-  std::vector<double> rx, ry;         // R, N
+  std::vector<double> rx, ry;         // R of the last step, N (kept only with restoring_reaction)
 
   size_t size() const { return x.size(); }
 };
