@@ -4,6 +4,9 @@
 #include <cstring>
 #include <filesystem>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <fmt/format.h>
 
 namespace sipdem {
@@ -14,10 +17,33 @@ namespace {
 }
 }  // namespace
 
-CsvFile::CsvFile(std::string path, const std::string& header) : path_(std::move(path)) {
-  f_ = std::fopen(path_.c_str(), "w");
-  if (!f_) fail("create", path_);
-  row(header);
+CsvFile::CsvFile(std::string path, const std::string& header, std::optional<uint64_t> resume_at)
+    : path_(std::move(path)) {
+  if (!resume_at) {
+    f_ = std::fopen(path_.c_str(), "w");
+    if (!f_) fail("create", path_);
+    row(header);
+    return;
+  }
+  const uint64_t keep_bytes = *resume_at;
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path_, ec);
+  if (ec) throw OutputError(fmt::format("cannot resume {}: {}", path_, ec.message()));
+  if (size < keep_bytes)
+    throw OutputError(fmt::format("cannot resume {}: it holds {} bytes, fewer than the {} of the checkpoint; "
+                                  "the outputs do not belong to this checkpoint: start again with --force",
+                                  path_, size, keep_bytes));
+  std::filesystem::resize_file(path_, keep_bytes, ec);
+  if (ec) throw OutputError(fmt::format("cannot cut {} back to the checkpoint: {}", path_, ec.message()));
+  f_ = std::fopen(path_.c_str(), "a");
+  if (!f_) fail("open", path_);
+}
+
+uint64_t CsvFile::sync() {
+  if (std::fflush(f_) != 0 || ::fsync(fileno(f_)) != 0) fail("sync", path_);
+  struct stat st {};
+  if (::fstat(fileno(f_), &st) != 0) fail("measure", path_);
+  return static_cast<uint64_t>(st.st_size);
 }
 
 CsvFile::~CsvFile() {

@@ -1,7 +1,9 @@
 #pragma once
 // The result files of a run: streamed CSV (series.csv, discharge.csv) and summary.json.
 // Every write is checked; a failure throws OutputError naming the path.
+#include <cstdint>
 #include <cstdio>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -17,11 +19,16 @@ struct OutputError : std::runtime_error {
 // readable file.
 class CsvFile {
  public:
-  CsvFile(std::string path, const std::string& header);
+  // With `resume_at`, reopens the file an interrupted run wrote, cut back to its first
+  // *resume_at bytes (a checkpoint's mark), to append from there; throws OutputError if
+  // it is shorter. Without, creates the file and writes the header.
+  CsvFile(std::string path, const std::string& header, std::optional<uint64_t> resume_at = std::nullopt);
   ~CsvFile();
   CsvFile(const CsvFile&) = delete;
   CsvFile& operator=(const CsvFile&) = delete;
   void row(const std::string& line);
+  // Forces the rows to the disk (fsync) and returns the file's length in bytes.
+  uint64_t sync();
   void close();
 
  private:

@@ -1,0 +1,438 @@
+#include "sipdem/io/checkpoint.hpp"
+
+#include <fmt/format.h>
+
+namespace sipdem {
+
+namespace {
+
+constexpr std::string_view magic = "SIPDEMCK";
+constexpr size_t header_size = 8 + 4 + 8 + 8;
+
+// ---- writing, one function per part of the state ----
+
+void put_vec2(ByteWriter& w, Vec2 v) {
+  w.f64(v.x);
+  w.f64(v.y);
+}
+
+void put_hosts(ByteWriter& w, const Hosts& h) {
+  for (const auto* v : {&h.x, &h.y, &h.angle, &h.vx, &h.vy, &h.omega, &h.fx, &h.fy, &h.torque, &h.inv_mass,
+                        &h.inv_inertia, &h.mass, &h.reach})
+    w.f64s(*v);
+  for (const auto* v : {&h.sub_begin, &h.sub_count, &h.id, &h.layer, &h.shape}) w.i32s(*v);
+}
+
+void put_subs(ByteWriter& w, const SubSpheres& b) {
+  for (const auto* v : {&b.x, &b.y, &b.vx, &b.vy, &b.fx, &b.fy, &b.torque, &b.ox, &b.oy, &b.radius, &b.zx, &b.zy,
+                        &b.zvx, &b.zvy, &b.rx, &b.ry})
+    w.f64s(*v);
+  for (const auto* v : {&b.host, &b.touching}) w.i32s(*v);
+}
+
+void put_world(ByteWriter& w, const World& world) {
+  put_hosts(w, world.hosts);
+  put_subs(w, world.subs);
+  w.vec(world.walls, [&](const Wall& wl) {
+    put_vec2(w, wl.a);
+    put_vec2(w, wl.b);
+    w.f64(wl.friction);
+    w.boolean(wl.active);
+  });
+  w.vec(world.shapes, [&](const HostShape& s) {
+    w.i32(s.shape.sides);
+    w.f64(s.shape.area);
+    w.vec(s.decoration.subspheres, [&](const SubSphere& ss) {
+      put_vec2(w, ss.offset);
+      w.f64(ss.radius);
+    });
+    w.f64(s.decoration.max_reach);
+    w.i32(s.decoration.per_side);
+    w.f64(s.mass);
+    w.f64(s.inertia);
+  });
+  put_vec2(w, world.gravity);
+  w.f64(world.time);
+}
+
+void put_list(ByteWriter& w, const NeighborList& l) {
+  w.i32s(l.row_begin);
+  w.i32s(l.partner);
+  w.f64s(l.history);
+  w.i32s(l.col_begin);
+  w.i32s(l.col_pair);
+  w.i32s(l.wall_begin);
+  w.i32s(l.wall);
+  w.f64s(l.wall_history);
+  w.f64s(l.x_ref);
+  w.f64s(l.y_ref);
+  w.f64s(l.angle_ref);
+  w.f64(l.skin);
+  w.f64(l.deviation_ref);
+  w.i64(l.builds);
+}
+
+// The spare list and the pair-force scratch are not saved: the next build overwrites
+// every field of the spare but `builds` (taken from the current list), and the contact
+// stage overwrites every pair force before the gather reads it.
+void put_stepper(ByteWriter& w, const Stepper& s) {
+  w.u8(static_cast<uint8_t>(s.model));
+  w.f64(s.dt);
+  w.f64(s.drag);
+  w.f64(s.contact.k_n);
+  w.f64(s.contact.k_t);
+  w.f64(s.contact.zeta);
+  w.f64(s.contact.zeta_wall);
+  w.f64(s.contact.mu);
+  w.f64(s.siphpm.m_p);
+  w.f64(s.siphpm.k_r);
+  w.f64(s.siphpm.eta_r);
+  w.f64(s.siphpm.k_c);
+  w.boolean(s.siphpm.reaction);
+  w.u8(static_cast<uint8_t>(s.siphpm.integrator));
+  w.f64(s.neighbor.skin);
+  put_vec2(w, s.neighbor.lo);
+  put_vec2(w, s.neighbor.hi);
+  put_list(w, s.list);
+  w.f64(s.max_deviation);
+}
+
+void put_result(ByteWriter& w, const HopperResult& r) {
+  w.i32(r.inserted);
+  w.i32(r.discharged);
+  w.i32(r.in_bed);
+  w.i64(r.steps);
+  w.i64(r.subsphere_steps);
+  w.i64(r.neighbor_builds);
+  w.f64(r.t_end);
+  w.f64(r.t_open);
+  w.f64(r.settle_rms_speed);
+  w.f64(r.voidage_at_opening);
+  w.boolean(r.clogged);
+  w.text(r.stop_reason);
+  w.f64s(r.exit_times);
+  w.f64(r.max_overlap_ds);
+  w.f64(r.max_dzeta_ds);
+  w.u64(r.fingerprint);
+}
+
+void put_state(ByteWriter& w, const HopperState& st) {
+  put_world(w, st.world);
+  put_stepper(w, st.stepper);
+  w.u8(static_cast<uint8_t>(st.phase));
+  w.f64(st.phase_start);
+  w.f64(st.next_series);
+  w.f64(st.next_frame);
+  w.i32(st.next_frame_index);
+  w.f64(st.last_exit);
+  w.i64(st.pending_since);
+  w.vec(st.counted, [&](char c) { w.boolean(c != 0); });
+  put_result(w, st.result);
+  w.boolean(st.done);
+}
+
+// ---- reading, the same order ----
+
+template <class E>
+E get_enum(ByteReader& r, uint8_t last, const char* what) {
+  const uint8_t v = r.u8();
+  if (v > last) throw DecodeError(fmt::format("{} holds the unknown value {}", what, v));
+  return static_cast<E>(v);
+}
+
+Vec2 get_vec2(ByteReader& r) {
+  const double x = r.f64();
+  return {x, r.f64()};
+}
+
+void get_hosts(ByteReader& r, Hosts& h) {
+  for (auto* v : {&h.x, &h.y, &h.angle, &h.vx, &h.vy, &h.omega, &h.fx, &h.fy, &h.torque, &h.inv_mass, &h.inv_inertia,
+                  &h.mass, &h.reach})
+    *v = r.f64s();
+  for (auto* v : {&h.sub_begin, &h.sub_count, &h.id, &h.layer, &h.shape}) *v = r.i32s();
+}
+
+void get_subs(ByteReader& r, SubSpheres& b) {
+  for (auto* v : {&b.x, &b.y, &b.vx, &b.vy, &b.fx, &b.fy, &b.torque, &b.ox, &b.oy, &b.radius, &b.zx, &b.zy, &b.zvx,
+                  &b.zvy, &b.rx, &b.ry})
+    *v = r.f64s();
+  for (auto* v : {&b.host, &b.touching}) *v = r.i32s();
+}
+
+void get_world(ByteReader& r, World& world) {
+  get_hosts(r, world.hosts);
+  get_subs(r, world.subs);
+  world.walls = r.vec<Wall>(8 * 5 + 1, [&] {
+    Wall wl;
+    wl.a = get_vec2(r);
+    wl.b = get_vec2(r);
+    wl.friction = r.f64();
+    wl.active = r.boolean();
+    return wl;
+  });
+  world.shapes = r.vec<HostShape>(4 + 8 + 8 + 8 + 4 + 8 + 8, [&] {
+    HostShape s;
+    s.shape.sides = r.i32();
+    s.shape.area = r.f64();
+    s.decoration.subspheres = r.vec<SubSphere>(24, [&] {
+      SubSphere ss;
+      ss.offset = get_vec2(r);
+      ss.radius = r.f64();
+      return ss;
+    });
+    s.decoration.max_reach = r.f64();
+    s.decoration.per_side = r.i32();
+    s.mass = r.f64();
+    s.inertia = r.f64();
+    return s;
+  });
+  world.gravity = get_vec2(r);
+  world.time = r.f64();
+}
+
+void get_list(ByteReader& r, NeighborList& l) {
+  l.row_begin = r.i32s();
+  l.partner = r.i32s();
+  l.history = r.f64s();
+  l.col_begin = r.i32s();
+  l.col_pair = r.i32s();
+  l.wall_begin = r.i32s();
+  l.wall = r.i32s();
+  l.wall_history = r.f64s();
+  l.x_ref = r.f64s();
+  l.y_ref = r.f64s();
+  l.angle_ref = r.f64s();
+  l.skin = r.f64();
+  l.deviation_ref = r.f64();
+  l.builds = r.i64();
+}
+
+void get_stepper(ByteReader& r, Stepper& s) {
+  s.model = get_enum<Model>(r, static_cast<uint8_t>(Model::siphpm), "the model");
+  s.dt = r.f64();
+  s.drag = r.f64();
+  s.contact.k_n = r.f64();
+  s.contact.k_t = r.f64();
+  s.contact.zeta = r.f64();
+  s.contact.zeta_wall = r.f64();
+  s.contact.mu = r.f64();
+  s.siphpm.m_p = r.f64();
+  s.siphpm.k_r = r.f64();
+  s.siphpm.eta_r = r.f64();
+  s.siphpm.k_c = r.f64();
+  s.siphpm.reaction = r.boolean();
+  s.siphpm.integrator =
+      get_enum<RestoringIntegrator>(r, static_cast<uint8_t>(RestoringIntegrator::explicit_), "the integrator");
+  s.neighbor.skin = r.f64();
+  s.neighbor.lo = get_vec2(r);
+  s.neighbor.hi = get_vec2(r);
+  get_list(r, s.list);
+  s.max_deviation = r.f64();
+}
+
+void get_result(ByteReader& r, HopperResult& res) {
+  res.inserted = r.i32();
+  res.discharged = r.i32();
+  res.in_bed = r.i32();
+  res.steps = r.i64();
+  res.subsphere_steps = r.i64();
+  res.neighbor_builds = r.i64();
+  res.t_end = r.f64();
+  res.t_open = r.f64();
+  res.settle_rms_speed = r.f64();
+  res.voidage_at_opening = r.f64();
+  res.clogged = r.boolean();
+  res.stop_reason = r.text();
+  res.exit_times = r.f64s();
+  res.max_overlap_ds = r.f64();
+  res.max_dzeta_ds = r.f64();
+  res.fingerprint = r.u64();
+}
+
+void get_state(ByteReader& r, HopperState& st) {
+  get_world(r, st.world);
+  get_stepper(r, st.stepper);
+  st.phase = get_enum<Phase>(r, static_cast<uint8_t>(Phase::discharge), "the phase");
+  st.phase_start = r.f64();
+  st.next_series = r.f64();
+  st.next_frame = r.f64();
+  st.next_frame_index = r.i32();
+  st.last_exit = r.f64();
+  st.pending_since = r.i64();
+  st.counted = r.vec<char>(1, [&] { return static_cast<char>(r.boolean()); });
+  get_result(r, st.result);
+  st.done = r.boolean();
+}
+
+// ---- consistency: the indices the stepper follows must stay inside their arrays ----
+
+void require(bool ok, const char* what) {
+  if (!ok) throw DecodeError(fmt::format("inconsistent state: {}", what));
+}
+
+bool same_size(size_t n, std::initializer_list<size_t> sizes) {
+  for (size_t s : sizes)
+    if (s != n) return false;
+  return true;
+}
+
+// A CSR offset array of n + 1 entries rising from 0 to `total`.
+bool valid_offsets(const std::vector<int32_t>& v, size_t n, size_t total) {
+  if (v.size() != n + 1 || v.front() != 0 || static_cast<size_t>(v.back()) != total) return false;
+  for (size_t i = 0; i < n; ++i)
+    if (v[i] > v[i + 1]) return false;
+  return true;
+}
+
+bool all_below(const std::vector<int32_t>& v, size_t n) {
+  for (int32_t x : v)
+    if (x < 0 || static_cast<size_t>(x) >= n) return false;
+  return true;
+}
+
+void validate(const HopperState& st) {
+  const World& w = st.world;
+  const Hosts& h = w.hosts;
+  const SubSpheres& b = w.subs;
+  const size_t nh = h.size(), ns = b.size();
+  require(same_size(nh, {h.y.size(), h.angle.size(), h.vx.size(), h.vy.size(), h.omega.size(), h.fx.size(),
+                         h.fy.size(), h.torque.size(), h.inv_mass.size(), h.inv_inertia.size(), h.mass.size(),
+                         h.reach.size(), h.sub_begin.size(), h.sub_count.size(), h.id.size(), h.layer.size(),
+                         h.shape.size()}),
+          "the host arrays differ in length");
+  require(same_size(ns, {b.y.size(), b.vx.size(), b.vy.size(), b.fx.size(), b.fy.size(), b.torque.size(),
+                         b.ox.size(), b.oy.size(), b.radius.size(), b.zx.size(), b.zy.size(), b.zvx.size(),
+                         b.zvy.size(), b.rx.size(), b.ry.size(), b.host.size(), b.touching.size()}),
+          "the sub-sphere arrays differ in length");
+  require(all_below(h.shape, w.shapes.size()), "a host names a shape that does not exist");
+  require(all_below(b.host, nh), "a sub-sphere names a host that does not exist");
+  size_t next = 0;  // the sub-spheres of the hosts are contiguous, in host order
+  for (size_t i = 0; i < nh; ++i) {
+    require(h.sub_begin[i] >= 0 && static_cast<size_t>(h.sub_begin[i]) == next && h.sub_count[i] >= 0,
+            "the sub-sphere ranges of the hosts are not contiguous");
+    next += static_cast<size_t>(h.sub_count[i]);
+    require(next <= ns, "a host's sub-spheres run past the end");
+    for (size_t m = static_cast<size_t>(h.sub_begin[i]); m < next; ++m)
+      require(static_cast<size_t>(b.host[m]) == i, "a sub-sphere is listed under another host");
+  }
+  require(next == ns, "some sub-spheres belong to no host");
+  const NeighborList& l = st.stepper.list;
+  const size_t np = l.partner.size();
+  require(valid_offsets(l.row_begin, ns, np) && all_below(l.partner, ns) && l.history.size() == np,
+          "the neighbour list does not match the sub-spheres");
+  require(valid_offsets(l.col_begin, ns, np) && l.col_pair.size() == np && all_below(l.col_pair, np),
+          "the neighbour list's transpose does not match it");
+  require(valid_offsets(l.wall_begin, ns, l.wall.size()) && all_below(l.wall, w.walls.size()) &&
+              l.wall_history.size() == l.wall.size(),
+          "the wall list does not match the walls");
+  require(same_size(l.x_ref.size(), {l.y_ref.size(), l.angle_ref.size()}), "the list's reference poses differ");
+  require(st.counted.size() <= nh, "more exit flags than hosts");
+  require(st.result.inserted >= 0 && st.result.discharged >= 0 && st.result.discharged <= st.result.inserted &&
+              static_cast<size_t>(st.result.inserted - st.result.discharged) <= nh &&
+              st.result.exit_times.size() == static_cast<size_t>(st.result.discharged),
+          "the counts do not add up");
+}
+
+}  // namespace
+
+uint64_t case_fingerprint(const ResolvedCase& c) {
+  const HopperCase& d = c.def;
+  ByteWriter w;
+  w.u32(checkpoint_format_version);
+  w.u64(d.simulation.seed);
+  w.f64(c.dt);
+  w.f64(d.simulation.end_time);
+  w.boolean(d.particles.circle);
+  w.i32(d.particles.sides);
+  w.f64(d.particles.area);
+  w.i32(d.particles.count);
+  w.f64(d.particles.density);
+  w.f64(d.particles.thickness);
+  w.u8(static_cast<uint8_t>(d.subspheres.model));
+  w.f64(d.subspheres.diameter);
+  w.u8(static_cast<uint8_t>(d.subspheres.placement));
+  w.f64(d.subspheres.mass_fraction);
+  w.f64(c.siphpm.m_p);
+  w.f64(c.siphpm.k_r);
+  w.f64(c.siphpm.eta_r);
+  w.boolean(c.siphpm.reaction);
+  w.u8(static_cast<uint8_t>(c.siphpm.integrator));
+  w.f64(c.k_c);
+  w.f64(c.zeta);
+  w.f64(c.zeta_wall);
+  w.f64(d.contact.friction);
+  w.f64(d.contact.wall_friction);
+  w.f64(d.hopper.width);
+  w.f64(d.hopper.height);
+  w.f64(d.hopper.base_angle);
+  w.f64(d.hopper.orifice);
+  w.f64(d.hopper.clog_time);
+  w.f64(d.output.series_interval);
+  w.f64(d.output.frame_interval);
+  return fnv1a64(w.bytes());
+}
+
+std::string encode_checkpoint(uint64_t case_fingerprint, const HopperState& state,
+                              const std::vector<OutputMark>& outputs) {
+  ByteWriter payload;
+  put_state(payload, state);
+  payload.vec(outputs, [&](const OutputMark& m) {
+    payload.text(m.name);
+    payload.u64(m.bytes);
+  });
+  ByteWriter file;
+  file.raw(magic);
+  file.u32(checkpoint_format_version);
+  file.u64(case_fingerprint);
+  file.u64(payload.bytes().size());
+  file.raw(payload.bytes());
+  file.u32(crc32(file.bytes()));
+  return file.take();
+}
+
+Checkpoint decode_checkpoint_payload(std::string_view payload) {
+  ByteReader r(payload);
+  Checkpoint cp;
+  get_state(r, cp.state);
+  cp.outputs = r.vec<OutputMark>(16, [&] {
+    OutputMark m;
+    m.name = r.text();
+    m.bytes = r.u64();
+    return m;
+  });
+  if (r.left() != 0) throw DecodeError(fmt::format("{} bytes follow the state: corrupt", r.left()));
+  validate(cp.state);
+  return cp;
+}
+
+Checkpoint decode_checkpoint(std::string_view bytes, uint64_t expected_fingerprint) {
+  if (bytes.size() < magic.size() || bytes.substr(0, magic.size()) != magic)
+    throw DecodeError("not a sipdem checkpoint (no SIPDEMCK mark at the start)");
+  if (bytes.size() < header_size + 4)
+    throw DecodeError(fmt::format("truncated: {} bytes, shorter than the {}-byte frame", bytes.size(), header_size + 4));
+  ByteReader head(bytes.substr(magic.size()));
+  const uint32_t version = head.u32();
+  if (version != checkpoint_format_version)
+    throw DecodeError(fmt::format("format version {}, but this sipdem reads version {}: resume with the sipdem that "
+                                  "wrote it, or start the run again with --force",
+                                  version, checkpoint_format_version));
+  const uint64_t fingerprint = head.u64();
+  const uint64_t payload_size = head.u64();
+  if (payload_size != bytes.size() - header_size - 4)
+    throw DecodeError(fmt::format("truncated or padded: its header announces {} payload bytes, the file holds {}",
+                                  payload_size, bytes.size() - header_size - 4));
+  const size_t body = bytes.size() - 4;
+  ByteReader tail(bytes.substr(body));
+  const uint32_t stored = tail.u32();
+  if (stored != crc32(bytes.substr(0, body)))
+    throw DecodeError("checksum mismatch: the file is corrupt");
+  if (fingerprint != expected_fingerprint)
+    throw DecodeError(fmt::format("written for another case (fingerprint {:016x}, this case has {:016x}): resume "
+                                  "with the same case file and --set options, or start again with --force",
+                                  fingerprint, expected_fingerprint));
+  Checkpoint cp = decode_checkpoint_payload(bytes.substr(header_size, payload_size));
+  cp.case_fingerprint = fingerprint;
+  return cp;
+}
+
+}  // namespace sipdem

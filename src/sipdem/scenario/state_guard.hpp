@@ -1,0 +1,26 @@
+#pragma once
+// The cheap per-step guard against a blown-up integration: non-finite poses or
+// velocities, or speeds no grain in the hopper can reach, stop the run with the host,
+// the step and the likely cause named, before the bad state reaches a checkpoint.
+#include <cstdint>
+
+#include "sipdem/scenario/hopper_case.hpp"
+#include "sipdem/world/world.hpp"
+
+namespace sipdem {
+
+// Steps between two guard checks: a scan of the host arrays costs about 1 % of a step,
+// so every 10 steps is negligible, and it stops a blow-up before the runaway grains,
+// clamped to the rim of the cell grid, make the neighbour search quadratic.
+inline constexpr int64_t guard_interval = 10;
+
+// A speed above this multiple of the free-fall speed from the top of the bin,
+// sqrt(2 g H), means the integration has failed (no grain can gain it by falling).
+inline constexpr double blowup_speed_factor = 20.0;
+
+// Throws NumericalFailure (hopper_run.hpp) naming the first host (by its id) whose
+// pose or velocity, or a sub-sphere's position, is not finite or whose speed exceeds
+// the bound, with the likely causes for this case and what to change.
+void check_state(const World& w, int64_t step, const ResolvedCase& c);
+
+}  // namespace sipdem

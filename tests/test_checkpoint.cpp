@@ -1,0 +1,144 @@
+// Checkpoints at the library level: a state survives encode -> decode bit for bit and
+// continues exactly as the original; a damaged, truncated, foreign or future file is
+// refused with a message saying which; and the guard names a host with a blown-up state.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "sipdem/io/case_file.hpp"
+#include "sipdem/io/checkpoint.hpp"
+#include "sipdem/scenario/hopper_run.hpp"
+#include "sipdem/scenario/state_guard.hpp"
+
+namespace {
+
+using namespace sipdem;
+
+// A small hopper (40 hexagons) under the given model, with its state 300 steps in. One
+// thread: the test is about bits, not speed, and parallel ctest jobs would contend.
+struct Fixture {
+  ResolvedCase c;
+  HopperState st;
+};
+
+Fixture small(const std::string& model) {
+  const LoadedCase lc = load_case(std::string(SIPDEM_EXAMPLES_DIR) + "/small_hopper.toml",
+                                  {"particles.count=40", "subspheres.model=" + model, "output.frame_interval=0"});
+  EXPECT_TRUE(lc.ok());
+  omp_set_num_threads(1);
+  Fixture f{lc.resolved, start_hopper(lc.resolved)};
+  advance_hopper(f.st, f.c, {}, 300);
+  return f;
+}
+
+void expect_refused(const std::string& bytes, uint64_t fingerprint, const std::string& phrase) {
+  try {
+    decode_checkpoint(bytes, fingerprint);
+    ADD_FAILURE() << "accepted; expected a refusal mentioning \"" << phrase << "\"";
+  } catch (const DecodeError& e) {
+    EXPECT_NE(std::string(e.what()).find(phrase), std::string::npos) << e.what();
+  }
+}
+
+class CheckpointRoundTrip : public ::testing::TestWithParam<std::string> {};
+
+// Decoding and re-encoding gives the same bytes, and the decoded state then runs 300
+// steps (neighbour-list rebuilds included) to the same bytes as the original: nothing
+// the trajectory needs is left out.
+TEST_P(CheckpointRoundTrip, ContinuesBitForBit) {
+  Fixture f = small(GetParam());
+  const uint64_t fp = case_fingerprint(f.c);
+  const std::vector<OutputMark> marks = {{"series.csv", 123}, {"discharge.csv", 45}};
+  const std::string bytes = encode_checkpoint(fp, f.st, marks);
+  Checkpoint cp = decode_checkpoint(bytes, fp);
+  EXPECT_EQ(encode_checkpoint(fp, cp.state, cp.outputs), bytes);
+  ASSERT_EQ(cp.outputs.size(), 2u);
+  EXPECT_EQ(cp.outputs[0].name, "series.csv");
+  EXPECT_EQ(cp.outputs[1].bytes, 45u);
+
+  const int64_t builds = f.st.stepper.list.builds;
+  advance_hopper(f.st, f.c, {}, 300);
+  advance_hopper(cp.state, f.c, {}, 300);
+  EXPECT_EQ(f.st.result.steps, 600);
+  EXPECT_GT(f.st.stepper.list.builds, builds);
+  EXPECT_EQ(encode_checkpoint(fp, cp.state, {}), encode_checkpoint(fp, f.st, {}));
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, CheckpointRoundTrip, ::testing::Values("rigid", "siphpm"));
+
+TEST(Checkpoint, RefusesDamagedFiles) {
+  const Fixture f = small("rigid");
+  const uint64_t fp = case_fingerprint(f.c);
+  const std::string good = encode_checkpoint(fp, f.st, {});
+
+  for (size_t at : {size_t{40}, good.size() / 2, good.size() - 2}) {  // one flipped bit in the payload or checksum
+    std::string bad = good;
+    bad[at] = static_cast<char>(bad[at] ^ 0x10);
+    expect_refused(bad, fp, "checksum mismatch");
+  }
+  expect_refused(good.substr(0, good.size() - 1), fp, "truncated");
+  expect_refused(good.substr(0, good.size() / 3), fp, "truncated");
+  expect_refused(good.substr(0, 10), fp, "truncated");
+  expect_refused("", fp, "not a sipdem checkpoint");
+  expect_refused("key = 1\n", fp, "not a sipdem checkpoint");
+
+  std::string future = good;
+  future[8] = static_cast<char>(checkpoint_format_version + 1);  // the version field follows the magic
+  expect_refused(future, fp, "format version");
+
+  const LoadedCase other = load_case(std::string(SIPDEM_EXAMPLES_DIR) + "/small_hopper.toml",
+                                     {"particles.count=40", "contact.friction=0.4", "output.frame_interval=0"});
+  ASSERT_TRUE(other.ok());
+  expect_refused(good, case_fingerprint(other.resolved), "another case");
+}
+
+// The fingerprint ignores what may change between a run and its resumption.
+TEST(Checkpoint, FingerprintIgnoresThreadsDirAndIntervals) {
+  const std::string path = std::string(SIPDEM_EXAMPLES_DIR) + "/small_hopper.toml";
+  const LoadedCase a = load_case(path);
+  const LoadedCase b = load_case(path, {"simulation.threads=3", "output.dir=\"elsewhere\"",
+                                        "output.checkpoint_interval=0.01", "output.checkpoint_wall_interval=5"});
+  const LoadedCase c = load_case(path, {"hopper.orifice=0.03"});
+  ASSERT_TRUE(a.ok() && b.ok() && c.ok());
+  EXPECT_EQ(case_fingerprint(a.resolved), case_fingerprint(b.resolved));
+  EXPECT_NE(case_fingerprint(a.resolved), case_fingerprint(c.resolved));
+}
+
+// A payload whose index arrays point outside their arrays is refused, not followed.
+TEST(Checkpoint, RefusesInconsistentState) {
+  Fixture f = small("rigid");
+  f.st.world.subs.host[5] = static_cast<int32_t>(f.st.world.hosts.size()) + 7;
+  EXPECT_THROW(decode_checkpoint(encode_checkpoint(0, f.st, {}), 0), DecodeError);
+  Fixture g = small("rigid");
+  ASSERT_GT(g.st.stepper.list.partner.size(), 0u);
+  g.st.stepper.list.partner.back() = static_cast<int32_t>(g.st.world.subs.size());
+  EXPECT_THROW(decode_checkpoint(encode_checkpoint(0, g.st, {}), 0), DecodeError);
+}
+
+TEST(StateGuard, NamesTheHostAndTheCause) {
+  Fixture f = small("rigid");
+  EXPECT_NO_THROW(check_state(f.st.world, 300, f.c));
+  Hosts& h = f.st.world.hosts;
+  h.vy[7] = std::numeric_limits<double>::quiet_NaN();
+  try {
+    check_state(f.st.world, 300, f.c);
+    ADD_FAILURE() << "a NaN velocity passed the guard";
+  } catch (const NumericalFailure& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("host " + std::to_string(h.id[7]) + " "), std::string::npos) << m;
+    EXPECT_NE(m.find("step 300"), std::string::npos) << m;
+    EXPECT_NE(m.find("dt"), std::string::npos) << m;
+    EXPECT_NE(m.find("stiffness"), std::string::npos) << m;
+  }
+  h.vy[7] = 0.0;
+  h.vx[3] = 1e3;  // finite, but no grain falls that fast in a 0.65 m bin
+  EXPECT_THROW(check_state(f.st.world, 300, f.c), NumericalFailure);
+  h.vx[3] = 0.0;
+  f.st.world.subs.x[11] = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(check_state(f.st.world, 300, f.c), NumericalFailure);
+}
+
+}  // namespace
