@@ -1,0 +1,53 @@
+#pragma once
+// The frame outputs of a hopper run, written every output.frame_interval into DIR:
+//   particles.pvd + frames/NNNNN.vtp        hosts as polygon cells (true outlines)
+//   subspheres.pvd + subspheres/NNNNN.vtp   sub-sphere centres with radius and host id
+//   walls.vtp                               the hopper walls (without the plug)
+//   fields.pvd + fields/NNNNN.vti           coarse-grained fields (measure/fields.hpp)
+//   snapshots/NNNNN.png                     the picture of the frame
+// and at the end fields_mean.vti with heat maps fields_mean_voidage.png and
+// fields_mean_speed.png, averaged over the steady discharge (20-80 % discharged).
+// Only the bed is written: hosts whose centroid is above the exit line.
+// `sipdem render` re-renders the snapshots from frames/*.vtp and walls.vtp.
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "sipdem/io/snapshot.hpp"
+#include "sipdem/io/vtk_format.hpp"
+#include "sipdem/measure/fields.hpp"
+#include "sipdem/scenario/hopper_run.hpp"
+
+namespace sipdem {
+
+// The steady discharge over which fields_mean.vti is averaged (fraction discharged).
+inline constexpr double steady_fraction_lo = 0.2, steady_fraction_hi = 0.8;
+
+class FrameOutput {
+ public:
+  FrameOutput(std::string dir, const ResolvedCase& c);
+  void write(const World& w, const FrameInfo& f);
+  // Writes the time-averaged fields; returns the number of frames averaged (0: none in
+  // the steady window, and nothing is written).
+  int finish();
+
+ private:
+  std::string dir_;
+  Colouring colour_;
+  double y_exit_, speed_scale_;
+  Grid grid_;
+  std::vector<Segment> walls_;
+  Vec2 view_lo_, view_hi_;  // set at the first frame
+  VtkPolyData walls_vtp_;
+  FieldAverage mean_;
+  std::vector<std::pair<double, std::string>> particles_pvd_, subspheres_pvd_, fields_pvd_;
+};
+
+// The picture of one frame as written by FrameOutput, from the frame and walls.vtp.
+SnapshotScene scene_from_frame(const VtkPolyData& frame, const VtkPolyData& walls);
+
+// Renders DIR/snapshots/NNNNN.png from every DIR/frames/NNNNN.vtp; returns the count.
+// Throws std::runtime_error (unreadable frame) or OutputError.
+int render_snapshots(const std::string& dir, Colouring colour);
+
+}  // namespace sipdem

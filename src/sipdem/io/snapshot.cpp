@@ -1,0 +1,174 @@
+#include "sipdem/io/snapshot.hpp"
+
+#include <cairo.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "sipdem/io/output_files.hpp"
+
+namespace sipdem {
+
+namespace {
+
+struct Rgb {
+  double r, g, b;
+};
+
+// Ten initial height layers in bands of two alternating families (warm / cool), so
+// neighbouring layers always contrast, as in the paper's discharge-process figures.
+constexpr std::array<Rgb, 10> layer_colours = {{{0.80, 0.25, 0.20}, {0.20, 0.45, 0.75}, {0.95, 0.65, 0.15},
+                                               {0.25, 0.65, 0.45}, {0.85, 0.45, 0.55}, {0.35, 0.35, 0.70},
+                                               {0.90, 0.80, 0.30}, {0.30, 0.60, 0.70}, {0.75, 0.40, 0.15},
+                                               {0.55, 0.70, 0.30}}};
+
+// A perceptually ordered dark-to-bright scale (viridis control points), s in [0, 1].
+Rgb scale_colour(double s) {
+  constexpr std::array<Rgb, 5> stops = {
+      {{0.267, 0.005, 0.329}, {0.230, 0.322, 0.546}, {0.128, 0.567, 0.551}, {0.369, 0.789, 0.383}, {0.993, 0.906, 0.144}}};
+  s = std::clamp(std::isfinite(s) ? s : 0.0, 0.0, 1.0) * (stops.size() - 1);
+  const size_t k = std::min(static_cast<size_t>(s), stops.size() - 2);
+  const double f = s - static_cast<double>(k);
+  const Rgb a = stops[k], b = stops[k + 1];
+  return {a.r + f * (b.r - a.r), a.g + f * (b.g - a.g), a.b + f * (b.b - a.b)};
+}
+
+// Plane -> pixel map: x right, y up in the plane; the caption band sits above the view.
+struct View {
+  Vec2 lo;
+  double scale, margin, top;  // px/m, px, caption band px
+  double height;              // image px
+  Vec2 px(Vec2 p) const { return {margin + (p.x - lo.x) * scale, height - margin - (p.y - lo.y) * scale}; }
+};
+
+constexpr double margin_px = 10.0, caption_px = 28.0;
+
+View make_view(Vec2 lo, Vec2 hi, int& width, int& height) {
+  width = snapshot_width_px;
+  const double scale = (width - 2.0 * margin_px) / (hi.x - lo.x);
+  height = 2 * static_cast<int>(std::ceil(0.5 * ((hi.y - lo.y) * scale + 2.0 * margin_px + caption_px)));
+  return {lo, scale, margin_px, caption_px, static_cast<double>(height)};
+}
+
+cairo_status_t append_png(void* closure, const unsigned char* data, unsigned int length) {
+  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+  return CAIRO_STATUS_SUCCESS;
+}
+
+// Owns the surface and context; writes the PNG atomically.
+class Canvas {
+ public:
+  Canvas(int w, int h)
+      : surface_(cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h)), cr_(cairo_create(surface_)) {
+    cairo_set_source_rgb(cr_, 1, 1, 1);
+    cairo_paint(cr_);
+  }
+  ~Canvas() {
+    cairo_destroy(cr_);
+    cairo_surface_destroy(surface_);
+  }
+  Canvas(const Canvas&) = delete;
+  Canvas& operator=(const Canvas&) = delete;
+  cairo_t* cr() const { return cr_; }
+  void save(const std::string& path) {
+    cairo_surface_flush(surface_);
+    std::string png;
+    if (cairo_surface_write_to_png_stream(surface_, append_png, &png) != CAIRO_STATUS_SUCCESS)
+      throw OutputError(fmt::format("cannot encode the PNG {}", path));
+    write_file_atomically(path, png);
+  }
+
+ private:
+  cairo_surface_t* surface_;
+  cairo_t* cr_;
+};
+
+void draw_walls(cairo_t* cr, const View& v, const std::vector<Segment>& walls) {
+  cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+  cairo_set_line_width(cr, 3.0);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  for (const Segment& s : walls) {
+    const Vec2 a = v.px(s.a), b = v.px(s.b);
+    cairo_move_to(cr, a.x, a.y);
+    cairo_line_to(cr, b.x, b.y);
+  }
+  cairo_stroke(cr);
+}
+
+// Keeps the drawing below the caption band.
+void clip_below_caption(cairo_t* cr, int w, int h) {
+  cairo_rectangle(cr, 0, caption_px, w, h - caption_px);
+  cairo_clip(cr);
+}
+
+void draw_caption(cairo_t* cr, const std::string& text) {
+  cairo_reset_clip(cr);
+  cairo_set_source_rgb(cr, 0.0, 0.0, 0.0);
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, 15.0);
+  cairo_move_to(cr, margin_px, caption_px - 8.0);
+  cairo_show_text(cr, text.c_str());
+}
+
+}  // namespace
+
+void render_snapshot_png(const std::string& path, const SnapshotScene& sc, Colouring colour) {
+  int w = 0, h = 0;
+  const View v = make_view(sc.view_lo, sc.view_hi, w, h);
+  Canvas canvas(w, h);
+  cairo_t* cr = canvas.cr();
+  clip_below_caption(cr, w, h);
+  cairo_set_line_width(cr, 0.6);
+  int64_t begin = 0;
+  for (size_t i = 0; i < sc.ends.size(); ++i) {
+    for (int64_t k = begin; k < sc.ends[i]; ++k) {
+      const Vec2 p = v.px(sc.vertices[static_cast<size_t>(k)]);
+      if (k == begin) cairo_move_to(cr, p.x, p.y);
+      else cairo_line_to(cr, p.x, p.y);
+    }
+    cairo_close_path(cr);
+    begin = sc.ends[i];
+    const Rgb c = colour == Colouring::layer
+                      ? layer_colours[static_cast<size_t>(std::clamp(sc.layer[i], 0, 9))]
+                      : scale_colour(sc.speed[i] / sc.speed_scale);
+    cairo_set_source_rgb(cr, c.r, c.g, c.b);
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, 0.15, 0.15, 0.15);
+    cairo_stroke(cr);
+  }
+  draw_walls(cr, v, sc.walls);
+  draw_caption(cr, sc.caption);
+  canvas.save(path);
+}
+
+void render_heatmap_png(const std::string& path, const Grid& g, const std::vector<double>& values,
+                        const std::vector<Segment>& walls, Vec2 view_lo, Vec2 view_hi, double lo, double hi,
+                        const std::string& title) {
+  int w = 0, h = 0;
+  const View v = make_view(view_lo, view_hi, w, h);
+  Canvas canvas(w, h);
+  cairo_t* cr = canvas.cr();
+  clip_below_caption(cr, w, h);
+  const double range = hi > lo ? hi - lo : 1.0;
+  // Cells snapped to whole pixels without antialiasing: neighbours meet without seams.
+  cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
+  for (int iy = 0; iy < g.ny; ++iy)
+    for (int ix = 0; ix < g.nx; ++ix) {
+      const Vec2 a = v.px(g.origin + Vec2{ix * g.cell, (iy + 1) * g.cell});
+      const Vec2 b = v.px(g.origin + Vec2{(ix + 1) * g.cell, iy * g.cell});
+      const Rgb c = scale_colour((values[static_cast<size_t>(iy * g.nx + ix)] - lo) / range);
+      cairo_set_source_rgb(cr, c.r, c.g, c.b);
+      cairo_rectangle(cr, std::round(a.x), std::round(a.y), std::round(b.x) - std::round(a.x),
+                      std::round(b.y) - std::round(a.y));
+      cairo_fill(cr);
+    }
+  cairo_set_antialias(cr, CAIRO_ANTIALIAS_DEFAULT);
+  draw_walls(cr, v, walls);
+  draw_caption(cr, fmt::format("{}   (dark {:.3g} .. bright {:.3g})", title, lo, hi));
+  canvas.save(path);
+}
+
+}  // namespace sipdem

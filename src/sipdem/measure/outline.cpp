@@ -1,0 +1,32 @@
+#include "sipdem/measure/outline.hpp"
+
+#include "sipdem/geometry/polygon.hpp"
+
+namespace sipdem {
+
+std::vector<std::vector<Vec2>> shape_outlines(const World& w) {
+  std::vector<std::vector<Vec2>> out;
+  out.reserve(w.shapes.size());
+  for (const HostShape& s : w.shapes) {
+    const int sides = s.shape.sides == 0 ? circle_outline_sides : s.shape.sides;
+    out.push_back(regular_polygon_vertices(sides, s.shape.area));
+  }
+  return out;
+}
+
+void host_outline(const World& w, const std::vector<std::vector<Vec2>>& body, size_t i, std::vector<Vec2>& out) {
+  const Hosts& h = w.hosts;
+  const double c = std::cos(h.angle[i]), s = std::sin(h.angle[i]);
+  const Vec2 X{h.x[i], h.y[i]};
+  for (Vec2 v : body[static_cast<size_t>(h.shape[i])]) out.push_back(X + rotate(v, c, s));
+}
+
+std::vector<size_t> hosts_above(const Hosts& h, double y_floor) {
+  std::vector<size_t> out;
+  out.reserve(h.size());
+  for (size_t i = 0; i < h.size(); ++i)
+    if (h.y[i] >= y_floor) out.push_back(i);
+  return out;
+}
+
+}  // namespace sipdem
