@@ -1,0 +1,240 @@
+#include "study_driver.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "sipdem/io/output_files.hpp"
+#include "sipdem/study/beverloo_summary.hpp"
+#include "sipdem/study/study_results.hpp"
+#include "stop_signals.hpp"
+#include "study_processes.hpp"
+#include "study_ranks.hpp"
+
+namespace sipdem::cli {
+
+namespace fs = std::filesystem;
+using namespace sipdem::study;
+
+namespace {
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A case is finished when its summary.json is complete: run writes it last, atomically.
+bool case_finished(const fs::path& case_dir) {
+  if (!fs::exists(case_dir / "summary.json") || !fs::exists(case_dir / "series.csv")) return false;
+  const auto j = nlohmann::json::parse(read_text(case_dir / "summary.json"), nullptr, false);
+  return !j.is_discarded() && summary_is_complete(j);
+}
+
+std::vector<std::string> run_argv(const fs::path& dir, const StudyCase& c) {
+  // /proc/self/exe, resolved by the child as it starts, is this very program even if the
+  // file was rebuilt meanwhile: every case of a study runs the same code. One thread per
+  // case: cases run side by side, and results do not depend on the count.
+  std::vector<std::string> argv{"/proc/self/exe", "run", (dir / "base_case.toml").string(), "--out",
+                                (dir / "cases" / c.name).string(), "--threads", "1"};
+  for (const std::string& s : c.sets) {
+    argv.push_back("--set");
+    argv.push_back(s);
+  }
+  return argv;
+}
+
+// The plot script: $SIPDEM_STUDY_PLOTS, else installed beside the program
+// (<prefix>/share/sipdem), else in a source tree holding the build directory, else the
+// source tree this program was built from.
+fs::path plot_script(const fs::path& exe) {
+  if (const char* env = std::getenv("SIPDEM_STUDY_PLOTS")) return env;
+  const fs::path bin = exe.parent_path();
+  for (const fs::path& p : {bin / "../share/sipdem/study_plots.py", bin / "../scripts/study_plots.py"})
+    if (fs::exists(p)) return fs::weakly_canonical(p);
+  return fs::path(SIPDEM_SOURCE_DIR) / "scripts/study_plots.py";
+}
+
+// The Python with matplotlib: $SIPDEM_PYTHON, else the one found at configure time
+// (Debian's /usr/bin/python3, which python3-matplotlib serves).
+std::string python() {
+  const char* env = std::getenv("SIPDEM_PYTHON");
+  return env ? env : SIPDEM_PYTHON;
+}
+
+std::string cases_csv(const std::vector<StudyCase>& cases, const std::vector<bool>& finished, const fs::path& dir) {
+  std::string out = "name,shape,sides,base_angle,orifice,seed,status,dir\n";
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const StudyCase& c = cases[i];
+    out += fmt::format("{},{},{},{:g},{:g},{},{},{}\n", c.name, c.shape, c.sides, c.base_angle, c.orifice, c.seed,
+                       finished[i] ? "finished" : "failed", (dir / "cases" / c.name).string());
+  }
+  return out;
+}
+
+// Every case must load as a case file before anything runs: a bad --set is bad input.
+bool cases_load(const std::vector<StudyCase>& cases, bool print) {
+  for (const StudyCase& c : cases) {
+    const LoadedCase lc = parse_case(base_case_text(), "study case " + c.name, c.sets);
+    if (!lc.ok()) {
+      if (print) report_errors(lc);
+      return false;
+    }
+  }
+  return true;
+}
+
+// Writes the aggregates of the finished cases; returns how many there were.
+int aggregate_study(const StudySettings& s, const std::vector<StudyCase>& cases, const fs::path& dir) {
+  std::vector<CaseResult> results;
+  std::vector<bool> finished(cases.size(), false);
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const fs::path cd = dir / "cases" / cases[i].name;
+    if (!case_finished(cd)) continue;
+    finished[i] = true;
+    results.push_back(
+        case_result(cases[i].shape, nlohmann::json::parse(read_text(cd / "summary.json")), read_text(cd / "series.csv")));
+  }
+  const auto rows = aggregate(results);
+  write_file_atomically((dir / "cases.csv").string(), cases_csv(cases, finished, dir));
+  write_file_atomically((dir / "summary.csv").string(), summary_csv(rows));
+  const std::string md = fmt::format("# sipdem study {}: preset {}, {} particles, model {}\n\n{}", to_string(s.kind),
+                                     s.preset, s.count, s.model, summary_markdown(rows));
+  write_file_atomically((dir / "summary.md").string(), md);
+  write_file_atomically((dir / "beverloo.json").string(), beverloo_summary(rows).dump(2) + "\n");
+  fmt::print("\n{}\n", md);
+  return static_cast<int>(results.size());
+}
+
+}  // namespace
+
+int run_study(const StudySettings& s, const StudyRunOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  StudyRanks ranks;
+  const bool root = ranks.root();
+  if (ranks.mpirun_without_mpi()) {
+    if (root) fmt::print(stderr, "error: started by mpirun, but this sipdem was built without MPI: rebuild with "
+                                 "libopenmpi-dev installed, or run the study without mpirun (--jobs N)\n");
+    return exit_bad_input;
+  }
+  const fs::path dir = o.out_dir;
+  const std::vector<StudyCase> cases = study_cases(s);
+  if (!cases_load(cases, root)) return exit_bad_input;
+  const std::string settings = study_file_text(s);
+  if (fs::exists(dir / "study.toml") && read_text(dir / "study.toml") != settings) {
+    if (root)
+      fmt::print(stderr,
+                 "error: --out {}: holds a study with other settings ({}); expected the same settings to resume it: "
+                 "rerun it with --study {} --out {}, or choose another --out\n",
+                 dir.string(), (dir / "study.toml").string(), (dir / "study.toml").string(), dir.string());
+    return exit_bad_input;
+  }
+  ranks.barrier();  // every rank has read study.toml before rank 0 writes it
+  int setup_failed = 0;
+  if (root) {
+    try {
+      make_output_dir((dir / "cases").string());
+      make_output_dir((dir / "logs").string());
+      write_file_atomically((dir / "study.toml").string(), settings);
+      write_file_atomically((dir / "base_case.toml").string(), base_case_text());
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "error: {}\n", e.what());
+      setup_failed = 1;
+    }
+  }
+  if (ranks.max(setup_failed)) return exit_runtime;
+
+  // Ranks may share a machine: without --jobs, each runs one case at a time.
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int parallel = o.jobs > 0 ? o.jobs : ranks.size() > 1 ? 1 : cores;
+  // Cases are dealt out round robin: rank r runs cases r, r + K, r + 2K, ...
+  std::vector<const StudyCase*> mine;
+  std::vector<ChildJob> jobs;
+  int skipped = 0;
+  for (size_t i = static_cast<size_t>(ranks.rank()); i < cases.size(); i += static_cast<size_t>(ranks.size())) {
+    const fs::path cd = dir / "cases" / cases[i].name;
+    if (case_finished(cd)) {
+      ++skipped;
+      continue;
+    }
+    fs::remove_all(cd);  // a killed case starts again from a fresh directory
+    mine.push_back(&cases[i]);
+    jobs.push_back({run_argv(dir, cases[i]), (dir / "logs" / (cases[i].name + ".log")).string()});
+  }
+  const int total_skipped = ranks.sum(skipped);
+  if (root)
+    fmt::print("sipdem study {} (preset {}): {} cases into {}, {} already finished, {} to run, {} at a time{}\n",
+               to_string(s.kind), s.preset, cases.size(), dir.string(), total_skipped,
+               static_cast<int>(cases.size()) - total_skipped, parallel * ranks.size(),
+               ranks.size() > 1 ? fmt::format(" ({} MPI ranks x --jobs {})", ranks.size(), parallel) : "");
+  const std::string who = ranks.size() > 1 ? fmt::format("rank {}: ", ranks.rank()) : "";
+  int done = 0;
+  install_stop_handlers();
+  const auto codes = run_children(
+      jobs, parallel,
+      [&](size_t i, int code) {
+        ++done;
+        if (code == 0)
+          fmt::print("  {}[{}/{}] {} finished\n", who, done, jobs.size(), mine[i]->name);
+        else
+          fmt::print("  {}[{}/{}] {} FAILED (exit {}), see {}\n", who, done, jobs.size(), mine[i]->name, code,
+                     jobs[i].log);
+      },
+      stop_signal);
+  int my_failed = 0;
+  for (int c : codes) my_failed += c != 0 ? 1 : 0;
+  const int failed = ranks.sum(my_failed);  // also waits for every rank's cases
+  if (const int sig = ranks.max(stop_signal())) {
+    if (root)
+      fmt::print(stderr, "stopped by signal {}: the finished cases are kept; run the same command again to run "
+                         "the rest\n", sig);
+    return exit_code_for_signal(sig);
+  }
+  if (!root) return failed ? exit_runtime : exit_ok;
+
+  int rc = failed ? exit_runtime : exit_ok;
+  try {
+    if (aggregate_study(s, cases, dir) == 0) {
+      fmt::print(stderr, "error: no case finished; see the logs in {}\n", (dir / "logs").string());
+      return exit_runtime;
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const nlohmann::json run{{"wall_seconds", wall},
+                             {"cases", cases.size()},
+                             {"cases_run", static_cast<int>(cases.size()) - total_skipped},
+                             {"cases_skipped", total_skipped},
+                             {"cases_failed", failed},
+                             {"jobs", parallel},
+                             {"ranks", ranks.size()}};
+    write_file_atomically((dir / "study_run.json").string(), run.dump(2) + "\n");
+    if (o.plots) {
+      const fs::path script = plot_script(fs::read_symlink("/proc/self/exe"));
+      const int plot_rc = run_child({{python(), script.string(), to_string(s.kind), dir.string()}, ""});
+      if (plot_rc != 0) {
+        fmt::print(stderr,
+                   "error: the plot script {} failed (exit {}); the tables are written. It needs python3 with "
+                   "matplotlib and numpy (scripts/install-deps.sh); set SIPDEM_PYTHON to choose the interpreter\n",
+                   script.string(), plot_rc);
+        rc = exit_runtime;
+      }
+    }
+    fmt::print("study done in {:.1f} s: {} cases, {} run now, {} failed; results in {}\n",
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), cases.size(),
+               static_cast<int>(cases.size()) - total_skipped, failed, dir.string());
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return exit_runtime;
+  }
+  return rc;
+}
+
+}  // namespace sipdem::cli

@@ -1,0 +1,31 @@
+#pragma once
+// Child processes for `sipdem study`: every case is an ordinary `sipdem run` in its own
+// process, so a case that crashes or blows up costs that case only, and its console
+// output goes to its own log file.
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace sipdem::cli {
+
+struct ChildJob {
+  std::vector<std::string> argv;  // argv[0] is looked up in PATH unless it holds a '/'
+  std::string log;                // stdout and stderr go here; empty = the study's own
+};
+
+// Runs one job to its end; returns its exit code (128 + signal if it was killed).
+// Throws std::runtime_error if it cannot be started.
+int run_child(const ChildJob& job);
+
+// Exit code of a job that was never started because the study was asked to stop.
+inline constexpr int not_started = -1;
+
+// Runs the jobs with at most `parallel` at once. `done(i, code)` is called as job i ends;
+// a job that cannot be started ends with code 127. Once `stop()` returns a signal, no
+// job is started and, for SIGTERM, the running ones are sent it too (a Ctrl-C reaches
+// them through the terminal already), so that none outlives the study; they are waited
+// for. Returns the exit codes in job order.
+std::vector<int> run_children(const std::vector<ChildJob>& jobs, int parallel,
+                              const std::function<void(size_t, int)>& done, const std::function<int()>& stop);
+
+}  // namespace sipdem::cli

@@ -1,0 +1,122 @@
+#include "sipdem/study/beverloo.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+
+namespace sipdem::study {
+
+namespace {
+
+struct Line {
+  double slope = 0.0, intercept = 0.0, sse = 0.0;
+};
+
+// Ordinary least squares y = slope x + intercept; x must hold two distinct values.
+Line fit_line(const std::vector<double>& x, const std::vector<double>& y) {
+  const double n = static_cast<double>(x.size());
+  double sx = 0.0, sy = 0.0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    sx += x[i];
+    sy += y[i];
+  }
+  const double mx = sx / n, my = sy / n;
+  double sxx = 0.0, sxy = 0.0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    sxx += (x[i] - mx) * (x[i] - mx);
+    sxy += (x[i] - mx) * (y[i] - my);
+  }
+  Line l;
+  l.slope = sxy / sxx;
+  l.intercept = my - l.slope * mx;
+  for (size_t i = 0; i < x.size(); ++i) l.sse += std::pow(y[i] - (l.slope * x[i] + l.intercept), 2);
+  return l;
+}
+
+size_t distinct_widths(const std::vector<BeverlooPoint>& points) {
+  std::set<double> w;
+  for (const BeverlooPoint& p : points) w.insert(p.orifice);
+  return w.size();
+}
+
+// The law's scale-free rate W / (rho_b sqrt g), m^(3/2) for n = 3/2.
+double reduced_flow(const BeverlooPoint& p) { return p.flow / (p.bulk_density * std::sqrt(gravity)); }
+
+double rms_relative_error(const BeverlooFit& f, const std::vector<BeverlooPoint>& points, double d) {
+  double ss = 0.0;
+  for (const BeverlooPoint& p : points) ss += std::pow(beverloo_flow(f, p.orifice, d, p.bulk_density) / p.flow - 1.0, 2);
+  return std::sqrt(ss / static_cast<double>(points.size()));
+}
+
+}  // namespace
+
+double beverloo_flow(const BeverlooFit& f, double orifice, double d, double bulk_density) {
+  const double opening = orifice - f.k * d;
+  return opening > 0.0 ? f.C * bulk_density * std::sqrt(gravity) * std::pow(opening, f.n) : 0.0;
+}
+
+double beverloo_c(const BeverlooPoint& p, double d, double k) { return reduced_flow(p) / std::pow(p.orifice - k * d, 1.5); }
+
+std::optional<BeverlooFit> fit_beverloo(const std::vector<BeverlooPoint>& points, double d) {
+  if (distinct_widths(points) < 2) return std::nullopt;
+  std::vector<double> x, y;
+  for (const BeverlooPoint& p : points) {
+    x.push_back(p.orifice);
+    y.push_back(std::pow(reduced_flow(p), 2.0 / 3.0));
+  }
+  const Line l = fit_line(x, y);
+  if (!(l.slope > 0.0)) return std::nullopt;
+  BeverlooFit f;
+  f.C = std::pow(l.slope, 1.5);
+  f.k = -l.intercept / (l.slope * d);
+  f.rms_relative_error = rms_relative_error(f, points, d);
+  return f;
+}
+
+std::optional<BeverlooFit> fit_beverloo_free_exponent(const std::vector<BeverlooPoint>& points, double d) {
+  if (distinct_widths(points) < 3) return std::nullopt;
+  double d_min = std::numeric_limits<double>::infinity();
+  std::vector<double> log_w;
+  for (const BeverlooPoint& p : points) {
+    d_min = std::min(d_min, p.orifice);
+    log_w.push_back(std::log(reduced_flow(p)));
+  }
+  // k from -5 (an opening wider than the slot: the law's usual k is 1-2) up to just below
+  // the smallest D/d, where the narrowest opening closes.
+  auto sse_at = [&](double k, Line& line) {
+    std::vector<double> x;
+    for (const BeverlooPoint& p : points) x.push_back(std::log(p.orifice - k * d));
+    line = fit_line(x, log_w);
+    return line.sse;
+  };
+  double lo = -5.0, hi = d_min / d - 1e-6;
+  double best_k = lo;
+  Line best;
+  // Two passes of a grid scan: the residual can have shallow local minima, so no bracketing
+  // method is trusted on its own.
+  for (int pass = 0; pass < 2; ++pass) {
+    constexpr int grid = 2000;
+    double best_sse = std::numeric_limits<double>::infinity();
+    const double step = (hi - lo) / grid;
+    for (int i = 0; i <= grid; ++i) {
+      const double k = lo + step * i;
+      Line l;
+      if (const double sse = sse_at(k, l); sse < best_sse) {
+        best_sse = sse;
+        best_k = k;
+        best = l;
+      }
+    }
+    lo = std::max(lo, best_k - step);
+    hi = std::min(hi, best_k + step);
+  }
+  BeverlooFit f;
+  f.C = std::exp(best.intercept);
+  f.k = best_k;
+  f.n = best.slope;
+  f.rms_relative_error = rms_relative_error(f, points, d);
+  return f;
+}
+
+}  // namespace sipdem::study

@@ -1,0 +1,282 @@
+#include "sipdem/study/study_plan.hpp"
+
+#include <algorithm>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <toml++/toml.h>
+
+namespace sipdem::study {
+
+std::string to_string(StudyKind k) { return k == StudyKind::roundness ? "roundness" : "beverloo"; }
+
+const std::vector<StudyShape>& roundness_shapes() {
+  static const std::vector<StudyShape> shapes{{"triangle", 3}, {"square", 4},  {"pentagon", 5}, {"hexagon", 6},
+                                              {"heptagon", 7}, {"octagon", 8}, {"decagon", 10}, {"circle", 0}};
+  return shapes;
+}
+
+std::optional<StudyShape> find_shape(std::string_view name) {
+  for (const StudyShape& s : roundness_shapes())
+    if (s.name == name) return s;
+  return std::nullopt;
+}
+
+const std::vector<std::string>& preset_names() {
+  static const std::vector<std::string> names{"quick", "default", "paper"};
+  return names;
+}
+
+namespace {
+
+std::vector<std::string> all_shape_names() {
+  std::vector<std::string> out;
+  for (const StudyShape& s : roundness_shapes()) out.push_back(s.name);
+  return out;
+}
+
+// The keys a study sets itself for every case; a --set of one of them would make the
+// case disagree with its name and its row in summary.csv.
+const std::vector<std::pair<std::string, std::string>>& study_keys() {
+  static const std::vector<std::pair<std::string, std::string>> keys{
+      {"particles.shape", "--shapes"},    {"particles.sides", "--shapes"}, {"particles.count", "--count"},
+      {"hopper.base_angle", "--angles"},  {"hopper.orifice", "--orifices"}, {"simulation.seed", "--repeats"},
+      {"subspheres.model", "--model"}};
+  return keys;
+}
+
+// A double as a TOML float (with a decimal point or an exponent), so that the case reader
+// sees the type it expects.
+std::string toml_float(double x) {
+  std::string s = fmt::format("{}", x);
+  if (s.find_first_of(".en") == std::string::npos) s += ".0";
+  return s;
+}
+
+}  // namespace
+
+// Particle counts: quick is the CI scale (a 300-particle case takes seconds on one core),
+// default is the examples' 2000, paper is the reference hopper of PHYSICS.md sec. 3 (a bed
+// about 0.25 m high, about 0.11 M sub-spheres), i.e. 4000 particles.
+std::optional<StudySettings> preset_settings(StudyKind kind, std::string_view preset) {
+  StudySettings s;
+  s.kind = kind;
+  s.preset = std::string(preset);
+  if (preset == "quick") {
+    s.count = 300;
+    s.repeats = 2;
+  } else if (preset == "default") {
+    s.count = 2000;
+    s.repeats = 2;
+  } else if (preset == "paper") {
+    s.count = 4000;
+    s.repeats = 3;
+  } else {
+    return std::nullopt;
+  }
+  if (kind == StudyKind::roundness) {
+    s.shapes = all_shape_names();
+    s.base_angles = {65.0, 70.0, 75.0};
+    s.orifices = {0.025};
+  } else {
+    // Beverloo: discs through D/d_eq = 7 to 14 (d_eq = 2.877 mm), wide enough not to clog.
+    s.shapes = {"circle"};
+    s.base_angles = {70.0};
+    s.orifices = {0.020, 0.025, 0.030, 0.035, 0.040};
+  }
+  return s;
+}
+
+std::vector<std::string> validate(const StudySettings& s) {
+  std::vector<std::string> e;
+  if (s.shapes.empty())
+    e.push_back(fmt::format("--shapes: the list is empty; expected one or more of {}", fmt::join(all_shape_names(), ",")));
+  std::set<std::string> seen;
+  for (const std::string& name : s.shapes) {
+    if (!find_shape(name))
+      e.push_back(fmt::format("--shapes: \"{}\" is not a shape; expected one or more of {}", name,
+                              fmt::join(all_shape_names(), ",")));
+    else if (!seen.insert(name).second)
+      e.push_back(fmt::format("--shapes: \"{}\" is listed twice; list each shape once", name));
+  }
+  if (s.base_angles.empty()) e.push_back("--angles: the list is empty; expected base angles in degrees, e.g. 65,70,75");
+  for (double a : s.base_angles)
+    if (!(a > 0.0 && a < 90.0)) e.push_back(fmt::format("--angles: {} is not a base angle; expected degrees in (0, 90)", a));
+  if (std::set<double>(s.base_angles.begin(), s.base_angles.end()).size() != s.base_angles.size())
+    e.push_back("--angles: an angle is listed twice; list each once");
+  if (s.orifices.empty()) e.push_back("--orifices: the list is empty; expected orifice widths in m, e.g. 0.02,0.03");
+  for (double d : s.orifices)
+    if (!(d > 0.0)) e.push_back(fmt::format("--orifices: {} is not an orifice width; expected metres > 0", d));
+  if (std::set<double>(s.orifices.begin(), s.orifices.end()).size() != s.orifices.size())
+    e.push_back("--orifices: a width is listed twice; list each once");
+  if (s.repeats < 1) e.push_back(fmt::format("--repeats: {}; expected at least 1 seed per case", s.repeats));
+  if (s.count < 1) e.push_back(fmt::format("--count: {}; expected at least 1 particle per case", s.count));
+  if (s.model != "rigid" && s.model != "siphpm")
+    e.push_back(fmt::format("--model: \"{}\"; expected rigid or siphpm", s.model));
+  for (const std::string& set : s.sets) {
+    const std::string key = set.substr(0, set.find('='));
+    for (const auto& [k, option] : study_keys())
+      if (key == k) e.push_back(fmt::format("--set {}: the study sets {} for every case; use {} instead", set, k, option));
+  }
+  return e;
+}
+
+std::vector<StudyCase> study_cases(const StudySettings& s) {
+  std::vector<StudyCase> out;
+  for (const std::string& name : s.shapes) {
+    const StudyShape shape = *find_shape(name);
+    for (double angle : s.base_angles)
+      for (double orifice : s.orifices)
+        for (int seed = 1; seed <= s.repeats; ++seed) {
+          StudyCase c;
+          c.shape = name;
+          c.sides = shape.sides;
+          c.base_angle = angle;
+          c.orifice = orifice;
+          c.seed = seed;
+          // The orifice is part of the name only where the study varies it.
+          c.name = s.orifices.size() > 1 ? fmt::format("{}_a{:g}_D{:g}_s{}", name, angle, orifice * 1e3, seed)
+                                         : fmt::format("{}_a{:g}_s{}", name, angle, seed);
+          c.sets = {shape.sides == 0 ? std::string("particles.shape=\"circle\"") : "particles.shape=\"polygon\""};
+          if (shape.sides > 0) c.sets.push_back(fmt::format("particles.sides={}", shape.sides));
+          c.sets.push_back(fmt::format("particles.count={}", s.count));
+          c.sets.push_back(fmt::format("hopper.base_angle={}", toml_float(angle)));
+          c.sets.push_back(fmt::format("hopper.orifice={}", toml_float(orifice)));
+          c.sets.push_back(fmt::format("simulation.seed={}", seed));
+          c.sets.push_back(fmt::format("subspheres.model=\"{}\"", s.model));
+          c.sets.insert(c.sets.end(), s.sets.begin(), s.sets.end());
+          out.push_back(std::move(c));
+        }
+  }
+  return out;
+}
+
+std::string base_case_text() {
+  return "# The base case of a sipdem study: every other key at its default (docs/case-file.md).\n"
+         "# Each case's own values are passed to `sipdem run` as --set overrides; they are\n"
+         "# listed in the case's summary.json under \"inputs\".\n"
+         "[simulation]\n"
+         "threads = 1  # cases run side by side, one thread each\n";
+}
+
+namespace {
+
+template <class T>
+toml::array to_array(const std::vector<T>& v) {
+  toml::array a;
+  for (const T& x : v) a.push_back(x);
+  return a;
+}
+
+}  // namespace
+
+std::string study_file_text(const StudySettings& s) {
+  toml::table study{{"kind", to_string(s.kind)},
+                    {"preset", s.preset},
+                    {"shapes", to_array(s.shapes)},
+                    {"base_angles", to_array(s.base_angles)},
+                    {"orifices", to_array(s.orifices)},
+                    {"repeats", s.repeats},
+                    {"count", s.count},
+                    {"model", s.model},
+                    {"set", to_array(s.sets)}};
+  std::ostringstream os;
+  os << "# The resolved settings of a sipdem study. Rerun it exactly (finished cases are kept) with\n"
+     << "#   sipdem study " << to_string(s.kind) << " --study <this file> --out <its directory>\n"
+     << toml::table{{"study", study}} << "\n";
+  return os.str();
+}
+
+namespace {
+
+// Reads [study] key by key; each problem becomes a message naming the file, line and key.
+class StudyReader {
+ public:
+  StudyReader(const toml::table& t, std::string source, std::vector<std::string>& errors)
+      : t_(t), source_(std::move(source)), errors_(errors) {}
+
+  template <class T>
+  void scalar(const std::string& key, T& out, const char* expected) {
+    const toml::node* n = t_.get(key);
+    if (!n) return missing(key);
+    if (auto v = n->value<T>())
+      out = *v;
+    else
+      error(key, n, fmt::format("expected {}", expected));
+  }
+
+  template <class T>
+  void list(const std::string& key, std::vector<T>& out, const char* expected) {
+    const toml::node* n = t_.get(key);
+    if (!n) return missing(key);
+    const toml::array* a = n->as_array();
+    if (!a) return error(key, n, fmt::format("expected an array of {}", expected));
+    out.clear();
+    for (const toml::node& item : *a) {
+      if (auto v = item.value<T>())
+        out.push_back(*v);
+      else
+        return error(key, &item, fmt::format("expected an array of {}", expected));
+    }
+  }
+
+  void unknown_keys(const std::vector<std::string>& known) {
+    for (const auto& [k, n] : t_)
+      if (std::find(known.begin(), known.end(), k.str()) == known.end())
+        error(std::string(k.str()), &n, fmt::format("unknown key; expected one of {}", fmt::join(known, ", ")));
+  }
+
+ private:
+  void missing(const std::string& key) {
+    errors_.push_back(fmt::format("{}: study.{}: missing; rewrite the file with `sipdem study` (it writes study.toml)",
+                                  source_, key));
+  }
+  void error(const std::string& key, const toml::node* n, const std::string& message) {
+    errors_.push_back(fmt::format("{}:{}: study.{}: {}", source_, n->source().begin.line, key, message));
+  }
+
+  const toml::table& t_;
+  std::string source_;
+  std::vector<std::string>& errors_;
+};
+
+}  // namespace
+
+StudyFileRead parse_study_file(const std::string& text, const std::string& source_name) {
+  StudyFileRead out;
+  toml::table root;
+  try {
+    root = toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    out.errors.push_back(fmt::format("{}:{}: {}; expected a study.toml written by `sipdem study`", source_name,
+                                     e.source().begin.line, e.description()));
+    return out;
+  }
+  const toml::table* t = root["study"].as_table();
+  if (!t) {
+    out.errors.push_back(fmt::format("{}: no [study] table; expected a study.toml written by `sipdem study`", source_name));
+    return out;
+  }
+  StudyReader rd(*t, source_name, out.errors);
+  std::string kind;
+  rd.scalar("kind", kind, "\"roundness\" or \"beverloo\"");
+  if (kind == "beverloo")
+    out.settings.kind = StudyKind::beverloo;
+  else if (kind != "roundness" && !kind.empty())
+    out.errors.push_back(fmt::format("{}: study.kind: \"{}\"; expected \"roundness\" or \"beverloo\"", source_name, kind));
+  StudySettings& s = out.settings;
+  rd.scalar("preset", s.preset, "a preset name");
+  rd.list("shapes", s.shapes, "shape names");
+  rd.list("base_angles", s.base_angles, "angles in degrees");
+  rd.list("orifices", s.orifices, "widths in m");
+  rd.scalar("repeats", s.repeats, "an integer");
+  rd.scalar("count", s.count, "an integer");
+  rd.scalar("model", s.model, "\"rigid\" or \"siphpm\"");
+  rd.list("set", s.sets, "\"section.key=value\" strings");
+  rd.unknown_keys({"kind", "preset", "shapes", "base_angles", "orifices", "repeats", "count", "model", "set"});
+  return out;
+}
+
+}  // namespace sipdem::study

@@ -1,0 +1,73 @@
+#pragma once
+// A study is a set of ordinary hopper runs (cases) spanning shapes, base angles,
+// orifice widths and seeds. This file turns a preset plus the user's options into
+// resolved settings, checks them, and lists the cases with the overrides of each.
+// Plain data and functions: nothing here runs a case or touches the file system.
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace sipdem::study {
+
+enum class StudyKind { roundness, beverloo };
+std::string to_string(StudyKind k);
+
+// A shape of the roundness series: sides = 0 is the circle (disc).
+struct StudyShape {
+  std::string name;
+  int sides = 0;
+};
+// triangle ... decagon, circle: the paper's series, in order of increasing roundness.
+const std::vector<StudyShape>& roundness_shapes();
+std::optional<StudyShape> find_shape(std::string_view name);
+
+struct StudySettings {
+  StudyKind kind = StudyKind::roundness;
+  std::string preset;
+  std::vector<std::string> shapes;   // names from roundness_shapes()
+  std::vector<double> base_angles;   // degrees from the horizontal
+  std::vector<double> orifices;      // m
+  int repeats = 1;                   // seeds 1..repeats per (shape, angle, orifice)
+  int count = 300;                   // particles per case
+  std::string model = "rigid";       // subspheres.model
+  std::vector<std::string> sets;     // further case overrides, "section.key=value"
+  bool operator==(const StudySettings&) const = default;
+};
+
+// The preset names, and a preset's settings; empty if the name is unknown.
+const std::vector<std::string>& preset_names();
+std::optional<StudySettings> preset_settings(StudyKind kind, std::string_view preset);
+
+// Everything wrong with the settings, one message per problem, each naming the option
+// and what is expected. Empty means valid.
+std::vector<std::string> validate(const StudySettings& s);
+
+struct StudyCase {
+  std::string name;         // "<shape>_a<angle>[_D<orifice mm>]_s<seed>", a directory name
+  std::string shape;
+  int sides = 0;
+  double base_angle = 0.0;
+  double orifice = 0.0;
+  int seed = 1;
+  std::vector<std::string> sets;  // the case's overrides, "section.key=value", study's own first
+};
+
+// Every (shape, base angle, orifice, seed) of a valid study, in a fixed order.
+std::vector<StudyCase> study_cases(const StudySettings& s);
+
+// The case file every case starts from: all keys at their defaults, the case's own
+// values come as --set overrides (study_case.sets), so `sipdem run` reads them exactly as
+// it reads a user's --set.
+std::string base_case_text();
+
+// study.toml: the resolved settings, and reading them back. The reader returns the
+// settings or the messages (file and key) of what is wrong.
+std::string study_file_text(const StudySettings& s);
+struct StudyFileRead {
+  StudySettings settings;
+  std::vector<std::string> errors;
+};
+StudyFileRead parse_study_file(const std::string& text, const std::string& source_name);
+
+}  // namespace sipdem::study
