@@ -46,6 +46,21 @@ void add_host(World& w, int32_t shape, Vec2 position, double angle, int32_t laye
   }
 }
 
+void append_shifted_copy(World& w, const World& src, Vec2 offset) {
+  const Hosts& h = src.hosts;
+  for (size_t i = 0; i < h.size(); ++i) {
+    add_host(w, h.shape[i], Vec2{h.x[i], h.y[i]} + offset, h.angle[i], h.layer[i]);
+    w.hosts.vx.back() = h.vx[i];
+    w.hosts.vy.back() = h.vy[i];
+    w.hosts.omega.back() = h.omega[i];
+  }
+  for (Wall wl : src.walls) {
+    wl.a += offset;
+    wl.b += offset;
+    w.walls.push_back(wl);
+  }
+}
+
 namespace {
 template <class T>
 void compact(std::vector<T>& v, const std::vector<char>& keep) {

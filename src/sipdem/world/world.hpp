@@ -76,6 +76,11 @@ struct World {
 // Appends a host of shape s at pose (position, angle) at rest; sub-spheres placed rigidly.
 void add_host(World& w, int32_t shape, Vec2 position, double angle, int32_t layer);
 
+// Appends a copy of every host of `src` (same shapes, pose shifted by `offset`, same
+// velocities) and of its walls: side-by-side replicas of one scene, for benchmarks that
+// scale a settled bed without settling each copy again.
+void append_shifted_copy(World& w, const World& src, Vec2 offset);
+
 // Removes the hosts flagged in `remove` (and their sub-spheres), keeping the order of
 // the others. Fills sub_map with the new index of each old sub-sphere (-1 if removed).
 void remove_hosts(World& w, const std::vector<char>& remove, std::vector<int32_t>& sub_map);

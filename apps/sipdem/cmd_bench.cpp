@@ -1,0 +1,193 @@
+// sipdem bench: the throughput benchmark. Runs standard hopper cases (hexagons at base
+// angle 70 degrees, the default case scaled to the particle count) for a warm-up and
+// then a fixed number of timed steps, and prints per case: sub-sphere-steps per second,
+// ns per sub-sphere-step, contacts per step, neighbour-list rebuilds, and peak memory
+// per sub-sphere. Each case runs in a child process (the program itself, `bench --case`),
+// so its peak resident memory is its own.
+//
+// Every case starts from the default case (2000 hexagons) after `--warmup` steps of
+// filling, when the charge has fallen onto the plug and the lower bed is in contact.
+// Larger counts are that bed tiled side by side (count / 2000 hoppers in one world), so
+// every size carries the same load per sub-sphere and the scaling with the sub-sphere
+// count is measured on equal work. The timed steps are plain stepper steps (broad
+// phase, contacts, the rigid or siphpm stage, integration) with the filling drag on; the
+// contacts per step are printed so the load is visible.
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "sipdem/physics/contact_forces.hpp"
+#include "sipdem/scenario/hopper_run.hpp"
+
+namespace sipdem::cli {
+
+namespace {
+
+struct BenchCase {
+  Model model;
+  int count;
+  int threads;
+};
+
+
+double peak_resident_bytes() {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("VmHWM:", 0) == 0) return 1024.0 * std::stod(line.substr(6));  // kB
+  return 0.0;
+}
+
+// The child: one case, one JSON line on stdout.
+int run_one(const std::string& spec, int warmup, int steps) {
+  BenchCase b{};
+  char model[16] = {};
+  if (std::sscanf(spec.c_str(), "%15[a-z]:%d:%d", model, &b.count, &b.threads) != 3 ||
+      (std::string(model) != "rigid" && std::string(model) != "siphpm") || b.count < 1 || b.threads < 1) {
+    fmt::print(stderr, "error: --case {}: expected MODEL:COUNT:THREADS, e.g. rigid:2000:1\n", spec);
+    return exit_bad_input;
+  }
+  b.model = std::string(model) == "siphpm" ? Model::siphpm : Model::rigid;
+  omp_set_num_threads(b.threads);
+  HopperCase def;
+  def.subspheres.model = b.model;
+  const ResolvedCase c = resolve(def);
+  HopperState st = start_hopper(c);
+  advance_hopper(st, c, {}, warmup);
+  World& w = st.world;
+  Stepper& s = st.stepper;
+  const World base = w;
+  const double pitch = 1.1 * c.def.hopper.width;
+  const int copies = std::max(1, (b.count + c.def.particles.count - 1) / c.def.particles.count);
+  for (int k = 1; k < copies; ++k) append_shifted_copy(w, base, {k * pitch, 0.0});
+  s.neighbor.hi.x += (copies - 1) * pitch;
+  prepare(w, s);
+  const int64_t builds0 = s.list.builds;
+  // Ten timed slices; the contact count is sampled between them, outside the timing.
+  int64_t contacts = 0;
+  const int samples = 10;
+  double wall = 0.0;
+  for (int k = 0; k < samples; ++k) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int n = 0; n < steps / samples; ++n) step(w, s);
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    contacts += contact_stats(w, s.list).contacts;
+  }
+  const double sub_steps = static_cast<double>(w.subs.size()) * (steps / samples * samples);
+  nlohmann::json j = {{"case", spec},
+                      {"particles", w.hosts.size()},
+                      {"subspheres", w.subs.size()},
+                      {"steps", steps / samples * samples},
+                      {"wall_seconds", wall},
+                      {"subsphere_steps_per_second", sub_steps / wall},
+                      {"ns_per_subsphere_step", 1e9 * wall / sub_steps},
+                      {"contacts_per_step", static_cast<double>(contacts) / samples},
+                      {"neighbor_rebuilds", s.list.builds - builds0},
+                      {"peak_bytes_per_subsphere", peak_resident_bytes() / w.subs.size()},
+                      {"dt", c.dt}};
+  fmt::print("{}\n", j.dump());
+  return exit_ok;
+}
+
+std::vector<int> parse_list(const std::string& s) {
+  std::vector<int> v;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) v.push_back(std::stoi(item));
+  return v;
+}
+
+int run_all(const std::vector<int>& counts, const std::vector<int>& threads, const std::vector<std::string>& models,
+            int warmup, int steps) {
+  fmt::print("sipdem bench: hexagons, base angle 70 deg; the bed after {} filling steps, tiled to the count; {} "
+             "timed steps per case\n",
+             warmup, steps);
+  fmt::print("{:<8} {:>7} {:>8} {:>7} {:>14} {:>10} {:>12} {:>9} {:>12}\n", "model", "count", "subsph", "threads",
+             "subsph-steps/s", "ns/subst", "contacts/st", "rebuilds", "bytes/subsph");
+  std::vector<nlohmann::json> rows;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe");  // not the shell's
+  for (const std::string& m : models)
+    for (int n : counts)
+      for (int t : threads) {
+        const std::string spec = fmt::format("{}:{}:{}", m, n, t);
+        const std::string cmd = fmt::format("'{}' bench --case {} --warmup {} --steps {}", self.string(), spec, warmup, steps);
+        std::unique_ptr<FILE, int (*)(FILE*)> p(popen(cmd.c_str(), "r"), pclose);
+        std::string out;
+        char buf[4096];
+        while (p && std::fgets(buf, sizeof buf, p.get())) out += buf;
+        nlohmann::json j;
+        try {
+          j = nlohmann::json::parse(out);
+        } catch (const nlohmann::json::exception&) {
+          fmt::print(stderr, "error: bench case {} failed\n", spec);
+          return exit_runtime;
+        }
+        fmt::print("{:<8} {:>7} {:>8} {:>7} {:>14.4g} {:>10.2f} {:>12.0f} {:>9} {:>12.0f}\n", m, n,
+                   j["subspheres"].get<int64_t>(), t, j["subsphere_steps_per_second"].get<double>(),
+                   j["ns_per_subsphere_step"].get<double>(), j["contacts_per_step"].get<double>(),
+                   j["neighbor_rebuilds"].get<int64_t>(), j["peak_bytes_per_subsphere"].get<double>());
+        rows.push_back(j);
+      }
+  // Ratios the targets are stated in: two threads over one, siphpm over rigid.
+  auto find = [&](const std::string& spec) -> const nlohmann::json* {
+    for (const auto& r : rows)
+      if (r["case"] == spec) return &r;
+    return nullptr;
+  };
+  for (const std::string& m : models)
+    for (int n : counts)
+      if (const auto *a = find(fmt::format("{}:{}:1", m, n)), *b = find(fmt::format("{}:{}:2", m, n)); a && b)
+        fmt::print("speed-up 2 threads / 1, {} {}: {:.2f}\n", m, n,
+                   (*b)["subsphere_steps_per_second"].get<double>() / (*a)["subsphere_steps_per_second"].get<double>());
+  for (int n : counts)
+    for (int t : threads)
+      if (const auto *r = find(fmt::format("rigid:{}:{}", n, t)), *s = find(fmt::format("siphpm:{}:{}", n, t)); r && s)
+        fmt::print("wall time per simulated second, siphpm / rigid, {} particles, {} thread(s): {:.2f}\n", n, t,
+                   ((*s)["wall_seconds"].get<double>() / ((*s)["steps"].get<double>() * (*s)["dt"].get<double>())) /
+                       ((*r)["wall_seconds"].get<double>() / ((*r)["steps"].get<double>() * (*r)["dt"].get<double>())));
+  return exit_ok;
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app, int& rc) {
+  struct Options {
+    std::string counts = "2000,8000,32000", threads = "1,2", one_case;
+    std::vector<std::string> models = {"rigid", "siphpm"};
+    int warmup = 16000, steps = 1000;
+  };
+  auto o = std::make_shared<Options>();
+  auto* bench = app.add_subcommand("bench", "throughput benchmark of standard hopper cases");
+  bench->add_option("--counts", o->counts, "particle counts, comma separated (rounded up to copies of 2000)")->capture_default_str();
+  bench->add_option("--threads", o->threads, "thread counts, comma separated")->capture_default_str();
+  bench->add_option("--models", o->models, "models")->check(CLI::IsMember({"rigid", "siphpm"}))->capture_default_str();
+  bench->add_option("--warmup", o->warmup, "untimed filling steps of the 2000-hexagon bed first")->check(CLI::NonNegativeNumber)->capture_default_str();
+  bench->add_option("--steps", o->steps, "timed steps")->check(CLI::PositiveNumber)->capture_default_str();
+  bench->add_option("--case", o->one_case, "run one case MODEL:COUNT:THREADS and print it as JSON");
+  bench->callback([o, &rc] {
+    if (!o->one_case.empty()) {
+      rc = run_one(o->one_case, o->warmup, o->steps);
+      return;
+    }
+    try {
+      rc = run_all(parse_list(o->counts), parse_list(o->threads), o->models, o->warmup, o->steps);
+    } catch (const std::exception&) {
+      fmt::print(stderr, "error: --counts and --threads take comma-separated whole numbers, e.g. --counts 2000,8000\n");
+      rc = exit_bad_input;
+    }
+  });
+}
+
+}  // namespace sipdem::cli
