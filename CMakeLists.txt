@@ -11,6 +11,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(SIPDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SIPDEM_NATIVE "Optimise for this machine's CPU (-march=native)" OFF)
+option(SIPDEM_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang; implies SIPDEM_SANITIZE)" OFF)
 
 find_package(OpenMP REQUIRED)
 find_package(fmt REQUIRED)
@@ -27,9 +28,13 @@ set(SIPDEM_FLAGS -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off)
 if(SIPDEM_NATIVE)
   list(APPEND SIPDEM_FLAGS -march=native)
 endif()
-if(SIPDEM_SANITIZE)
-  list(APPEND SIPDEM_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer)
+if(SIPDEM_SANITIZE OR SIPDEM_FUZZ)
+  # No recovery: an undefined-behaviour report fails the test instead of scrolling past.
+  list(APPEND SIPDEM_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(SIPDEM_FUZZ)
+  list(APPEND SIPDEM_FLAGS -fsanitize=fuzzer-no-link)  # coverage feedback from the library code
 endif()
 
 add_library(sipdem_core
@@ -80,6 +85,7 @@ add_executable(sipdem
   apps/sipdem/main.cpp
   apps/sipdem/cmd_run.cpp
   apps/sipdem/cmd_check.cpp
+  apps/sipdem/cmd_bench.cpp
   apps/sipdem/stop_signals.cpp
   apps/sipdem/run_checkpoints.cpp
   apps/sipdem/cmd_render.cpp
@@ -129,4 +135,14 @@ if(PROJECT_IS_TOP_LEVEL)
   if(BUILD_TESTING)
     add_subdirectory(tests)
   endif()
+  # Micro-benchmarks of the hot kernels (Google Benchmark); `sipdem bench` measures whole runs.
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_executable(sipdem_micro bench/micro_kernels.cpp)
+    target_compile_options(sipdem_micro PRIVATE ${SIPDEM_FLAGS})
+    target_link_libraries(sipdem_micro PRIVATE sipdem_core benchmark::benchmark)
+  endif()
+endif()
+if(SIPDEM_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -11,6 +11,13 @@ packages=(
   nlohmann-json3-dev    # summary.json writing, and reading it back in tests
   libgtest-dev libgmock-dev   # unit, physics and end-to-end tests
   libbenchmark-dev      # micro-benchmarks in bench/
+  python3-matplotlib python3-numpy   # study plots (scripts/study_plots.py, run by `sipdem study`)
+  libopenmpi-dev openmpi-bin         # optional: `mpirun -np K sipdem study` spreads cases over ranks
+  libcairo2-dev         # snapshots/*.png and field heat maps (run, render)
+  zlib1g-dev            # zlib-compressed binary data in the VTK frames
+  ffmpeg                # render --movie: MP4 and GIF from the snapshots; ffprobe in tests
+  python3-vtk9          # tests read our .vtp/.vti back with VTK's own readers
+  clang libclang-rt-14-dev libomp-dev  # the `asan` preset: ASan+UBSan unit tests and libFuzzer (scripts/fuzz.sh)
 )
 
 missing=()

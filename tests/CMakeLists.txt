@@ -9,14 +9,19 @@ add_executable(sipdem_tests
   test_measures.cpp
   test_case_file.cpp
   test_siphpm.cpp
+  test_checkpoint.cpp
+  test_fields.cpp
+  test_frame_output.cpp
 )
 target_compile_options(sipdem_tests PRIVATE ${SIPDEM_FLAGS})
 target_link_libraries(sipdem_tests PRIVATE sipdem_io GTest::gtest_main)
+target_link_libraries(sipdem_tests PRIVATE PkgConfig::CAIRO)  # reads snapshots back
 target_compile_definitions(sipdem_tests PRIVATE
   SIPDEM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
   SIPDEM_BINARY="$<TARGET_FILE:sipdem>")
 add_dependencies(sipdem_tests sipdem)
-gtest_discover_tests(sipdem_tests DISCOVERY_TIMEOUT 60)
+# Label `unit`: what the sanitizer build runs (CMakePresets.json, test preset asan).
+gtest_discover_tests(sipdem_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # End to end: the hopper runs are the setup tests of the CTest fixture `e2e`; each runs
 # the program once (one thread unless the run names its own --threads, so parallel ctest
@@ -25,11 +30,14 @@ set(E2E_DIR ${CMAKE_BINARY_DIR}/e2e)
 set(E2E_CASE ${PROJECT_SOURCE_DIR}/examples/small_hopper.toml)
 function(sipdem_e2e_run name)
   set(threads --threads 1)
-  if("--threads" IN_LIST ARGN)
+  set(serial FALSE)
+  if("--threads" IN_LIST ARGN)  # a multi-threaded run gets the machine to itself
     set(threads "")
+    set(serial TRUE)
   endif()
   add_test(NAME e2e.clean.${name} COMMAND ${CMAKE_COMMAND} -E rm -rf ${E2E_DIR}/${name})
   add_test(NAME e2e.run.${name} COMMAND sipdem run ${E2E_CASE} --out ${E2E_DIR}/${name} ${threads} ${ARGN})
+  set_tests_properties(e2e.run.${name} PROPERTIES RUN_SERIAL ${serial})
   set_tests_properties(e2e.clean.${name} PROPERTIES FIXTURES_SETUP e2e_clean_${name})
   set_tests_properties(e2e.run.${name} PROPERTIES FIXTURES_SETUP e2e FIXTURES_REQUIRED e2e_clean_${name})
 endfunction()
@@ -46,3 +54,79 @@ target_link_libraries(sipdem_e2e_tests PRIVATE nlohmann_json::nlohmann_json GTes
 target_compile_definitions(sipdem_e2e_tests PRIVATE SIPDEM_E2E_DIR="${E2E_DIR}")
 gtest_discover_tests(sipdem_e2e_tests DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED e2e)
+
+# Visual output: a tiny run with frames every 0.05 s, read back with VTK's own readers
+# (tests/check_vtk.py, python3-vtk9), then `sipdem render --movie` and ffprobe on the
+# movies (tests/check_render.py).
+# python3-vtk9 installs VTK for Debian's own interpreter, which a pyenv or venv first on
+# PATH would hide; -DSIPDEM_PYTHON=... picks another one that can import vtkmodules.
+find_program(SIPDEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+set(VIZ_DIR ${CMAKE_BINARY_DIR}/viz)
+add_test(NAME viz.clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${VIZ_DIR})
+add_test(NAME viz.run COMMAND sipdem run ${E2E_CASE} --out ${VIZ_DIR} --threads 1
+  --set particles.count=60 --set output.frame_interval=0.05)
+add_test(NAME viz.check_vtk COMMAND ${SIPDEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_vtk.py ${VIZ_DIR} 60 6 6.5e-6)
+add_test(NAME viz.render COMMAND sipdem render ${VIZ_DIR} --colour speed --movie)
+add_test(NAME viz.check_render COMMAND ${SIPDEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_render.py ${VIZ_DIR})
+set_tests_properties(viz.clean PROPERTIES FIXTURES_SETUP viz_clean)
+set_tests_properties(viz.run PROPERTIES FIXTURES_SETUP viz FIXTURES_REQUIRED viz_clean)
+set_tests_properties(viz.check_vtk PROPERTIES FIXTURES_REQUIRED viz)
+set_tests_properties(viz.render PROPERTIES FIXTURES_SETUP viz_render FIXTURES_REQUIRED viz)
+set_tests_properties(viz.check_render PROPERTIES FIXTURES_REQUIRED "viz;viz_render")
+
+# Reliability: checkpoints, resume, signals, output safety, the numerical guard. The
+# uninterrupted reference run is the fixture `reliability`; the tests kill, resume and
+# damage copies of it (test_reliability.cpp).
+set(REL_DIR ${CMAKE_BINARY_DIR}/reliability)
+add_test(NAME reliability.clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${REL_DIR})
+add_test(NAME reliability.reference COMMAND sipdem run ${E2E_CASE} --out ${REL_DIR}/reference --threads 1
+  --set output.frame_interval=0 --set output.checkpoint_interval=0.05)
+set_tests_properties(reliability.clean PROPERTIES FIXTURES_SETUP reliability_clean)
+set_tests_properties(reliability.reference PROPERTIES FIXTURES_SETUP reliability FIXTURES_REQUIRED reliability_clean)
+add_executable(sipdem_reliability_tests test_reliability.cpp)
+target_compile_options(sipdem_reliability_tests PRIVATE ${SIPDEM_FLAGS})
+target_link_libraries(sipdem_reliability_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(sipdem_reliability_tests PRIVATE
+  SIPDEM_RELIABILITY_DIR="${REL_DIR}"
+  SIPDEM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+  SIPDEM_BINARY="$<TARGET_FILE:sipdem>")
+add_dependencies(sipdem_reliability_tests sipdem)
+gtest_discover_tests(sipdem_reliability_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES FIXTURES_REQUIRED reliability LABELS reliability)
+
+# Studies (test_study*.cpp): unit tests of the study library, and the program's bad options
+# and resume; then, as CTest fixtures, the quick roundness study reduced to one seed of 150
+# particles (24 cases, about a minute on 2 cores), and a 2-case study run with --jobs 1 and
+# with 2 MPI ranks, whose summaries must agree (test_study_e2e.cpp).
+add_executable(sipdem_study_tests test_study.cpp test_study_cli.cpp)
+target_compile_options(sipdem_study_tests PRIVATE ${SIPDEM_FLAGS})
+target_link_libraries(sipdem_study_tests PRIVATE sipdem_study GTest::gtest_main)
+target_compile_definitions(sipdem_study_tests PRIVATE
+  SIPDEM_BINARY="$<TARGET_FILE:sipdem>"
+  SIPDEM_STUDY_TEST_DIR="${CMAKE_BINARY_DIR}/study_cli")
+add_dependencies(sipdem_study_tests sipdem)
+gtest_discover_tests(sipdem_study_tests DISCOVERY_TIMEOUT 60)
+
+set(STUDY_DIR ${CMAKE_BINARY_DIR}/study)
+set(STUDY_SMALL roundness --preset quick --shapes triangle,circle --angles 70 --repeats 1 --count 100 --no-plots)
+add_test(NAME study.clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${STUDY_DIR})
+add_test(NAME study.quick COMMAND sipdem study roundness --preset quick --repeats 1 --count 150 --jobs 2
+  --out ${STUDY_DIR}/quick)
+add_test(NAME study.jobs1 COMMAND sipdem study ${STUDY_SMALL} --jobs 1 --out ${STUDY_DIR}/jobs1)
+set_tests_properties(study.clean PROPERTIES FIXTURES_SETUP study_clean)
+set_tests_properties(study.quick PROPERTIES FIXTURES_SETUP study FIXTURES_REQUIRED study_clean PROCESSORS 2)
+set_tests_properties(study.jobs1 PROPERTIES FIXTURES_SETUP study FIXTURES_REQUIRED study_clean)
+set(STUDY_MPI_DEFINITION "")
+if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
+  # CI runs as root; the 2 ranks may outnumber the free cores.
+  add_test(NAME study.mpi COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} 2
+    $<TARGET_FILE:sipdem> study ${STUDY_SMALL} --out ${STUDY_DIR}/mpi)
+  set_tests_properties(study.mpi PROPERTIES FIXTURES_SETUP study FIXTURES_REQUIRED study_clean PROCESSORS 2)
+  set(STUDY_MPI_DEFINITION SIPDEM_STUDY_MPI)
+endif()
+add_executable(sipdem_study_e2e_tests test_study_e2e.cpp)
+target_compile_options(sipdem_study_e2e_tests PRIVATE ${SIPDEM_FLAGS})
+target_link_libraries(sipdem_study_e2e_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(sipdem_study_e2e_tests PRIVATE SIPDEM_STUDY_E2E_DIR="${STUDY_DIR}" ${STUDY_MPI_DEFINITION})
+gtest_discover_tests(sipdem_study_e2e_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES FIXTURES_REQUIRED study)

@@ -3,22 +3,77 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "run_checkpoints.hpp"
+#include "sipdem/io/checkpoint_files.hpp"
+#include "sipdem/io/output_dir.hpp"
+#include "sipdem/io/frame_output.hpp"
 #include "sipdem/io/output_files.hpp"
 #include "sipdem/io/progress.hpp"
 #include "sipdem/io/summary.hpp"
 #include "sipdem/scenario/hopper_run.hpp"
+#include "stop_signals.hpp"
 
 namespace sipdem::cli {
 
 namespace {
 
-int run_case(const std::string& path, const std::string& out_dir, const std::vector<std::string>& sets, int threads) {
+// Output safety before anything is written: a fresh or empty directory is used as is; a
+// directory holding files needs --force (the previous run's files are removed) or
+// --resume (its newest valid checkpoint is loaded into `resumed`). Returns exit_ok or the
+// exit code to stop with.
+int claim_output_dir(const std::string& dir, bool resume, bool force, uint64_t fingerprint,
+                     std::optional<Checkpoint>& resumed, std::string& resumed_from) {
+  try {
+    const std::vector<std::string> entries = output_dir_entries(dir);
+    if (resume) {
+      std::vector<std::string> refused;
+      resumed = newest_valid_checkpoint(dir, fingerprint, refused, resumed_from);
+      for (const std::string& why : refused)
+        fmt::print(stderr, "{}: {}\n", resumed ? "warning: passed over checkpoint" : "error: cannot resume from", why);
+      if (!resumed) {
+        if (refused.empty())
+          fmt::print(stderr, "error: --resume: no checkpoint in {}; expected checkpoint_*.sdck from an earlier run "
+                             "of this case: run without --resume to start it\n", dir);
+        else
+          fmt::print(stderr, "error: --resume: no usable checkpoint in {}; start the run again with --force\n", dir);
+        return exit_bad_input;
+      }
+      for (const OutputMark& m : resumed->outputs) {
+        std::error_code ec;
+        const auto size = std::filesystem::file_size(dir + "/" + m.name, ec);
+        if (ec || size < m.bytes) {
+          fmt::print(stderr, "error: --resume: {}/{} {} the {} bytes recorded in {}: the outputs do not belong "
+                             "to this checkpoint; start the run again with --force\n",
+                     dir, m.name, ec ? "is missing, expected" : "is shorter than", m.bytes, resumed_from);
+          return exit_bad_input;
+        }
+      }
+    } else if (!entries.empty()) {
+      if (!force) {
+        fmt::print(stderr, "error: --out {}: the output directory is not empty ({} entries, e.g. {}); expected a new "
+                           "or empty directory: use --resume to continue its run from the last checkpoint, --force "
+                           "to overwrite it, or another --out\n", dir, entries.size(), entries.front());
+        return exit_bad_input;
+      }
+      remove_previous_outputs(dir);
+    }
+  } catch (const OutputError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return exit_bad_input;
+  }
+  return exit_ok;
+}
+
+int run_case(const std::string& path, const std::string& out_dir, const std::vector<std::string>& sets, int threads,
+             bool resume, bool force) {
   LoadedCase lc = load_case(path, sets);
   if (!lc.ok()) return report_errors(lc);
   ResolvedCase& r = lc.resolved;
@@ -35,41 +90,82 @@ int run_case(const std::string& path, const std::string& out_dir, const std::vec
   fmt::print("  dt = {:.4g} s ({})\n", r.dt, r.dt_reason);
   fmt::print("  threads {}, output {}\n", n_threads, dir);
 
+  const uint64_t fingerprint = case_fingerprint(r);
+  std::optional<Checkpoint> resumed;
+  std::string resumed_from;
+  if (const int rc = claim_output_dir(dir, resume, force, fingerprint, resumed, resumed_from); rc != exit_ok) return rc;
+  if (resumed)
+    fmt::print("  resuming from {}: t = {:.6f} s, step {}, phase {}\n", resumed_from, resumed->state.world.time,
+               resumed->state.result.steps, to_string(resumed->state.phase));
+  auto mark_of = [&](const std::string& name) -> std::optional<uint64_t> {
+    if (!resumed) return std::nullopt;
+    for (const OutputMark& m : resumed->outputs)
+      if (m.name == name) return m.bytes;
+    return std::nullopt;  // not recorded (a file newer than the checkpoint's format): written afresh
+  };
+  install_stop_handlers();
+
   try {
     make_output_dir(dir);
     CsvFile series(dir + "/series.csv",
                    "t,phase,kinetic_energy,contacts,wall_contacts,max_overlap_over_ds,voidage,in_bed,discharged,"
-                   "max_dzeta_over_ds,mean_dzeta_over_ds");
-    CsvFile discharge(dir + "/discharge.csv", "t,discharged,discharged_mass,fraction");
-    discharge.row("0,0,0,0");
+                   "max_dzeta_over_ds,mean_dzeta_over_ds,orifice_voidage", mark_of("series.csv"));
+    CsvFile discharge(dir + "/discharge.csv", "t,discharged,discharged_mass,fraction", mark_of("discharge.csv"));
+    if (!resumed) discharge.row("0,0,0,0");
     ProgressPrinter progress(stderr, r.def.simulation.end_time);
     HopperCallbacks cb;
     cb.series = [&](const SeriesRow& s) {
-      series.row(fmt::format("{:.6f},{},{:.9g},{},{},{:.6g},{:.6f},{},{},{:.6g},{:.6g}", s.t, to_string(s.phase),
+      series.row(fmt::format("{:.6f},{},{:.9g},{},{},{:.6g},{:.6f},{},{},{:.6g},{:.6g},{:.6f}", s.t, to_string(s.phase),
                              s.kinetic_energy, s.contacts, s.wall_contacts, s.max_overlap_ds, s.voidage, s.in_bed,
-                             s.discharged, s.max_dzeta_ds, s.mean_dzeta_ds));
+                             s.discharged, s.max_dzeta_ds, s.mean_dzeta_ds, s.orifice_voidage));
     };
     cb.exit = [&](const ExitEvent& e) {
       discharge.row(fmt::format("{:.6f},{},{:.9g},{:.6f}", e.t, e.discharged, e.mass, e.fraction));
     };
+    FrameOutput frames(dir, r);
+    cb.frame = [&](const World& w, const FrameInfo& f) { frames.write(w, f); };
     cb.progress = [&](const Progress& p) { progress.update(p); };
     cb.note = [&](const std::string& s) {
       progress.finish();
       fmt::print("  {}\n", s);
     };
     const auto t0 = std::chrono::steady_clock::now();
-    HopperResult res;
+    const CheckpointPlan plan{dir, r.def.output.checkpoint_interval, r.def.output.checkpoint_wall_interval,
+                              fingerprint, [&] {
+                                return std::vector<OutputMark>{{"series.csv", series.sync()},
+                                                               {"discharge.csv", discharge.sync()}};
+                              }};
+    std::optional<HopperState> state;
+    DriveEnd end;
     try {
-      res = run_hopper(r, cb);
+      state.emplace(resumed ? std::move(resumed->state) : start_hopper(r));
+      resumed.reset();
+      end = drive_hopper(*state, r, cb, plan);
     } catch (const NumericalFailure& e) {
       progress.finish();
-      fmt::print(stderr, "error: numerical failure: {}\noutputs so far are in {}\n", e.what(), dir);
+      const std::vector<std::string> kept = list_checkpoints(dir);
+      fmt::print(stderr, "error: numerical failure: {}\noutputs so far are in {}{}\n", e.what(), dir,
+                 kept.empty() ? "" : fmt::format("; the last good checkpoint is {}", kept.front()));
       return exit_runtime;
     }
     progress.finish();
+    if (end.signal) {
+      fmt::print(stderr, "stopped by signal {} at t = {:.6f} s (step {}): checkpoint {}; continue with: sipdem run {} "
+                         "--out {} --resume\n",
+                 end.signal, state->world.time, state->result.steps, end.last_checkpoint, path, dir);
+      return exit_code_for_signal(end.signal);
+    }
+    const HopperResult& res = state->result;
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     series.close();
     discharge.close();
+    if (r.def.output.frame_interval > 0.0) {
+      const int averaged = frames.finish();
+      fmt::print("frames: {}/particles.pvd (ParaView), {}/snapshots/*.png; {}\n", dir, dir,
+                 averaged > 0 ? fmt::format("mean fields over {} frames of the 20-80 % discharge in {}/fields_mean.vti",
+                                            averaged, dir)
+                              : "no frame in the 20-80 % discharge, so no fields_mean.vti");
+    }
     RunInfo info{wall, n_threads, static_cast<int>(r.def.particles.count * r.decoration.subspheres.size())};
     const nlohmann::json summary = summary_json(r, res, info);
     write_file_atomically(dir + "/summary.json", summary.dump(2) + "\n");
@@ -96,6 +192,7 @@ void add_run_command(CLI::App& app, int& rc) {
     std::string case_path, out_dir;
     std::vector<std::string> sets;
     int threads = 0;
+    bool resume = false, force = false;
   };
   auto o = std::make_shared<Options>();
   auto* run = app.add_subcommand("run", "run a hopper discharge case");
@@ -104,7 +201,11 @@ void add_run_command(CLI::App& app, int& rc) {
   run->add_option("--set", o->sets, "override a case key, e.g. --set hopper.base_angle=65");
   run->add_option("--threads", o->threads, "threads (default: simulation.threads, 0 = all cores)")
       ->check(CLI::NonNegativeNumber);
-  run->callback([o, &rc] { rc = run_case(o->case_path, o->out_dir, o->sets, o->threads); });
+  auto* resume = run->add_flag("--resume", o->resume,
+                               "continue the run in the output directory from its newest valid checkpoint");
+  run->add_flag("--force", o->force, "overwrite the files of an earlier run in the output directory")
+      ->excludes(resume);
+  run->callback([o, &rc] { rc = run_case(o->case_path, o->out_dir, o->sets, o->threads, o->resume, o->force); });
 }
 
 }  // namespace sipdem::cli

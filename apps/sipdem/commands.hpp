@@ -15,5 +15,8 @@ int report_errors(const LoadedCase& c);
 void add_run_command(CLI::App& app, int& rc);
 void add_check_command(CLI::App& app, int& rc);
 void add_shape_command(CLI::App& app, int& rc);
+void add_bench_command(CLI::App& app, int& rc);
+void add_render_command(CLI::App& app, int& rc);
+void add_study_command(CLI::App& app, int& rc);
 
 }  // namespace sipdem::cli

@@ -16,6 +16,9 @@ int main(int argc, char** argv) {
   add_run_command(app, rc);
   add_check_command(app, rc);
   add_shape_command(app, rc);
+  add_bench_command(app, rc);
+  add_render_command(app, rc);
+  add_study_command(app, rc);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -56,10 +56,17 @@ struct HopperDef {
   double clog_time = 2.0;     // s without an exit (while particles remain) that means a clog
 };
 
+// How snapshots fill the particles: by initial height layer (the paper's banded
+// discharge pictures) or by speed.
+enum class Colouring { layer, speed };
+
 struct OutputDef {
   std::string dir = "out/hopper";
   double series_interval = 0.01;  // s between series.csv rows
   double frame_interval = 0.1;    // s between frames (0 = none)
+  double checkpoint_interval = 1.0;         // s of simulated time between checkpoints (0 = none)
+  double checkpoint_wall_interval = 600.0;  // s of wall-clock time between checkpoints (0 = none)
+  Colouring colour = Colouring::layer;  // snapshots/*.png
 };
 
 struct HopperCase {
