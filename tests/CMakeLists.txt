@@ -21,7 +21,9 @@ target_compile_definitions(sipdem_tests PRIVATE
   SIPDEM_BINARY="$<TARGET_FILE:sipdem>")
 add_dependencies(sipdem_tests sipdem)
 # Label `unit`: what the sanitizer build runs (CMakePresets.json, test preset asan).
-gtest_discover_tests(sipdem_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+# One OpenMP thread per unit test: their worlds are tiny, and with ctest -j2 two
+# spinning thread teams on two cores slow each other down a hundredfold.
+gtest_discover_tests(sipdem_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1)
 
 # End to end: the hopper runs are the setup tests of the CTest fixture `e2e`; each runs
 # the program once (one thread unless the run names its own --threads, so parallel ctest
