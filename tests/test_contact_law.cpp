@@ -192,12 +192,7 @@ TEST(ContactCalibration, NoTensionForceVanishesAtContactTime) {
 // --- 3. collisions through the stepper --------------------------------------------------
 
 HostShape host_shape(ShapeDef shape) {
-  HostShape hs;
-  hs.shape = shape;
-  hs.decoration = decorate(shape, kDs, Placement::on_border);
-  hs.mass = kDensity * shape.area * kThickness;
-  hs.inertia = hs.mass * shape_properties(shape).polar_moment_per_area;
-  return hs;
+  return make_host_shape(shape, kDs, Placement::on_border, kDensity, kThickness);
 }
 
 void configure(Stepper& s, double zeta, double mu, double dt) {

@@ -50,11 +50,7 @@ class SquareOnFloor {
   explicit SquareOnFloor(double wall_mu) : saved_threads_(omp_get_max_threads()) {
     omp_set_num_threads(1);
     const ShapeDef square{4, kArea};
-    HostShape hs;
-    hs.shape = square;
-    hs.decoration = decorate(square, kDs, Placement::on_border);
-    hs.mass = kDensity * kArea * kThickness;
-    hs.inertia = hs.mass * shape_properties(square).polar_moment_per_area;
+    const HostShape hs = make_host_shape(square, kDs, Placement::on_border, kDensity, kThickness);
     per_side = hs.decoration.per_side;
     mass = hs.mass;
     w.shapes.push_back(hs);

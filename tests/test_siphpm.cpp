@@ -18,12 +18,7 @@ namespace {
 
 constexpr double area = 6.5e-6, density = 2500.0, thickness = 2.877e-3, d_s = 3.6e-4, k_c = 2500.0;
 
-HostShape hexagon() {
-  const ShapeDef shape{6, area};
-  const ShapeProperties p = shape_properties(shape);
-  const double mass = density * area * thickness;
-  return {shape, decorate(shape, d_s, Placement::on_border), mass, mass * p.polar_moment_per_area};
-}
+HostShape hexagon() { return make_host_shape({6, area}, d_s, Placement::on_border, density, thickness); }
 
 Stepper make_stepper(const World& w, Model model, double k_r_factor, RestoringIntegrator integrator, bool reaction,
                      double dt, Vec2 lo, Vec2 hi) {
@@ -61,6 +56,17 @@ struct Pose {
   double x, y, angle;
 };
 
+// Prepares and steps the world, recording the pose of host 0 after every step.
+std::vector<Pose> record_first_host(World& w, Stepper& s, int steps) {
+  prepare(w, s);
+  std::vector<Pose> out;
+  for (int n = 0; n < steps; ++n) {
+    step(w, s);
+    out.push_back({w.hosts.x[0], w.hosts.y[0], w.hosts.angle[0]});
+  }
+  return out;
+}
+
 // A hexagon dropped from rest onto a floor (edge-first at angle 0, corner-first at 30
 // degrees), recorded over the bounce.
 std::vector<Pose> drop_on_floor(Model model, double k_r_factor, double angle, int steps) {
@@ -73,13 +79,7 @@ std::vector<Pose> drop_on_floor(Model model, double k_r_factor, double angle, in
   w.hosts.omega[0] = 3.0;
   Stepper s = make_stepper(w, model, k_r_factor, RestoringIntegrator::exact, false,
                            convergence_dt_fraction * contact_dt(w.shapes[0]), {-0.05, -0.01}, {0.05, 0.05});
-  prepare(w, s);
-  std::vector<Pose> out;
-  for (int n = 0; n < steps; ++n) {
-    step(w, s);
-    out.push_back({w.hosts.x[0], w.hosts.y[0], w.hosts.angle[0]});
-  }
-  return out;
+  return record_first_host(w, s, steps);
 }
 
 // Two hexagons colliding off-centre.
@@ -94,13 +94,7 @@ std::vector<Pose> hexagon_collision(Model model, double k_r_factor, int steps) {
   w.hosts.vx[1] = -0.2;
   Stepper s = make_stepper(w, model, k_r_factor, RestoringIntegrator::exact, false,
                            convergence_dt_fraction * contact_dt(w.shapes[0]), {-0.05, -0.05}, {0.05, 0.05});
-  prepare(w, s);
-  std::vector<Pose> out;
-  for (int n = 0; n < steps; ++n) {
-    step(w, s);
-    out.push_back({w.hosts.x[0], w.hosts.y[0], w.hosts.angle[0]});
-  }
-  return out;
+  return record_first_host(w, s, steps);
 }
 
 // Largest distance between two host trajectories: position, plus angle times the

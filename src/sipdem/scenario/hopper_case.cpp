@@ -19,9 +19,11 @@ ResolvedCase resolve(const HopperCase& c) {
   r.def = c;
   r.shape = {c.particles.circle ? 0 : c.particles.sides, c.particles.area};
   r.props = shape_properties(r.shape);
-  r.decoration = decorate(r.shape, c.subspheres.diameter, c.subspheres.placement);
-  r.mass = c.particles.density * c.particles.area * c.particles.thickness;
-  r.inertia = c.particles.density * c.particles.thickness * c.particles.area * r.props.polar_moment_per_area;
+  const HostShape host = make_host_shape(r.shape, c.subspheres.diameter, c.subspheres.placement,
+                                         c.particles.density, c.particles.thickness);
+  r.decoration = host.decoration;
+  r.mass = host.mass;
+  r.inertia = host.inertia;
 
   const HopperGeometry g(c.hopper);
   r.capacity = static_cast<int>(pour_sites(g, r.decoration.max_reach, c.simulation.seed).size());

@@ -4,6 +4,16 @@
 
 namespace sipdem {
 
+HostShape make_host_shape(const ShapeDef& shape, double subsphere_diameter, Placement placement, double density,
+                          double thickness) {
+  HostShape s;
+  s.shape = shape;
+  s.decoration = decorate(shape, subsphere_diameter, placement);
+  s.mass = density * shape.area * thickness;
+  s.inertia = density * thickness * shape.area * shape_properties(shape).polar_moment_per_area;
+  return s;
+}
+
 void add_host(World& w, int32_t shape, Vec2 position, double angle, int32_t layer) {
   const HostShape& s = w.shapes[static_cast<size_t>(shape)];
   Hosts& h = w.hosts;

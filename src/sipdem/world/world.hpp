@@ -64,6 +64,11 @@ struct HostShape {
   double inertia = 0.0;   // kg m^2
 };
 
+// A host shape of the given material: decoration, M = rho A t, I = rho t J (J the polar
+// second moment of the area about the centroid).
+HostShape make_host_shape(const ShapeDef& shape, double subsphere_diameter, Placement placement, double density,
+                          double thickness);
+
 struct World {
   Hosts hosts;
   SubSpheres subs;
