@@ -249,7 +249,7 @@ Collision disc_disc(double e, double dt_fraction, double v = 0.1) {
   const int steps = static_cast<int>((gap / v + 3.0 * tc) / s.dt);
   for (int k = 0; k < steps; ++k) {
     step(w, s);
-    const ContactStats st = contact_stats(w, s.list);
+    const ContactStats& st = s.contacts;
     c.max_pairs = std::max(c.max_pairs, st.contacts);
     c.max_overlap = std::max(c.max_overlap, st.max_overlap);
     // Normal force on host 0 from host 1 (eq. 5 with g = 0: the host force is the contact
@@ -290,7 +290,7 @@ Collision disc_wall(double e, double dt_fraction, double v = 0.1) {
   const int steps = static_cast<int>((gap / v + 3.0 * tc) / s.dt);
   for (int k = 0; k < steps; ++k) {
     step(w, s);
-    const ContactStats st = contact_stats(w, s.list);
+    const ContactStats& st = s.contacts;
     c.max_pairs = std::max(c.max_pairs, st.wall_contacts);
     c.max_overlap = std::max(c.max_overlap, st.max_overlap);
     const double fn = w.hosts.fy[0];  // the wall's normal is +y; g = 0
@@ -424,7 +424,7 @@ Bounces bounce(ShapeDef shape, double h0, double dt, int bounces) {
     step(w, s);
     const Hosts& h = w.hosts;
     const double vy = h.vy[0];
-    if (prev_vy > 0.0 && vy <= 0.0 && contact_stats(w, s.list).wall_contacts == 0) {
+    if (prev_vy > 0.0 && vy <= 0.0 && s.contacts.wall_contacts == 0) {
       // The parabola's top from the velocity zero crossing: y_top = y + vy^2 / 2g.
       out.apex.push_back((h.y[0] + vy * vy / (2.0 * g) - low) / h0);
       const double spin = 0.5 * I * h.omega[0] * h.omega[0];

@@ -109,7 +109,7 @@ TEST(FrictionIncline, SquareSticksBelowFrictionAngle) {
   SquareOnFloor sq(kMu);
   EXPECT_EQ(sq.per_side, 9);
   sq.run(0.02, 0.0, 0.0);  // settle on the level floor
-  EXPECT_EQ(contact_stats(sq.w, sq.s.list).wall_contacts, sq.per_side);
+  EXPECT_EQ(sq.s.contacts.wall_contacts, sq.per_side);
   const double x0 = sq.w.hosts.x[0], y0 = sq.w.hosts.y[0];
   const double theta = std::atan(kMu) - deg(1.0);
   // Tilt slowly (over 0.05 s, 500 times the contact period): a sudden tilt would add a

@@ -7,8 +7,9 @@ namespace sipdem {
 namespace {
 void compute_forces(World& w, Stepper& s) {
   const bool siphpm = s.model == Model::siphpm;
-  compute_contact_forces(w, s.list, s.contact, s.dt, s.drag, siphpm ? SubSphereMotion::free : SubSphereMotion::slaved,
-                         siphpm && s.siphpm.reaction, s.pair_forces);
+  s.contacts = compute_contact_forces(w, s.list, s.contact, s.dt, s.drag,
+                                      siphpm ? SubSphereMotion::free : SubSphereMotion::slaved,
+                                      siphpm && s.siphpm.reaction, s.pair_forces);
 }
 
 void place_all_subspheres(World& w) {
@@ -18,14 +19,18 @@ void place_all_subspheres(World& w) {
 }
 }  // namespace
 
+void sync_subspheres(World& w, const Stepper& s) {
+  if (s.model == Model::rigid) place_all_subspheres(w);
+}
+
 void rebuild_neighbors(World& w, Stepper& s, const std::vector<int32_t>* sub_map) {
+  sync_subspheres(w, s);  // the cell list bins the sub-spheres where they are now
   std::swap(s.list, s.spare);
   build_neighbor_list(w, s.neighbor, s.spare, s.list, sub_map);
   s.list.deviation_ref = s.max_deviation;
 }
 
 void prepare(World& w, Stepper& s) {
-  place_all_subspheres(w);
   rebuild_neighbors(w, s);
   compute_forces(w, s);
 }
@@ -34,10 +39,9 @@ void step(World& w, Stepper& s) {
   Hosts& h = w.hosts;
   kick_hosts(h, 0.5 * s.dt);
   drift_hosts(h, s.dt);
-  if (s.model == Model::rigid)
-    place_all_subspheres(w);
-  else
-    s.max_deviation = advance_subspheres_siphpm(w, s.siphpm, s.dt);
+  // Slaved (rigid) sub-spheres are not moved here: the contact stage places the listed
+  // ones from the host poses, and sync_subspheres places all of them on demand.
+  if (s.model == Model::siphpm) s.max_deviation = advance_subspheres_siphpm(w, s.siphpm, s.dt);
   if (needs_rebuild(w, s.list, s.max_deviation)) rebuild_neighbors(w, s);
   compute_forces(w, s);
   kick_hosts(h, 0.5 * s.dt);

@@ -1,10 +1,16 @@
 #pragma once
 // One time step as a sequence of named stages over the arrays:
-//   kick hosts (dt/2) -> drift hosts (dt) -> place sub-spheres (rigid: slaved to the
-//   host; siphpm: eq. 4, 7 about their anchors) -> broad phase (rebuild if needed) ->
+//   kick hosts (dt/2) -> drift hosts (dt) -> move sub-spheres (siphpm: eq. 4, 7 about
+//   their anchors; rigid: nothing, see below) -> broad phase (rebuild if needed) ->
 //   contact forces (eq. 1-3) -> gather onto sub-spheres and hosts (eq. 2, 5-6) ->
 //   kick hosts (dt/2).
 // The model is chosen once per step, never per contact.
+//
+// Under `rigid` a step writes no per-sub-sphere state: the contact stage computes the
+// positions of the sub-spheres it needs from their host's pose, and the stored
+// positions and velocities (w.subs.x, y, vx, vy) are brought up to date only at a
+// neighbour-list rebuild and by sync_subspheres. Writing 60000 sub-sphere states every
+// step cost a quarter of the step.
 #include "sipdem/integrate/siphpm.hpp"
 #include "sipdem/neighbor/neighbor_list.hpp"
 #include "sipdem/physics/contact_forces.hpp"
@@ -24,6 +30,7 @@ struct Stepper {
   NeighborList list;
   NeighborList spare;        // the previous list, whose storage the next build reuses
   PairForces pair_forces;
+  ContactStats contacts;     // touching pairs and largest overlap at the last contact stage
   double max_deviation = 0.0;  // largest |dzeta| after the last step (siphpm), m
 };
 
@@ -33,6 +40,10 @@ void prepare(World& w, Stepper& s);
 
 // Advances the world by one step of s.dt.
 void step(World& w, Stepper& s);
+
+// Brings the stored sub-sphere positions and velocities up to date with the hosts
+// (rigid; under siphpm they always are). Call it before reading w.subs.x, y, vx, vy.
+void sync_subspheres(World& w, const Stepper& s);
 
 // Forces a neighbour-list rebuild now (after walls change); `sub_map` after removals.
 void rebuild_neighbors(World& w, Stepper& s, const std::vector<int32_t>* sub_map = nullptr);

@@ -402,6 +402,7 @@ Checkpoint decode_checkpoint_payload(std::string_view payload) {
   });
   if (r.left() != 0) throw DecodeError(fmt::format("{} bytes follow the state: corrupt", r.left()));
   validate(cp.state);
+  index_near_subspheres(cp.state.world.hosts, cp.state.stepper.list);  // derived, not saved
   return cp;
 }
 

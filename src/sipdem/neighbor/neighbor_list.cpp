@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <utility>
 
 #include <omp.h>
 
@@ -15,54 +17,70 @@ Vec2 closest_point_on_segment(Vec2 p, Vec2 a, Vec2 b) {
 
 namespace {
 
-struct CellGrid {
+// Hosts binned by centroid on a grid of cells no smaller than the largest host-pair
+// cutoff, so the partners of a host lie in its own and the eight surrounding cells.
+struct HostGrid {
   Vec2 lo;
   double inv_cell = 0.0;
   int nx = 1, ny = 1;
   std::vector<int32_t> start;  // size nx*ny + 1
-  std::vector<int32_t> items;  // sub-sphere indices, ascending within a cell
+  std::vector<int32_t> items;  // host indices, ascending within a cell
 
+  // Clamped to the rim: clamping keeps near hosts in the same or adjacent cells.
   int cx(double x) const { return std::clamp(static_cast<int>((x - lo.x) * inv_cell), 0, nx - 1); }
   int cy(double y) const { return std::clamp(static_cast<int>((y - lo.y) * inv_cell), 0, ny - 1); }
 };
 
-CellGrid bin_subspheres(const SubSpheres& b, const NeighborSettings& s, double cell) {
-  CellGrid g;
+HostGrid bin_hosts(const Hosts& h, const NeighborSettings& s, double cell) {
+  HostGrid g;
   g.lo = s.lo;
   g.inv_cell = 1.0 / cell;
   g.nx = std::max(1, static_cast<int>(std::ceil((s.hi.x - s.lo.x) / cell)));
   g.ny = std::max(1, static_cast<int>(std::ceil((s.hi.y - s.lo.y) / cell)));
-  const size_t n = b.size();
+  const size_t n = h.size();
   std::vector<int32_t> cell_of(n);
   g.start.assign(static_cast<size_t>(g.nx) * g.ny + 1, 0);
-  for (size_t m = 0; m < n; ++m) {
-    cell_of[m] = g.cy(b.y[m]) * g.nx + g.cx(b.x[m]);
-    ++g.start[static_cast<size_t>(cell_of[m]) + 1];
+  for (size_t i = 0; i < n; ++i) {
+    cell_of[i] = g.cy(h.y[i]) * g.nx + g.cx(h.x[i]);
+    ++g.start[static_cast<size_t>(cell_of[i]) + 1];
   }
   for (size_t c = 1; c < g.start.size(); ++c) g.start[c] += g.start[c - 1];
   g.items.resize(n);
   std::vector<int32_t> fill(g.start.begin(), g.start.end() - 1);
-  for (size_t m = 0; m < n; ++m) g.items[static_cast<size_t>(fill[static_cast<size_t>(cell_of[m])]++)] = static_cast<int32_t>(m);
+  for (size_t i = 0; i < n; ++i) g.items[static_cast<size_t>(fill[static_cast<size_t>(cell_of[i])]++)] = static_cast<int32_t>(i);
   return g;
 }
 
-// Calls f(j) for every candidate partner j > i of sub-sphere i within the cutoff.
-template <class F>
-void for_each_candidate(const SubSpheres& b, const CellGrid& g, double skin, size_t i, F&& f) {
-  const double xi = b.x[i], yi = b.y[i], ri = b.radius[i];
-  const int32_t hi = b.host[i];
-  const int cx = g.cx(xi), cy = g.cy(yi);
-  for (int y = std::max(0, cy - 1); y <= std::min(g.ny - 1, cy + 1); ++y)
-    for (int x = std::max(0, cx - 1); x <= std::min(g.nx - 1, cx + 1); ++x) {
-      const size_t c = static_cast<size_t>(y) * g.nx + x;
-      for (int32_t k = g.start[c]; k < g.start[c + 1]; ++k) {
-        const int32_t j = g.items[static_cast<size_t>(k)];
-        if (j <= static_cast<int32_t>(i) || b.host[static_cast<size_t>(j)] == hi) continue;
-        const double dx = xi - b.x[static_cast<size_t>(j)], dy = yi - b.y[static_cast<size_t>(j)];
-        const double cut = ri + b.radius[static_cast<size_t>(j)] + skin;
-        if (dx * dx + dy * dy < cut * cut) f(j);
-      }
-    }
+// bound_i = max over the host's sub-spheres of |x_m - X_i| + r_m, from where they are
+// now (a siphpm sub-sphere may stand off its anchor). Every point of a sub-sphere lies
+// within bound_i of X_i, which makes the two prunings below exact: if sub-spheres a of
+// A and b of B are within r_a + r_b + skin, then |x_a - X_B| < bound_B + r_a + skin and
+// |X_A - X_B| < bound_A + bound_B + skin.
+std::vector<double> host_bounds(const World& w) {
+  const Hosts& h = w.hosts;
+  const SubSpheres& b = w.subs;
+  std::vector<double> bound(h.size(), 0.0);
+  for (size_t i = 0; i < h.size(); ++i) {
+    const size_t m0 = static_cast<size_t>(h.sub_begin[i]), m1 = m0 + static_cast<size_t>(h.sub_count[i]);
+    for (size_t m = m0; m < m1; ++m)
+      bound[i] = std::max(bound[i], std::hypot(b.x[m] - h.x[i], b.y[m] - h.y[i]) + b.radius[m]);
+  }
+  return bound;
+}
+
+// The sub-spheres of host `of` whose centres are within bound_other + r_m + skin of the
+// other host's centroid: the only ones that can have a partner on it.
+void facing_subspheres(const World& w, size_t of, Vec2 other, double other_bound, double skin,
+                       std::vector<int32_t>& out) {
+  const Hosts& h = w.hosts;
+  const SubSpheres& b = w.subs;
+  out.clear();
+  const size_t m0 = static_cast<size_t>(h.sub_begin[of]), m1 = m0 + static_cast<size_t>(h.sub_count[of]);
+  for (size_t m = m0; m < m1; ++m) {
+    const double dx = b.x[m] - other.x, dy = b.y[m] - other.y;
+    const double cut = other_bound + b.radius[m] + skin;
+    if (dx * dx + dy * dy < cut * cut) out.push_back(static_cast<int32_t>(m));
+  }
 }
 
 void prefix_sum(std::vector<int32_t>& v) {
@@ -81,9 +99,14 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
   const SubSpheres& b = w.subs;
   const Hosts& h = w.hosts;
   const long n = static_cast<long>(b.size());
-  double r_max = 0.0;
-  for (double r : b.radius) r_max = std::max(r_max, r);
-  const CellGrid g = bin_subspheres(b, s, std::max(2.0 * r_max + s.skin, 1e-12));
+  // Sub-spheres of a host are contiguous and in host order, so every pair of hosts
+  // A < B gives pairs a < b: the pair search can run host by host.
+  for (size_t i = 1; i < h.size(); ++i)
+    if (h.sub_begin[i] != h.sub_begin[i - 1] + h.sub_count[i - 1])
+      throw std::logic_error("build_neighbor_list: sub-spheres are not in host order");
+  const std::vector<double> bound = host_bounds(w);
+  const double bound_max = h.size() ? *std::max_element(bound.begin(), bound.end()) : 0.0;
+  const HostGrid g = bin_hosts(h, s, std::max(2.0 * bound_max + s.skin, 1e-12));
 
   // The old list in the new numbering, for the history merge.
   const size_t old_n = old.row_begin.empty() ? 0 : old.row_begin.size() - 1;
@@ -98,23 +121,59 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
   list.builds = old.builds + 1;
   list.row_begin.assign(static_cast<size_t>(n) + 1, 0);
 
-  // One search pass: each thread takes a contiguous block of rows and appends its
+  // One search pass, host by host: for each host A, the hosts B > A within reach
+  // (host grid), then the facing sub-spheres of each side, then the pairs among them.
+  // Each thread takes a contiguous block of hosts (so of rows) and appends its
   // partners to its own buffer; the blocks are then concatenated in row order, so the
-  // list is the same for any thread count.
+  // list is the same for any thread count. Compared with binning all sub-spheres, this
+  // never looks at the many pairs within one host, nor at a clump's far side.
+  const long n_hosts = static_cast<long>(h.size());
   std::vector<std::vector<int32_t>> block_partners;
 #pragma omp parallel
   {
 #pragma omp single
     block_partners.resize(static_cast<size_t>(omp_get_num_threads()));
     const int tid = omp_get_thread_num(), nt = omp_get_num_threads();
-    const long lo = n * tid / nt, hi = n * (tid + 1) / nt;
+    const long lo = n_hosts * tid / nt, hi = n_hosts * (tid + 1) / nt;
     std::vector<int32_t>& mine = block_partners[static_cast<size_t>(tid)];
     mine.clear();
-    for (long i = lo; i < hi; ++i) {
-      const size_t start = mine.size();
-      for_each_candidate(b, g, s.skin, static_cast<size_t>(i), [&](int32_t j) { mine.push_back(j); });
-      std::sort(mine.begin() + static_cast<long>(start), mine.end());
-      list.row_begin[static_cast<size_t>(i)] = static_cast<int32_t>(mine.size() - start);
+    std::vector<int32_t> near_hosts, side_a, side_b;
+    std::vector<std::pair<int32_t, int32_t>> pairs;
+    for (long ia = lo; ia < hi; ++ia) {
+      const size_t A = static_cast<size_t>(ia);
+      const Vec2 XA{h.x[A], h.y[A]};
+      near_hosts.clear();
+      const int cx = g.cx(XA.x), cy = g.cy(XA.y);
+      for (int y = std::max(0, cy - 1); y <= std::min(g.ny - 1, cy + 1); ++y)
+        for (int x = std::max(0, cx - 1); x <= std::min(g.nx - 1, cx + 1); ++x) {
+          const size_t c = static_cast<size_t>(y) * g.nx + x;
+          for (int32_t k = g.start[c]; k < g.start[c + 1]; ++k) {
+            const size_t B = static_cast<size_t>(g.items[static_cast<size_t>(k)]);
+            if (B <= A) continue;
+            const double dx = XA.x - h.x[B], dy = XA.y - h.y[B];
+            const double cut = bound[A] + bound[B] + s.skin;
+            if (dx * dx + dy * dy < cut * cut) near_hosts.push_back(static_cast<int32_t>(B));
+          }
+        }
+      pairs.clear();
+      for (int32_t Bi : near_hosts) {
+        const size_t B = static_cast<size_t>(Bi);
+        facing_subspheres(w, A, {h.x[B], h.y[B]}, bound[B], s.skin, side_a);
+        if (side_a.empty()) continue;
+        facing_subspheres(w, B, XA, bound[A], s.skin, side_b);
+        for (int32_t a : side_a)
+          for (int32_t bb : side_b) {
+            const size_t ua = static_cast<size_t>(a), ub = static_cast<size_t>(bb);
+            const double dx = b.x[ua] - b.x[ub], dy = b.y[ua] - b.y[ub];
+            const double cut = b.radius[ua] + b.radius[ub] + s.skin;
+            if (dx * dx + dy * dy < cut * cut) pairs.emplace_back(a, bb);
+          }
+      }
+      std::sort(pairs.begin(), pairs.end());  // by row, then partner
+      for (const auto& [a, bb] : pairs) {
+        mine.push_back(bb);
+        ++list.row_begin[static_cast<size_t>(a)];
+      }
     }
   }
   prefix_sum(list.row_begin);
@@ -185,14 +244,31 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
       if (old.wall[static_cast<size_t>(k)] == wi) list.wall_history[out] = old.wall_history[static_cast<size_t>(k)];
   });
 
+  index_near_subspheres(h, list);
   list.x_ref = h.x;
   list.y_ref = h.y;
   list.angle_ref = h.angle;
 }
 
+void index_near_subspheres(const Hosts& h, NeighborList& list) {
+  list.near_begin.assign(h.size() + 1, 0);
+  list.near_sub.clear();
+  for (size_t i = 0; i < h.size(); ++i) {
+    const size_t m0 = static_cast<size_t>(h.sub_begin[i]), m1 = m0 + static_cast<size_t>(h.sub_count[i]);
+    for (size_t m = m0; m < m1; ++m)
+      if (list.row_begin[m + 1] > list.row_begin[m] || list.wall_begin[m + 1] > list.wall_begin[m])
+        list.near_sub.push_back(static_cast<int32_t>(m));
+    list.near_begin[i + 1] = static_cast<int32_t>(list.near_sub.size());
+  }
+}
+
 bool needs_rebuild(const World& w, const NeighborList& list, double deviation) {
+  return list_staleness(w, list, deviation) > 1.0;
+}
+
+double list_staleness(const World& w, const NeighborList& list, double deviation) {
   const Hosts& h = w.hosts;
-  if (list.x_ref.size() != h.size()) return true;
+  if (list.x_ref.size() != h.size()) return HUGE_VAL;
   const double limit = 0.5 * list.skin;
   const long n = static_cast<long>(h.size());
   double worst = 0.0;
@@ -202,7 +278,7 @@ bool needs_rebuild(const World& w, const NeighborList& list, double deviation) {
     const double dx = h.x[i] - list.x_ref[i], dy = h.y[i] - list.y_ref[i];
     worst = std::max(worst, std::sqrt(dx * dx + dy * dy) + h.reach[i] * std::abs(h.angle[i] - list.angle_ref[i]));
   }
-  return worst + deviation + list.deviation_ref > limit;
+  return (worst + deviation + list.deviation_ref) / limit;
 }
 
 }  // namespace sipdem

@@ -36,6 +36,8 @@ struct NeighborList {
   std::vector<int32_t> wall_begin;  // size n_sub + 1: walls near each sub-sphere
   std::vector<int32_t> wall;        // wall index
   std::vector<double> wall_history; // tangential spring of each sub-sphere-wall pair, m
+  std::vector<int32_t> near_begin;  // size n_host + 1: each host's range of near_sub
+  std::vector<int32_t> near_sub;    // sub-spheres with a listed pair or wall, by host, ascending
   std::vector<double> x_ref, y_ref, angle_ref;  // host poses at the build
   double skin = 0.0;
   double deviation_ref = 0.0;       // largest |dzeta| at the build (siphpm), m
@@ -50,12 +52,21 @@ struct NeighborList {
 void build_neighbor_list(const World& w, const NeighborSettings& s, const NeighborList& old, NeighborList& out,
                          const std::vector<int32_t>* sub_map = nullptr);
 
+// Fills near_begin and near_sub from the rows and wall lists: the sub-spheres the
+// contact stage visits, those with a row of pairs or a wall (one that is only ever the
+// j side gets its share through the gather). Part of every build; derived, so a
+// checkpoint does not store it.
+void index_near_subspheres(const Hosts& h, NeighborList& list);
+
 // True once any sub-sphere may have moved more than skin/2 since the last build. For
 // sub-spheres slaved to their host the displacement is bounded by |dX| + reach |dphi|
 // (a rotation by dphi moves a point at lever s by 2 |s| sin(dphi/2) <= |s| dphi), so the
 // check runs over hosts, not sub-spheres. Sub-spheres that deviate from their anchors
 // (siphpm) add at most `deviation` (the largest |dzeta| now) plus the largest at the build.
 bool needs_rebuild(const World& w, const NeighborList& list, double deviation = 0.0);
+
+// That bound over skin/2: 0 just after a build, above 1 once a rebuild is due.
+double list_staleness(const World& w, const NeighborList& list, double deviation = 0.0);
 
 // Distance from point p to the segment [a, b], and the closest point.
 Vec2 closest_point_on_segment(Vec2 p, Vec2 a, Vec2 b);

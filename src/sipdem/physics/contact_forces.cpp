@@ -10,8 +10,21 @@ namespace sipdem {
 namespace {
 
 // The pair and wall loops of one host's sub-spheres, then the host's own sums.
+// Where sub-sphere m of host i is now. Slaved sub-spheres are placed here from the host
+// pose, X_i + R(phi_i) s_m (the same arithmetic as place_subspheres_rigidly), so a rigid
+// step writes no per-sub-sphere state; free ones are where eq. 7 put them.
 template <SubSphereMotion Motion>
-void contact_stage(World& w, NeighborList& list, const ContactModel& model, double dt, PairForces& out) {
+Vec2 subsphere_position(const World& w, const PairForces& out, size_t m, size_t i) {
+  if constexpr (Motion == SubSphereMotion::free) {
+    return {w.subs.x[m], w.subs.y[m]};
+  } else {
+    const Vec2 r = rotate(Vec2{w.subs.ox[m], w.subs.oy[m]}, out.cos_angle[i], out.sin_angle[i]);
+    return {w.hosts.x[i] + r.x, w.hosts.y[i] + r.y};
+  }
+}
+
+template <SubSphereMotion Motion>
+ContactStats contact_stage(World& w, NeighborList& list, const ContactModel& model, double dt, PairForces& out) {
   constexpr bool free_subs = Motion == SubSphereMotion::free;
   SubSpheres& b = w.subs;
   Hosts& h = w.hosts;
@@ -19,7 +32,24 @@ void contact_stage(World& w, NeighborList& list, const ContactModel& model, doub
   const double two_zeta_wall_sqrt_k = 2.0 * model.zeta_wall * std::sqrt(model.k_n);
   const long n_hosts = static_cast<long>(h.size());
 
+  if constexpr (!free_subs) {
+    out.cos_angle.resize(h.size());
+    out.sin_angle.resize(h.size());
 #pragma omp parallel for schedule(static)
+    for (long il = 0; il < n_hosts; ++il) {
+      const double a = h.angle[static_cast<size_t>(il)];
+      const double c = std::cos(a), sn = std::sin(a);  // one sincos call
+      out.cos_angle[static_cast<size_t>(il)] = c;
+      out.sin_angle[static_cast<size_t>(il)] = sn;
+    }
+  }
+
+  // Hosts are listed in pour order, so the bed's contacts crowd into one index range:
+  // small interleaved chunks keep the threads' loads even. Each host's sums are its own,
+  // so the split does not change a bit of the result.
+  int64_t contacts = 0, wall_contacts = 0;
+  double max_overlap = 0.0;
+#pragma omp parallel for schedule(static, 16) reduction(+ : contacts, wall_contacts) reduction(max : max_overlap)
   for (long il = 0; il < n_hosts; ++il) {
     const size_t hi = static_cast<size_t>(il);
     const Vec2 Xi{h.x[hi], h.y[hi]};
@@ -28,32 +58,46 @@ void contact_stage(World& w, NeighborList& list, const ContactModel& model, doub
     const double mi = h.mass[hi];
     Vec2 f_host;
     double t_host = 0.0;
-    const size_t m_end = static_cast<size_t>(h.sub_begin[hi] + h.sub_count[hi]);
-    for (size_t si = static_cast<size_t>(h.sub_begin[hi]); si < m_end; ++si) {
-      const Vec2 xi{b.x[si], b.y[si]};
+    if constexpr (free_subs) {  // sums of the sub-spheres with nothing near stay zero
+      const size_t m0 = static_cast<size_t>(h.sub_begin[hi]), m1 = m0 + static_cast<size_t>(h.sub_count[hi]);
+      std::fill(b.fx.begin() + m0, b.fx.begin() + m1, 0.0);
+      std::fill(b.fy.begin() + m0, b.fy.begin() + m1, 0.0);
+      std::fill(b.torque.begin() + m0, b.torque.begin() + m1, 0.0);
+      std::fill(b.touching.begin() + m0, b.touching.begin() + m1, 0);
+    }
+    // Only the host's sub-spheres with a listed pair or wall: most of a clump's are
+    // inside the bed's skin of other clumps' reach, never near anything.
+    for (int32_t a = list.near_begin[hi]; a < list.near_begin[hi + 1]; ++a) {
+      const size_t si = static_cast<size_t>(list.near_sub[static_cast<size_t>(a)]);
+      const int32_t k0 = list.row_begin[si], k1 = list.row_begin[si + 1];
+      const int32_t w0 = list.wall_begin[si], w1 = list.wall_begin[si + 1];
+      const Vec2 xi = subsphere_position<Motion>(w, out, si, hi);
       const Vec2 vi = free_subs ? Vec2{b.vx[si], b.vy[si]} : Vi + cross(om_i, xi - Xi);
       const double ri = b.radius[si];
       Vec2 f_sub;
       double t_sub = 0.0;
       int32_t touching = 0;
-      for (int32_t k = list.row_begin[si]; k < list.row_begin[si + 1]; ++k) {
+      for (int32_t k = k0; k < k1; ++k) {
         const size_t sk = static_cast<size_t>(k);
         const size_t j = static_cast<size_t>(list.partner[sk]);
-        const Vec2 xj{b.x[j], b.y[j]};
+        const size_t hj = static_cast<size_t>(b.host[j]);
+        const Vec2 xj = subsphere_position<Motion>(w, out, j, hj);
         const Vec2 d = xi - xj;
         const double rj = b.radius[j];
         const double rsum = ri + rj;
         const double dist2 = dot(d, d);
         if (dist2 >= rsum * rsum || dist2 == 0.0) {
-          list.history[sk] = 0.0;
-          out.fx[sk] = out.fy[sk] = out.t_host[sk] = 0.0;
-          if constexpr (free_subs) out.t_sub[sk] = 0.0;
+          // Only a flag is written for the many listed pairs that do not touch: the
+          // gather skips them, and a spring that is already zero stays unwritten.
+          out.active[sk] = 0;
+          if (list.history[sk] != 0.0) list.history[sk] = 0.0;
           continue;
         }
         const double dist = std::sqrt(dist2);
         const Vec2 nrm = d * (1.0 / dist);
         const double overlap = rsum - dist;
-        const size_t hj = static_cast<size_t>(b.host[j]);
+        ++contacts;
+        max_overlap = std::max(max_overlap, overlap);
         const Vec2 Xj{h.x[hj], h.y[hj]};
         // Contact point at the middle of the overlap; levers from each sub-sphere centre.
         const Vec2 li = nrm * -(ri - 0.5 * overlap);
@@ -68,6 +112,7 @@ void contact_stage(World& w, NeighborList& list, const ContactModel& model, doub
         const Vec2 point = xi + li;
         f_host += f.force;
         t_host += cross(point - Xi, f.force);
+        out.active[sk] = f.force.x != 0.0 || f.force.y != 0.0;
         out.fx[sk] = -f.force.x;
         out.fy[sk] = -f.force.y;
         out.t_host[sk] = cross(point - Xj, -f.force);
@@ -78,18 +123,20 @@ void contact_stage(World& w, NeighborList& list, const ContactModel& model, doub
           out.t_sub[sk] = cross(lj, -f.force);
         }
       }
-      for (int32_t k = list.wall_begin[si]; k < list.wall_begin[si + 1]; ++k) {
+      for (int32_t k = w0; k < w1; ++k) {
         const size_t sk = static_cast<size_t>(k);
         const Wall& wl = w.walls[static_cast<size_t>(list.wall[sk])];
         const Vec2 d = xi - closest_point_on_segment(xi, wl.a, wl.b);
         const double dist2 = dot(d, d);
         if (!wl.active || dist2 >= ri * ri || dist2 == 0.0) {
-          list.wall_history[sk] = 0.0;
+          if (list.wall_history[sk] != 0.0) list.wall_history[sk] = 0.0;
           continue;
         }
         const double dist = std::sqrt(dist2);
         const Vec2 nrm = d * (1.0 / dist);
         const double overlap = ri - dist;
+        ++wall_contacts;
+        max_overlap = std::max(max_overlap, overlap);
         const Vec2 li = nrm * -(ri - 0.5 * overlap);
         const Vec2 v_rel = vi + cross(om_i, li);
         const double eta = two_zeta_wall_sqrt_k * std::sqrt(mi);
@@ -114,6 +161,7 @@ void contact_stage(World& w, NeighborList& list, const ContactModel& model, doub
     h.fy[hi] = f_host.y;
     h.torque[hi] = t_host;
   }
+  return {contacts, wall_contacts, max_overlap};
 }
 
 // Adds the reactions where the host's sub-spheres are the j side (their slots are
@@ -126,7 +174,7 @@ void gather(World& w, const NeighborList& list, const PairForces& pf, double dra
   Hosts& h = w.hosts;
   SubSpheres& b = w.subs;
   const long n = static_cast<long>(h.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, 16)
   for (long il = 0; il < n; ++il) {
     const size_t i = static_cast<size_t>(il);
     const Vec2 X{h.x[i], h.y[i]};
@@ -136,6 +184,7 @@ void gather(World& w, const NeighborList& list, const PairForces& pf, double dra
     const size_t m0 = static_cast<size_t>(h.sub_begin[i]), m1 = m0 + static_cast<size_t>(h.sub_count[i]);
     for (int32_t c = list.col_begin[m0]; c < list.col_begin[m1]; ++c) {
       const size_t k = static_cast<size_t>(list.col_pair[static_cast<size_t>(c)]);
+      if (!pf.active[k]) continue;
       f += Vec2{pf.fx[k], pf.fy[k]};
       t += pf.t_host[k];
     }
@@ -146,9 +195,10 @@ void gather(World& w, const NeighborList& list, const PairForces& pf, double dra
         int32_t touching = b.touching[m];
         for (int32_t c = list.col_begin[m]; c < list.col_begin[m + 1]; ++c) {
           const size_t k = static_cast<size_t>(list.col_pair[static_cast<size_t>(c)]);
+          if (!pf.active[k]) continue;
           fm += Vec2{pf.fx[k], pf.fy[k]};
           tm += pf.t_sub[k];
-          touching += pf.fx[k] != 0.0 || pf.fy[k] != 0.0;
+          ++touching;
         }
         b.fx[m] = fm.x;
         b.fy[m] = fm.y;
@@ -169,46 +219,22 @@ void gather(World& w, const NeighborList& list, const PairForces& pf, double dra
 
 }  // namespace
 
-void compute_contact_forces(World& w, NeighborList& list, const ContactModel& model, double dt, double drag,
-                            SubSphereMotion motion, bool restoring_reaction, PairForces& out) {
+ContactStats compute_contact_forces(World& w, NeighborList& list, const ContactModel& model, double dt, double drag,
+                                    SubSphereMotion motion, bool restoring_reaction, PairForces& out) {
   const size_t pairs = list.pair_count();
   out.fx.resize(pairs);
   out.fy.resize(pairs);
   out.t_host.resize(pairs);
+  out.active.resize(pairs);
   if (motion == SubSphereMotion::free) {
     out.t_sub.resize(pairs);
-    contact_stage<SubSphereMotion::free>(w, list, model, dt, out);
+    const ContactStats stats = contact_stage<SubSphereMotion::free>(w, list, model, dt, out);
     gather<SubSphereMotion::free>(w, list, out, drag, restoring_reaction);
-  } else {
-    contact_stage<SubSphereMotion::slaved>(w, list, model, dt, out);
-    gather<SubSphereMotion::slaved>(w, list, out, drag, false);
+    return stats;
   }
-}
-
-ContactStats contact_stats(const World& w, const NeighborList& list) {
-  const SubSpheres& b = w.subs;
-  ContactStats s;
-  for (size_t i = 0; i < b.size(); ++i) {
-    const Vec2 xi{b.x[i], b.y[i]};
-    for (int32_t k = list.row_begin[i]; k < list.row_begin[i + 1]; ++k) {
-      const size_t j = static_cast<size_t>(list.partner[static_cast<size_t>(k)]);
-      const double overlap = b.radius[i] + b.radius[j] - norm(xi - Vec2{b.x[j], b.y[j]});
-      if (overlap > 0.0) {
-        ++s.contacts;
-        s.max_overlap = std::max(s.max_overlap, overlap);
-      }
-    }
-    for (int32_t k = list.wall_begin[i]; k < list.wall_begin[i + 1]; ++k) {
-      const Wall& wl = w.walls[static_cast<size_t>(list.wall[static_cast<size_t>(k)])];
-      if (!wl.active) continue;
-      const double overlap = b.radius[i] - norm(xi - closest_point_on_segment(xi, wl.a, wl.b));
-      if (overlap > 0.0) {
-        ++s.wall_contacts;
-        s.max_overlap = std::max(s.max_overlap, overlap);
-      }
-    }
-  }
-  return s;
+  const ContactStats stats = contact_stage<SubSphereMotion::slaved>(w, list, model, dt, out);
+  gather<SubSphereMotion::slaved>(w, list, out, drag, false);
+  return stats;
 }
 
 }  // namespace sipdem

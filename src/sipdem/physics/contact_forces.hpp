@@ -28,13 +28,17 @@ struct ContactModel {
   double mu = 0.5;            // particle-particle friction
 };
 
-// Reactions on the j side of each pair, from the last contact stage.
+// Reactions on the j side of each pair, from the last contact stage, and the host
+// rotations that stage placed slaved sub-spheres with.
 struct PairForces {
+  std::vector<uint8_t> active;   // 1 where the pair touched with a non-zero force; else the slots are stale
   std::vector<double> fx, fy;    // force on j, N
   std::vector<double> t_host;    // its torque about j's host centroid, N m
   std::vector<double> t_sub;     // its moment about j's centre, N m (free sub-spheres only)
+  std::vector<double> cos_angle, sin_angle;  // cos, sin phi_i of each host (slaved sub-spheres only)
 };
 
+// What one contact stage saw (integer counts and a maximum: the same for any thread count).
 struct ContactStats {
   int64_t contacts = 0;      // touching sub-sphere pairs (particle-particle)
   int64_t wall_contacts = 0; // touching sub-sphere-wall pairs
@@ -47,7 +51,8 @@ struct ContactStats {
 // receive their own F_{i,m}, moments and touching counts (subs.fx, fy, torque, touching).
 enum class SubSphereMotion { slaved, free };
 
-// Computes every pair force at the sub-spheres' current positions and velocities and
+// Computes every pair force at the sub-spheres' current positions and velocities (for
+// slaved sub-spheres, positions from the host poses: w.subs.x, y are not read) and
 // sums the right-hand sides of eq. 5-6 into hosts.fx, fy, torque: the contact forces on
 // the host's sub-spheres, their torques r x F about the centroid with the lever to the
 // contact point (eq. 2), plus M g, and `drag` (-c V, -c (I/M) Omega; filling only).
@@ -56,10 +61,8 @@ enum class SubSphereMotion { slaved, free };
 // the sub-spheres ball bearings, and friction would vanish). With `restoring_reaction`
 // (siphpm) each host also receives -R of its sub-spheres at their anchors, so the
 // restoring springs conserve momentum.
-void compute_contact_forces(World& w, NeighborList& list, const ContactModel& model, double dt, double drag,
-                            SubSphereMotion motion, bool restoring_reaction, PairForces& out);
-
-// Counts and the largest overlap of the current configuration (serial, for series rows).
-ContactStats contact_stats(const World& w, const NeighborList& list);
+// Returns the touching pairs and the largest overlap of this configuration.
+ContactStats compute_contact_forces(World& w, NeighborList& list, const ContactModel& model, double dt, double drag,
+                                    SubSphereMotion motion, bool restoring_reaction, PairForces& out);
 
 }  // namespace sipdem

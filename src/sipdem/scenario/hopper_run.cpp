@@ -96,7 +96,7 @@ void advance_hopper(HopperState& st, const ResolvedCase& c, const HopperCallback
   HopperResult& r = st.result;
 
   auto emit_series = [&](const BedState& bed) {
-    const ContactStats cs = contact_stats(w, s.list);
+    const ContactStats& cs = s.contacts;
     const double area = g.interior_area_below(bed.surface);
     const SkinDeviation dz = skin_deviation(w.subs);
     SeriesRow row{w.time, st.phase, bed.kinetic_energy, cs.contacts, cs.wall_contacts, cs.max_overlap / f.d_s,
@@ -122,6 +122,7 @@ void advance_hopper(HopperState& st, const ResolvedCase& c, const HopperCallback
   while (!st.done && r.steps < stop_at) {
     if (d.output.frame_interval > 0.0 && w.time >= st.next_frame - 1e-12) {
       st.next_frame += d.output.frame_interval;
+      sync_subspheres(w, s);
       if (cb.frame) cb.frame(w, {st.next_frame_index, w.time, st.phase, r.t_open, r.discharged, r.inserted});
       ++st.next_frame_index;
     }
@@ -172,6 +173,7 @@ void advance_hopper(HopperState& st, const ResolvedCase& c, const HopperCallback
       r.in_bed = r.inserted - r.discharged;
       r.t_end = w.time;
       r.neighbor_builds = s.list.builds;
+      sync_subspheres(w, s);
       r.fingerprint = run_fingerprint(w, r.exit_times);
       st.done = true;
       break;
@@ -196,8 +198,11 @@ void advance_hopper(HopperState& st, const ResolvedCase& c, const HopperCallback
           cb.exit({w.time - r.t_open, r.discharged, r.discharged * c.mass,
                    static_cast<double>(r.discharged) / r.inserted});
       }
-      // Exited hosts keep falling freely below the exit line; remove them in batches.
-      if (st.pending_since >= 0 && r.steps - st.pending_since >= 50) {
+      // Exited hosts keep falling freely below the exit line, out of reach of the bed.
+      // Removing them renumbers the sub-spheres and so costs a neighbour-list build:
+      // do it once the list is most of the way to a rebuild of its own (the falling
+      // hosts themselves soon make it so), and the removals cost almost no extra builds.
+      if (st.pending_since >= 0 && list_staleness(w, s.list, s.max_deviation) > removal_staleness) {
         remove_exited(w, s, f.y_exit);
         st.counted.assign(w.hosts.size(), 0);
         st.pending_since = -1;
@@ -206,7 +211,8 @@ void advance_hopper(HopperState& st, const ResolvedCase& c, const HopperCallback
     if (cb.progress && r.steps % 256 == 0)
       cb.progress({st.phase, w.time, r.t_open, r.inserted - r.discharged, r.discharged, r.inserted, r.steps});
   }
-  // The caller may checkpoint this state: make sure it is a good one.
+  // The caller may read or checkpoint this state: make sure it is whole and a good one.
+  sync_subspheres(w, s);
   if (!st.done) check_state(w, r.steps, c);
 }
 
