@@ -62,7 +62,9 @@ void PrintTo(const BadOption& b, std::ostream* os) { *os << b.args; }
 class StudyBadOption : public testing::TestWithParam<BadOption> {};
 
 TEST_P(StudyBadOption, IsRefusedWithExitCode2AndWritesNothing) {
-  const fs::path dir = scratch("bad_option");
+  // A directory per case: CTest runs the cases in parallel.
+  const std::string name = testing::UnitTest::GetInstance()->current_test_info()->name();
+  const fs::path dir = scratch("bad_option_" + name.substr(name.rfind('/') + 1));
   const Outcome o = study(dir, GetParam().args);
   EXPECT_EQ(o.status, 2) << o.err;
   EXPECT_NE(o.err.find(GetParam().expected), std::string::npos) << o.err;
