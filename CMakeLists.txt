@@ -76,6 +76,7 @@ add_library(sipdem_io
   src/sipdem/io/vtk_format.cpp
   src/sipdem/io/snapshot.cpp
   src/sipdem/io/frame_output.cpp
+  src/sipdem/io/lammps_data.cpp
 )
 target_compile_options(sipdem_io PRIVATE ${SIPDEM_FLAGS})
 target_link_libraries(sipdem_io PUBLIC sipdem_core tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)

@@ -28,6 +28,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "sipdem/io/lammps_data.hpp"
 #include "sipdem/physics/contact_forces.hpp"
 #include "sipdem/scenario/hopper_run.hpp"
 
@@ -83,7 +84,7 @@ int run_one(const std::string& spec, int warmup, int steps) {
     const auto t0 = std::chrono::steady_clock::now();
     for (int n = 0; n < steps / samples; ++n) step(w, s);
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    contacts += contact_stats(w, s.list).contacts;
+    contacts += s.contacts.contacts;
   }
   const double sub_steps = static_cast<double>(w.subs.size()) * (steps / samples * samples);
   nlohmann::json j = {{"case", spec},
@@ -95,6 +96,7 @@ int run_one(const std::string& spec, int warmup, int steps) {
                       {"ns_per_subsphere_step", 1e9 * wall / sub_steps},
                       {"contacts_per_step", static_cast<double>(contacts) / samples},
                       {"neighbor_rebuilds", s.list.builds - builds0},
+                      {"listed_pairs_per_subsphere", static_cast<double>(s.list.pair_count()) / w.subs.size()},
                       {"peak_bytes_per_subsphere", peak_resident_bytes() / w.subs.size()},
                       {"dt", c.dt}};
   fmt::print("{}\n", j.dump());
@@ -164,7 +166,7 @@ int run_all(const std::vector<int>& counts, const std::vector<int>& threads, con
 
 void add_bench_command(CLI::App& app, int& rc) {
   struct Options {
-    std::string counts = "2000,8000,32000", threads = "1,2", one_case;
+    std::string counts = "2000,8000,32000", threads = "1,2", one_case, lammps_data;
     std::vector<std::string> models = {"rigid", "siphpm"};
     int warmup = 16000, steps = 1000;
   };
@@ -176,7 +178,13 @@ void add_bench_command(CLI::App& app, int& rc) {
   bench->add_option("--warmup", o->warmup, "untimed filling steps of the 2000-hexagon bed first")->check(CLI::NonNegativeNumber)->capture_default_str();
   bench->add_option("--steps", o->steps, "timed steps")->check(CLI::PositiveNumber)->capture_default_str();
   bench->add_option("--case", o->one_case, "run one case MODEL:COUNT:THREADS and print it as JSON");
+  bench->add_option("--lammps-data", o->lammps_data,
+                    "write the rigid 2000-hexagon case after --warmup steps as LAMMPS input files (bench/peers/lammps/)");
   bench->callback([o, &rc] {
+    if (!o->lammps_data.empty()) {
+      rc = lammps_bench_export(o->lammps_data, o->warmup, o->steps);
+      return;
+    }
     if (!o->one_case.empty()) {
       rc = run_one(o->one_case, o->warmup, o->steps);
       return;
