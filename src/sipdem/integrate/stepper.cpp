@@ -31,6 +31,7 @@ void rebuild_neighbors(World& w, Stepper& s, const std::vector<int32_t>* sub_map
 }
 
 void prepare(World& w, Stepper& s) {
+  if (s.model == Model::siphpm) allocate_free_state(w.subs);
   rebuild_neighbors(w, s);
   compute_forces(w, s);
 }

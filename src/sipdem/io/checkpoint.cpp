@@ -157,6 +157,7 @@ void get_subs(ByteReader& r, SubSpheres& b) {
                   &b.zvy, &b.rx, &b.ry})
     *v = r.f64s();
   for (auto* v : {&b.host, &b.touching}) *v = r.i32s();
+  b.free_state = !b.fx.empty();
 }
 
 void get_world(ByteReader& r, World& world) {
@@ -300,9 +301,12 @@ void validate(const HopperState& st) {
                          h.reach.size(), h.sub_begin.size(), h.sub_count.size(), h.id.size(), h.layer.size(),
                          h.shape.size()}),
           "the host arrays differ in length");
-  require(same_size(ns, {b.y.size(), b.vx.size(), b.vy.size(), b.fx.size(), b.fy.size(), b.torque.size(),
-                         b.ox.size(), b.oy.size(), b.radius.size(), b.zx.size(), b.zy.size(), b.zvx.size(),
-                         b.zvy.size(), b.rx.size(), b.ry.size(), b.host.size(), b.touching.size()}),
+  const size_t nf = b.free_state ? ns : 0;  // the free-motion arrays: all sub-spheres or none
+  require(same_size(ns, {b.y.size(), b.vx.size(), b.vy.size(), b.ox.size(), b.oy.size(), b.radius.size(),
+                         b.host.size()}) &&
+              same_size(nf, {b.fx.size(), b.fy.size(), b.torque.size(), b.zx.size(), b.zy.size(), b.zvx.size(),
+                             b.zvy.size(), b.rx.size(), b.ry.size(), b.touching.size()}) &&
+              (b.free_state || ns == 0 || st.stepper.model == Model::rigid),
           "the sub-sphere arrays differ in length");
   require(all_below(h.shape, w.shapes.size()), "a host names a shape that does not exist");
   require(all_below(b.host, nh), "a sub-sphere names a host that does not exist");
@@ -403,6 +407,7 @@ Checkpoint decode_checkpoint_payload(std::string_view payload) {
   if (r.left() != 0) throw DecodeError(fmt::format("{} bytes follow the state: corrupt", r.left()));
   validate(cp.state);
   index_near_subspheres(cp.state.world.hosts, cp.state.stepper.list);  // derived, not saved
+  if (cp.state.stepper.model == Model::siphpm) allocate_free_state(cp.state.world.subs);
   return cp;
 }
 

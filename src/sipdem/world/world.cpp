@@ -44,16 +44,18 @@ void add_host(World& w, int32_t shape, Vec2 position, double angle, int32_t laye
     b.y.push_back(p.y);
     b.vx.push_back(0.0);
     b.vy.push_back(0.0);
-    b.fx.push_back(0.0);
-    b.fy.push_back(0.0);
-    b.torque.push_back(0.0);
     b.ox.push_back(m.offset.x);
     b.oy.push_back(m.offset.y);
     b.radius.push_back(m.radius);
     b.host.push_back(host);
-    b.touching.push_back(0);
-    for (auto* v : {&b.zx, &b.zy, &b.zvx, &b.zvy, &b.rx, &b.ry}) v->push_back(0.0);
   }
+  if (b.free_state) allocate_free_state(b);
+}
+
+void allocate_free_state(SubSpheres& b) {
+  for (auto* v : {&b.fx, &b.fy, &b.torque, &b.zx, &b.zy, &b.zvx, &b.zvy, &b.rx, &b.ry}) v->resize(b.size(), 0.0);
+  b.touching.resize(b.size(), 0);
+  b.free_state = true;
 }
 
 void append_shifted_copy(World& w, const World& src, Vec2 offset) {

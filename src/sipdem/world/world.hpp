@@ -35,20 +35,27 @@ struct Hosts {
 struct SubSpheres {
   std::vector<double> x, y;           // centre x_m, m
   std::vector<double> vx, vy;         // centre velocity, m/s
-  std::vector<double> fx, fy;         // sum of contact forces F_{i,m}, N
-  std::vector<double> torque;         // moment of the contact forces about the centre, N m
   std::vector<double> ox, oy;         // body-frame offset s_m from the host centroid, m
   std::vector<double> radius;         // m
   std::vector<int32_t> host;          // owner i
-  std::vector<int32_t> touching;      // touching contacts at the last contact stage
-  // siphpm only (zero under `rigid`): deviation from the anchor on the border and its
-  // rate (eq. 4), and the restoring force R of the last step.
+  // The free-motion state, siphpm only: empty under `rigid` (a slaved sub-sphere has no
+  // state of its own), sized by allocate_free_state; a rigid sub-sphere costs 76 bytes
+  // less. The sums of the last contact stage on the sub-sphere (F_{i,m} of eq. 7):
+  std::vector<double> fx, fy;         // sum of contact forces F_{i,m}, N
+  std::vector<double> torque;         // moment of the contact forces about the centre, N m
+  std::vector<int32_t> touching;      // touching contacts
+  // its deviation from the anchor on the border and its rate (eq. 4), and the restoring
+  // force R of the last step:
   std::vector<double> zx, zy;         // dzeta, m
   std::vector<double> zvx, zvy;       // dzeta_dot, m/s
   std::vector<double> rx, ry;         // R of the last step, N (kept only with restoring_reaction)
+  bool free_state = false;            // the arrays above are allocated (add_host extends them)
 
   size_t size() const { return x.size(); }
 };
+
+// Sizes the free-motion arrays to every sub-sphere, zeroed (siphpm; idempotent).
+void allocate_free_state(SubSpheres& b);
 
 // A rigid wall: a line segment from a to b. Walls do not move; a plug is switched off.
 struct Wall {
