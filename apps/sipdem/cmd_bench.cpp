@@ -2,8 +2,10 @@
 // angle 70 degrees, the default case scaled to the particle count) for a warm-up and
 // then a fixed number of timed steps, and prints per case: sub-sphere-steps per second,
 // ns per sub-sphere-step, contacts per step, neighbour-list rebuilds, and peak memory
-// per sub-sphere. Each case runs in a child process (the program itself, `bench --case`),
-// so its peak resident memory is its own.
+// per sub-sphere (all of it, and the part above the program's own footprint at start,
+// "B/subsph>0": what a sub-sphere costs, which the total approaches at large counts).
+// Each case runs in a child process (the program itself, `bench --case`), so its peak
+// resident memory is its own.
 //
 // Every case starts from the default case (2000 hexagons) after `--warmup` steps of
 // filling, when the charge has fallen onto the plug and the lower bed is in contact.
@@ -43,11 +45,12 @@ struct BenchCase {
 };
 
 
-double peak_resident_bytes() {
+// A field of /proc/self/status in bytes: VmHWM (peak resident) or VmRSS (resident now).
+double status_bytes(const std::string& field) {
   std::ifstream in("/proc/self/status");
   std::string line;
   while (std::getline(in, line))
-    if (line.rfind("VmHWM:", 0) == 0) return 1024.0 * std::stod(line.substr(6));  // kB
+    if (line.rfind(field + ":", 0) == 0) return 1024.0 * std::stod(line.substr(field.size() + 1));  // kB
   return 0.0;
 }
 
@@ -61,6 +64,9 @@ int run_one(const std::string& spec, int warmup, int steps) {
     return exit_bad_input;
   }
   b.model = std::string(model) == "siphpm" ? Model::siphpm : Model::rigid;
+  // The program itself (code, libraries, the OpenMP runtime) before any world exists:
+  // what a sub-sphere costs is the peak above this, which is what large counts approach.
+  const double start_bytes = status_bytes("VmRSS");
   omp_set_num_threads(b.threads);
   HopperCase def;
   def.subspheres.model = b.model;
@@ -69,10 +75,12 @@ int run_one(const std::string& spec, int warmup, int steps) {
   advance_hopper(st, c, {}, warmup);
   World& w = st.world;
   Stepper& s = st.stepper;
-  const World base = w;
   const double pitch = 1.1 * c.def.hopper.width;
   const int copies = std::max(1, (b.count + c.def.particles.count - 1) / c.def.particles.count);
-  for (int k = 1; k < copies; ++k) append_shifted_copy(w, base, {k * pitch, 0.0});
+  if (copies > 1) {
+    const World base = w;
+    for (int k = 1; k < copies; ++k) append_shifted_copy(w, base, {k * pitch, 0.0});
+  }
   s.neighbor.hi.x += (copies - 1) * pitch;
   prepare(w, s);
   const int64_t builds0 = s.list.builds;
@@ -97,7 +105,8 @@ int run_one(const std::string& spec, int warmup, int steps) {
                       {"contacts_per_step", static_cast<double>(contacts) / samples},
                       {"neighbor_rebuilds", s.list.builds - builds0},
                       {"listed_pairs_per_subsphere", static_cast<double>(s.list.pair_count()) / w.subs.size()},
-                      {"peak_bytes_per_subsphere", peak_resident_bytes() / w.subs.size()},
+                      {"peak_bytes_per_subsphere", status_bytes("VmHWM") / w.subs.size()},
+                      {"peak_bytes_per_subsphere_above_start", (status_bytes("VmHWM") - start_bytes) / w.subs.size()},
                       {"dt", c.dt}};
   fmt::print("{}\n", j.dump());
   return exit_ok;
@@ -116,8 +125,8 @@ int run_all(const std::vector<int>& counts, const std::vector<int>& threads, con
   fmt::print("sipdem bench: hexagons, base angle 70 deg; the bed after {} filling steps, tiled to the count; {} "
              "timed steps per case\n",
              warmup, steps);
-  fmt::print("{:<8} {:>7} {:>8} {:>7} {:>14} {:>10} {:>12} {:>9} {:>12}\n", "model", "count", "subsph", "threads",
-             "subsph-steps/s", "ns/subst", "contacts/st", "rebuilds", "bytes/subsph");
+  fmt::print("{:<8} {:>7} {:>8} {:>7} {:>14} {:>10} {:>12} {:>9} {:>12} {:>12}\n", "model", "count", "subsph",
+             "threads", "subsph-steps/s", "ns/subst", "contacts/st", "rebuilds", "peak B/subsph", "B/subsph>0");
   std::vector<nlohmann::json> rows;
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe");  // not the shell's
   for (const std::string& m : models)
@@ -136,10 +145,11 @@ int run_all(const std::vector<int>& counts, const std::vector<int>& threads, con
           fmt::print(stderr, "error: bench case {} failed\n", spec);
           return exit_runtime;
         }
-        fmt::print("{:<8} {:>7} {:>8} {:>7} {:>14.4g} {:>10.2f} {:>12.0f} {:>9} {:>12.0f}\n", m, n,
+        fmt::print("{:<8} {:>7} {:>8} {:>7} {:>14.4g} {:>10.2f} {:>12.0f} {:>9} {:>13.0f} {:>12.0f}\n", m, n,
                    j["subspheres"].get<int64_t>(), t, j["subsphere_steps_per_second"].get<double>(),
                    j["ns_per_subsphere_step"].get<double>(), j["contacts_per_step"].get<double>(),
-                   j["neighbor_rebuilds"].get<int64_t>(), j["peak_bytes_per_subsphere"].get<double>());
+                   j["neighbor_rebuilds"].get<int64_t>(), j["peak_bytes_per_subsphere"].get<double>(),
+                   j["peak_bytes_per_subsphere_above_start"].get<double>());
         rows.push_back(j);
       }
   // Ratios the targets are stated in: two threads over one, siphpm over rigid.

@@ -67,9 +67,9 @@ std::optional<StudySettings> preset_settings(StudyKind kind, std::string_view pr
   if (preset == "quick") {
     s.count = 300;
     s.repeats = 2;
-  } else if (preset == "default") {
+  } else if (preset == "default") {  // the paper's 24 cases, one seed each; --repeats for spreads
     s.count = 2000;
-    s.repeats = 2;
+    s.repeats = 1;
   } else if (preset == "paper") {
     s.count = 4000;
     s.repeats = 3;
