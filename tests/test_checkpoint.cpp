@@ -113,6 +113,8 @@ TEST(Checkpoint, RefusesInconsistentState) {
   f.st.world.subs.host[5] = static_cast<int32_t>(f.st.world.hosts.size()) + 7;
   EXPECT_THROW(decode_checkpoint(encode_checkpoint(0, f.st, {}), 0), DecodeError);
   Fixture g = small("rigid");
+  // Until the falling grains come within the skin of each other and the list has pairs.
+  for (int k = 0; k < 40 && g.st.stepper.list.partner.empty(); ++k) advance_hopper(g.st, g.c, {}, 500);
   ASSERT_GT(g.st.stepper.list.partner.size(), 0u);
   g.st.stepper.list.partner.back() = static_cast<int32_t>(g.st.world.subs.size());
   EXPECT_THROW(decode_checkpoint(encode_checkpoint(0, g.st, {}), 0), DecodeError);
