@@ -113,14 +113,10 @@ LammpsFiles write_lammps_case(const std::filesystem::path& data, const World& w,
   t += "Atoms # sphere\n\n";
   std::string vel = "Velocities\n\n", mol = "Molecules\n\n";
   for (size_t i = 0; i < h.size(); ++i) {
-    const Vec2 X{h.x[i], h.y[i]}, V{h.vx[i], h.vy[i]};
-    const double c = std::cos(h.angle[i]), sn = std::sin(h.angle[i]), om = h.omega[i];
     const size_t m0 = static_cast<size_t>(h.sub_begin[i]), m1 = m0 + static_cast<size_t>(h.sub_count[i]);
     for (size_t m = m0; m < m1; ++m) {
-      const Vec2 r{c * b.ox[m] - sn * b.oy[m], sn * b.ox[m] + c * b.oy[m]};
-      const Vec2 x = X + r, v = V + cross(om, r);
-      t += fmt::format("{} 1 {:.17g} 1 {:.17g} {:.17g} 0\n", m + 1, 2.0 * b.radius[m], x.x, x.y);
-      vel += fmt::format("{} {:.17g} {:.17g} 0 0 0 {:.17g}\n", m + 1, v.x, v.y, om);
+      t += fmt::format("{} 1 {:.17g} 1 {:.17g} {:.17g} 0\n", m + 1, 2.0 * b.radius[m], b.x[m], b.y[m]);
+      vel += fmt::format("{} {:.17g} {:.17g} 0 0 0 {:.17g}\n", m + 1, b.vx[m], b.vy[m], h.omega[i]);
       mol += fmt::format("{} {}\n", m + 1, i + 1);
     }
   }
@@ -220,7 +216,7 @@ int lammps_bench_export(const std::string& data, int warmup, int steps) {
     advance_hopper(st, c, {}, warmup);
     World& w = st.world;
     Stepper& s = st.stepper;
-    prepare(w, s);  // as the benchmark does before its timed steps
+    prepare(w, s);  // as the benchmark does before its timed steps; places the sub-spheres
     const LammpsFiles f = write_lammps_case(data, w, s);
     const LammpsCheck start = lammps_check(w, s.contacts);
     // The benchmark's timed loop, with its ten samples of the contact count.

@@ -5,9 +5,8 @@
 // and momenta as a `fix rigid/small ... infile` file, and the contact, drag and wall
 // parameters as LAMMPS input lines to `include`.
 //
-// Sub-disc positions and velocities are computed here from the host pose and the body
-// offsets (x = X + R(phi) s, v = V + Omega x (x - X)), not read from the sub-sphere
-// arrays, so the export does not depend on when those are refreshed.
+// Sub-disc positions and velocities are read from the sub-sphere arrays, which must be
+// up to date with the hosts (sync_subspheres; a rebuild or `prepare` does it).
 #include <cstdint>
 #include <filesystem>
 #include <string>
