@@ -94,6 +94,7 @@ int run_one(const std::string& spec, int warmup, int steps) {
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     contacts += s.contacts.contacts;
   }
+  const double peak_bytes = status_bytes("VmHWM");
   const double sub_steps = static_cast<double>(w.subs.size()) * (steps / samples * samples);
   nlohmann::json j = {{"case", spec},
                       {"particles", w.hosts.size()},
@@ -105,8 +106,8 @@ int run_one(const std::string& spec, int warmup, int steps) {
                       {"contacts_per_step", static_cast<double>(contacts) / samples},
                       {"neighbor_rebuilds", s.list.builds - builds0},
                       {"listed_pairs_per_subsphere", static_cast<double>(s.list.pair_count()) / w.subs.size()},
-                      {"peak_bytes_per_subsphere", status_bytes("VmHWM") / w.subs.size()},
-                      {"peak_bytes_per_subsphere_above_start", (status_bytes("VmHWM") - start_bytes) / w.subs.size()},
+                      {"peak_bytes_per_subsphere", peak_bytes / w.subs.size()},
+                      {"peak_bytes_per_subsphere_above_start", (peak_bytes - start_bytes) / w.subs.size()},
                       {"dt", c.dt}};
   fmt::print("{}\n", j.dump());
   return exit_ok;
