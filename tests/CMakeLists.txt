@@ -46,6 +46,13 @@ endfunction()
 sipdem_e2e_run(rigid)
 sipdem_e2e_run(siphpm --set subspheres.model=siphpm)
 sipdem_e2e_run(siphpm_stiff --set subspheres.model=siphpm --set subspheres.restoring_stiffness=2.0e5)
+# Four more seeds of rigid and stiff-skin siphpm: one realisation of 300 grains has a
+# flow rate scattered by about 8 %, too much to compare the models on one seed.
+foreach(seed 2 3 4 5)
+  sipdem_e2e_run(rigid_seed${seed} --set simulation.seed=${seed} --set output.frame_interval=0)
+  sipdem_e2e_run(siphpm_stiff_seed${seed} --set simulation.seed=${seed} --set output.frame_interval=0
+    --set subspheres.model=siphpm --set subspheres.restoring_stiffness=2.0e5)
+endforeach()
 # The same runs on two threads: results must be bitwise identical (test_end_to_end.cpp).
 sipdem_e2e_run(rigid_2threads --threads 2)
 sipdem_e2e_run(siphpm_2threads --threads 2 --set subspheres.model=siphpm)

@@ -134,9 +134,18 @@ TEST(EndToEndSiphpm, SettledBedIsPseudoRigid) {
 // With a stiff restoring spring (k_r = 100 k_c) siphpm is nearly a rigid clump: the flow
 // rate of the small hopper agrees with the rigid one within 15 %.
 TEST(EndToEndSiphpm, StiffSkinFlowRateMatchesRigid) {
-  const double rigid = summary_of("rigid")["flow_rate_particles_per_second"].get<double>();
-  const double stiff = summary_of("siphpm_stiff")["flow_rate_particles_per_second"].get<double>();
-  std::printf("  flow rate rigid %.1f /s, siphpm (k_r = 100 k_c) %.1f /s, ratio %.3f\n", rigid, stiff, stiff / rigid);
+  // Means over seeds 1-5: the flow rate of one 300-grain realisation scatters by about
+  // 8 % (seed to seed, either model), so a single pair of runs cannot resolve 15 %.
+  double rigid = 0.0, stiff = 0.0;
+  for (int seed = 1; seed <= 5; ++seed) {
+    const std::string tag = seed == 1 ? "" : "_seed" + std::to_string(seed);
+    const double r = summary_of("rigid" + tag)["flow_rate_particles_per_second"].get<double>();
+    const double k = summary_of("siphpm_stiff" + tag)["flow_rate_particles_per_second"].get<double>();
+    std::printf("  seed %d: flow rate rigid %.1f /s, siphpm (k_r = 100 k_c) %.1f /s\n", seed, r, k);
+    rigid += r / 5.0;
+    stiff += k / 5.0;
+  }
+  std::printf("  mean over 5 seeds: rigid %.1f /s, siphpm %.1f /s, ratio %.3f\n", rigid, stiff, stiff / rigid);
   EXPECT_NEAR(stiff / rigid, 1.0, 0.15);
 }
 
