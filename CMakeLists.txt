@@ -44,6 +44,7 @@ add_library(sipdem_core
   src/sipdem/physics/contact_forces.cpp
   src/sipdem/world/world.cpp
   src/sipdem/neighbor/neighbor_list.cpp
+  src/sipdem/neighbor/spatial_order.cpp
   src/sipdem/integrate/time_step.cpp
   src/sipdem/integrate/host_integration.cpp
   src/sipdem/integrate/stepper.cpp

@@ -108,14 +108,13 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
   const double bound_max = h.size() ? *std::max_element(bound.begin(), bound.end()) : 0.0;
   const HostGrid g = bin_hosts(h, s, std::max(2.0 * bound_max + s.skin, 1e-12));
 
-  // The old list in the new numbering, for the history merge.
+  // The old number of each new sub-sphere (-1: new), for carrying the histories over.
   const size_t old_n = old.row_begin.empty() ? 0 : old.row_begin.size() - 1;
   std::vector<int32_t> old_of_new(static_cast<size_t>(n), -1);
   for (size_t o = 0; o < old_n; ++o) {
     const int32_t nw = sub_map ? (*sub_map)[o] : static_cast<int32_t>(o);
     if (nw >= 0 && nw < n) old_of_new[static_cast<size_t>(nw)] = static_cast<int32_t>(o);
   }
-  auto renumber = [&](int32_t o) { return sub_map ? (*sub_map)[static_cast<size_t>(o)] : o; };
 
   list.skin = s.skin;
   list.builds = old.builds + 1;
@@ -181,19 +180,23 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
   for (const auto& block : block_partners) list.partner.insert(list.partner.end(), block.begin(), block.end());
   list.history.assign(list.partner.size(), 0.0);
 
-  // Carry the tangential springs over: merge each new row with the old row of the same
-  // sub-sphere, both sorted by partner.
+  // Carry the tangential springs over. A pair (i, j) of the new list was the pair
+  // (min, max) of the old numbers of i and j: look it up in that old row, sorted by
+  // partner. The renumbering may be any permutation (a spatial re-sort), not only the
+  // order-keeping one of a removal, so the old pair may sit in either sub-sphere's row.
+  // One binary search per pair per build over rows of a few entries; nothing per step.
 #pragma omp parallel for schedule(static)
   for (long i = 0; i < n; ++i) {
-    const int32_t o = old_of_new[static_cast<size_t>(i)];
-    if (o < 0) continue;
-    int32_t k_old = old.row_begin[static_cast<size_t>(o)];
-    const int32_t k_end = old.row_begin[static_cast<size_t>(o) + 1];
+    const int32_t oi = old_of_new[static_cast<size_t>(i)];
+    if (oi < 0) continue;
     for (int32_t k = list.row_begin[static_cast<size_t>(i)]; k < list.row_begin[static_cast<size_t>(i) + 1]; ++k) {
-      const int32_t j = list.partner[static_cast<size_t>(k)];
-      while (k_old < k_end && renumber(old.partner[static_cast<size_t>(k_old)]) < j) ++k_old;
-      if (k_old < k_end && renumber(old.partner[static_cast<size_t>(k_old)]) == j)
-        list.history[static_cast<size_t>(k)] = old.history[static_cast<size_t>(k_old)];
+      const int32_t oj = old_of_new[static_cast<size_t>(list.partner[static_cast<size_t>(k)])];
+      if (oj < 0) continue;
+      const size_t row = static_cast<size_t>(std::min(oi, oj));
+      const auto first = old.partner.begin() + old.row_begin[row], last = old.partner.begin() + old.row_begin[row + 1];
+      const auto at = std::lower_bound(first, last, std::max(oi, oj));
+      if (at != last && *at == std::max(oi, oj))
+        list.history[static_cast<size_t>(k)] = old.history[static_cast<size_t>(at - old.partner.begin())];
     }
   }
 

@@ -7,10 +7,10 @@
 // sub-sphere has moved more than skin/2 since the build, which `needs_rebuild` checks.
 //
 // Tangential contact history lives in arrays parallel to the pair list (one scalar per
-// pair, see contact_law.hpp). A rebuild carries every history over to the new list by a
-// merge of the sorted old and new rows: no hash lookup, and the same result for any
-// thread count. When hosts are removed, `sub_map` (old -> new sub-sphere index) lets the
-// merge follow the renumbering.
+// pair, see contact_law.hpp), so a step reads it by pair index with no lookup. A rebuild
+// carries every history over by a binary search of the old (sorted) row per new pair,
+// the same result for any thread count. When hosts are removed or re-sorted, `sub_map`
+// (old -> new sub-sphere index, any permutation) lets the search follow the renumbering.
 //
 // The transpose (for each sub-sphere, the pairs in which it is the j side) is built with
 // the list, so forces can be gathered per sub-sphere in a fixed order: the sum, and so

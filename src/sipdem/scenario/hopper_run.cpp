@@ -1,5 +1,6 @@
 #include "sipdem/scenario/hopper_run.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -8,6 +9,7 @@
 #include "sipdem/measure/bed.hpp"
 #include "sipdem/measure/fields.hpp"
 #include "sipdem/measure/fingerprint.hpp"
+#include "sipdem/neighbor/spatial_order.hpp"
 #include "sipdem/physics/contact_forces.hpp"
 #include "sipdem/scenario/hopper_geometry.hpp"
 #include "sipdem/scenario/pour.hpp"
@@ -26,13 +28,16 @@ std::string to_string(Phase p) {
 
 namespace {
 
-// Removes the hosts that left below the exit line and renumbers the neighbour list.
-void remove_exited(World& w, Stepper& s, double y_exit) {
-  std::vector<char> gone(w.hosts.size());
-  for (size_t i = 0; i < gone.size(); ++i) gone[i] = w.hosts.y[i] < y_exit;
+// Drops the hosts whose exit is recorded (`counted`), puts the others in spatial order
+// (neighbor/spatial_order.hpp) and renumbers the neighbour list: one pass over the
+// arrays and one build for both jobs.
+void regroup(World& w, Stepper& s, std::vector<char>& counted) {
+  counted.resize(w.hosts.size(), 0);
+  const double cell = 2.0 * *std::max_element(w.hosts.reach.begin(), w.hosts.reach.end());
   std::vector<int32_t> sub_map;
-  remove_hosts(w, gone, sub_map);
+  reorder_hosts(w, spatial_order(w.hosts, s.neighbor, cell, counted), sub_map);
   rebuild_neighbors(w, s, &sub_map);
+  counted.assign(w.hosts.size(), 0);
 }
 
 // Initial height layers for colouring: ten bands of equal height over the settled bed.
@@ -202,15 +207,19 @@ void advance_hopper(HopperState& st, const ResolvedCase& c, const HopperCallback
           cb.exit({w.time - r.t_open, r.discharged, r.discharged * c.mass,
                    static_cast<double>(r.discharged) / r.inserted});
       }
-      // Exited hosts keep falling freely below the exit line, out of reach of the bed.
-      // Removing them renumbers the sub-spheres and so costs a neighbour-list build:
-      // do it once the list is most of the way to a rebuild of its own (the falling
-      // hosts themselves soon make it so), and the removals cost almost no extra builds.
-      if (st.pending_since >= 0 && list_staleness(w, s.list, s.max_deviation) > removal_staleness) {
-        remove_exited(w, s, f.y_exit);
-        st.counted.assign(w.hosts.size(), 0);
-        st.pending_since = -1;
-      }
+    }
+    // Exited hosts keep falling freely below the exit line, out of reach of the bed, and
+    // the bed's order in memory decays as it flows. Removing the one and re-sorting the
+    // other renumber the sub-spheres, and so cost a neighbour-list build: do both at once
+    // (regroup), when the list is most of the way to a rebuild of its own anyway, so they
+    // cost almost no extra builds. Re-sort every sort_interval_builds builds (the count
+    // of builds is part of the state, so a resumed run re-sorts at the same steps).
+    const bool exits_pending = st.pending_since >= 0;
+    const bool sort_due = s.list.builds % sort_interval_builds == sort_interval_builds - 1;
+    if ((exits_pending || sort_due) && w.hosts.size() > 0 &&
+        list_staleness(w, s.list, s.max_deviation) > removal_staleness) {
+      regroup(w, s, st.counted);
+      st.pending_since = -1;
     }
     if (cb.progress && r.steps % 256 == 0)
       cb.progress({st.phase, w.time, r.t_open, r.inserted - r.discharged, r.discharged, r.inserted, r.steps});

@@ -1,6 +1,7 @@
 #include "sipdem/world/world.hpp"
 
 #include <cmath>
+#include <utility>
 
 namespace sipdem {
 
@@ -74,46 +75,51 @@ void append_shifted_copy(World& w, const World& src, Vec2 offset) {
 }
 
 namespace {
+// v[k] = old v[from[k]] for the k kept entries: the one reordering every array shares.
 template <class T>
-void compact(std::vector<T>& v, const std::vector<char>& keep) {
-  size_t out = 0;
-  for (size_t i = 0; i < v.size(); ++i)
-    if (keep[i]) v[out++] = v[i];
-  v.resize(out);
+void gather(std::vector<T>& v, const std::vector<int32_t>& from, std::vector<T>& scratch) {
+  if (v.empty()) return;  // a free-motion array of a rigid world
+  scratch.resize(from.size());
+  for (size_t k = 0; k < from.size(); ++k) scratch[k] = v[static_cast<size_t>(from[k])];
+  v.swap(scratch);
 }
 }  // namespace
 
-void remove_hosts(World& w, const std::vector<char>& remove, std::vector<int32_t>& sub_map) {
+void reorder_hosts(World& w, const std::vector<int32_t>& order, std::vector<int32_t>& sub_map) {
   Hosts& h = w.hosts;
   SubSpheres& b = w.subs;
-  std::vector<char> keep_host(h.size());
-  std::vector<int32_t> host_map(h.size(), -1);
-  int32_t next_host = 0;
-  for (size_t i = 0; i < h.size(); ++i) {
-    keep_host[i] = !remove[i];
-    if (keep_host[i]) host_map[i] = next_host++;
+  // The new sub-spheres, host by host in the new order, each host's block as it was.
+  std::vector<int32_t> sub_from;
+  sub_from.reserve(b.size());
+  std::vector<int32_t> begin(order.size());
+  for (size_t k = 0; k < order.size(); ++k) {
+    const size_t i = static_cast<size_t>(order[k]);
+    begin[k] = static_cast<int32_t>(sub_from.size());
+    for (int32_t m = h.sub_begin[i]; m < h.sub_begin[i] + h.sub_count[i]; ++m) sub_from.push_back(m);
   }
-  std::vector<char> keep_sub(b.size());
   sub_map.assign(b.size(), -1);
-  int32_t next_sub = 0;
-  for (size_t m = 0; m < b.size(); ++m) {
-    keep_sub[m] = keep_host[static_cast<size_t>(b.host[m])];
-    if (keep_sub[m]) sub_map[m] = next_sub++;
-  }
-  for (size_t m = 0; m < b.size(); ++m)
-    if (keep_sub[m]) b.host[m] = host_map[static_cast<size_t>(b.host[m])];
-  for (size_t i = 0; i < h.size(); ++i)
-    if (keep_host[i]) h.sub_begin[i] = sub_map[static_cast<size_t>(h.sub_begin[i])];
+  for (size_t k = 0; k < sub_from.size(); ++k) sub_map[static_cast<size_t>(sub_from[k])] = static_cast<int32_t>(k);
 
+  std::vector<double> scratch_d;
+  std::vector<int32_t> scratch_i;
   for (auto* v : {&h.x, &h.y, &h.angle, &h.vx, &h.vy, &h.omega, &h.fx, &h.fy, &h.torque, &h.inv_mass,
                   &h.inv_inertia, &h.mass, &h.reach})
-    compact(*v, keep_host);
-  for (auto* v : {&h.sub_begin, &h.sub_count, &h.id, &h.layer, &h.shape}) compact(*v, keep_host);
+    gather(*v, order, scratch_d);
+  for (auto* v : {&h.sub_count, &h.id, &h.layer, &h.shape}) gather(*v, order, scratch_i);
+  h.sub_begin = std::move(begin);
   for (auto* v : {&b.x, &b.y, &b.vx, &b.vy, &b.fx, &b.fy, &b.torque, &b.ox, &b.oy, &b.radius, &b.zx, &b.zy,
                   &b.zvx, &b.zvy, &b.rx, &b.ry})
-    compact(*v, keep_sub);
-  compact(b.host, keep_sub);
-  compact(b.touching, keep_sub);
+    gather(*v, sub_from, scratch_d);
+  for (auto* v : {&b.host, &b.touching}) gather(*v, sub_from, scratch_i);
+  for (size_t k = 0; k < order.size(); ++k)
+    for (int32_t m = h.sub_begin[k]; m < h.sub_begin[k] + h.sub_count[k]; ++m) b.host[static_cast<size_t>(m)] = static_cast<int32_t>(k);
+}
+
+void remove_hosts(World& w, const std::vector<char>& remove, std::vector<int32_t>& sub_map) {
+  std::vector<int32_t> keep;
+  for (size_t i = 0; i < remove.size(); ++i)
+    if (!remove[i]) keep.push_back(static_cast<int32_t>(i));
+  reorder_hosts(w, keep, sub_map);
 }
 
 void place_subspheres_rigidly(World& w, size_t host_begin, size_t host_end) {

@@ -93,8 +93,14 @@ void add_host(World& w, int32_t shape, Vec2 position, double angle, int32_t laye
 // scale a settled bed without settling each copy again.
 void append_shifted_copy(World& w, const World& src, Vec2 offset);
 
+// Keeps the hosts order[0], order[1], ... (old indices, each at most once) in that order,
+// with their sub-spheres, and drops the rest: a removal, a re-sort, or both in one pass.
+// Sub-spheres of a host stay contiguous and in host order. Fills sub_map with the new
+// index of each old sub-sphere (-1 if dropped), for build_neighbor_list.
+void reorder_hosts(World& w, const std::vector<int32_t>& order, std::vector<int32_t>& sub_map);
+
 // Removes the hosts flagged in `remove` (and their sub-spheres), keeping the order of
-// the others. Fills sub_map with the new index of each old sub-sphere (-1 if removed).
+// the others (reorder_hosts with the kept hosts ascending).
 void remove_hosts(World& w, const std::vector<char>& remove, std::vector<int32_t>& sub_map);
 
 // Places every sub-sphere of hosts [begin, end) at X_i + R(phi_i) s_m with the rigid-body
