@@ -60,10 +60,19 @@ std::vector<double> host_bounds(const World& w) {
   const Hosts& h = w.hosts;
   const SubSpheres& b = w.subs;
   std::vector<double> bound(h.size(), 0.0);
-  for (size_t i = 0; i < h.size(); ++i) {
+  const long n = static_cast<long>(h.size());
+#pragma omp parallel for schedule(static)
+  for (long il = 0; il < n; ++il) {
+    const size_t i = static_cast<size_t>(il);
     const size_t m0 = static_cast<size_t>(h.sub_begin[i]), m1 = m0 + static_cast<size_t>(h.sub_count[i]);
-    for (size_t m = m0; m < m1; ++m)
-      bound[i] = std::max(bound[i], std::hypot(b.x[m] - h.x[i], b.y[m] - h.y[i]) + b.radius[m]);
+    double r = 0.0;
+    // sqrt, not hypot: the lengths are far from overflow, and hypot's care cost a
+    // quarter of the build.
+    for (size_t m = m0; m < m1; ++m) {
+      const double dx = b.x[m] - h.x[i], dy = b.y[m] - h.y[i];
+      r = std::max(r, std::sqrt(dx * dx + dy * dy) + b.radius[m]);
+    }
+    bound[i] = r;
   }
   return bound;
 }
@@ -111,8 +120,10 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
   // The old number of each new sub-sphere (-1: new), for carrying the histories over.
   const size_t old_n = old.row_begin.empty() ? 0 : old.row_begin.size() - 1;
   std::vector<int32_t> old_of_new(static_cast<size_t>(n), -1);
-  for (size_t o = 0; o < old_n; ++o) {
-    const int32_t nw = sub_map ? (*sub_map)[o] : static_cast<int32_t>(o);
+  const long old_count = static_cast<long>(old_n);
+#pragma omp parallel for schedule(static)
+  for (long o = 0; o < old_count; ++o) {  // sub_map is one to one: no two writes meet
+    const int32_t nw = sub_map ? (*sub_map)[static_cast<size_t>(o)] : static_cast<int32_t>(o);
     if (nw >= 0 && nw < n) old_of_new[static_cast<size_t>(nw)] = static_cast<int32_t>(o);
   }
 
@@ -174,29 +185,42 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
         ++list.row_begin[static_cast<size_t>(a)];
       }
     }
-  }
-  prefix_sum(list.row_begin);
-  list.partner.clear();
-  for (const auto& block : block_partners) list.partner.insert(list.partner.end(), block.begin(), block.end());
-  list.history.assign(list.partner.size(), 0.0);
 
-  // Carry the tangential springs over. A pair (i, j) of the new list was the pair
-  // (min, max) of the old numbers of i and j: look it up in that old row, sorted by
-  // partner. The renumbering may be any permutation (a spatial re-sort), not only the
-  // order-keeping one of a removal, so the old pair may sit in either sub-sphere's row.
-  // One binary search per pair per build over rows of a few entries; nothing per step.
-#pragma omp parallel for schedule(static)
-  for (long i = 0; i < n; ++i) {
-    const int32_t oi = old_of_new[static_cast<size_t>(i)];
-    if (oi < 0) continue;
-    for (int32_t k = list.row_begin[static_cast<size_t>(i)]; k < list.row_begin[static_cast<size_t>(i) + 1]; ++k) {
-      const int32_t oj = old_of_new[static_cast<size_t>(list.partner[static_cast<size_t>(k)])];
-      if (oj < 0) continue;
-      const size_t row = static_cast<size_t>(std::min(oi, oj));
-      const auto first = old.partner.begin() + old.row_begin[row], last = old.partner.begin() + old.row_begin[row + 1];
-      const auto at = std::lower_bound(first, last, std::max(oi, oj));
-      if (at != last && *at == std::max(oi, oj))
-        list.history[static_cast<size_t>(k)] = old.history[static_cast<size_t>(at - old.partner.begin())];
+    // The thread's hosts own a contiguous range of rows, so of pairs: once the row
+    // offsets are summed, each thread copies its block in place and carries the
+    // tangential springs of its rows over.
+#pragma omp barrier
+#pragma omp single
+    {
+      prefix_sum(list.row_begin);
+      list.partner.resize(static_cast<size_t>(list.row_begin.back()));
+      list.history.resize(list.partner.size());
+    }
+    if (lo < hi) {
+      const long r0 = h.sub_begin[static_cast<size_t>(lo)];
+      const long r1 = h.sub_begin[static_cast<size_t>(hi - 1)] + h.sub_count[static_cast<size_t>(hi - 1)];
+      std::copy(mine.begin(), mine.end(), list.partner.begin() + list.row_begin[static_cast<size_t>(r0)]);
+      std::fill(list.history.begin() + list.row_begin[static_cast<size_t>(r0)],
+                list.history.begin() + list.row_begin[static_cast<size_t>(r1)], 0.0);
+      // A pair (i, j) of the new list was the pair (min, max) of the old numbers of i
+      // and j: look it up in that old row, sorted by partner. The renumbering may be any
+      // permutation (a spatial re-sort), not only the order-keeping one of a removal, so
+      // the old pair may sit in either sub-sphere's row. One binary search per pair per
+      // build over rows of a few entries; nothing per step.
+      for (long i = r0; i < r1; ++i) {
+        const int32_t oi = old_of_new[static_cast<size_t>(i)];
+        if (oi < 0) continue;
+        for (int32_t k = list.row_begin[static_cast<size_t>(i)]; k < list.row_begin[static_cast<size_t>(i) + 1]; ++k) {
+          const int32_t oj = old_of_new[static_cast<size_t>(list.partner[static_cast<size_t>(k)])];
+          if (oj < 0) continue;
+          const size_t row = static_cast<size_t>(std::min(oi, oj));
+          const auto first = old.partner.begin() + old.row_begin[row];
+          const auto last = old.partner.begin() + old.row_begin[row + 1];
+          const auto at = std::lower_bound(first, last, std::max(oi, oj));
+          if (at != last && *at == std::max(oi, oj))
+            list.history[static_cast<size_t>(k)] = old.history[static_cast<size_t>(at - old.partner.begin())];
+        }
+      }
     }
   }
 
@@ -213,9 +237,12 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
 
   // Walls near each sub-sphere. Walls are few; a host farther than reach + skin from a
   // wall has no sub-sphere near it, which skips most sub-spheres at once. Calls f(m, wall)
-  // with the walls of each sub-sphere in index order.
+  // with the walls of each sub-sphere in index order; hosts in parallel (f writes only
+  // at the sub-sphere it is given).
   auto for_each_near_wall = [&](auto&& f) {
-    for (size_t i = 0; i < h.size(); ++i) {
+#pragma omp parallel for schedule(static, 16)
+    for (long il = 0; il < n_hosts; ++il) {
+      const size_t i = static_cast<size_t>(il);
       const Vec2 X{h.x[i], h.y[i]};
       const size_t m0 = static_cast<size_t>(h.sub_begin[i]), m1 = m0 + static_cast<size_t>(h.sub_count[i]);
       for (size_t wi = 0; wi < w.walls.size(); ++wi) {
@@ -254,14 +281,27 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
 }
 
 void index_near_subspheres(const Hosts& h, NeighborList& list) {
+  auto near = [&](size_t m) {
+    return list.row_begin[m + 1] > list.row_begin[m] || list.wall_begin[m + 1] > list.wall_begin[m];
+  };
+  const long n = static_cast<long>(h.size());
   list.near_begin.assign(h.size() + 1, 0);
-  list.near_sub.clear();
-  for (size_t i = 0; i < h.size(); ++i) {
-    const size_t m0 = static_cast<size_t>(h.sub_begin[i]), m1 = m0 + static_cast<size_t>(h.sub_count[i]);
-    for (size_t m = m0; m < m1; ++m)
-      if (list.row_begin[m + 1] > list.row_begin[m] || list.wall_begin[m + 1] > list.wall_begin[m])
-        list.near_sub.push_back(static_cast<int32_t>(m));
-    list.near_begin[i + 1] = static_cast<int32_t>(list.near_sub.size());
+  // Count per host, sum the offsets, then fill per host: hosts in parallel.
+#pragma omp parallel for schedule(static, 16)
+  for (long il = 0; il < n; ++il) {
+    const size_t i = static_cast<size_t>(il), m0 = static_cast<size_t>(h.sub_begin[i]);
+    int32_t c = 0;
+    for (size_t m = m0; m < m0 + static_cast<size_t>(h.sub_count[i]); ++m) c += near(m) ? 1 : 0;
+    list.near_begin[i] = c;
+  }
+  prefix_sum(list.near_begin);
+  list.near_sub.resize(static_cast<size_t>(list.near_begin.back()));
+#pragma omp parallel for schedule(static, 16)
+  for (long il = 0; il < n; ++il) {
+    const size_t i = static_cast<size_t>(il), m0 = static_cast<size_t>(h.sub_begin[i]);
+    size_t out = static_cast<size_t>(list.near_begin[i]);
+    for (size_t m = m0; m < m0 + static_cast<size_t>(h.sub_count[i]); ++m)
+      if (near(m)) list.near_sub[out++] = static_cast<int32_t>(m);
   }
 }
 
