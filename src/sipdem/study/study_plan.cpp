@@ -79,7 +79,11 @@ std::optional<StudySettings> preset_settings(StudyKind kind, std::string_view pr
   if (kind == StudyKind::roundness) {
     s.shapes = all_shape_names();
     s.base_angles = {65.0, 70.0, 75.0};
-    s.orifices = {0.025};
+    // 40 mm (13.9 d_eq), as PHYSICS.md advises where polygons clog: through the 25 mm of
+    // the example cases, squares clogged at every base angle and pentagons at 65 degrees
+    // (default preset, 2026-12-12), which leaves no flow rate to compare by roundness.
+    // `--orifices` sets others.
+    s.orifices = {0.040};
   } else {
     // Beverloo: discs through D/d_eq = 7 to 14 (d_eq = 2.877 mm), wide enough not to clog.
     s.shapes = {"circle"};
