@@ -33,6 +33,10 @@ namespace {
 // arrays and one build for both jobs.
 void regroup(World& w, Stepper& s, std::vector<char>& counted) {
   counted.resize(w.hosts.size(), 0);
+  // The spare list only lends its storage to the next build; let it go before the
+  // arrays are copied, so the copies and the build's fresh storage never coexist with
+  // it (what a sub-sphere costs at the peak stays that of a plain build).
+  s.spare = NeighborList{};
   const double cell = 2.0 * *std::max_element(w.hosts.reach.begin(), w.hosts.reach.end());
   std::vector<int32_t> sub_map;
   reorder_hosts(w, spatial_order(w.hosts, s.neighbor, cell, counted), sub_map);

@@ -75,12 +75,14 @@ void append_shifted_copy(World& w, const World& src, Vec2 offset) {
 }
 
 namespace {
-// v[k] = old v[from[k]] for the k kept entries: the one reordering every array shares.
+// new v[map[o]] = old v[o] for every kept entry o (map[o] >= 0): the one renumbering
+// every array shares. `scratch` carries the storage from one array to the next.
 template <class T>
-void gather(std::vector<T>& v, const std::vector<int32_t>& from, std::vector<T>& scratch) {
+void renumber(std::vector<T>& v, const std::vector<int32_t>& map, size_t new_size, std::vector<T>& scratch) {
   if (v.empty()) return;  // a free-motion array of a rigid world
-  scratch.resize(from.size());
-  for (size_t k = 0; k < from.size(); ++k) scratch[k] = v[static_cast<size_t>(from[k])];
+  scratch.resize(new_size);
+  for (size_t o = 0; o < map.size(); ++o)
+    if (map[o] >= 0) scratch[static_cast<size_t>(map[o])] = v[o];
   v.swap(scratch);
 }
 }  // namespace
@@ -88,31 +90,31 @@ void gather(std::vector<T>& v, const std::vector<int32_t>& from, std::vector<T>&
 void reorder_hosts(World& w, const std::vector<int32_t>& order, std::vector<int32_t>& sub_map) {
   Hosts& h = w.hosts;
   SubSpheres& b = w.subs;
-  // The new sub-spheres, host by host in the new order, each host's block as it was.
-  std::vector<int32_t> sub_from;
-  sub_from.reserve(b.size());
-  std::vector<int32_t> begin(order.size());
+  // The new numbers: hosts as listed, their sub-spheres block by block in that order.
+  std::vector<int32_t> host_map(h.size(), -1);
+  sub_map.assign(b.size(), -1);
+  int32_t next_sub = 0;
   for (size_t k = 0; k < order.size(); ++k) {
     const size_t i = static_cast<size_t>(order[k]);
-    begin[k] = static_cast<int32_t>(sub_from.size());
-    for (int32_t m = h.sub_begin[i]; m < h.sub_begin[i] + h.sub_count[i]; ++m) sub_from.push_back(m);
+    host_map[i] = static_cast<int32_t>(k);
+    for (int32_t q = 0; q < h.sub_count[i]; ++q) sub_map[static_cast<size_t>(h.sub_begin[i] + q)] = next_sub + q;
+    h.sub_begin[i] = next_sub;
+    next_sub += h.sub_count[i];
   }
-  sub_map.assign(b.size(), -1);
-  for (size_t k = 0; k < sub_from.size(); ++k) sub_map[static_cast<size_t>(sub_from[k])] = static_cast<int32_t>(k);
+  for (size_t m = 0; m < b.size(); ++m)
+    if (sub_map[m] >= 0) b.host[m] = host_map[static_cast<size_t>(b.host[m])];
 
+  const size_t n_hosts = order.size(), n_subs = static_cast<size_t>(next_sub);
   std::vector<double> scratch_d;
   std::vector<int32_t> scratch_i;
   for (auto* v : {&h.x, &h.y, &h.angle, &h.vx, &h.vy, &h.omega, &h.fx, &h.fy, &h.torque, &h.inv_mass,
                   &h.inv_inertia, &h.mass, &h.reach})
-    gather(*v, order, scratch_d);
-  for (auto* v : {&h.sub_count, &h.id, &h.layer, &h.shape}) gather(*v, order, scratch_i);
-  h.sub_begin = std::move(begin);
+    renumber(*v, host_map, n_hosts, scratch_d);
+  for (auto* v : {&h.sub_begin, &h.sub_count, &h.id, &h.layer, &h.shape}) renumber(*v, host_map, n_hosts, scratch_i);
   for (auto* v : {&b.x, &b.y, &b.vx, &b.vy, &b.fx, &b.fy, &b.torque, &b.ox, &b.oy, &b.radius, &b.zx, &b.zy,
                   &b.zvx, &b.zvy, &b.rx, &b.ry})
-    gather(*v, sub_from, scratch_d);
-  for (auto* v : {&b.host, &b.touching}) gather(*v, sub_from, scratch_i);
-  for (size_t k = 0; k < order.size(); ++k)
-    for (int32_t m = h.sub_begin[k]; m < h.sub_begin[k] + h.sub_count[k]; ++m) b.host[static_cast<size_t>(m)] = static_cast<int32_t>(k);
+    renumber(*v, sub_map, n_subs, scratch_d);
+  for (auto* v : {&b.host, &b.touching}) renumber(*v, sub_map, n_subs, scratch_i);
 }
 
 void remove_hosts(World& w, const std::vector<char>& remove, std::vector<int32_t>& sub_map) {
