@@ -21,6 +21,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(ZLIB REQUIRED)        # compressed VTK frames
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # snapshots and heat maps
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)  # their PNG encoding, at a fast zlib level
 
 # Reproducible floating point: no fused multiply-add contraction, so the same source
 # gives the same bits whatever the compiler decides to fuse.
@@ -81,7 +82,7 @@ add_library(sipdem_io
 )
 target_compile_options(sipdem_io PRIVATE ${SIPDEM_FLAGS})
 target_link_libraries(sipdem_io PUBLIC sipdem_core tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
-target_link_libraries(sipdem_io PRIVATE ZLIB::ZLIB PkgConfig::CAIRO)
+target_link_libraries(sipdem_io PRIVATE ZLIB::ZLIB PkgConfig::CAIRO PkgConfig::PNG)
 
 add_executable(sipdem
   apps/sipdem/main.cpp

@@ -14,6 +14,7 @@ packages=(
   python3-matplotlib python3-numpy   # study plots (scripts/study_plots.py, run by `sipdem study`)
   libopenmpi-dev openmpi-bin         # optional: `mpirun -np K sipdem study` spreads cases over ranks
   libcairo2-dev         # snapshots/*.png and field heat maps (run, render)
+  libpng-dev            # their PNG encoding (cairo draws, libpng writes at a fast zlib level)
   zlib1g-dev            # zlib-compressed binary data in the VTK frames
   ffmpeg                # render --movie: MP4 and GIF from the snapshots; ffprobe in tests
   python3-vtk9          # tests read our .vtp/.vti back with VTK's own readers

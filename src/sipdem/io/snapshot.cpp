@@ -1,10 +1,16 @@
 #include "sipdem/io/snapshot.hpp"
 
 #include <cairo.h>
+#include <png.h>
+#include <zlib.h>
+
+#include <csetjmp>
+#include <cstdint>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -53,9 +59,47 @@ View make_view(Vec2 lo, Vec2 hi, int& width, int& height) {
   return {lo, scale, margin_px, caption_px, static_cast<double>(height)};
 }
 
-cairo_status_t append_png(void* closure, const unsigned char* data, unsigned int length) {
-  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
-  return CAIRO_STATUS_SUCCESS;
+void append_png(png_structp png, png_bytep data, png_size_t length) {
+  static_cast<std::string*>(png_get_io_ptr(png))->append(reinterpret_cast<const char*>(data), length);
+}
+
+// The RGB24 surface as a PNG, by libpng at zlib level 1 with the Sub filter. Cairo's own
+// writer uses the default level and adaptive filters: a third of a frame's output
+// time, for files about 10 % smaller.
+bool encode_png(cairo_surface_t* surface, std::string& out) {
+  const int w = cairo_image_surface_get_width(surface), h = cairo_image_surface_get_height(surface);
+  const int stride = cairo_image_surface_get_stride(surface);
+  const unsigned char* data = cairo_image_surface_get_data(surface);
+  std::vector<png_byte> row(static_cast<size_t>(3 * w));
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!info) {
+    png_destroy_write_struct(&png, nullptr);
+    return false;
+  }
+  if (setjmp(png_jmpbuf(png))) {  // libpng's errors land here; nothing above needs unwinding
+    png_destroy_write_struct(&png, &info);
+    return false;
+  }
+  png_set_write_fn(png, &out, append_png, nullptr);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(w), static_cast<png_uint_32>(h), 8, PNG_COLOR_TYPE_RGB,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_compression_level(png, Z_BEST_SPEED);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+  png_write_info(png, info);
+  for (int y = 0; y < h; ++y) {
+    // CAIRO_FORMAT_RGB24: one native-endian 32-bit word per pixel, 0x00RRGGBB.
+    const auto* px = reinterpret_cast<const uint32_t*>(data + static_cast<ptrdiff_t>(y) * stride);
+    for (int x = 0; x < w; ++x) {
+      row[static_cast<size_t>(3 * x)] = static_cast<png_byte>(px[x] >> 16);
+      row[static_cast<size_t>(3 * x + 1)] = static_cast<png_byte>(px[x] >> 8);
+      row[static_cast<size_t>(3 * x + 2)] = static_cast<png_byte>(px[x]);
+    }
+    png_write_row(png, row.data());
+  }
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return true;
 }
 
 // Owns the surface and context; writes the PNG atomically.
@@ -76,7 +120,7 @@ class Canvas {
   void save(const std::string& path) {
     cairo_surface_flush(surface_);
     std::string png;
-    if (cairo_surface_write_to_png_stream(surface_, append_png, &png) != CAIRO_STATUS_SUCCESS)
+    if (!encode_png(surface_, png))
       throw OutputError(fmt::format("cannot encode the PNG {}", path));
     write_file_atomically(path, png);
   }

@@ -51,7 +51,7 @@ std::string encode(const std::string& raw, bool compress) {
     packed[k].resize(size);
     if (compress2(reinterpret_cast<Bytef*>(packed[k].data()), &size,
                   reinterpret_cast<const Bytef*>(raw.data() + k * zlib_block), static_cast<uLong>(n),
-                  Z_DEFAULT_COMPRESSION) != Z_OK)
+                  Z_BEST_SPEED) != Z_OK)
       throw std::runtime_error("zlib compression failed");
     packed[k].resize(size);
   }
