@@ -38,12 +38,15 @@ void prepare(World& w, Stepper& s) {
 
 void step(World& w, Stepper& s) {
   Hosts& h = w.hosts;
-  kick_hosts(h, 0.5 * s.dt);
-  drift_hosts(h, s.dt);
+  kick_drift_hosts(h, 0.5 * s.dt, s.dt);
   // Slaved (rigid) sub-spheres are not moved here: the contact stage places the listed
   // ones from the host poses, and sync_subspheres places all of them on demand.
   if (s.model == Model::siphpm) s.max_deviation = advance_subspheres_siphpm(w, s.siphpm, s.dt);
-  if (needs_rebuild(w, s.list, s.max_deviation)) rebuild_neighbors(w, s);
+  s.staleness = list_staleness(w, s.list, s.max_deviation);
+  if (s.staleness > 1.0) {  // some sub-sphere may have moved more than skin/2
+    rebuild_neighbors(w, s);
+    s.staleness = list_staleness(w, s.list, s.max_deviation);
+  }
   compute_forces(w, s);
   kick_hosts(h, 0.5 * s.dt);
   w.time += s.dt;

@@ -32,6 +32,7 @@ struct Stepper {
   PairForces pair_forces;
   ContactStats contacts;     // touching pairs and largest overlap at the last contact stage
   double max_deviation = 0.0;  // largest |dzeta| after the last step (siphpm), m
+  double staleness = 0.0;      // list_staleness at the end of the last step (derived, not saved)
 };
 
 // Places sub-spheres, builds the neighbour list and computes the forces of the initial

@@ -305,10 +305,6 @@ void index_near_subspheres(const Hosts& h, NeighborList& list) {
   }
 }
 
-bool needs_rebuild(const World& w, const NeighborList& list, double deviation) {
-  return list_staleness(w, list, deviation) > 1.0;
-}
-
 double list_staleness(const World& w, const NeighborList& list, double deviation) {
   const Hosts& h = w.hosts;
   if (list.x_ref.size() != h.size()) return HUGE_VAL;

@@ -1,10 +1,10 @@
 #pragma once
-// Broad phase: a cell list over sub-spheres feeding a Verlet neighbour list with a skin.
+// Broad phase: a cell list over hosts feeding a Verlet list of sub-sphere pairs with a skin.
 //
 // Pairs are stored as a half list in CSR form: row i holds the partners j > i (sorted)
 // whose centres were within r_i + r_j + skin at the last build, excluding pairs within
 // one host (a host never collides with itself). The list stays valid until some
-// sub-sphere has moved more than skin/2 since the build, which `needs_rebuild` checks.
+// sub-sphere has moved more than skin/2 since the build, which `list_staleness` measures.
 //
 // Tangential contact history lives in arrays parallel to the pair list (one scalar per
 // pair, see contact_law.hpp), so a step reads it by pair index with no lookup. A rebuild
@@ -58,14 +58,13 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
 // checkpoint does not store it.
 void index_near_subspheres(const Hosts& h, NeighborList& list);
 
-// True once any sub-sphere may have moved more than skin/2 since the last build. For
-// sub-spheres slaved to their host the displacement is bounded by |dX| + reach |dphi|
-// (a rotation by dphi moves a point at lever s by 2 |s| sin(dphi/2) <= |s| dphi), so the
-// check runs over hosts, not sub-spheres. Sub-spheres that deviate from their anchors
-// (siphpm) add at most `deviation` (the largest |dzeta| now) plus the largest at the build.
-bool needs_rebuild(const World& w, const NeighborList& list, double deviation = 0.0);
-
-// That bound over skin/2: 0 just after a build, above 1 once a rebuild is due.
+// How far the list is towards a rebuild: the largest displacement any sub-sphere may
+// have made since the last build, over skin/2 (0 just after a build; above 1, a pair may
+// have come within reach unlisted, so a rebuild is due). For sub-spheres slaved to their
+// host the displacement is bounded by |dX| + reach |dphi| (a rotation by dphi moves a
+// point at lever s by 2 |s| sin(dphi/2) <= |s| dphi), so the check runs over hosts, not
+// sub-spheres. Sub-spheres that deviate from their anchors (siphpm) add at most
+// `deviation` (the largest |dzeta| now) plus the largest at the build.
 double list_staleness(const World& w, const NeighborList& list, double deviation = 0.0);
 
 // Distance from point p to the segment [a, b], and the closest point.

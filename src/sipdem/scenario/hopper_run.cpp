@@ -221,7 +221,7 @@ void advance_hopper(HopperState& st, const ResolvedCase& c, const HopperCallback
     const bool exits_pending = st.pending_since >= 0;
     const bool sort_due = s.list.builds % sort_interval_builds == sort_interval_builds - 1;
     if ((exits_pending || sort_due) && w.hosts.size() > 0 &&
-        list_staleness(w, s.list, s.max_deviation) > removal_staleness) {
+        s.staleness > removal_staleness) {
       regroup(w, s, st.counted);
       st.pending_since = -1;
     }
