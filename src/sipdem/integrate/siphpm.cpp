@@ -1,6 +1,7 @@
 #include "sipdem/integrate/siphpm.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "sipdem/physics/restoring_spring.hpp"
@@ -13,12 +14,17 @@ double advance_subspheres_siphpm(World& w, const SiphpmParams& p, double dt) {
   // Propagators for 0..8 touching contacts: K = k_r + n k_c (the drive's linearisation).
   constexpr int max_n = 8;
   std::vector<OscillatorStep> table;
-  for (int n = 0; n <= max_n; ++n)
+  std::vector<double> inv_stiffness;  // 1 / (k_r + n k_c): no division per sub-sphere
+  for (int n = 0; n <= max_n; ++n) {
     table.push_back(OscillatorStep::make((p.k_r + n * p.k_c) / p.m_p, 0.5 * p.eta_r / p.m_p, dt));
+    inv_stiffness.push_back(1.0 / (p.k_r + n * p.k_c));
+  }
   const Vec2 g = w.gravity;
   const long nh = static_cast<long>(h.size());
-  double worst = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : worst)
+  // The largest |dzeta|^2, rooted once at the end (the root is monotonic, so the same
+  // value): a root per sub-sphere in the loop's dependency chain cost a fifth of it.
+  double worst_sq = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : worst_sq)
   for (long il = 0; il < nh; ++il) {
     const size_t i = static_cast<size_t>(il);
     const Vec2 X{h.x[i], h.y[i]};
@@ -38,7 +44,7 @@ double advance_subspheres_siphpm(World& w, const SiphpmParams& p, double dt) {
       if (p.integrator == RestoringIntegrator::exact) {
         const int n = std::min(b.touching[m], max_n);
         const double k_lin = n * p.k_c;
-        const Vec2 z_eq = (drive + z * k_lin) * (1.0 / (p.k_r + k_lin));
+        const Vec2 z_eq = (drive + z * k_lin) * inv_stiffness[static_cast<size_t>(n)];
         const OscillatorStep& st = table[static_cast<size_t>(n)];
         const Vec2 y0 = z - z_eq;
         z = z_eq + y0 * st.a + zv * st.b;
@@ -61,10 +67,10 @@ double advance_subspheres_siphpm(World& w, const SiphpmParams& p, double dt) {
       b.zy[m] = z.y;
       b.zvx[m] = zv.x;
       b.zvy[m] = zv.y;
-      worst = std::max(worst, norm(z));
+      worst_sq = std::max(worst_sq, dot(z, z));
     }
   }
-  return worst;
+  return std::sqrt(worst_sq);
 }
 
 }  // namespace sipdem
