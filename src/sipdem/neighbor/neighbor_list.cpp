@@ -205,8 +205,10 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
       // A pair (i, j) of the new list was the pair (min, max) of the old numbers of i
       // and j: look it up in that old row, sorted by partner. The renumbering may be any
       // permutation (a spatial re-sort), not only the order-keeping one of a removal, so
-      // the old pair may sit in either sub-sphere's row. One binary search per pair per
-      // build over rows of a few entries; nothing per step.
+      // the old pair may sit in either sub-sphere's row. Its spring is copied as it is:
+      // the scalar spring along t = perp(n) is the same whichever side is first (n, t and
+      // v_rel all flip, v_t = v_rel.t does not; contact_law.hpp). One binary search per
+      // pair per build over rows of a few entries; nothing per step.
       for (long i = r0; i < r1; ++i) {
         const int32_t oi = old_of_new[static_cast<size_t>(i)];
         if (oi < 0) continue;
