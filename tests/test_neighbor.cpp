@@ -122,7 +122,8 @@ TEST(SpatialOrder, KeepsEachUndroppedHostOnceAndGroupsNeighboursInMemory) {
     NeighborList none, l;
     build_neighbor_list(w, sc.s, none, l);
     double sum = 0.0;
-    for (const auto& [a, b] : listed_pairs(l)) sum += std::abs(w.subs.host[static_cast<size_t>(a)] - w.subs.host[static_cast<size_t>(b)]);
+    for (const auto& [a, b] : listed_pairs(l))
+      sum += std::abs(w.subs.host[static_cast<size_t>(a)] - w.subs.host[static_cast<size_t>(b)]);
     return sum / static_cast<double>(l.partner.size());
   };
   const double before = mean_index_gap(sc.w);
@@ -168,7 +169,8 @@ TEST(NeighborList, SpringsFollowTheirPairsThroughRemovalAndReSort) {
   build_neighbor_list(sc.w, sc.s, none, list);
   for (size_t i = 0; i + 1 < list.row_begin.size(); ++i)
     for (int32_t k = list.row_begin[i]; k < list.row_begin[i + 1]; ++k)
-      list.history[static_cast<size_t>(k)] = spring_of(sc.w, static_cast<int32_t>(i), list.partner[static_cast<size_t>(k)]);
+      list.history[static_cast<size_t>(k)] =
+          spring_of(sc.w, static_cast<int32_t>(i), list.partner[static_cast<size_t>(k)]);
 
   const double cell = 2.0 * sc.w.shapes[0].decoration.max_reach;
   auto check = [&](const char* what) {
@@ -176,7 +178,8 @@ TEST(NeighborList, SpringsFollowTheirPairsThroughRemovalAndReSort) {
     for (size_t i = 0; i + 1 < list.row_begin.size(); ++i)
       for (int32_t k = list.row_begin[i]; k < list.row_begin[i + 1]; ++k) {
         const double want = spring_of(sc.w, static_cast<int32_t>(i), list.partner[static_cast<size_t>(k)]);
-        EXPECT_EQ(list.history[static_cast<size_t>(k)], want) << what << ": pair " << i << "-" << list.partner[static_cast<size_t>(k)];
+        EXPECT_EQ(list.history[static_cast<size_t>(k)], want)
+            << what << ": pair " << i << "-" << list.partner[static_cast<size_t>(k)];
         carried += list.history[static_cast<size_t>(k)] == want;
       }
     EXPECT_EQ(listed_pairs(list), brute_force_pairs(sc.w, kSkin)) << what;
