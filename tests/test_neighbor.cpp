@@ -51,6 +51,14 @@ Scene jittered_hexagons(int nx, int ny, unsigned seed) {
   return sc;
 }
 
+// The hosts not flagged in `drop`, ascending: a removal that keeps the order.
+std::vector<int32_t> kept_hosts(const std::vector<char>& drop) {
+  std::vector<int32_t> kept;
+  for (size_t i = 0; i < drop.size(); ++i)
+    if (!drop[i]) kept.push_back(static_cast<int32_t>(i));
+  return kept;
+}
+
 using PairSet = std::set<std::pair<int32_t, int32_t>>;
 
 PairSet listed_pairs(const NeighborList& l) {
@@ -109,12 +117,9 @@ TEST(SpatialOrder, KeepsEachUndroppedHostOnceAndGroupsNeighboursInMemory) {
   for (size_t i = 0; i < drop.size(); i += 7) drop[i] = 1;
   const double cell = 2.0 * sc.w.shapes[0].decoration.max_reach;
   const std::vector<int32_t> order = spatial_order(sc.w.hosts, sc.s, cell, drop);
-  std::vector<int32_t> kept;
-  for (size_t i = 0; i < drop.size(); ++i)
-    if (!drop[i]) kept.push_back(static_cast<int32_t>(i));
   std::vector<int32_t> sorted = order;
   std::sort(sorted.begin(), sorted.end());
-  EXPECT_EQ(sorted, kept);
+  EXPECT_EQ(sorted, kept_hosts(drop));
 
   // Mean |index difference| over touching host pairs: shuffled insertion gives about a
   // third of the host count; a Z-curve keeps most neighbours within a few rows of cells.
@@ -194,10 +199,7 @@ TEST(NeighborList, SpringsFollowTheirPairsThroughRemovalAndReSort) {
 
   std::vector<char> drop(sc.w.hosts.size(), 0);
   for (size_t i = 0; i < drop.size(); i += 5) drop[i] = 1;
-  std::vector<int32_t> kept;
-  for (size_t i = 0; i < drop.size(); ++i)
-    if (!drop[i]) kept.push_back(static_cast<int32_t>(i));
-  renumber(kept);
+  renumber(kept_hosts(drop));
   EXPECT_GT(check("removal"), 300u);
 
   renumber(spatial_order(sc.w.hosts, sc.s, cell));

@@ -118,11 +118,10 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
   const HostGrid g = bin_hosts(h, s, std::max(2.0 * bound_max + s.skin, 1e-12));
 
   // The old number of each new sub-sphere (-1: new), for carrying the histories over.
-  const size_t old_n = old.row_begin.empty() ? 0 : old.row_begin.size() - 1;
+  const long old_n = old.row_begin.empty() ? 0 : static_cast<long>(old.row_begin.size()) - 1;
   std::vector<int32_t> old_of_new(static_cast<size_t>(n), -1);
-  const long old_count = static_cast<long>(old_n);
 #pragma omp parallel for schedule(static)
-  for (long o = 0; o < old_count; ++o) {  // sub_map is one to one: no two writes meet
+  for (long o = 0; o < old_n; ++o) {  // sub_map is one to one: no two writes meet
     const int32_t nw = sub_map ? (*sub_map)[static_cast<size_t>(o)] : static_cast<int32_t>(o);
     if (nw >= 0 && nw < n) old_of_new[static_cast<size_t>(nw)] = static_cast<int32_t>(o);
   }

@@ -220,8 +220,7 @@ void advance_hopper(HopperState& st, const ResolvedCase& c, const HopperCallback
     // of builds is part of the state, so a resumed run re-sorts at the same steps).
     const bool exits_pending = st.pending_since >= 0;
     const bool sort_due = s.list.builds % sort_interval_builds == sort_interval_builds - 1;
-    if ((exits_pending || sort_due) && w.hosts.size() > 0 &&
-        s.staleness > removal_staleness) {
+    if ((exits_pending || sort_due) && w.hosts.size() > 0 && s.staleness > regroup_staleness) {
       regroup(w, s, st.counted);
       st.pending_since = -1;
     }

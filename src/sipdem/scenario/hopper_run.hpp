@@ -25,7 +25,7 @@ inline constexpr double fill_min_time = 0.05;       // s
 inline constexpr double fill_max_time = 3.0;        // s
 inline constexpr double settle_min_time = 0.1;      // s without drag before opening
 inline constexpr double settle_max_time = 2.0;      // s
-inline constexpr double removal_staleness = 0.75;   // list_staleness at which exited hosts are removed
+inline constexpr double regroup_staleness = 0.75;   // list_staleness at which a due regroup (removal, re-sort) runs
 inline constexpr int64_t sort_interval_builds = 16; // neighbour-list builds between spatial re-sorts
 // A grain whose centroid falls this many d_eq below the orifice plane has left.
 inline constexpr double exit_depth_diameters = 5.0;

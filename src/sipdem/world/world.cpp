@@ -117,13 +117,6 @@ void reorder_hosts(World& w, const std::vector<int32_t>& order, std::vector<int3
   for (auto* v : {&b.host, &b.touching}) renumber(*v, sub_map, n_subs, scratch_i);
 }
 
-void remove_hosts(World& w, const std::vector<char>& remove, std::vector<int32_t>& sub_map) {
-  std::vector<int32_t> keep;
-  for (size_t i = 0; i < remove.size(); ++i)
-    if (!remove[i]) keep.push_back(static_cast<int32_t>(i));
-  reorder_hosts(w, keep, sub_map);
-}
-
 void place_subspheres_rigidly(World& w, size_t host_begin, size_t host_end) {
   const Hosts& h = w.hosts;
   SubSpheres& b = w.subs;

@@ -99,10 +99,6 @@ void append_shifted_copy(World& w, const World& src, Vec2 offset);
 // index of each old sub-sphere (-1 if dropped), for build_neighbor_list.
 void reorder_hosts(World& w, const std::vector<int32_t>& order, std::vector<int32_t>& sub_map);
 
-// Removes the hosts flagged in `remove` (and their sub-spheres), keeping the order of
-// the others (reorder_hosts with the kept hosts ascending).
-void remove_hosts(World& w, const std::vector<char>& remove, std::vector<int32_t>& sub_map);
-
 // Places every sub-sphere of hosts [begin, end) at X_i + R(phi_i) s_m with the rigid-body
 // velocity V_i + Omega_i x (x_m - X_i): the `rigid` model's slaving.
 void place_subspheres_rigidly(World& w, size_t host_begin, size_t host_end);
