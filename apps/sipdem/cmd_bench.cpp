@@ -185,7 +185,7 @@ void add_bench_command(CLI::App& app, int& rc) {
   auto* bench = app.add_subcommand("bench", "throughput benchmark of standard hopper cases");
   bench->add_option("--counts", o->counts, "particle counts, comma separated (rounded up to copies of 2000)")->capture_default_str();
   bench->add_option("--threads", o->threads, "thread counts, comma separated")->capture_default_str();
-  bench->add_option("--models", o->models, "models")->check(CLI::IsMember({"rigid", "siphpm"}))->capture_default_str();
+  bench->add_option("--models", o->models, "models, comma separated")->delimiter(',')->check(CLI::IsMember({"rigid", "siphpm"}))->capture_default_str();
   bench->add_option("--warmup", o->warmup, "untimed filling steps of the 2000-hexagon bed first")->check(CLI::NonNegativeNumber)->capture_default_str();
   bench->add_option("--steps", o->steps, "timed steps")->check(CLI::PositiveNumber)->capture_default_str();
   bench->add_option("--case", o->one_case, "run one case MODEL:COUNT:THREADS and print it as JSON");
