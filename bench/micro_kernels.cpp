@@ -1,7 +1,8 @@
 // Micro-benchmarks (Google Benchmark) of the hot kernels: the contact law as a pure
-// function, the whole contact stage, and the neighbour-list build, on a hopper bed of
-// 2000 hexagons (60000 sub-spheres) taken after 8000 steps of filling, when the lower
-// bed is in contact. Throughput figures of whole runs come from `sipdem bench`.
+// function, the whole contact stage (rigid and siphpm), the siphpm sub-sphere update
+// and the neighbour-list build, on a hopper bed of 2000 hexagons (60000 sub-spheres)
+// taken after 8000 steps of filling, when the lower bed is in contact. Throughput
+// figures of whole runs come from `sipdem bench`.
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
@@ -12,15 +13,21 @@ namespace {
 
 using namespace sipdem;
 
-HopperState& bed() {
-  static HopperState st = [] {
-    omp_set_num_threads(1);
-    const ResolvedCase c = resolve(HopperCase{});
-    HopperState s = start_hopper(c);
-    advance_hopper(s, c, {}, 8000);
-    return s;
-  }();
-  return st;
+HopperState make_bed(Model model) {
+  omp_set_num_threads(1);
+  HopperCase d;
+  d.subspheres.model = model;
+  const ResolvedCase c = resolve(d);
+  HopperState s = start_hopper(c);
+  advance_hopper(s, c, {}, 8000);
+  return s;
+}
+
+HopperState& bed(Model model = Model::rigid) {
+  static HopperState rigid = make_bed(Model::rigid);
+  if (model == Model::rigid) return rigid;
+  static HopperState siphpm = make_bed(Model::siphpm);
+  return siphpm;
 }
 
 void BM_ContactLaw(benchmark::State& state) {
@@ -36,16 +43,33 @@ void BM_ContactLaw(benchmark::State& state) {
 }
 BENCHMARK(BM_ContactLaw);
 
+// Arg 0: threads; arg 1: 0 rigid (slaved sub-spheres), 1 siphpm (free).
 void BM_ContactStage(benchmark::State& state) {
-  HopperState& st = bed();
+  const bool free = state.range(1) != 0;
+  HopperState& st = bed(free ? Model::siphpm : Model::rigid);
   omp_set_num_threads(static_cast<int>(state.range(0)));
   for (auto _ : state)
-    compute_contact_forces(st.world, st.stepper.list, st.stepper.contact, st.stepper.dt, 0.0, SubSphereMotion::slaved,
-                           false, st.stepper.pair_forces);
+    compute_contact_forces(st.world, st.stepper.list, st.stepper.rotations, st.stepper.contact, st.stepper.dt, 0.0,
+                           free ? SubSphereMotion::free : SubSphereMotion::slaved, nullptr, st.stepper.pair_forces);
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(st.world.subs.size()));
   state.counters["pairs"] = static_cast<double>(st.stepper.list.pair_count());
 }
-BENCHMARK(BM_ContactStage)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ContactStage)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
+
+// The siphpm sub-sphere update (eq. 4, 7) of every sub-sphere, one step's worth. The
+// state drifts a little from step to step (no forces are recomputed); the work is
+// the same.
+void BM_SiphpmUpdate(benchmark::State& state) {
+  HopperState& st = bed(Model::siphpm);
+  omp_set_num_threads(static_cast<int>(state.range(0)));
+  Stepper& s = st.stepper;
+  compute_host_rotations(st.world.hosts, s.rotations);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(advance_subspheres_siphpm(st.world, s.list, s.rotations, s.siphpm, s.dt, s.reaction));
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(st.world.subs.size()));
+  state.counters["forced"] = static_cast<double>(s.list.forced_sub.size());
+}
+BENCHMARK(BM_SiphpmUpdate)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 void BM_NeighborBuild(benchmark::State& state) {
   HopperState& st = bed();

@@ -139,8 +139,12 @@ TEST(StateGuard, NamesTheHostAndTheCause) {
   h.vx[3] = 1e3;  // finite, but no grain falls that fast in a 0.65 m bin
   EXPECT_THROW(check_state(f.st.world, 300, f.c), NumericalFailure);
   h.vx[3] = 0.0;
-  f.st.world.subs.x[11] = std::numeric_limits<double>::infinity();
-  EXPECT_THROW(check_state(f.st.world, 300, f.c), NumericalFailure);
+  EXPECT_NO_THROW(check_state(f.st.world, 300, f.c));
+  // Under siphpm a sub-sphere's own state is its deviation from the anchor.
+  Fixture g = small("siphpm");
+  EXPECT_NO_THROW(check_state(g.st.world, 300, g.c));
+  g.st.world.subs.zvx[11] = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(check_state(g.st.world, 300, g.c), NumericalFailure);
 }
 
 }  // namespace

@@ -188,7 +188,7 @@ TEST(CorruptCheckpoint, TruncatedIsRefused) {
 TEST(CorruptCheckpoint, OtherVersionIsRefused) {
   const fs::path dir = damaged_copy("version", false, future_version);
   EXPECT_EQ(run(dir, {"--resume"}), 2);
-  EXPECT_NE(log_of(dir).find("format version 2"), std::string::npos) << log_of(dir);
+  EXPECT_NE(log_of(dir).find("but this sipdem reads version"), std::string::npos) << log_of(dir);
 }
 
 TEST(CorruptCheckpoint, OtherCaseIsRefused) {

@@ -172,14 +172,21 @@ TEST(Siphpm, ExactRestoringIntegratorIsStableWhereExplicitDiverges) {
 }
 
 // Total momentum of hosts and sub-spheres, sum M V + sum m_p v_m. With the reaction on,
-// a host receives the reaction to its sub-spheres' restoring impulse of a step through
-// the two half kicks around the step's end, so at the end of a step half of it is still
-// pending: the conserved total is P - (dt/2) sum R.
-Vec2 total_momentum(const World& w, double m_p, double pending_dt) {
+// v_m is the velocity of the last sub-sphere update (at the half step, the one the
+// reaction balances), and a host receives the reaction to its sub-spheres' restoring
+// impulse of a step through the two half kicks around the step's end, so at the end of
+// a step half of it is still pending: the conserved total is P - (dt/2) sum R. Without
+// it, v_m is the sub-sphere's velocity now.
+Vec2 total_momentum(World& w, const Stepper& s, double pending_dt) {
   Vec2 p;
-  for (size_t i = 0; i < w.hosts.size(); ++i) p += Vec2{w.hosts.vx[i], w.hosts.vy[i]} * w.hosts.mass[i];
-  for (size_t m = 0; m < w.subs.size(); ++m)
-    p += Vec2{w.subs.vx[m], w.subs.vy[m]} * m_p - Vec2{w.subs.rx[m], w.subs.ry[m]} * pending_dt;
+  for (size_t i = 0; i < w.hosts.size(); ++i) {
+    p += Vec2{w.hosts.vx[i], w.hosts.vy[i]} * w.hosts.mass[i];
+    if (pending_dt > 0.0) p -= Vec2{s.reaction.fx[i], s.reaction.fy[i]} * pending_dt;
+  }
+  if (!s.siphpm.reaction) sync_subspheres(w);
+  const SubSpheres& b = w.subs;
+  for (size_t m = 0; m < b.size(); ++m)
+    p += (s.siphpm.reaction ? Vec2{b.prev_vx[m], b.prev_vy[m]} : Vec2{b.vx[m], b.vy[m]}) * s.siphpm.m_p;
   return p;
 }
 
@@ -201,13 +208,13 @@ double momentum_drift(bool reaction, double& scale) {
                            {-0.02, -0.02}, {0.04, 0.04});
   prepare(w, s);
   const double pending_dt = reaction ? 0.5 * s.dt : 0.0;
-  const Vec2 p0 = total_momentum(w, s.siphpm.m_p, pending_dt);
+  const Vec2 p0 = total_momentum(w, s, 0.0);  // no restoring impulse is pending before the first step
   scale = 0.0;
   for (size_t i = 0; i < w.hosts.size(); ++i) scale += w.hosts.mass[i] * std::hypot(w.hosts.vx[i], w.hosts.vy[i]);
   double worst = 0.0;
   for (int n = 0; n < 20000; ++n) {
     step(w, s);
-    worst = std::max(worst, norm(total_momentum(w, s.siphpm.m_p, pending_dt) - p0));
+    worst = std::max(worst, norm(total_momentum(w, s, pending_dt) - p0));
   }
   return worst;
 }

@@ -8,6 +8,8 @@
 // contact is taken from the host spin plus the sub-sphere's deviation rate, never from
 // a free sub-sphere spin (free spins would act as ball bearings and friction would
 // vanish), so the spin would feed nothing.
+#include "sipdem/neighbor/neighbor_list.hpp"
+#include "sipdem/physics/restoring_spring.hpp"
 #include "sipdem/world/world.hpp"
 
 namespace sipdem {
@@ -26,12 +28,16 @@ struct SiphpmParams {
   RestoringIntegrator integrator = RestoringIntegrator::exact;
 };
 
-// Advances the deviation of every sub-sphere over dt and places it at anchor + dzeta,
-// with velocity u_m + dzeta_dot. Call after the hosts drifted (poses at t + dt,
-// velocities at the half step); uses the contact forces of the sub-spheres and the
-// forces of the hosts from the end of the previous step as the frozen drive. With the
-// reaction on, stores the effective restoring force of the step in subs.rx, ry (the
-// impulse of R over the step divided by dt) for the hosts. Returns the largest |dzeta|.
-double advance_subspheres_siphpm(World& w, const SiphpmParams& p, double dt);
+// Advances the deviation of every sub-sphere over dt (its position and velocity are
+// then anchor + dzeta and u_m + dzeta_dot; place_subspheres writes them out). Call
+// after the hosts drifted (poses at t + dt, `rot` their rotations, velocities at the
+// half step); uses the
+// contact forces of the sub-spheres and the forces of the hosts from the end of the
+// previous step as the frozen drive. `list` is the current neighbour list: outside its
+// forced set a sub-sphere has no contact force, and its update takes a shorter path
+// with the same result. With the reaction on, fills `reaction` (and the sub-spheres'
+// prev_vx, prev_vy). Returns the largest |dzeta|.
+double advance_subspheres_siphpm(World& w, const NeighborList& list, const HostRotations& rot, const SiphpmParams& p,
+                                 double dt, RestoringReaction& reaction);
 
 }  // namespace sipdem

@@ -6,11 +6,12 @@
 //   kick hosts (dt/2).
 // The model is chosen once per step, never per contact.
 //
-// Under `rigid` a step writes no per-sub-sphere state: the contact stage computes the
-// positions of the sub-spheres it needs from their host's pose, and the stored
-// positions and velocities (w.subs.x, y, vx, vy) are brought up to date only at a
-// neighbour-list rebuild and by sync_subspheres. Writing 60000 sub-sphere states every
-// step cost a quarter of the step.
+// A step writes no per-sub-sphere position or velocity: the contact stage computes
+// those of the sub-spheres it needs from their host's pose (plus, under siphpm, their
+// deviation dzeta, dzeta_dot), and the stored ones (w.subs.x, y, vx, vy) are brought up
+// to date only at a neighbour-list rebuild and by sync_subspheres. Writing 60000
+// sub-sphere states every step cost a quarter of a rigid step. Under siphpm the state a
+// step advances per sub-sphere is its deviation alone.
 #include "sipdem/integrate/siphpm.hpp"
 #include "sipdem/neighbor/neighbor_list.hpp"
 #include "sipdem/physics/contact_forces.hpp"
@@ -29,7 +30,9 @@ struct Stepper {
   NeighborSettings neighbor;
   NeighborList list;
   NeighborList spare;        // the previous list, whose storage the next build reuses
+  HostRotations rotations;   // of the host angles after the step's drift
   PairForces pair_forces;
+  RestoringReaction reaction;  // siphpm with restoring_reaction: R of the step per host
   ContactStats contacts;     // touching pairs and largest overlap at the last contact stage
   double max_deviation = 0.0;  // largest |dzeta| after the last step (siphpm), m
   double staleness = 0.0;      // list_staleness at the end of the last step (derived, not saved)
@@ -42,9 +45,9 @@ void prepare(World& w, Stepper& s);
 // Advances the world by one step of s.dt.
 void step(World& w, Stepper& s);
 
-// Brings the stored sub-sphere positions and velocities up to date with the hosts
-// (rigid; under siphpm they always are). Call it before reading w.subs.x, y, vx, vy.
-void sync_subspheres(World& w, const Stepper& s);
+// Brings the stored sub-sphere positions and velocities up to date with the hosts (and
+// the deviations, siphpm). Call it before reading w.subs.x, y, vx, vy.
+void sync_subspheres(World& w);
 
 // Forces a neighbour-list rebuild now (after walls change); `sub_map` after removals.
 void rebuild_neighbors(World& w, Stepper& s, const std::vector<int32_t>* sub_map = nullptr);

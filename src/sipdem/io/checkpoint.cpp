@@ -24,10 +24,8 @@ void put_hosts(ByteWriter& w, const Hosts& h) {
 }
 
 void put_subs(ByteWriter& w, const SubSpheres& b) {
-  for (const auto* v : {&b.x, &b.y, &b.vx, &b.vy, &b.fx, &b.fy, &b.torque, &b.ox, &b.oy, &b.radius, &b.zx, &b.zy,
-                        &b.zvx, &b.zvy, &b.rx, &b.ry})
-    w.f64s(*v);
-  for (const auto* v : {&b.host, &b.touching}) w.i32s(*v);
+  for (const auto* v : b.doubles()) w.f64s(*v);
+  for (const auto* v : b.ints()) w.i32s(*v);
 }
 
 void put_world(ByteWriter& w, const World& world) {
@@ -153,10 +151,8 @@ void get_hosts(ByteReader& r, Hosts& h) {
 }
 
 void get_subs(ByteReader& r, SubSpheres& b) {
-  for (auto* v : {&b.x, &b.y, &b.vx, &b.vy, &b.fx, &b.fy, &b.torque, &b.ox, &b.oy, &b.radius, &b.zx, &b.zy, &b.zvx,
-                  &b.zvy, &b.rx, &b.ry})
-    *v = r.f64s();
-  for (auto* v : {&b.host, &b.touching}) *v = r.i32s();
+  for (auto* v : b.doubles()) *v = r.f64s();
+  for (auto* v : b.ints()) *v = r.i32s();
   b.free_state = !b.fx.empty();
 }
 
@@ -304,8 +300,8 @@ void validate(const HopperState& st) {
   const size_t nf = b.free_state ? ns : 0;  // the free-motion arrays: all sub-spheres or none
   require(same_size(ns, {b.y.size(), b.vx.size(), b.vy.size(), b.ox.size(), b.oy.size(), b.radius.size(),
                          b.host.size()}) &&
-              same_size(nf, {b.fx.size(), b.fy.size(), b.torque.size(), b.zx.size(), b.zy.size(), b.zvx.size(),
-                             b.zvy.size(), b.rx.size(), b.ry.size(), b.touching.size()}) &&
+              same_size(nf, {b.fx.size(), b.fy.size(), b.zx.size(), b.zy.size(), b.zvx.size(), b.zvy.size(),
+                             b.prev_vx.size(), b.prev_vy.size(), b.touching.size()}) &&
               (b.free_state || ns == 0 || st.stepper.model == Model::rigid),
           "the sub-sphere arrays differ in length");
   require(all_below(h.shape, w.shapes.size()), "a host names a shape that does not exist");

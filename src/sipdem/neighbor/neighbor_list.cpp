@@ -281,29 +281,39 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
   list.angle_ref = h.angle;
 }
 
-void index_near_subspheres(const Hosts& h, NeighborList& list) {
-  auto near = [&](size_t m) {
-    return list.row_begin[m + 1] > list.row_begin[m] || list.wall_begin[m + 1] > list.wall_begin[m];
-  };
+namespace {
+// The sub-spheres m with keep(m), host by host in ascending order, as CSR (begin, subs).
+template <class Keep>
+void index_subspheres(const Hosts& h, Keep keep, std::vector<int32_t>& begin, std::vector<int32_t>& subs) {
   const long n = static_cast<long>(h.size());
-  list.near_begin.assign(h.size() + 1, 0);
+  begin.assign(h.size() + 1, 0);
   // Count per host, sum the offsets, then fill per host: hosts in parallel.
 #pragma omp parallel for schedule(static, 16)
   for (long il = 0; il < n; ++il) {
     const size_t i = static_cast<size_t>(il), m0 = static_cast<size_t>(h.sub_begin[i]);
     int32_t c = 0;
-    for (size_t m = m0; m < m0 + static_cast<size_t>(h.sub_count[i]); ++m) c += near(m) ? 1 : 0;
-    list.near_begin[i] = c;
+    for (size_t m = m0; m < m0 + static_cast<size_t>(h.sub_count[i]); ++m) c += keep(m) ? 1 : 0;
+    begin[i] = c;
   }
-  prefix_sum(list.near_begin);
-  list.near_sub.resize(static_cast<size_t>(list.near_begin.back()));
+  prefix_sum(begin);
+  subs.resize(static_cast<size_t>(begin.back()));
 #pragma omp parallel for schedule(static, 16)
   for (long il = 0; il < n; ++il) {
     const size_t i = static_cast<size_t>(il), m0 = static_cast<size_t>(h.sub_begin[i]);
-    size_t out = static_cast<size_t>(list.near_begin[i]);
+    size_t out = static_cast<size_t>(begin[i]);
     for (size_t m = m0; m < m0 + static_cast<size_t>(h.sub_count[i]); ++m)
-      if (near(m)) list.near_sub[out++] = static_cast<int32_t>(m);
+      if (keep(m)) subs[out++] = static_cast<int32_t>(m);
   }
+}
+}  // namespace
+
+void index_near_subspheres(const Hosts& h, NeighborList& list) {
+  auto near = [&](size_t m) {
+    return list.row_begin[m + 1] > list.row_begin[m] || list.wall_begin[m + 1] > list.wall_begin[m];
+  };
+  index_subspheres(h, near, list.near_begin, list.near_sub);
+  index_subspheres(h, [&](size_t m) { return near(m) || list.col_begin[m + 1] > list.col_begin[m]; },
+                   list.forced_begin, list.forced_sub);
 }
 
 double list_staleness(const World& w, const NeighborList& list, double deviation) {

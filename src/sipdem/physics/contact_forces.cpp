@@ -9,22 +9,34 @@ namespace sipdem {
 
 namespace {
 
-// The pair and wall loops of one host's sub-spheres, then the host's own sums.
-// Where sub-sphere m of host i is now. Slaved sub-spheres are placed here from the host
-// pose, X_i + R(phi_i) s_m (the same arithmetic as place_subspheres_rigidly), so a rigid
-// step writes no per-sub-sphere state; free ones are where eq. 7 put them.
+// Where sub-sphere m of host i is now: at its anchor X_i + R(phi_i) s_m (the same
+// arithmetic as place_subspheres), plus its deviation dzeta if it moves freely. A step
+// writes no per-sub-sphere position.
 template <SubSphereMotion Motion>
-Vec2 subsphere_position(const World& w, const PairForces& out, size_t m, size_t i) {
+Vec2 subsphere_position(const World& w, const HostRotations& rot, size_t m, size_t i) {
+  const Vec2 r = rotate(Vec2{w.subs.ox[m], w.subs.oy[m]}, rot.cos[i], rot.sin[i]);
+  const Vec2 x{w.hosts.x[i] + r.x, w.hosts.y[i] + r.y};
+  if constexpr (Motion == SubSphereMotion::free) return x + Vec2{w.subs.zx[m], w.subs.zy[m]};
+  return x;
+}
+
+// Its velocity, for position x: V_i + Omega_i x (x - X_i) if slaved; the anchor's
+// velocity u_m = V_i + Omega_i x R(phi_i) s_m plus dzeta_dot if free (eq. 7's v_m).
+template <SubSphereMotion Motion>
+Vec2 subsphere_velocity(const World& w, const HostRotations& rot, size_t m, size_t i, Vec2 x) {
+  const Hosts& h = w.hosts;
+  const Vec2 V{h.vx[i], h.vy[i]};
   if constexpr (Motion == SubSphereMotion::free) {
-    return {w.subs.x[m], w.subs.y[m]};
+    const Vec2 r = rotate(Vec2{w.subs.ox[m], w.subs.oy[m]}, rot.cos[i], rot.sin[i]);
+    return V + cross(h.omega[i], r) + Vec2{w.subs.zvx[m], w.subs.zvy[m]};
   } else {
-    const Vec2 r = rotate(Vec2{w.subs.ox[m], w.subs.oy[m]}, out.cos_angle[i], out.sin_angle[i]);
-    return {w.hosts.x[i] + r.x, w.hosts.y[i] + r.y};
+    return V + cross(h.omega[i], x - Vec2{h.x[i], h.y[i]});
   }
 }
 
 template <SubSphereMotion Motion>
-ContactStats contact_stage(World& w, NeighborList& list, const ContactModel& model, double dt, PairForces& out) {
+ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& rot, const ContactModel& model, double dt,
+                           PairForces& out) {
   constexpr bool free_subs = Motion == SubSphereMotion::free;
   SubSpheres& b = w.subs;
   Hosts& h = w.hosts;
@@ -32,17 +44,6 @@ ContactStats contact_stage(World& w, NeighborList& list, const ContactModel& mod
   const double two_zeta_wall_sqrt_k = 2.0 * model.zeta_wall * std::sqrt(model.k_n);
   const long n_hosts = static_cast<long>(h.size());
 
-  if constexpr (!free_subs) {
-    out.cos_angle.resize(h.size());
-    out.sin_angle.resize(h.size());
-#pragma omp parallel for schedule(static)
-    for (long il = 0; il < n_hosts; ++il) {
-      const double a = h.angle[static_cast<size_t>(il)];
-      const double c = std::cos(a), sn = std::sin(a);  // one sincos call
-      out.cos_angle[static_cast<size_t>(il)] = c;
-      out.sin_angle[static_cast<size_t>(il)] = sn;
-    }
-  }
 
   // Hosts are listed in pour order, so the bed's contacts crowd into one index range:
   // small interleaved chunks keep the threads' loads even. Each host's sums are its own,
@@ -53,35 +54,26 @@ ContactStats contact_stage(World& w, NeighborList& list, const ContactModel& mod
   for (long il = 0; il < n_hosts; ++il) {
     const size_t hi = static_cast<size_t>(il);
     const Vec2 Xi{h.x[hi], h.y[hi]};
-    const Vec2 Vi{h.vx[hi], h.vy[hi]};
     const double om_i = h.omega[hi];
     const double mi = h.mass[hi];
     Vec2 f_host;
     double t_host = 0.0;
-    if constexpr (free_subs) {  // sums of the sub-spheres with nothing near stay zero
-      const size_t m0 = static_cast<size_t>(h.sub_begin[hi]), m1 = m0 + static_cast<size_t>(h.sub_count[hi]);
-      std::fill(b.fx.begin() + m0, b.fx.begin() + m1, 0.0);
-      std::fill(b.fy.begin() + m0, b.fy.begin() + m1, 0.0);
-      std::fill(b.torque.begin() + m0, b.torque.begin() + m1, 0.0);
-      std::fill(b.touching.begin() + m0, b.touching.begin() + m1, 0);
-    }
     // Only the host's sub-spheres with a listed pair or wall: most of a clump's are
     // inside the bed's skin of other clumps' reach, never near anything.
     for (int32_t a = list.near_begin[hi]; a < list.near_begin[hi + 1]; ++a) {
       const size_t si = static_cast<size_t>(list.near_sub[static_cast<size_t>(a)]);
       const int32_t k0 = list.row_begin[si], k1 = list.row_begin[si + 1];
       const int32_t w0 = list.wall_begin[si], w1 = list.wall_begin[si + 1];
-      const Vec2 xi = subsphere_position<Motion>(w, out, si, hi);
-      const Vec2 vi = free_subs ? Vec2{b.vx[si], b.vy[si]} : Vi + cross(om_i, xi - Xi);
+      const Vec2 xi = subsphere_position<Motion>(w, rot, si, hi);
+      const Vec2 vi = subsphere_velocity<Motion>(w, rot, si, hi, xi);
       const double ri = b.radius[si];
       Vec2 f_sub;
-      double t_sub = 0.0;
       int32_t touching = 0;
       for (int32_t k = k0; k < k1; ++k) {
         const size_t sk = static_cast<size_t>(k);
         const size_t j = static_cast<size_t>(list.partner[sk]);
         const size_t hj = static_cast<size_t>(b.host[j]);
-        const Vec2 xj = subsphere_position<Motion>(w, out, j, hj);
+        const Vec2 xj = subsphere_position<Motion>(w, rot, j, hj);
         const Vec2 d = xi - xj;
         const double rj = b.radius[j];
         const double rsum = ri + rj;
@@ -102,9 +94,8 @@ ContactStats contact_stage(World& w, NeighborList& list, const ContactModel& mod
         // Contact point at the middle of the overlap; levers from each sub-sphere centre.
         const Vec2 li = nrm * -(ri - 0.5 * overlap);
         const Vec2 lj = nrm * (rj - 0.5 * overlap);
-        const double om_j = h.omega[hj];
-        const Vec2 vj = free_subs ? Vec2{b.vx[j], b.vy[j]} : Vec2{h.vx[hj], h.vy[hj]} + cross(om_j, xj - Xj);
-        const Vec2 v_rel = (vi + cross(om_i, li)) - (vj + cross(om_j, lj));
+        const Vec2 vj = subsphere_velocity<Motion>(w, rot, j, hj, xj);
+        const Vec2 v_rel = (vi + cross(om_i, li)) - (vj + cross(h.omega[hj], lj));
         const double mj = h.mass[hj];
         const double eta = two_zeta_sqrt_k * std::sqrt(mi * mj / (mi + mj));
         const ContactCoefficients c{model.k_n, model.k_t, eta, eta, model.mu};
@@ -118,9 +109,7 @@ ContactStats contact_stage(World& w, NeighborList& list, const ContactModel& mod
         out.t_host[sk] = cross(point - Xj, -f.force);
         if constexpr (free_subs) {
           f_sub += f.force;
-          t_sub += cross(li, f.force);
           touching += f.normal > 0.0;
-          out.t_sub[sk] = cross(lj, -f.force);
         }
       }
       for (int32_t k = w0; k < w1; ++k) {
@@ -146,14 +135,12 @@ ContactStats contact_stage(World& w, NeighborList& list, const ContactModel& mod
         t_host += cross(xi + li - Xi, f.force);
         if constexpr (free_subs) {
           f_sub += f.force;
-          t_sub += cross(li, f.force);
           touching += f.normal > 0.0;
         }
       }
-      if constexpr (free_subs) {
+      if constexpr (free_subs) {  // the i-side sums; the gather adds the j side
         b.fx[si] = f_sub.x;
         b.fy[si] = f_sub.y;
-        b.torque[si] = t_sub;
         b.touching[si] = touching;
       }
     }
@@ -169,7 +156,7 @@ ContactStats contact_stage(World& w, NeighborList& list, const ContactModel& mod
 // contiguous), the body forces, and for free sub-spheres their own j-side sums and the
 // restoring reaction.
 template <SubSphereMotion Motion>
-void gather(World& w, const NeighborList& list, const PairForces& pf, double drag, bool restoring_reaction) {
+void gather(World& w, const NeighborList& list, const PairForces& pf, double drag, const RestoringReaction* reaction) {
   constexpr bool free_subs = Motion == SubSphereMotion::free;
   Hosts& h = w.hosts;
   SubSpheres& b = w.subs;
@@ -177,7 +164,6 @@ void gather(World& w, const NeighborList& list, const PairForces& pf, double dra
 #pragma omp parallel for schedule(static, 16)
   for (long il = 0; il < n; ++il) {
     const size_t i = static_cast<size_t>(il);
-    const Vec2 X{h.x[i], h.y[i]};
     // Rotational drag with the same time constant as the translational one: c I / M.
     Vec2 f = Vec2{h.fx[i], h.fy[i]} + w.gravity * h.mass[i] - Vec2{h.vx[i], h.vy[i]} * drag;
     double t = h.torque[i] - drag * h.omega[i] / (h.mass[i] * h.inv_inertia[i]);
@@ -189,26 +175,29 @@ void gather(World& w, const NeighborList& list, const PairForces& pf, double dra
       t += pf.t_host[k];
     }
     if constexpr (free_subs) {
-      for (size_t m = m0; m < m1; ++m) {
-        Vec2 fm{b.fx[m], b.fy[m]};
-        double tm = b.torque[m];
-        int32_t touching = b.touching[m];
+      // The forced sub-spheres: the contact stage wrote the sums of the near ones (the i
+      // side); a j-side-only one starts from zero. Both lists ascend.
+      int32_t kn = list.near_begin[i];
+      for (int32_t kf = list.forced_begin[i]; kf < list.forced_begin[i + 1]; ++kf) {
+        const int32_t mi = list.forced_sub[static_cast<size_t>(kf)];
+        const size_t m = static_cast<size_t>(mi);
+        const bool near = kn < list.near_begin[i + 1] && list.near_sub[static_cast<size_t>(kn)] == mi;
+        kn += near ? 1 : 0;
+        Vec2 fm = near ? Vec2{b.fx[m], b.fy[m]} : Vec2{};
+        int32_t touching = near ? b.touching[m] : 0;
         for (int32_t c = list.col_begin[m]; c < list.col_begin[m + 1]; ++c) {
           const size_t k = static_cast<size_t>(list.col_pair[static_cast<size_t>(c)]);
           if (!pf.active[k]) continue;
           fm += Vec2{pf.fx[k], pf.fy[k]};
-          tm += pf.t_sub[k];
           ++touching;
         }
         b.fx[m] = fm.x;
         b.fy[m] = fm.y;
-        b.torque[m] = tm;
         b.touching[m] = touching;
-        if (restoring_reaction) {  // -R at the anchor x_m - dzeta
-          const Vec2 R{b.rx[m], b.ry[m]};
-          f -= R;
-          t -= cross(Vec2{b.x[m], b.y[m]} - Vec2{b.zx[m], b.zy[m]} - X, R);
-        }
+      }
+      if (reaction) {  // -R of the step at the anchors
+        f -= Vec2{reaction->fx[i], reaction->fy[i]};
+        t -= reaction->torque[i];
       }
     }
     h.fx[i] = f.x;
@@ -219,21 +208,21 @@ void gather(World& w, const NeighborList& list, const PairForces& pf, double dra
 
 }  // namespace
 
-ContactStats compute_contact_forces(World& w, NeighborList& list, const ContactModel& model, double dt, double drag,
-                                    SubSphereMotion motion, bool restoring_reaction, PairForces& out) {
+ContactStats compute_contact_forces(World& w, NeighborList& list, const HostRotations& rot, const ContactModel& model,
+                                    double dt, double drag, SubSphereMotion motion, const RestoringReaction* reaction,
+                                    PairForces& out) {
   const size_t pairs = list.pair_count();
   out.fx.resize(pairs);
   out.fy.resize(pairs);
   out.t_host.resize(pairs);
   out.active.resize(pairs);
   if (motion == SubSphereMotion::free) {
-    out.t_sub.resize(pairs);
-    const ContactStats stats = contact_stage<SubSphereMotion::free>(w, list, model, dt, out);
-    gather<SubSphereMotion::free>(w, list, out, drag, restoring_reaction);
+    const ContactStats stats = contact_stage<SubSphereMotion::free>(w, list, rot, model, dt, out);
+    gather<SubSphereMotion::free>(w, list, out, drag, reaction);
     return stats;
   }
-  const ContactStats stats = contact_stage<SubSphereMotion::slaved>(w, list, model, dt, out);
-  gather<SubSphereMotion::slaved>(w, list, out, drag, false);
+  const ContactStats stats = contact_stage<SubSphereMotion::slaved>(w, list, rot, model, dt, out);
+  gather<SubSphereMotion::slaved>(w, list, out, drag, nullptr);
   return stats;
 }
 

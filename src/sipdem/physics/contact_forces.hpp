@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sipdem/neighbor/neighbor_list.hpp"
+#include "sipdem/physics/restoring_spring.hpp"
 #include "sipdem/world/world.hpp"
 
 namespace sipdem {
@@ -28,14 +29,11 @@ struct ContactModel {
   double mu = 0.5;            // particle-particle friction
 };
 
-// Reactions on the j side of each pair, from the last contact stage, and the host
-// rotations that stage placed slaved sub-spheres with.
+// Reactions on the j side of each pair, from the last contact stage.
 struct PairForces {
   std::vector<uint8_t> active;   // 1 where the pair touched with a non-zero force; else the slots are stale
   std::vector<double> fx, fy;    // force on j, N
   std::vector<double> t_host;    // its torque about j's host centroid, N m
-  std::vector<double> t_sub;     // its moment about j's centre, N m (free sub-spheres only)
-  std::vector<double> cos_angle, sin_angle;  // cos, sin phi_i of each host (slaved sub-spheres only)
 };
 
 // What one contact stage saw (integer counts and a maximum: the same for any thread count).
@@ -46,23 +44,26 @@ struct ContactStats {
 };
 
 // How the sub-spheres move, which decides what the contact stage reads and writes:
-// slaved sub-spheres (rigid) take their velocity from the host, V + Omega x r, and need
-// no force sums of their own; free sub-spheres (siphpm) carry their own velocity and
-// receive their own F_{i,m}, moments and touching counts (subs.fx, fy, torque, touching).
+// slaved sub-spheres (rigid) sit at their anchors X + R(phi) s_m with the velocity
+// V + Omega x r, and need no force sums of their own; free sub-spheres (siphpm) sit at
+// anchor + dzeta with velocity u_m + dzeta_dot, and receive their own F_{i,m} and
+// touching counts (subs.fx, fy, touching), for the list's forced set.
 enum class SubSphereMotion { slaved, free };
 
-// Computes every pair force at the sub-spheres' current positions and velocities (for
-// slaved sub-spheres, positions from the host poses: w.subs.x, y are not read) and
+// Computes every pair force at the sub-spheres' current positions and velocities (from
+// the host poses, `rot` the rotations of the current angles, and the deviations:
+// w.subs.x, y, vx, vy are not read) and
 // sums the right-hand sides of eq. 5-6 into hosts.fx, fy, torque: the contact forces on
 // the host's sub-spheres, their torques r x F about the centroid with the lever to the
 // contact point (eq. 2), plus M g, and `drag` (-c V, -c (I/M) Omega; filling only).
 // The slip velocity at a contact is the sub-sphere's velocity plus the host spin times
 // the lever from the sub-sphere centre, never a free sub-sphere spin (that would make
-// the sub-spheres ball bearings, and friction would vanish). With `restoring_reaction`
-// (siphpm) each host also receives -R of its sub-spheres at their anchors, so the
-// restoring springs conserve momentum.
+// the sub-spheres ball bearings, and friction would vanish). With a `reaction` (siphpm,
+// restoring_reaction) each host also receives -R of its sub-spheres at their anchors,
+// so the restoring springs conserve momentum.
 // Returns the touching pairs and the largest overlap of this configuration.
-ContactStats compute_contact_forces(World& w, NeighborList& list, const ContactModel& model, double dt, double drag,
-                                    SubSphereMotion motion, bool restoring_reaction, PairForces& out);
+ContactStats compute_contact_forces(World& w, NeighborList& list, const HostRotations& rot, const ContactModel& model,
+                                    double dt, double drag, SubSphereMotion motion, const RestoringReaction* reaction,
+                                    PairForces& out);
 
 }  // namespace sipdem

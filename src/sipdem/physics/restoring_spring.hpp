@@ -23,10 +23,20 @@
 // that of the frozen drive: O(dt) in the drive's rate of change, vanishing in the
 // quasi-static limit the model is meant for (a pseudo-rigid skin, dzeta << d_s).
 #include <cmath>
+#include <vector>
 
 #include "sipdem/geometry/vec2.hpp"
 
 namespace sipdem {
+
+// With restoring_reaction, the restoring forces of one step summed per host: the sum
+// of R over its sub-spheres and their moment about its centroid (levers to the
+// anchors). The host receives minus these (contact_forces.hpp). Transient: written by
+// the sub-sphere update, read by the gather of the same step.
+struct RestoringReaction {
+  std::vector<double> fx, fy;  // N
+  std::vector<double> torque;  // N m
+};
 
 // Eq. 4.
 inline Vec2 restoring_force(double k_r, double eta_r, Vec2 dzeta, Vec2 dzeta_dot) {

@@ -135,7 +135,7 @@ void advance_hopper(HopperState& st, const ResolvedCase& c, const HopperCallback
   while (!st.done && r.steps < stop_at) {
     if (d.output.frame_interval > 0.0 && w.time >= st.next_frame - 1e-12) {
       st.next_frame += d.output.frame_interval;
-      sync_subspheres(w, s);
+      sync_subspheres(w);
       if (cb.frame) cb.frame(w, {st.next_frame_index, w.time, st.phase, r.t_open, r.discharged, r.inserted});
       ++st.next_frame_index;
     }
@@ -186,7 +186,7 @@ void advance_hopper(HopperState& st, const ResolvedCase& c, const HopperCallback
       r.in_bed = r.inserted - r.discharged;
       r.t_end = w.time;
       r.neighbor_builds = s.list.builds;
-      sync_subspheres(w, s);
+      sync_subspheres(w);
       r.fingerprint = run_fingerprint(w, r.exit_times);
       st.done = true;
       break;
@@ -228,7 +228,7 @@ void advance_hopper(HopperState& st, const ResolvedCase& c, const HopperCallback
       cb.progress({st.phase, w.time, r.t_open, r.inserted - r.discharged, r.discharged, r.inserted, r.steps});
   }
   // The caller may read or checkpoint this state: make sure it is whole and a good one.
-  sync_subspheres(w, s);
+  sync_subspheres(w);
   if (!st.done) check_state(w, r.steps, c);
 }
 

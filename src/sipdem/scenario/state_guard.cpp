@@ -18,11 +18,23 @@ bool host_ok(const Hosts& h, size_t i, double v_max) {
          std::isfinite(v2) && v2 <= v_max * v_max;
 }
 
+// A sub-sphere's own state, its deviation from the anchor (siphpm; a step does not write
+// sub-sphere positions, which follow from the host and the deviation): finite, and no
+// farther from the anchor than its own diameter. Beyond that there is no pseudo-rigid
+// skin left, and the restoring spring's integration has failed.
+bool subs_ok(const SubSpheres& b, size_t m0, size_t m1) {
+  if (!b.free_state) return true;
+  bool ok = true;
+  for (size_t m = m0; m < m1; ++m) {
+    const double z2 = b.zx[m] * b.zx[m] + b.zy[m] * b.zy[m];
+    ok &= z2 <= 4.0 * b.radius[m] * b.radius[m] && std::isfinite(b.zvx[m] + b.zvy[m]);  // false for a NaN
+  }
+  return ok;
+}
+
 bool subs_ok(const World& w, size_t i) {
   const size_t m0 = static_cast<size_t>(w.hosts.sub_begin[i]), m1 = m0 + static_cast<size_t>(w.hosts.sub_count[i]);
-  for (size_t m = m0; m < m1; ++m)
-    if (!std::isfinite(w.subs.x[m]) || !std::isfinite(w.subs.y[m])) return false;
-  return true;
+  return subs_ok(w.subs, m0, m1);
 }
 
 std::string causes(const ResolvedCase& c) {
@@ -49,16 +61,20 @@ void check_state(const World& w, int64_t step, const ResolvedCase& c) {
     sum += h.x[i] + h.y[i] + h.angle[i] + h.omega[i] + h.vx[i] + h.vy[i];  // max() would pass a NaN over
     v2_max = std::max(v2_max, h.vx[i] * h.vx[i] + h.vy[i] * h.vy[i]);
   }
-  for (size_t m = 0; m < w.subs.size(); ++m) sum += w.subs.x[m] + w.subs.y[m];
-  if (std::isfinite(sum) && std::isfinite(v2_max) && v2_max <= v_max * v_max) return;
+  if (std::isfinite(sum) && std::isfinite(v2_max) && v2_max <= v_max * v_max && subs_ok(w.subs, 0, w.subs.size()))
+    return;
   for (size_t i = 0; i < h.size(); ++i) {
     if (host_ok(h, i, v_max) && subs_ok(w, i)) continue;
     const double v = std::hypot(h.vx[i], h.vy[i]);
-    const std::string what =
-        std::isfinite(v) && std::isfinite(h.x[i]) && std::isfinite(h.y[i]) && subs_ok(w, i)
-            ? fmt::format("moves at {:.3g} m/s, far above the {:.3g} m/s no grain can reach in this hopper", v, v_max)
-            : fmt::format("has a non-finite state (x = {}, y = {}, vx = {}, vy = {}, omega = {})", h.x[i], h.y[i],
-                          h.vx[i], h.vy[i], h.omega[i]);
+    std::string what;
+    if (!std::isfinite(v) || !std::isfinite(h.x[i]) || !std::isfinite(h.y[i]))
+      what = fmt::format("has a non-finite state (x = {}, y = {}, vx = {}, vy = {}, omega = {})", h.x[i], h.y[i],
+                         h.vx[i], h.vy[i], h.omega[i]);
+    else if (!subs_ok(w, i))
+      what = "has a sub-sphere farther from its anchor on the border than its own diameter, or not finite: the "
+             "restoring spring no longer holds it";
+    else
+      what = fmt::format("moves at {:.3g} m/s, far above the {:.3g} m/s no grain can reach in this hopper", v, v_max);
     throw NumericalFailure(fmt::format("host {} {} at t = {:.6f} s (step {}): the integration blew up; {}", h.id[i],
                                        what, w.time, step, causes(c)));
   }

@@ -19,8 +19,9 @@ inline constexpr int64_t guard_interval = 10;
 inline constexpr double blowup_speed_factor = 20.0;
 
 // Throws NumericalFailure (hopper_run.hpp) naming the first host (by its id) whose
-// pose or velocity, or a sub-sphere's position, is not finite or whose speed exceeds
-// the bound, with the likely causes for this case and what to change.
+// pose or velocity is not finite, whose speed exceeds the bound, or (siphpm) one of whose
+// sub-spheres is not finite or farther from its anchor than its own diameter, with the
+// likely causes for this case and what to change.
 void check_state(const World& w, int64_t step, const ResolvedCase& c);
 
 }  // namespace sipdem

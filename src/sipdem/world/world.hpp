@@ -2,6 +2,7 @@
 // Particle storage as structure of arrays (one contiguous array per field), in the
 // paper's terms: hosts Omega_i (the polygons) and their sub-spheres S_{i,m}, with the
 // sub-spheres of one host contiguous and each carrying its owner's index.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -33,25 +34,41 @@ struct Hosts {
 };
 
 struct SubSpheres {
+  // Where each sub-sphere is and how it moves. Derived from the host poses (and, under
+  // siphpm, the deviations below) and brought up to date by sync_subspheres and at every
+  // neighbour-list build: a step itself writes no per-sub-sphere position or velocity.
   std::vector<double> x, y;           // centre x_m, m
   std::vector<double> vx, vy;         // centre velocity, m/s
   std::vector<double> ox, oy;         // body-frame offset s_m from the host centroid, m
   std::vector<double> radius;         // m
   std::vector<int32_t> host;          // owner i
   // The free-motion state, siphpm only: empty under `rigid` (a slaved sub-sphere has no
-  // state of its own), sized by allocate_free_state; a rigid sub-sphere costs 76 bytes
-  // less. The sums of the last contact stage on the sub-sphere (F_{i,m} of eq. 7):
+  // state of its own), sized by allocate_free_state. The sums of the last contact stage
+  // on the sub-sphere (F_{i,m} of eq. 7), zero for every sub-sphere outside the
+  // neighbour list's forced set (NeighborList::forced_sub):
   std::vector<double> fx, fy;         // sum of contact forces F_{i,m}, N
-  std::vector<double> torque;         // moment of the contact forces about the centre, N m
   std::vector<int32_t> touching;      // touching contacts
-  // its deviation from the anchor on the border and its rate (eq. 4), and the restoring
-  // force R of the last step:
+  // its deviation from the anchor on the border and its rate (eq. 4), the state eq. 7
+  // advances:
   std::vector<double> zx, zy;         // dzeta, m
   std::vector<double> zvx, zvy;       // dzeta_dot, m/s
-  std::vector<double> rx, ry;         // R of the last step, N (kept only with restoring_reaction)
+  // its velocity v_m = u_m + dzeta_dot at the last sub-sphere update, m/s: with
+  // restoring_reaction the host's reaction is the R that balances the change of m_p v_m
+  // over a step, so the previous value is state (written only with the reaction on).
+  std::vector<double> prev_vx, prev_vy;
   bool free_state = false;            // the arrays above are allocated (add_host extends them)
 
   size_t size() const { return x.size(); }
+
+  // Every per-sub-sphere array, for code that treats them alike (renumbering, checkpoints).
+  auto doubles() {
+    return std::array{&x, &y, &vx, &vy, &ox, &oy, &radius, &fx, &fy, &zx, &zy, &zvx, &zvy, &prev_vx, &prev_vy};
+  }
+  auto doubles() const {
+    return std::array{&x, &y, &vx, &vy, &ox, &oy, &radius, &fx, &fy, &zx, &zy, &zvx, &zvy, &prev_vx, &prev_vy};
+  }
+  auto ints() { return std::array{&host, &touching}; }
+  auto ints() const { return std::array{&host, &touching}; }
 };
 
 // Sizes the free-motion arrays to every sub-sphere, zeroed (siphpm; idempotent).
@@ -99,8 +116,17 @@ void append_shifted_copy(World& w, const World& src, Vec2 offset);
 // index of each old sub-sphere (-1 if dropped), for build_neighbor_list.
 void reorder_hosts(World& w, const std::vector<int32_t>& order, std::vector<int32_t>& sub_map);
 
-// Places every sub-sphere of hosts [begin, end) at X_i + R(phi_i) s_m with the rigid-body
-// velocity V_i + Omega_i x (x_m - X_i): the `rigid` model's slaving.
-void place_subspheres_rigidly(World& w, size_t host_begin, size_t host_end);
+// cos phi_i and sin phi_i of every host: one sincos per host and step, shared by the
+// stages that place sub-spheres from the host poses (the siphpm update, the contacts).
+struct HostRotations {
+  std::vector<double> cos, sin;
+};
+void compute_host_rotations(const Hosts& h, HostRotations& out);
+
+// Places every sub-sphere of hosts [begin, end) at its anchor X_i + R(phi_i) s_m plus its
+// deviation dzeta (none under `rigid`), with velocity u_m + dzeta_dot, u_m = V_i +
+// Omega_i x R(phi_i) s_m the anchor's: under `rigid` the slaving itself, under siphpm the
+// positions and velocities the free-motion state describes.
+void place_subspheres(World& w, size_t host_begin, size_t host_end);
 
 }  // namespace sipdem
