@@ -19,7 +19,7 @@ HopperState make_bed(Model model) {
   d.subspheres.model = model;
   const ResolvedCase c = resolve(d);
   HopperState s = start_hopper(c);
-  advance_hopper(s, c, {}, 8000);
+  advance_hopper(s, c, {}, 16000);
   return s;
 }
 

@@ -171,6 +171,54 @@ TEST(Siphpm, ExactRestoringIntegratorIsStableWhereExplicitDiverges) {
   EXPECT_FALSE(std::isfinite(explicit_));
 }
 
+// A dozen hexagons dropped into a walled box, where sub-spheres come into and go out of
+// contact reach at every list build. Keeping the ones out of reach as offsets from their
+// host's free response (superposition) must give what stepping every sub-sphere gives,
+// to round-off: hosts and every deviation, over the whole pile-up.
+TEST(Siphpm, FreeResponseGivesWhatSteppingEverySubSphereGives) {
+  auto pile = [](bool step_all, World& w) {
+    w.shapes.push_back(hexagon());
+    const double reach = w.shapes[0].decoration.max_reach, half = 3.2 * reach;
+    w.walls.push_back({{-half, 0.0}, {half, 0.0}, 0.5, true});
+    w.walls.push_back({{-half, 0.0}, {-half, 0.1}, 0.5, true});
+    w.walls.push_back({{half, 0.0}, {half, 0.1}, 0.5, true});
+    for (int k = 0; k < 12; ++k)
+      add_host(w, 0, {((k % 3) - 1) * 2.1 * reach + 0.1 * reach * (k % 2), (1.2 + 2.2 * (k / 3)) * reach}, 0.3 * k, 0);
+    Stepper s = make_stepper(w, Model::siphpm, 10.0, RestoringIntegrator::exact, false, contact_dt(w.shapes[0]),
+                             {-half - reach, -reach}, {half + reach, 0.1});
+    s.siphpm.step_all = step_all;
+    prepare(w, s);
+    return s;
+  };
+  World wa, wb;
+  Stepper sa = pile(false, wa), sb = pile(true, wb);
+  double host_error = 0.0, deviation_error = 0.0, deviation_max = 0.0;
+  size_t fewest_stepped = wa.subs.size();
+  for (int n = 0; n < 12000; ++n) {  // 0.1 s: the pile falls, bounces and settles
+    step(wa, sa);
+    step(wb, sb);
+    fewest_stepped = std::min(fewest_stepped, sa.list.forced_sub.size());
+    for (size_t i = 0; i < wa.hosts.size(); ++i)
+      host_error = std::max(host_error, std::hypot(wa.hosts.x[i] - wb.hosts.x[i], wa.hosts.y[i] - wb.hosts.y[i]) +
+                                            std::abs(wa.hosts.angle[i] - wb.hosts.angle[i]) * wa.hosts.reach[i]);
+    if (n % 100 != 99) continue;
+    DeviationReader ra(wa, sa.siphpm), rb(wb, sb.siphpm);
+    for (size_t m = 0; m < wa.subs.size(); ++m) {
+      deviation_error = std::max(deviation_error, norm(ra(m).z - rb(m).z));
+      deviation_max = std::max(deviation_max, norm(rb(m).z));
+    }
+  }
+  std::printf("  %zu sub-spheres, at least %zu of them out of reach; %lld builds; host poses within %.2e d_s, "
+              "deviations within %.2e of the largest (%.2e d_s)\n",
+              wa.subs.size(), wa.subs.size() - fewest_stepped, static_cast<long long>(sa.list.builds),
+              host_error / d_s, deviation_error / deviation_max, deviation_max / d_s);
+  EXPECT_GT(sa.list.builds, 20);
+  EXPECT_LT(fewest_stepped, wa.subs.size() / 2);  // most sub-spheres were out of reach
+  EXPECT_GT(sa.contacts.contacts, 10);            // a pile in contact
+  EXPECT_LT(host_error / d_s, 1e-9);
+  EXPECT_LT(deviation_error / deviation_max, 1e-9);
+}
+
 // Total momentum of hosts and sub-spheres, sum M V + sum m_p v_m. With the reaction on,
 // v_m is the velocity of the last sub-sphere update (at the half step, the one the
 // reaction balances), and a host receives the reaction to its sub-spheres' restoring
@@ -183,7 +231,7 @@ Vec2 total_momentum(World& w, const Stepper& s, double pending_dt) {
     p += Vec2{w.hosts.vx[i], w.hosts.vy[i]} * w.hosts.mass[i];
     if (pending_dt > 0.0) p -= Vec2{s.reaction.fx[i], s.reaction.fy[i]} * pending_dt;
   }
-  if (!s.siphpm.reaction) sync_subspheres(w);
+  if (!s.siphpm.reaction) sync_subspheres(w, s);
   const SubSpheres& b = w.subs;
   for (size_t m = 0; m < b.size(); ++m)
     p += (s.siphpm.reaction ? Vec2{b.prev_vx[m], b.prev_vy[m]} : Vec2{b.vx[m], b.vy[m]}) * s.siphpm.m_p;

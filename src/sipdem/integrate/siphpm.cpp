@@ -4,8 +4,6 @@
 #include <array>
 #include <cmath>
 
-#include "sipdem/physics/restoring_spring.hpp"
-
 namespace sipdem {
 
 namespace {
@@ -36,10 +34,6 @@ struct AnchorFrame {
   double om, alpha, c, s;
 };
 
-struct Deviation {
-  Vec2 z, zv;
-};
-
 // Eq. 7 in the anchor frame for sub-sphere m, any force on it, either integrator:
 // m_p dzeta'' = F_{i,m} + R + m_p (g - a_anchor), with R by eq. 4. `r` is its lever
 // R(phi_i) s_m.
@@ -61,61 +55,49 @@ Deviation advance_one(const AnchorFrame& f, const SubSpheres& b, size_t m, Vec2 
   return {z + zv * dt, zv};
 }
 
-// The exact update of the contact-free sub-spheres [m0, m1) of one host, the same
-// equation as advance_one with F = 0 and K = k_r, rearranged. With no contact force the
-// equilibrium z_eq = m_p (g - a_anchor) / k_r is affine in the body-frame offset s_m,
-// and so, over the step, are the new dzeta and dzeta_dot:
-//     z_eq = G + [[P, Q], [-Q, P]] s_m,  G = q (g - A),  P = w c + a s,  Q = a c - w s,
-//     q = m_p / k_r,  w = q Omega^2,  a = q alpha  (c, s = cos, sin phi_i);
+// The free response advanced by one step: advance_one with F = 0 (so K = k_r) applied to
+// the affine map. Its equilibrium z_eq = m_p (g - a_anchor(s)) / k_r is itself affine in s:
+//     z_eq(s) = G + s.x (P, -Q) + s.y (Q, P),  G = q (g - A),  P = w c + a s,  Q = a c - w s,
+//     q = m_p / k_r,  w = q Omega^2,  a = q alpha  (c, s = cos, sin phi_i),
+// and each part of the map takes the oscillator step of advance_one,
 //     dzeta' = (1 - st.a) z_eq + st.a dzeta + st.b dzeta_dot,
 //     dzeta_dot' = -st.c z_eq + st.c dzeta + st.d dzeta_dot.
-// Twenty multiply-adds per sub-sphere and no per-sub-sphere force, count or position
-// to read or write: most sub-spheres of a bed touch nothing, and this loop over the
-// contiguous arrays is what their update costs (it vectorises). Returns the largest
-// |dzeta|^2 of the range.
-double advance_contact_free(const AnchorFrame& f, SubSpheres& b, size_t m0, size_t m1, Vec2 g, const SiphpmParams& p,
-                            const Propagators& t) {
+void advance_free_response(FreeResponse& h, const AnchorFrame& f, Vec2 g, const SiphpmParams& p, const Propagators& t) {
   const OscillatorStep& st = t.step[0];
   const double q = p.m_p * t.inv_stiffness[0];
-  const Vec2 G = (g - f.A) * q;
   const double w = q * f.om * f.om, a = q * f.alpha;
   const double P = w * f.c + a * f.s, Q = a * f.c - w * f.s;
-  const double e1 = 1.0 - st.a, e2 = -st.c;
-  const double g1x = e1 * G.x, g1y = e1 * G.y, p1 = e1 * P, q1 = e1 * Q;
-  const double g2x = e2 * G.x, g2y = e2 * G.y, p2 = e2 * P, q2 = e2 * Q;
-  const double* __restrict ox = b.ox.data();
-  const double* __restrict oy = b.oy.data();
-  double* __restrict zx = b.zx.data();
-  double* __restrict zy = b.zy.data();
-  double* __restrict zvx = b.zvx.data();
-  double* __restrict zvy = b.zvy.data();
-  double worst_sq = 0.0;
-#pragma omp simd reduction(max : worst_sq)
-  for (size_t m = m0; m < m1; ++m) {
-    const double nzx = g1x + p1 * ox[m] + q1 * oy[m] + st.a * zx[m] + st.b * zvx[m];
-    const double nzy = g1y - q1 * ox[m] + p1 * oy[m] + st.a * zy[m] + st.b * zvy[m];
-    const double nvx = g2x + p2 * ox[m] + q2 * oy[m] + st.c * zx[m] + st.d * zvx[m];
-    const double nvy = g2y - q2 * ox[m] + p2 * oy[m] + st.c * zy[m] + st.d * zvy[m];
-    zx[m] = nzx;
-    zy[m] = nzy;
-    zvx[m] = nvx;
-    zvy[m] = nvy;
-    worst_sq = std::max(worst_sq, nzx * nzx + nzy * nzy);
+  const std::array<Vec2, 3> z_eq{(g - f.A) * q, Vec2{P, -Q}, Vec2{Q, P}};
+  const std::array<Vec2*, 3> z{&h.z0, &h.z_sx, &h.z_sy}, v{&h.v0, &h.v_sx, &h.v_sy};
+  for (size_t k = 0; k < 3; ++k) {
+    const Vec2 z_old = *z[k];
+    *z[k] = z_eq[k] * (1.0 - st.a) + z_old * st.a + *v[k] * st.b;
+    *v[k] = z_eq[k] * -st.c + z_old * st.c + *v[k] * st.d;
   }
-  return worst_sq;
+}
+
+Deviation response_at(const FreeResponse& h, Vec2 s) {
+  return {h.z0 + h.z_sx * s.x + h.z_sy * s.y, h.v0 + h.v_sx * s.x + h.v_sy * s.y};
+}
+
+// The largest |dzeta| the free response can give a sub-sphere of the host: s within reach.
+double response_bound(const FreeResponse& h, double reach) {
+  return norm(h.z0) + reach * (norm(h.z_sx) + norm(h.z_sy)) + h.residual_bound;
 }
 
 }  // namespace
 
+bool uses_free_response(const SiphpmParams& p) {
+  return p.integrator == RestoringIntegrator::exact && !p.reaction && !p.step_all;
+}
+
 double advance_subspheres_siphpm(World& w, const NeighborList& list, const HostRotations& rot, const SiphpmParams& p,
                                  double dt, RestoringReaction& reaction) {
-  const Hosts& h = w.hosts;
+  Hosts& h = w.hosts;
   SubSpheres& b = w.subs;
   const Propagators t = make_propagators(p, dt);
   const Vec2 g = w.gravity;
-  // The contact-free path needs the exact integrator; the reaction needs every
-  // sub-sphere's velocity, so it takes the general path throughout.
-  const bool split = p.integrator == RestoringIntegrator::exact && !p.reaction;
+  const bool free_response = uses_free_response(p);
   if (p.reaction) {
     reaction.fx.assign(h.size(), 0.0);
     reaction.fy.assign(h.size(), 0.0);
@@ -131,8 +113,7 @@ double advance_subspheres_siphpm(World& w, const NeighborList& list, const HostR
     const double inv_m = h.inv_mass[i], inv_i = h.inv_inertia[i];
     const AnchorFrame f{{h.x[i], h.y[i]}, {h.vx[i], h.vy[i]},  {h.fx[i] * inv_m, h.fy[i] * inv_m},
                         h.omega[i],       h.torque[i] * inv_i, rot.cos[i], rot.sin[i]};
-    const size_t m0 = static_cast<size_t>(h.sub_begin[i]), m1 = m0 + static_cast<size_t>(h.sub_count[i]);
-    auto general = [&](size_t m) {
+    auto step_one = [&](size_t m) {
       const Vec2 r = rotate(Vec2{b.ox[m], b.oy[m]}, f.c, f.s);
       const Deviation d = advance_one(f, b, m, r, g, p, t, dt);
       if (p.reaction) {  // the R of the step that balances m_p dv = (F + R + m_p g) dt
@@ -150,22 +131,94 @@ double advance_subspheres_siphpm(World& w, const NeighborList& list, const HostR
       b.zvy[m] = d.zv.y;
       worst_sq = std::max(worst_sq, dot(d.z, d.z));
     };
-    if (!split) {
-      for (size_t m = m0; m < m1; ++m) general(m);
+    if (!free_response) {
+      for (int32_t m = h.sub_begin[i]; m < h.sub_begin[i] + h.sub_count[i]; ++m) step_one(static_cast<size_t>(m));
       continue;
     }
-    // The host's forced sub-spheres (ascending) by the general path, the runs between
-    // them by the contact-free one.
-    size_t from = m0;
-    for (int32_t k = list.forced_begin[i]; k < list.forced_begin[i + 1]; ++k) {
-      const size_t m = static_cast<size_t>(list.forced_sub[static_cast<size_t>(k)]);
-      worst_sq = std::max(worst_sq, advance_contact_free(f, b, from, m, g, p, t));
-      general(m);
-      from = m + 1;
-    }
-    worst_sq = std::max(worst_sq, advance_contact_free(f, b, from, m1, g, p, t));
+    advance_free_response(h.free_response[i], f, g, p, t);
+    const double bound = response_bound(h.free_response[i], h.reach[i]);
+    worst_sq = std::max(worst_sq, bound * bound);
+    for (int32_t k = list.forced_begin[i]; k < list.forced_begin[i + 1]; ++k)
+      step_one(static_cast<size_t>(list.forced_sub[static_cast<size_t>(k)]));
   }
   return std::sqrt(worst_sq);
+}
+
+void assign_stepped_subspheres(World& w, const NeighborList& list, const SiphpmParams& p) {
+  Hosts& h = w.hosts;
+  SubSpheres& b = w.subs;
+  if (!uses_free_response(p)) {
+    std::fill(b.stepped.begin(), b.stepped.end(), 1);
+    return;
+  }
+  const double w2 = p.k_r / p.m_p;
+  const long nh = static_cast<long>(h.size());
+#pragma omp parallel for schedule(static, 16)
+  for (long il = 0; il < nh; ++il) {
+    const size_t i = static_cast<size_t>(il);
+    DeviationReader read(w, p);
+    FreeResponse& fr = h.free_response[i];
+    double residual_bound = 0.0;
+    int32_t k = list.forced_begin[i];
+    for (int32_t mi = h.sub_begin[i]; mi < h.sub_begin[i] + h.sub_count[i]; ++mi) {
+      const size_t m = static_cast<size_t>(mi);
+      const bool forced = k < list.forced_begin[i + 1] && list.forced_sub[static_cast<size_t>(k)] == mi;
+      k += forced ? 1 : 0;
+      if (forced == (b.stepped[m] != 0)) {
+        if (!forced) {  // an offset kept from before: its bound still holds
+          residual_bound = std::max(residual_bound, std::sqrt(b.zx[m] * b.zx[m] + b.zy[m] * b.zy[m] +
+                                                              (b.zvx[m] * b.zvx[m] + b.zvy[m] * b.zvy[m]) / w2));
+        }
+        continue;
+      }
+      Deviation d;
+      if (forced) {  // enters: its deviation back
+        d = read(m);
+      } else {  // leaves: its offset from the free response, from now on
+        const Deviation r = response_at(fr, {b.ox[m], b.oy[m]});
+        d = {Vec2{b.zx[m], b.zy[m]} - r.z, Vec2{b.zvx[m], b.zvy[m]} - r.zv};
+        b.since[m] = w.time;
+        // The unforced oscillator does not gain energy w^2 |y|^2 + |y'|^2, so |y| stays
+        // within its square root over w from now on.
+        residual_bound = std::max(residual_bound, std::sqrt(dot(d.z, d.z) + dot(d.zv, d.zv) / w2));
+      }
+      b.zx[m] = d.z.x;
+      b.zy[m] = d.z.y;
+      b.zvx[m] = d.zv.x;
+      b.zvy[m] = d.zv.y;
+      b.stepped[m] = forced ? 1 : 0;
+    }
+    fr.residual_bound = residual_bound;
+  }
+}
+
+DeviationReader::DeviationReader(const World& w, const SiphpmParams& p)
+    : w_(w), w2_(p.k_r / p.m_p), beta_(0.5 * p.eta_r / p.m_p) {}
+
+Deviation DeviationReader::operator()(size_t m) {
+  const SubSpheres& b = w_.subs;
+  const Vec2 z{b.zx[m], b.zy[m]}, zv{b.zvx[m], b.zvy[m]};
+  if (b.stepped[m]) return {z, zv};
+  if (b.since[m] != since_) {
+    since_ = b.since[m];
+    phi_ = OscillatorStep::make(w2_, beta_, w_.time - since_);
+  }
+  const Deviation r = response_at(w_.hosts.free_response[static_cast<size_t>(b.host[m])], {b.ox[m], b.oy[m]});
+  return {r.z + z * phi_.a + zv * phi_.b, r.zv + z * phi_.c + zv * phi_.d};
+}
+
+SkinDeviation skin_deviation(const World& w, const SiphpmParams& p) {
+  SkinDeviation d;
+  const SubSpheres& b = w.subs;
+  if (!b.free_state) return d;  // rigid: no deviations
+  DeviationReader read(w, p);
+  for (size_t m = 0; m < b.size(); ++m) {
+    const double z = norm(read(m).z);
+    d.max = std::max(d.max, z);
+    d.mean += z;
+  }
+  if (b.size() > 0) d.mean /= static_cast<double>(b.size());
+  return d;
 }
 
 }  // namespace sipdem

@@ -8,6 +8,23 @@
 // contact is taken from the host spin plus the sub-sphere's deviation rate, never from
 // a free sub-sphere spin (free spins would act as ball bearings and friction would
 // vanish), so the spin would feed nothing.
+//
+// Sub-spheres out of contact reach, by superposition. In the anchor frame eq. 7 is a
+// linear oscillator, m_p dzeta'' + eta_r dzeta' + k_r dzeta = F_{i,m} + m_p (g - a_anchor),
+// and for a sub-sphere with no contact force the drive m_p (g - a_anchor(s)) is affine in
+// its body-frame offset s, with coefficients set by its host's motion. So the deviation
+// of such a sub-sphere is its host's free response at s (FreeResponse, world.hpp: one
+// affine map per host, advanced once per step by the same exact update) plus an offset
+// that obeys the unforced oscillator, y(t) = Phi(t - since) y(since), Phi the exact
+// propagator. Only the sub-spheres in the neighbour list's forced set (a pair on either
+// side, or a wall) can feel a contact force before the next build; they alone are
+// stepped one by one. At each build, one that leaves the set is converted to its offset
+// and one that enters it gets back its deviation, exactly (in exact arithmetic; to
+// round-off in floating point) what stepping it all along would have given, at a cost
+// per step of one map per host instead of an update per sub-sphere. Most sub-spheres of
+// a bed are out of reach of anything. This needs the exact integrator and no reaction
+// (with restoring_reaction the host feels every sub-sphere's R, and with the explicit
+// integrator the propagator is not Phi): otherwise every sub-sphere is stepped.
 #include "sipdem/neighbor/neighbor_list.hpp"
 #include "sipdem/physics/restoring_spring.hpp"
 #include "sipdem/world/world.hpp"
@@ -26,18 +43,56 @@ struct SiphpmParams {
   double k_c = 0.0;      // contact stiffness, for the linearisation of the drive, N/m
   bool reaction = false; // restoring_reaction: the host receives -R (conserves momentum)
   RestoringIntegrator integrator = RestoringIntegrator::exact;
+  bool step_all = false; // step every sub-sphere, also out of contact reach: the reference
+                         // the free response is checked against (tests, benchmarks)
 };
 
+// Whether sub-spheres out of contact reach are kept as offsets from their host's free
+// response (the exact integrator without the reaction, unless step_all); otherwise every
+// one is stepped.
+bool uses_free_response(const SiphpmParams& p);
+
 // Advances the deviation of every sub-sphere over dt (its position and velocity are
-// then anchor + dzeta and u_m + dzeta_dot; place_subspheres writes them out). Call
-// after the hosts drifted (poses at t + dt, `rot` their rotations, velocities at the
-// half step); uses the
-// contact forces of the sub-spheres and the forces of the hosts from the end of the
-// previous step as the frozen drive. `list` is the current neighbour list: outside its
-// forced set a sub-sphere has no contact force, and its update takes a shorter path
-// with the same result. With the reaction on, fills `reaction` (and the sub-spheres'
-// prev_vx, prev_vy). Returns the largest |dzeta|.
+// then anchor + dzeta and u_m + dzeta_dot; sync_subspheres writes them out). Call after
+// the hosts drifted (poses at t + dt, `rot` their rotations, velocities at the half
+// step); uses the contact forces of the sub-spheres and the forces of the hosts from the
+// end of the previous step as the frozen drive. `list` is the current neighbour list,
+// whose forced set is the stepped set (assign_stepped_subspheres). With the reaction
+// on, fills `reaction` (and the sub-spheres' prev_vx, prev_vy). Returns a bound on the
+// largest |dzeta| (the largest itself over the stepped sub-spheres).
 double advance_subspheres_siphpm(World& w, const NeighborList& list, const HostRotations& rot, const SiphpmParams& p,
                                  double dt, RestoringReaction& reaction);
+
+// After a neighbour-list build at time w.time: makes the stepped set the list's forced
+// set, converting the sub-spheres that leave it to offsets and restoring the deviation
+// of those that enter it, and bounds each host's offsets. Steps every sub-sphere where
+// the free response is not used.
+void assign_stepped_subspheres(World& w, const NeighborList& list, const SiphpmParams& p);
+
+struct Deviation {
+  Vec2 z, zv;  // dzeta, m; dzeta_dot, m/s
+};
+
+// Reads the deviation of any sub-sphere at time w.time, however it is kept. One per
+// thread: it remembers the propagator of the last `since` it met (sub-spheres that left
+// the forced set at the same build share it).
+class DeviationReader {
+ public:
+  DeviationReader(const World& w, const SiphpmParams& p);
+  Deviation operator()(size_t m);
+
+ private:
+  const World& w_;
+  double w2_, beta_;
+  double since_ = -1.0;
+  OscillatorStep phi_{};
+};
+
+// How far the sub-spheres stand off their anchors on the border (zero under rigid).
+struct SkinDeviation {
+  double max = 0.0;   // largest |dzeta|, m
+  double mean = 0.0;  // mean |dzeta|, m
+};
+SkinDeviation skin_deviation(const World& w, const SiphpmParams& p);
 
 }  // namespace sipdem

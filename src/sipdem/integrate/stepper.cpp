@@ -39,22 +39,40 @@ void clear_unforced_sums(World& w, const NeighborList& list) {
 }
 }  // namespace
 
-void sync_subspheres(World& w) {
+void sync_subspheres(World& w, const Stepper& s) {
   const long n = static_cast<long>(w.hosts.size());
+  const bool siphpm = s.model == Model::siphpm;
 #pragma omp parallel for schedule(static)
-  for (long i = 0; i < n; ++i) place_subspheres(w, static_cast<size_t>(i), static_cast<size_t>(i) + 1);
+  for (long il = 0; il < n; ++il) {
+    const size_t i = static_cast<size_t>(il);
+    place_subspheres_rigidly(w, i, i + 1);
+    if (!siphpm) continue;
+    DeviationReader read(w, s.siphpm);
+    SubSpheres& b = w.subs;
+    for (int32_t mi = w.hosts.sub_begin[i]; mi < w.hosts.sub_begin[i] + w.hosts.sub_count[i]; ++mi) {
+      const size_t m = static_cast<size_t>(mi);
+      const Deviation d = read(m);
+      b.x[m] += d.z.x;
+      b.y[m] += d.z.y;
+      b.vx[m] += d.zv.x;
+      b.vy[m] += d.zv.y;
+    }
+  }
 }
 
 void rebuild_neighbors(World& w, Stepper& s, const std::vector<int32_t>* sub_map) {
-  sync_subspheres(w);  // the cell list bins the sub-spheres where they are now
+  sync_subspheres(w, s);  // the cell list bins the sub-spheres where they are now
   std::swap(s.list, s.spare);
   build_neighbor_list(w, s.neighbor, s.spare, s.list, sub_map);
   s.list.deviation_ref = s.max_deviation;
-  if (w.subs.free_state) clear_unforced_sums(w, s.list);
+  if (s.model == Model::siphpm) {
+    clear_unforced_sums(w, s.list);
+    assign_stepped_subspheres(w, s.list, s.siphpm);
+  }
 }
 
 void prepare(World& w, Stepper& s) {
-  if (s.model == Model::siphpm) allocate_free_state(w.subs);
+  if (s.model == Model::siphpm) allocate_free_state(w);
   rebuild_neighbors(w, s);
   compute_host_rotations(w.hosts, s.rotations);
   if (s.model == Model::siphpm) {  // each sub-sphere starts with its anchor's velocity, no restoring impulse yet
@@ -68,6 +86,7 @@ void prepare(World& w, Stepper& s) {
 void step(World& w, Stepper& s) {
   Hosts& h = w.hosts;
   kick_drift_hosts(h, 0.5 * s.dt, s.dt);
+  w.time += s.dt;  // the poses, and below the deviations, are those of the step's end
   compute_host_rotations(h, s.rotations);
   // No sub-sphere is placed here: the contact stage places the listed ones from the host
   // poses (and the deviations this advances, siphpm), sync_subspheres all of them on demand.
@@ -80,7 +99,6 @@ void step(World& w, Stepper& s) {
   }
   compute_forces(w, s);
   kick_hosts(h, 0.5 * s.dt);
-  w.time += s.dt;
 }
 
 }  // namespace sipdem

@@ -47,7 +47,7 @@ void step(World& w, Stepper& s);
 
 // Brings the stored sub-sphere positions and velocities up to date with the hosts (and
 // the deviations, siphpm). Call it before reading w.subs.x, y, vx, vy.
-void sync_subspheres(World& w);
+void sync_subspheres(World& w, const Stepper& s);
 
 // Forces a neighbour-list rebuild now (after walls change); `sub_map` after removals.
 void rebuild_neighbors(World& w, Stepper& s, const std::vector<int32_t>* sub_map = nullptr);

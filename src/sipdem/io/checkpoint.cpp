@@ -1,5 +1,7 @@
 #include "sipdem/io/checkpoint.hpp"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 
 namespace sipdem {
@@ -21,6 +23,10 @@ void put_hosts(ByteWriter& w, const Hosts& h) {
                         &h.inv_inertia, &h.mass, &h.reach})
     w.f64s(*v);
   for (const auto* v : {&h.sub_begin, &h.sub_count, &h.id, &h.layer, &h.shape}) w.i32s(*v);
+  w.vec(h.free_response, [&](const FreeResponse& fr) {
+    for (Vec2 v : {fr.z0, fr.z_sx, fr.z_sy, fr.v0, fr.v_sx, fr.v_sy}) put_vec2(w, v);
+    w.f64(fr.residual_bound);
+  });
 }
 
 void put_subs(ByteWriter& w, const SubSpheres& b) {
@@ -148,6 +154,12 @@ void get_hosts(ByteReader& r, Hosts& h) {
                   &h.mass, &h.reach})
     *v = r.f64s();
   for (auto* v : {&h.sub_begin, &h.sub_count, &h.id, &h.layer, &h.shape}) *v = r.i32s();
+  h.free_response = r.vec<FreeResponse>(8 * 13, [&] {
+    FreeResponse fr;
+    for (Vec2* v : {&fr.z0, &fr.z_sx, &fr.z_sy, &fr.v0, &fr.v_sx, &fr.v_sy}) *v = get_vec2(r);
+    fr.residual_bound = r.f64();
+    return fr;
+  });
 }
 
 void get_subs(ByteReader& r, SubSpheres& b) {
@@ -287,6 +299,19 @@ bool all_below(const std::vector<int32_t>& v, size_t n) {
   return true;
 }
 
+// siphpm: the stepped sub-spheres are the list's forced set (all of them without the
+// free response), or the offsets would be advanced as deviations.
+void require_stepped_set(const HopperState& st) {
+  const SubSpheres& b = st.world.subs;
+  if (!b.free_state) return;
+  const std::vector<int32_t>& forced = st.stepper.list.forced_sub;
+  const bool all = !uses_free_response(st.stepper.siphpm);
+  const auto stepped = static_cast<size_t>(std::count(b.stepped.begin(), b.stepped.end(), 1));
+  require(stepped == (all ? b.size() : forced.size()) &&
+              std::all_of(forced.begin(), forced.end(), [&](int32_t m) { return b.stepped[static_cast<size_t>(m)] == 1; }),
+          "the stepped sub-spheres are not those the neighbour list can reach");
+}
+
 void validate(const HopperState& st) {
   const World& w = st.world;
   const Hosts& h = w.hosts;
@@ -301,7 +326,9 @@ void validate(const HopperState& st) {
   require(same_size(ns, {b.y.size(), b.vx.size(), b.vy.size(), b.ox.size(), b.oy.size(), b.radius.size(),
                          b.host.size()}) &&
               same_size(nf, {b.fx.size(), b.fy.size(), b.zx.size(), b.zy.size(), b.zvx.size(), b.zvy.size(),
-                             b.prev_vx.size(), b.prev_vy.size(), b.touching.size()}) &&
+                             b.since.size(), b.prev_vx.size(), b.prev_vy.size(), b.touching.size(),
+                             b.stepped.size()}) &&
+              h.free_response.size() == (b.free_state ? nh : 0) &&
               (b.free_state || ns == 0 || st.stepper.model == Model::rigid),
           "the sub-sphere arrays differ in length");
   require(all_below(h.shape, w.shapes.size()), "a host names a shape that does not exist");
@@ -403,7 +430,8 @@ Checkpoint decode_checkpoint_payload(std::string_view payload) {
   if (r.left() != 0) throw DecodeError(fmt::format("{} bytes follow the state: corrupt", r.left()));
   validate(cp.state);
   index_near_subspheres(cp.state.world.hosts, cp.state.stepper.list);  // derived, not saved
-  if (cp.state.stepper.model == Model::siphpm) allocate_free_state(cp.state.world.subs);
+  require_stepped_set(cp.state);
+  if (cp.state.stepper.model == Model::siphpm) allocate_free_state(cp.state.world);
   return cp;
 }
 

@@ -27,15 +27,4 @@ BedState bed_state(const Hosts& h, double y_floor) {
   return s;
 }
 
-SkinDeviation skin_deviation(const SubSpheres& b) {
-  SkinDeviation d;
-  for (size_t m = 0; m < b.zx.size(); ++m) {  // none under `rigid`: no free-motion state
-    const double z = std::sqrt(b.zx[m] * b.zx[m] + b.zy[m] * b.zy[m]);
-    d.max = std::max(d.max, z);
-    d.mean += z;
-  }
-  if (b.size() > 0) d.mean /= static_cast<double>(b.size());
-  return d;
-}
-
 }  // namespace sipdem

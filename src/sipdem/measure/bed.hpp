@@ -16,11 +16,4 @@ struct BedState {
 // thrown above the surface, and within about one grain layer of the true surface.
 BedState bed_state(const Hosts& h, double y_floor);
 
-// How far the sub-spheres stand off their anchors on the border (siphpm; zero under rigid).
-struct SkinDeviation {
-  double max = 0.0;   // largest |dzeta|, m
-  double mean = 0.0;  // mean |dzeta|, m
-};
-SkinDeviation skin_deviation(const SubSpheres& b);
-
 }  // namespace sipdem

@@ -58,6 +58,14 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
     const double mi = h.mass[hi];
     Vec2 f_host;
     double t_host = 0.0;
+    if constexpr (free_subs) {  // the sums of the forced sub-spheres start from zero (the rest stay zero)
+      for (int32_t a = list.forced_begin[hi]; a < list.forced_begin[hi + 1]; ++a) {
+        const size_t m = static_cast<size_t>(list.forced_sub[static_cast<size_t>(a)]);
+        b.fx[m] = 0.0;
+        b.fy[m] = 0.0;
+        b.touching[m] = 0;
+      }
+    }
     // Only the host's sub-spheres with a listed pair or wall: most of a clump's are
     // inside the bed's skin of other clumps' reach, never near anything.
     for (int32_t a = list.near_begin[hi]; a < list.near_begin[hi + 1]; ++a) {
@@ -153,8 +161,8 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
 
 // Adds the reactions where the host's sub-spheres are the j side (their slots are
 // contiguous: the transpose is ordered by sub-sphere, and a host's sub-spheres are
-// contiguous), the body forces, and for free sub-spheres their own j-side sums and the
-// restoring reaction.
+// contiguous), the body forces, and the restoring reaction; free sub-spheres receive
+// their j-side shares too, in the same fixed order.
 template <SubSphereMotion Motion>
 void gather(World& w, const NeighborList& list, const PairForces& pf, double drag, const RestoringReaction* reaction) {
   constexpr bool free_subs = Motion == SubSphereMotion::free;
@@ -173,32 +181,16 @@ void gather(World& w, const NeighborList& list, const PairForces& pf, double dra
       if (!pf.active[k]) continue;
       f += Vec2{pf.fx[k], pf.fy[k]};
       t += pf.t_host[k];
+      if constexpr (free_subs) {  // onto the i-side sum of the contact stage (or zero)
+        const size_t m = static_cast<size_t>(list.partner[k]);
+        b.fx[m] += pf.fx[k];
+        b.fy[m] += pf.fy[k];
+        ++b.touching[m];
+      }
     }
-    if constexpr (free_subs) {
-      // The forced sub-spheres: the contact stage wrote the sums of the near ones (the i
-      // side); a j-side-only one starts from zero. Both lists ascend.
-      int32_t kn = list.near_begin[i];
-      for (int32_t kf = list.forced_begin[i]; kf < list.forced_begin[i + 1]; ++kf) {
-        const int32_t mi = list.forced_sub[static_cast<size_t>(kf)];
-        const size_t m = static_cast<size_t>(mi);
-        const bool near = kn < list.near_begin[i + 1] && list.near_sub[static_cast<size_t>(kn)] == mi;
-        kn += near ? 1 : 0;
-        Vec2 fm = near ? Vec2{b.fx[m], b.fy[m]} : Vec2{};
-        int32_t touching = near ? b.touching[m] : 0;
-        for (int32_t c = list.col_begin[m]; c < list.col_begin[m + 1]; ++c) {
-          const size_t k = static_cast<size_t>(list.col_pair[static_cast<size_t>(c)]);
-          if (!pf.active[k]) continue;
-          fm += Vec2{pf.fx[k], pf.fy[k]};
-          ++touching;
-        }
-        b.fx[m] = fm.x;
-        b.fy[m] = fm.y;
-        b.touching[m] = touching;
-      }
-      if (reaction) {  // -R of the step at the anchors
-        f -= Vec2{reaction->fx[i], reaction->fy[i]};
-        t -= reaction->torque[i];
-      }
+    if (reaction) {  // -R of the step at the anchors (siphpm)
+      f -= Vec2{reaction->fx[i], reaction->fy[i]};
+      t -= reaction->torque[i];
     }
     h.fx[i] = f.x;
     h.fy[i] = f.y;

@@ -111,7 +111,7 @@ void advance_hopper(HopperState& st, const ResolvedCase& c, const HopperCallback
   auto emit_series = [&](const BedState& bed) {
     const ContactStats& cs = s.contacts;
     const double area = g.interior_area_below(bed.surface);
-    const SkinDeviation dz = skin_deviation(w.subs);
+    const SkinDeviation dz = skin_deviation(w, s.siphpm);
     SeriesRow row{w.time, st.phase, bed.kinetic_energy, cs.contacts, cs.wall_contacts, cs.max_overlap / f.d_s,
                   area > 0.0 ? 1.0 - bed.hosts * d.particles.area / area : 1.0,
                   r.inserted - r.discharged, r.discharged, dz.max / f.d_s, dz.mean / f.d_s};
@@ -135,7 +135,7 @@ void advance_hopper(HopperState& st, const ResolvedCase& c, const HopperCallback
   while (!st.done && r.steps < stop_at) {
     if (d.output.frame_interval > 0.0 && w.time >= st.next_frame - 1e-12) {
       st.next_frame += d.output.frame_interval;
-      sync_subspheres(w);
+      sync_subspheres(w, s);
       if (cb.frame) cb.frame(w, {st.next_frame_index, w.time, st.phase, r.t_open, r.discharged, r.inserted});
       ++st.next_frame_index;
     }
@@ -186,7 +186,7 @@ void advance_hopper(HopperState& st, const ResolvedCase& c, const HopperCallback
       r.in_bed = r.inserted - r.discharged;
       r.t_end = w.time;
       r.neighbor_builds = s.list.builds;
-      sync_subspheres(w);
+      sync_subspheres(w, s);
       r.fingerprint = run_fingerprint(w, r.exit_times);
       st.done = true;
       break;
@@ -228,7 +228,7 @@ void advance_hopper(HopperState& st, const ResolvedCase& c, const HopperCallback
       cb.progress({st.phase, w.time, r.t_open, r.inserted - r.discharged, r.discharged, r.inserted, r.steps});
   }
   // The caller may read or checkpoint this state: make sure it is whole and a good one.
-  sync_subspheres(w);
+  sync_subspheres(w, s);
   if (!st.done) check_state(w, r.steps, c);
 }
 

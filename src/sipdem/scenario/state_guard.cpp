@@ -1,5 +1,6 @@
 #include "sipdem/scenario/state_guard.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -18,22 +19,31 @@ bool host_ok(const Hosts& h, size_t i, double v_max) {
          std::isfinite(v2) && v2 <= v_max * v_max;
 }
 
-// A sub-sphere's own state, its deviation from the anchor (siphpm; a step does not write
-// sub-sphere positions, which follow from the host and the deviation): finite, and no
-// farther from the anchor than its own diameter. Beyond that there is no pseudo-rigid
-// skin left, and the restoring spring's integration has failed.
+// A sub-sphere's own state (siphpm; a step does not write sub-sphere positions, which
+// follow from the host and the deviation): finite, and, where it holds the deviation
+// itself (a stepped sub-sphere, one in contact reach), no farther from the anchor than
+// its own diameter. Beyond that there is no pseudo-rigid skin left, and the restoring
+// spring's integration has failed.
 bool subs_ok(const SubSpheres& b, size_t m0, size_t m1) {
   if (!b.free_state) return true;
   bool ok = true;
   for (size_t m = m0; m < m1; ++m) {
     const double z2 = b.zx[m] * b.zx[m] + b.zy[m] * b.zy[m];
-    ok &= z2 <= 4.0 * b.radius[m] * b.radius[m] && std::isfinite(b.zvx[m] + b.zvy[m]);  // false for a NaN
+    ok &= (b.stepped[m] ? z2 <= 4.0 * b.radius[m] * b.radius[m] : std::isfinite(z2)) &&
+          std::isfinite(b.zvx[m] + b.zvy[m]);  // false for a NaN
   }
   return ok;
 }
 
 bool subs_ok(const World& w, size_t i) {
-  const size_t m0 = static_cast<size_t>(w.hosts.sub_begin[i]), m1 = m0 + static_cast<size_t>(w.hosts.sub_count[i]);
+  const Hosts& h = w.hosts;
+  const size_t m0 = static_cast<size_t>(h.sub_begin[i]), m1 = m0 + static_cast<size_t>(h.sub_count[i]);
+  if (!h.free_response.empty()) {  // the host's free response (siphpm)
+    const FreeResponse& r = h.free_response[i];
+    double sum = r.residual_bound;
+    for (Vec2 v : {r.z0, r.z_sx, r.z_sy, r.v0, r.v_sx, r.v_sy}) sum += v.x + v.y;
+    if (!std::isfinite(sum)) return false;
+  }
   return subs_ok(w.subs, m0, m1);
 }
 
@@ -61,7 +71,10 @@ void check_state(const World& w, int64_t step, const ResolvedCase& c) {
     sum += h.x[i] + h.y[i] + h.angle[i] + h.omega[i] + h.vx[i] + h.vy[i];  // max() would pass a NaN over
     v2_max = std::max(v2_max, h.vx[i] * h.vx[i] + h.vy[i] * h.vy[i]);
   }
-  if (std::isfinite(sum) && std::isfinite(v2_max) && v2_max <= v_max * v_max && subs_ok(w.subs, 0, w.subs.size()))
+  if (std::isfinite(sum) && std::isfinite(v2_max) && v2_max <= v_max * v_max &&
+      std::all_of(h.free_response.begin(), h.free_response.end(),
+                  [](const FreeResponse& r) { return std::isfinite(r.residual_bound + r.z0.x + r.z0.y); }) &&
+      subs_ok(w.subs, 0, w.subs.size()))
     return;
   for (size_t i = 0; i < h.size(); ++i) {
     if (host_ok(h, i, v_max) && subs_ok(w, i)) continue;

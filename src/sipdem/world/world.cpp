@@ -50,12 +50,15 @@ void add_host(World& w, int32_t shape, Vec2 position, double angle, int32_t laye
     b.radius.push_back(m.radius);
     b.host.push_back(host);
   }
-  if (b.free_state) allocate_free_state(b);
+  if (b.free_state) allocate_free_state(w);
 }
 
-void allocate_free_state(SubSpheres& b) {
-  for (auto* v : {&b.fx, &b.fy, &b.zx, &b.zy, &b.zvx, &b.zvy, &b.prev_vx, &b.prev_vy}) v->resize(b.size(), 0.0);
-  b.touching.resize(b.size(), 0);
+void allocate_free_state(World& w) {
+  SubSpheres& b = w.subs;
+  for (auto* v : {&b.fx, &b.fy, &b.zx, &b.zy, &b.zvx, &b.zvy, &b.since, &b.prev_vx, &b.prev_vy})
+    v->resize(b.size(), 0.0);
+  for (auto* v : {&b.touching, &b.stepped}) v->resize(b.size(), 0);
+  w.hosts.free_response.resize(w.hosts.size());
   b.free_state = true;
 }
 
@@ -111,6 +114,8 @@ void reorder_hosts(World& w, const std::vector<int32_t>& order, std::vector<int3
                   &h.inv_inertia, &h.mass, &h.reach})
     renumber(*v, host_map, n_hosts, scratch_d);
   for (auto* v : {&h.sub_begin, &h.sub_count, &h.id, &h.layer, &h.shape}) renumber(*v, host_map, n_hosts, scratch_i);
+  std::vector<FreeResponse> scratch_r;
+  renumber(h.free_response, host_map, n_hosts, scratch_r);
   for (auto* v : b.doubles()) renumber(*v, sub_map, n_subs, scratch_d);
   for (auto* v : b.ints()) renumber(*v, sub_map, n_subs, scratch_i);
 }
@@ -128,10 +133,9 @@ void compute_host_rotations(const Hosts& h, HostRotations& out) {
   }
 }
 
-void place_subspheres(World& w, size_t host_begin, size_t host_end) {
+void place_subspheres_rigidly(World& w, size_t host_begin, size_t host_end) {
   const Hosts& h = w.hosts;
   SubSpheres& b = w.subs;
-  const bool free = b.free_state;
   for (size_t i = host_begin; i < host_end; ++i) {
     const Vec2 X{h.x[i], h.y[i]};
     const Vec2 V{h.vx[i], h.vy[i]};
@@ -140,13 +144,9 @@ void place_subspheres(World& w, size_t host_begin, size_t host_end) {
     const size_t end = static_cast<size_t>(h.sub_begin[i] + h.sub_count[i]);
     for (size_t m = static_cast<size_t>(h.sub_begin[i]); m < end; ++m) {
       const Vec2 r = rotate(Vec2{b.ox[m], b.oy[m]}, c, s);
-      Vec2 x = X + r, v = V + cross(om, r);
-      if (free) {
-        x += Vec2{b.zx[m], b.zy[m]};
-        v += Vec2{b.zvx[m], b.zvy[m]};
-      }
-      b.x[m] = x.x;
-      b.y[m] = x.y;
+      const Vec2 v = V + cross(om, r);
+      b.x[m] = X.x + r.x;
+      b.y[m] = X.y + r.y;
       b.vx[m] = v.x;
       b.vy[m] = v.y;
     }

@@ -11,6 +11,18 @@
 
 namespace sipdem {
 
+// siphpm: the free response of one host's sub-spheres, the deviation (dzeta, dzeta_dot)
+// a sub-sphere at body-frame offset s would have now had no contact force ever reached
+// it (eq. 7 driven by the host's motion alone, from rest on the anchor):
+//     dzeta(s) = z0 + s.x z_sx + s.y z_sy,   dzeta_dot(s) = v0 + s.x v_sx + s.y v_sy.
+// Eq. 7 is linear and that drive is affine in s, so one such map per host, advanced once
+// per step, stands for all of its sub-spheres out of contact reach (siphpm.hpp).
+struct FreeResponse {
+  Vec2 z0, z_sx, z_sy;  // m, and m per m of offset
+  Vec2 v0, v_sx, v_sy;  // m/s, and m/s per m
+  double residual_bound = 0.0;  // bound on |dzeta - dzeta(s)| of its sub-spheres kept as residuals, m
+};
+
 struct Hosts {
   // hot state, SI units
   std::vector<double> x, y;           // centroid X_i, m
@@ -29,6 +41,8 @@ struct Hosts {
   std::vector<int32_t> id;            // insertion index, stable across removals
   std::vector<int32_t> layer;         // initial height layer (for colouring), 0 = bottom
   std::vector<int32_t> shape;         // index into World::shapes
+  // siphpm only (empty under `rigid`), sized with the sub-spheres' free-motion state:
+  std::vector<FreeResponse> free_response;
 
   size_t size() const { return x.size(); }
 };
@@ -49,9 +63,13 @@ struct SubSpheres {
   std::vector<double> fx, fy;         // sum of contact forces F_{i,m}, N
   std::vector<int32_t> touching;      // touching contacts
   // its deviation from the anchor on the border and its rate (eq. 4), the state eq. 7
-  // advances:
-  std::vector<double> zx, zy;         // dzeta, m
-  std::vector<double> zvx, zvy;       // dzeta_dot, m/s
+  // advances, kept one of two ways (siphpm.hpp): a stepped sub-sphere holds its
+  // deviation, advanced every step; any other holds its offset from its host's free
+  // response, taken at time `since` (it then evolves by the unforced oscillator alone).
+  std::vector<double> zx, zy;         // dzeta (or its offset), m
+  std::vector<double> zvx, zvy;       // dzeta_dot (or its offset), m/s
+  std::vector<double> since;          // s, for a sub-sphere not stepped
+  std::vector<int32_t> stepped;       // 1: advanced every step; 0: kept as an offset
   // its velocity v_m = u_m + dzeta_dot at the last sub-sphere update, m/s: with
   // restoring_reaction the host's reaction is the R that balances the change of m_p v_m
   // over a step, so the previous value is state (written only with the reaction on).
@@ -62,17 +80,14 @@ struct SubSpheres {
 
   // Every per-sub-sphere array, for code that treats them alike (renumbering, checkpoints).
   auto doubles() {
-    return std::array{&x, &y, &vx, &vy, &ox, &oy, &radius, &fx, &fy, &zx, &zy, &zvx, &zvy, &prev_vx, &prev_vy};
+    return std::array{&x, &y, &vx, &vy, &ox, &oy, &radius, &fx, &fy, &zx, &zy, &zvx, &zvy, &since, &prev_vx, &prev_vy};
   }
   auto doubles() const {
-    return std::array{&x, &y, &vx, &vy, &ox, &oy, &radius, &fx, &fy, &zx, &zy, &zvx, &zvy, &prev_vx, &prev_vy};
+    return std::array{&x, &y, &vx, &vy, &ox, &oy, &radius, &fx, &fy, &zx, &zy, &zvx, &zvy, &since, &prev_vx, &prev_vy};
   }
-  auto ints() { return std::array{&host, &touching}; }
-  auto ints() const { return std::array{&host, &touching}; }
+  auto ints() { return std::array{&host, &touching, &stepped}; }
+  auto ints() const { return std::array{&host, &touching, &stepped}; }
 };
-
-// Sizes the free-motion arrays to every sub-sphere, zeroed (siphpm; idempotent).
-void allocate_free_state(SubSpheres& b);
 
 // A rigid wall: a line segment from a to b. Walls do not move; a plug is switched off.
 struct Wall {
@@ -102,6 +117,10 @@ struct World {
   double time = 0.0;         // s
 };
 
+// Sizes the free-motion arrays to every sub-sphere and the free responses to every host,
+// zeroed: at rest on their anchors, none stepped (siphpm; idempotent).
+void allocate_free_state(World& w);
+
 // Appends a host of shape s at pose (position, angle) at rest; sub-spheres placed rigidly.
 void add_host(World& w, int32_t shape, Vec2 position, double angle, int32_t layer);
 
@@ -123,10 +142,9 @@ struct HostRotations {
 };
 void compute_host_rotations(const Hosts& h, HostRotations& out);
 
-// Places every sub-sphere of hosts [begin, end) at its anchor X_i + R(phi_i) s_m plus its
-// deviation dzeta (none under `rigid`), with velocity u_m + dzeta_dot, u_m = V_i +
-// Omega_i x R(phi_i) s_m the anchor's: under `rigid` the slaving itself, under siphpm the
-// positions and velocities the free-motion state describes.
-void place_subspheres(World& w, size_t host_begin, size_t host_end);
+// Places every sub-sphere of hosts [begin, end) at its anchor X_i + R(phi_i) s_m with the
+// anchor's velocity u_m = V_i + Omega_i x R(phi_i) s_m: the `rigid` model's slaving
+// (siphpm adds the deviations, sync_subspheres).
+void place_subspheres_rigidly(World& w, size_t host_begin, size_t host_end);
 
 }  // namespace sipdem
