@@ -37,8 +37,8 @@ struct AnchorFrame {
 // Eq. 7 in the anchor frame for sub-sphere m, any force on it, either integrator:
 // m_p dzeta'' = F_{i,m} + R + m_p (g - a_anchor), with R by eq. 4. `r` is its lever
 // R(phi_i) s_m.
-Deviation advance_one(const AnchorFrame& f, const SubSpheres& b, size_t m, Vec2 r, Vec2 g, const SiphpmParams& p,
-                      const Propagators& t, double dt) {
+[[gnu::always_inline]] inline Deviation advance_one(const AnchorFrame& f, const SubSpheres& b, size_t m, Vec2 r, Vec2 g,
+                                                    const SiphpmParams& p, const Propagators& t, double dt) {
   const Vec2 a_anchor = f.A + cross(f.alpha, r) - r * (f.om * f.om);
   const Vec2 f_c{b.fx[m], b.fy[m]};
   const Vec2 drive = f_c + (g - a_anchor) * p.m_p;
@@ -76,6 +76,39 @@ void advance_free_response(FreeResponse& h, const AnchorFrame& f, Vec2 g, const 
   }
 }
 
+// Steps sub-sphere m of host i by eq. 7 and stores where it now is and how it moves,
+// anchor + dzeta and u_m + dzeta_dot, for the contact stage (and with the reaction on,
+// adds its R to the host's sums). Returns its new |dzeta|^2.
+[[gnu::always_inline]] inline double step_subsphere(SubSpheres& b, size_t m, size_t i, const AnchorFrame& f, Vec2 g,
+                                                    const SiphpmParams& p, const Propagators& t, double dt,
+                                                    RestoringReaction& reaction) {
+  const Vec2 r = rotate(Vec2{b.ox[m], b.oy[m]}, f.c, f.s);
+  const Deviation d = advance_one(f, b, m, r, g, p, t, dt);
+  const Vec2 x = f.X + r + d.z, v = f.V + cross(f.om, r) + d.zv;
+  if (p.reaction) {  // the R of the step that balances m_p dv = (F + R + m_p g) dt
+    const Vec2 R = (v - Vec2{b.prev_vx[m], b.prev_vy[m]}) * (p.m_p / dt) - Vec2{b.fx[m], b.fy[m]} - g * p.m_p;
+    b.prev_vx[m] = v.x;
+    b.prev_vy[m] = v.y;
+    reaction.fx[i] += R.x;
+    reaction.fy[i] += R.y;
+    reaction.torque[i] += cross(r, R);
+  }
+  b.zx[m] = d.z.x;
+  b.zy[m] = d.z.y;
+  b.zvx[m] = d.zv.x;
+  b.zvy[m] = d.zv.y;
+  b.x[m] = x.x;
+  b.y[m] = x.y;
+  b.vx[m] = v.x;
+  b.vy[m] = v.y;
+  return dot(d.z, d.z);
+}
+
+// An offset y taken `phi` ago, carried to now by the unforced oscillator.
+Deviation carried(Vec2 y, Vec2 yv, const OscillatorStep& phi) {
+  return {y * phi.a + yv * phi.b, y * phi.c + yv * phi.d};
+}
+
 Deviation response_at(const FreeResponse& h, Vec2 s) {
   return {h.z0 + h.z_sx * s.x + h.z_sy * s.y, h.v0 + h.v_sx * s.x + h.v_sy * s.y};
 }
@@ -111,35 +144,25 @@ double advance_subspheres_siphpm(World& w, const NeighborList& list, const HostR
   for (long il = 0; il < nh; ++il) {
     const size_t i = static_cast<size_t>(il);
     const double inv_m = h.inv_mass[i], inv_i = h.inv_inertia[i];
-    const AnchorFrame f{{h.x[i], h.y[i]}, {h.vx[i], h.vy[i]},  {h.fx[i] * inv_m, h.fy[i] * inv_m},
-                        h.omega[i],       h.torque[i] * inv_i, rot.cos[i], rot.sin[i]};
-    auto step_one = [&](size_t m) {
-      const Vec2 r = rotate(Vec2{b.ox[m], b.oy[m]}, f.c, f.s);
-      const Deviation d = advance_one(f, b, m, r, g, p, t, dt);
-      if (p.reaction) {  // the R of the step that balances m_p dv = (F + R + m_p g) dt
-        const Vec2 v = f.V + cross(f.om, r) + d.zv;
-        const Vec2 R = (v - Vec2{b.prev_vx[m], b.prev_vy[m]}) * (p.m_p / dt) - Vec2{b.fx[m], b.fy[m]} - g * p.m_p;
-        b.prev_vx[m] = v.x;
-        b.prev_vy[m] = v.y;
-        reaction.fx[i] += R.x;
-        reaction.fy[i] += R.y;
-        reaction.torque[i] += cross(r, R);
-      }
-      b.zx[m] = d.z.x;
-      b.zy[m] = d.z.y;
-      b.zvx[m] = d.zv.x;
-      b.zvy[m] = d.zv.y;
-      worst_sq = std::max(worst_sq, dot(d.z, d.z));
-    };
+    const AnchorFrame f{.X = {h.x[i], h.y[i]},
+                        .V = {h.vx[i], h.vy[i]},
+                        .A = {h.fx[i] * inv_m, h.fy[i] * inv_m},
+                        .om = h.omega[i],
+                        .alpha = h.torque[i] * inv_i,
+                        .c = rot.cos[i],
+                        .s = rot.sin[i]};
     if (!free_response) {
-      for (int32_t m = h.sub_begin[i]; m < h.sub_begin[i] + h.sub_count[i]; ++m) step_one(static_cast<size_t>(m));
+      for (int32_t m = h.sub_begin[i]; m < h.sub_begin[i] + h.sub_count[i]; ++m)
+        worst_sq = std::max(worst_sq, step_subsphere(b, static_cast<size_t>(m), i, f, g, p, t, dt, reaction));
       continue;
     }
     advance_free_response(h.free_response[i], f, g, p, t);
     const double bound = response_bound(h.free_response[i], h.reach[i]);
     worst_sq = std::max(worst_sq, bound * bound);
-    for (int32_t k = list.forced_begin[i]; k < list.forced_begin[i + 1]; ++k)
-      step_one(static_cast<size_t>(list.forced_sub[static_cast<size_t>(k)]));
+    for (int32_t k = list.forced_begin[i]; k < list.forced_begin[i + 1]; ++k) {
+      const size_t m = static_cast<size_t>(list.forced_sub[static_cast<size_t>(k)]);
+      worst_sq = std::max(worst_sq, step_subsphere(b, m, i, f, g, p, t, dt, reaction));
+    }
   }
   return std::sqrt(worst_sq);
 }
@@ -147,64 +170,106 @@ double advance_subspheres_siphpm(World& w, const NeighborList& list, const HostR
 void assign_stepped_subspheres(World& w, const NeighborList& list, const SiphpmParams& p) {
   Hosts& h = w.hosts;
   SubSpheres& b = w.subs;
-  if (!uses_free_response(p)) {
-    std::fill(b.stepped.begin(), b.stepped.end(), 1);
-    return;
-  }
+  const bool free_response = uses_free_response(p);
   const double w2 = p.k_r / p.m_p;
   const long nh = static_cast<long>(h.size());
-#pragma omp parallel for schedule(static, 16)
-  for (long il = 0; il < nh; ++il) {
-    const size_t i = static_cast<size_t>(il);
-    DeviationReader read(w, p);
-    FreeResponse& fr = h.free_response[i];
-    double residual_bound = 0.0;
-    int32_t k = list.forced_begin[i];
-    for (int32_t mi = h.sub_begin[i]; mi < h.sub_begin[i] + h.sub_count[i]; ++mi) {
-      const size_t m = static_cast<size_t>(mi);
-      const bool forced = k < list.forced_begin[i + 1] && list.forced_sub[static_cast<size_t>(k)] == mi;
-      k += forced ? 1 : 0;
-      if (forced == (b.stepped[m] != 0)) {
-        if (!forced) {  // an offset kept from before: its bound still holds
-          residual_bound = std::max(residual_bound, std::sqrt(b.zx[m] * b.zx[m] + b.zy[m] * b.zy[m] +
-                                                              (b.zvx[m] * b.zvx[m] + b.zvy[m] * b.zvy[m]) / w2));
+#pragma omp parallel
+  {
+    OffsetPropagator offsets(p, w.time);
+#pragma omp for schedule(static, 16)
+    for (long il = 0; il < nh; ++il) {
+      const size_t i = static_cast<size_t>(il);
+      FreeResponse& fr = h.free_response[i];
+      // Every offset of the host is carried to now (one propagator for all, since they
+      // were taken together at the last build), so they stay referred to one time.
+      const OscillatorStep& phi = offsets.since(fr.since);
+      double bound_sq = 0.0;
+      int32_t k = list.forced_begin[i];
+      for (int32_t mi = h.sub_begin[i]; mi < h.sub_begin[i] + h.sub_count[i]; ++mi) {
+        const size_t m = static_cast<size_t>(mi);
+        const bool forced = k < list.forced_begin[i + 1] && list.forced_sub[static_cast<size_t>(k)] == mi;
+        k += forced ? 1 : 0;
+        if (!forced) {  // no contact force can reach it before the next build
+          b.fx[m] = 0.0;
+          b.fy[m] = 0.0;
+          b.touching[m] = 0;
         }
-        continue;
+        if (!free_response) {  // every sub-sphere is stepped
+          b.stepped[m] = 1;
+          continue;
+        }
+        const bool stepped = b.stepped[m] != 0;
+        if (forced && stepped) continue;
+        const Vec2 z{b.zx[m], b.zy[m]}, zv{b.zvx[m], b.zvy[m]};
+        Deviation d;
+        if (stepped) {  // leaves the forced set: its offset from the free response now
+          const Deviation r = response_at(fr, {b.ox[m], b.oy[m]});
+          d = {z - r.z, zv - r.zv};
+        } else {  // its offset carried to now, and if it enters the set, its deviation
+          d = carried(z, zv, phi);
+          if (forced) {
+            const Deviation r = response_at(fr, {b.ox[m], b.oy[m]});
+            d = {r.z + d.z, r.zv + d.zv};
+          }
+        }
+        // The unforced oscillator does not gain energy w^2 |y|^2 + |y'|^2, so an offset's
+        // |y| stays within its square root over w from now on.
+        if (!forced) bound_sq = std::max(bound_sq, dot(d.z, d.z) + dot(d.zv, d.zv) / w2);
+        b.zx[m] = d.z.x;
+        b.zy[m] = d.z.y;
+        b.zvx[m] = d.zv.x;
+        b.zvy[m] = d.zv.y;
+        b.stepped[m] = forced ? 1 : 0;
       }
-      Deviation d;
-      if (forced) {  // enters: its deviation back
-        d = read(m);
-      } else {  // leaves: its offset from the free response, from now on
-        const Deviation r = response_at(fr, {b.ox[m], b.oy[m]});
-        d = {Vec2{b.zx[m], b.zy[m]} - r.z, Vec2{b.zvx[m], b.zvy[m]} - r.zv};
-        b.since[m] = w.time;
-        // The unforced oscillator does not gain energy w^2 |y|^2 + |y'|^2, so |y| stays
-        // within its square root over w from now on.
-        residual_bound = std::max(residual_bound, std::sqrt(dot(d.z, d.z) + dot(d.zv, d.zv) / w2));
-      }
-      b.zx[m] = d.z.x;
-      b.zy[m] = d.z.y;
-      b.zvx[m] = d.zv.x;
-      b.zvy[m] = d.zv.y;
-      b.stepped[m] = forced ? 1 : 0;
+      if (!free_response) continue;
+      fr.since = w.time;
+      fr.residual_bound = std::sqrt(bound_sq);
     }
-    fr.residual_bound = residual_bound;
   }
 }
 
-DeviationReader::DeviationReader(const World& w, const SiphpmParams& p)
-    : w_(w), w2_(p.k_r / p.m_p), beta_(0.5 * p.eta_r / p.m_p) {}
+OffsetPropagator::OffsetPropagator(const SiphpmParams& p, double now)
+    : w2_(p.k_r / p.m_p), beta_(0.5 * p.eta_r / p.m_p), now_(now) {}
+
+const OscillatorStep& OffsetPropagator::since(double t) {
+  if (t != since_) {
+    since_ = t;
+    phi_ = OscillatorStep::make(w2_, beta_, now_ - t);
+  }
+  return phi_;
+}
+
+DeviationReader::DeviationReader(const World& w, const SiphpmParams& p) : w_(w), offsets_(p, w.time) {}
 
 Deviation DeviationReader::operator()(size_t m) {
   const SubSpheres& b = w_.subs;
   const Vec2 z{b.zx[m], b.zy[m]}, zv{b.zvx[m], b.zvy[m]};
   if (b.stepped[m]) return {z, zv};
-  if (b.since[m] != since_) {
-    since_ = b.since[m];
-    phi_ = OscillatorStep::make(w2_, beta_, w_.time - since_);
+  const FreeResponse& fr = w_.hosts.free_response[static_cast<size_t>(b.host[m])];
+  const Deviation y = carried(z, zv, offsets_.since(fr.since));
+  const Deviation r = response_at(fr, {b.ox[m], b.oy[m]});
+  return {r.z + y.z, r.zv + y.zv};  // as assign_stepped_subspheres restores it
+}
+
+void add_deviations(World& w, const SiphpmParams& p) {
+  const long nh = static_cast<long>(w.hosts.size());
+#pragma omp parallel
+  {
+    DeviationReader read(w, p);
+    SubSpheres& b = w.subs;
+#pragma omp for schedule(static)
+    for (long il = 0; il < nh; ++il) {
+      const size_t i = static_cast<size_t>(il);
+      for (int32_t mi = w.hosts.sub_begin[i]; mi < w.hosts.sub_begin[i] + w.hosts.sub_count[i]; ++mi) {
+        const size_t m = static_cast<size_t>(mi);
+        const Deviation d = read(m);
+        b.x[m] += d.z.x;
+        b.y[m] += d.z.y;
+        b.vx[m] += d.zv.x;
+        b.vy[m] += d.zv.y;
+      }
+    }
   }
-  const Deviation r = response_at(w_.hosts.free_response[static_cast<size_t>(b.host[m])], {b.ox[m], b.oy[m]});
-  return {r.z + z * phi_.a + zv * phi_.b, r.zv + z * phi_.c + zv * phi_.d};
 }
 
 SkinDeviation skin_deviation(const World& w, const SiphpmParams& p) {

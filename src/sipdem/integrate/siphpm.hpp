@@ -18,8 +18,9 @@
 // that obeys the unforced oscillator, y(t) = Phi(t - since) y(since), Phi the exact
 // propagator. Only the sub-spheres in the neighbour list's forced set (a pair on either
 // side, or a wall) can feel a contact force before the next build; they alone are
-// stepped one by one. At each build, one that leaves the set is converted to its offset
-// and one that enters it gets back its deviation, exactly (in exact arithmetic; to
+// stepped one by one. At each build, one that leaves the set is converted to its offset,
+// one that enters it gets back its deviation, and the other offsets are carried to the
+// build's time (since), exactly (in exact arithmetic; to
 // round-off in floating point) what stepping it all along would have given, at a cost
 // per step of one map per host instead of an update per sub-sphere. Most sub-spheres of
 // a bed are out of reach of anything. This needs the exact integrator and no reaction
@@ -65,17 +66,30 @@ double advance_subspheres_siphpm(World& w, const NeighborList& list, const HostR
 
 // After a neighbour-list build at time w.time: makes the stepped set the list's forced
 // set, converting the sub-spheres that leave it to offsets and restoring the deviation
-// of those that enter it, and bounds each host's offsets. Steps every sub-sphere where
-// the free response is not used.
+// of those that enter it, carries the other offsets to w.time, and bounds each host's
+// offsets (where the free response is not used, every sub-sphere is stepped). Zeroes
+// the force sums outside the forced set: the contact stage writes those of the set alone.
 void assign_stepped_subspheres(World& w, const NeighborList& list, const SiphpmParams& p);
 
 struct Deviation {
   Vec2 z, zv;  // dzeta, m; dzeta_dot, m/s
 };
 
-// Reads the deviation of any sub-sphere at time w.time, however it is kept. One per
-// thread: it remembers the propagator of the last `since` it met (sub-spheres that left
-// the forced set at the same build share it).
+// The unforced propagator Phi(now - since) that carries an offset taken at `since` to
+// `now`. One per thread: it keeps the last one (every host's offsets are carried to the
+// time of the last build, so all share it).
+class OffsetPropagator {
+ public:
+  OffsetPropagator(const SiphpmParams& p, double now);
+  const OscillatorStep& since(double t);
+
+ private:
+  double w2_, beta_, now_;
+  double since_ = -1.0;  // times are never negative
+  OscillatorStep phi_{};
+};
+
+// Reads the deviation of any sub-sphere at time w.time, however it is kept (one per thread).
 class DeviationReader {
  public:
   DeviationReader(const World& w, const SiphpmParams& p);
@@ -83,10 +97,12 @@ class DeviationReader {
 
  private:
   const World& w_;
-  double w2_, beta_;
-  double since_ = -1.0;
-  OscillatorStep phi_{};
+  OffsetPropagator offsets_;
 };
+
+// Adds every sub-sphere's deviation to its stored position and velocity (placed at the
+// anchors first): sync_subspheres under siphpm.
+void add_deviations(World& w, const SiphpmParams& p);
 
 // How far the sub-spheres stand off their anchors on the border (zero under rigid).
 struct SkinDeviation {

@@ -6,12 +6,13 @@
 //   kick hosts (dt/2).
 // The model is chosen once per step, never per contact.
 //
-// A step writes no per-sub-sphere position or velocity: the contact stage computes
-// those of the sub-spheres it needs from their host's pose (plus, under siphpm, their
-// deviation dzeta, dzeta_dot), and the stored ones (w.subs.x, y, vx, vy) are brought up
-// to date only at a neighbour-list rebuild and by sync_subspheres. Writing 60000
-// sub-sphere states every step cost a quarter of a rigid step. Under siphpm the state a
-// step advances per sub-sphere is its deviation alone.
+// A step writes the positions and velocities (w.subs.x, y, vx, vy) of few sub-spheres
+// or none: under `rigid` the contact stage computes those it needs from their host's
+// pose, and under siphpm the update writes those of the neighbour list's forced set, the
+// only ones the contact stage reads (the others follow their host's free response,
+// siphpm.hpp). All are brought up to date at a neighbour-list rebuild and by
+// sync_subspheres. Writing 60000 sub-sphere states every step cost a quarter of a rigid
+// step.
 #include "sipdem/integrate/siphpm.hpp"
 #include "sipdem/neighbor/neighbor_list.hpp"
 #include "sipdem/physics/contact_forces.hpp"

@@ -25,6 +25,7 @@ void put_hosts(ByteWriter& w, const Hosts& h) {
   for (const auto* v : {&h.sub_begin, &h.sub_count, &h.id, &h.layer, &h.shape}) w.i32s(*v);
   w.vec(h.free_response, [&](const FreeResponse& fr) {
     for (Vec2 v : {fr.z0, fr.z_sx, fr.z_sy, fr.v0, fr.v_sx, fr.v_sy}) put_vec2(w, v);
+    w.f64(fr.since);
     w.f64(fr.residual_bound);
   });
 }
@@ -154,9 +155,10 @@ void get_hosts(ByteReader& r, Hosts& h) {
                   &h.mass, &h.reach})
     *v = r.f64s();
   for (auto* v : {&h.sub_begin, &h.sub_count, &h.id, &h.layer, &h.shape}) *v = r.i32s();
-  h.free_response = r.vec<FreeResponse>(8 * 13, [&] {
+  h.free_response = r.vec<FreeResponse>(8 * 14, [&] {
     FreeResponse fr;
     for (Vec2* v : {&fr.z0, &fr.z_sx, &fr.z_sy, &fr.v0, &fr.v_sx, &fr.v_sy}) *v = get_vec2(r);
+    fr.since = r.f64();
     fr.residual_bound = r.f64();
     return fr;
   });
@@ -326,7 +328,7 @@ void validate(const HopperState& st) {
   require(same_size(ns, {b.y.size(), b.vx.size(), b.vy.size(), b.ox.size(), b.oy.size(), b.radius.size(),
                          b.host.size()}) &&
               same_size(nf, {b.fx.size(), b.fy.size(), b.zx.size(), b.zy.size(), b.zvx.size(), b.zvy.size(),
-                             b.since.size(), b.prev_vx.size(), b.prev_vy.size(), b.touching.size(),
+                             b.prev_vx.size(), b.prev_vy.size(), b.touching.size(),
                              b.stepped.size()}) &&
               h.free_response.size() == (b.free_state ? nh : 0) &&
               (b.free_state || ns == 0 || st.stepper.model == Model::rigid),

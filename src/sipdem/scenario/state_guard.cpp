@@ -26,13 +26,15 @@ bool host_ok(const Hosts& h, size_t i, double v_max) {
 // spring's integration has failed.
 bool subs_ok(const SubSpheres& b, size_t m0, size_t m1) {
   if (!b.free_state) return true;
-  bool ok = true;
+  // One sum (a NaN or inf anywhere makes it non-finite) and one maximum, with no branch.
+  double sum = 0.0, excess = 0.0;
+#pragma omp simd reduction(+ : sum) reduction(max : excess)
   for (size_t m = m0; m < m1; ++m) {
-    const double z2 = b.zx[m] * b.zx[m] + b.zy[m] * b.zy[m];
-    ok &= (b.stepped[m] ? z2 <= 4.0 * b.radius[m] * b.radius[m] : std::isfinite(z2)) &&
-          std::isfinite(b.zvx[m] + b.zvy[m]);  // false for a NaN
+    sum += b.zx[m] + b.zy[m] + b.zvx[m] + b.zvy[m];
+    const double over = b.zx[m] * b.zx[m] + b.zy[m] * b.zy[m] - 4.0 * b.radius[m] * b.radius[m];
+    excess = std::max(excess, over * b.stepped[m]);
   }
-  return ok;
+  return std::isfinite(sum) && excess <= 0.0;
 }
 
 bool subs_ok(const World& w, size_t i) {

@@ -55,8 +55,7 @@ void add_host(World& w, int32_t shape, Vec2 position, double angle, int32_t laye
 
 void allocate_free_state(World& w) {
   SubSpheres& b = w.subs;
-  for (auto* v : {&b.fx, &b.fy, &b.zx, &b.zy, &b.zvx, &b.zvy, &b.since, &b.prev_vx, &b.prev_vy})
-    v->resize(b.size(), 0.0);
+  for (auto* v : {&b.fx, &b.fy, &b.zx, &b.zy, &b.zvx, &b.zvy, &b.prev_vx, &b.prev_vy}) v->resize(b.size(), 0.0);
   for (auto* v : {&b.touching, &b.stepped}) v->resize(b.size(), 0);
   w.hosts.free_response.resize(w.hosts.size());
   b.free_state = true;

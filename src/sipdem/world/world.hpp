@@ -20,7 +20,8 @@ namespace sipdem {
 struct FreeResponse {
   Vec2 z0, z_sx, z_sy;  // m, and m per m of offset
   Vec2 v0, v_sx, v_sy;  // m/s, and m/s per m
-  double residual_bound = 0.0;  // bound on |dzeta - dzeta(s)| of its sub-spheres kept as residuals, m
+  double since = 0.0;           // time the offsets of its sub-spheres not stepped are taken at, s
+  double residual_bound = 0.0;  // bound on those offsets' |dzeta - dzeta(s)| from then on, m
 };
 
 struct Hosts {
@@ -50,7 +51,8 @@ struct Hosts {
 struct SubSpheres {
   // Where each sub-sphere is and how it moves. Derived from the host poses (and, under
   // siphpm, the deviations below) and brought up to date by sync_subspheres and at every
-  // neighbour-list build: a step itself writes no per-sub-sphere position or velocity.
+  // neighbour-list build; between those, a step writes them for the siphpm forced set
+  // only (stepper.hpp).
   std::vector<double> x, y;           // centre x_m, m
   std::vector<double> vx, vy;         // centre velocity, m/s
   std::vector<double> ox, oy;         // body-frame offset s_m from the host centroid, m
@@ -65,10 +67,10 @@ struct SubSpheres {
   // its deviation from the anchor on the border and its rate (eq. 4), the state eq. 7
   // advances, kept one of two ways (siphpm.hpp): a stepped sub-sphere holds its
   // deviation, advanced every step; any other holds its offset from its host's free
-  // response, taken at time `since` (it then evolves by the unforced oscillator alone).
+  // response, taken at the host's FreeResponse::since (it then evolves by the unforced
+  // oscillator alone).
   std::vector<double> zx, zy;         // dzeta (or its offset), m
   std::vector<double> zvx, zvy;       // dzeta_dot (or its offset), m/s
-  std::vector<double> since;          // s, for a sub-sphere not stepped
   std::vector<int32_t> stepped;       // 1: advanced every step; 0: kept as an offset
   // its velocity v_m = u_m + dzeta_dot at the last sub-sphere update, m/s: with
   // restoring_reaction the host's reaction is the R that balances the change of m_p v_m
@@ -80,10 +82,10 @@ struct SubSpheres {
 
   // Every per-sub-sphere array, for code that treats them alike (renumbering, checkpoints).
   auto doubles() {
-    return std::array{&x, &y, &vx, &vy, &ox, &oy, &radius, &fx, &fy, &zx, &zy, &zvx, &zvy, &since, &prev_vx, &prev_vy};
+    return std::array{&x, &y, &vx, &vy, &ox, &oy, &radius, &fx, &fy, &zx, &zy, &zvx, &zvy, &prev_vx, &prev_vy};
   }
   auto doubles() const {
-    return std::array{&x, &y, &vx, &vy, &ox, &oy, &radius, &fx, &fy, &zx, &zy, &zvx, &zvy, &since, &prev_vx, &prev_vy};
+    return std::array{&x, &y, &vx, &vy, &ox, &oy, &radius, &fx, &fy, &zx, &zy, &zvx, &zvy, &prev_vx, &prev_vy};
   }
   auto ints() { return std::array{&host, &touching, &stepped}; }
   auto ints() const { return std::array{&host, &touching, &stepped}; }
