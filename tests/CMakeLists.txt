@@ -65,6 +65,13 @@ target_compile_definitions(sipdem_e2e_tests PRIVATE SIPDEM_E2E_DIR="${E2E_DIR}")
 gtest_discover_tests(sipdem_e2e_tests DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED e2e)
 
+# `sipdem bench` takes its lists comma separated, models included, and prints the siphpm /
+# rigid ratio (a few steps of the smallest case: the command, not the figures).
+add_test(NAME cli.bench_models COMMAND sipdem bench --models rigid,siphpm --counts 2000 --threads 1 --warmup 20
+  --steps 10)
+set_tests_properties(cli.bench_models PROPERTIES
+  PASS_REGULAR_EXPRESSION "siphpm / rigid, 2000 particles, 1 thread\\(s\\): [0-9]")
+
 # Visual output: a tiny run with frames every 0.05 s, read back with VTK's own readers
 # (tests/check_vtk.py, python3-vtk9), then `sipdem render --movie` and ffprobe on the
 # movies (tests/check_render.py).

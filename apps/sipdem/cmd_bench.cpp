@@ -187,7 +187,9 @@ void add_bench_command(CLI::App& app, int& rc) {
   bench->add_option("--threads", o->threads, "thread counts, comma separated")->capture_default_str();
   bench->add_option("--models", o->models, "models, comma separated")->delimiter(',')->check(CLI::IsMember({"rigid", "siphpm"}))->capture_default_str();
   bench->add_option("--warmup", o->warmup, "untimed filling steps of the 2000-hexagon bed first")->check(CLI::NonNegativeNumber)->capture_default_str();
-  bench->add_option("--steps", o->steps, "timed steps")->check(CLI::PositiveNumber)->capture_default_str();
+  bench->add_option("--steps", o->steps, "timed steps, in ten timed slices (so at least 10)")
+      ->check(CLI::Range(10, 1000000000))
+      ->capture_default_str();
   bench->add_option("--case", o->one_case, "run one case MODEL:COUNT:THREADS and print it as JSON");
   bench->add_option("--lammps-data", o->lammps_data,
                     "write the rigid 2000-hexagon case after --warmup steps as LAMMPS input files (bench/peers/lammps/)");
@@ -200,12 +202,16 @@ void add_bench_command(CLI::App& app, int& rc) {
       rc = run_one(o->one_case, o->warmup, o->steps);
       return;
     }
+    std::vector<int> counts, threads;
     try {
-      rc = run_all(parse_list(o->counts), parse_list(o->threads), o->models, o->warmup, o->steps);
+      counts = parse_list(o->counts);
+      threads = parse_list(o->threads);
     } catch (const std::exception&) {
       fmt::print(stderr, "error: --counts and --threads take comma-separated whole numbers, e.g. --counts 2000,8000\n");
       rc = exit_bad_input;
+      return;
     }
+    rc = run_all(counts, threads, o->models, o->warmup, o->steps);
   });
 }
 
