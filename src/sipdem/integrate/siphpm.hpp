@@ -20,10 +20,10 @@
 // side, or a wall) can feel a contact force before the next build; they alone are
 // stepped one by one. At each build, one that leaves the set is converted to its offset,
 // one that enters it gets back its deviation, and the other offsets are carried to the
-// build's time (since), exactly (in exact arithmetic; to
-// round-off in floating point) what stepping it all along would have given, at a cost
-// per step of one map per host instead of an update per sub-sphere. Most sub-spheres of
-// a bed are out of reach of anything. This needs the exact integrator and no reaction
+// build's time (since): exactly (in exact arithmetic; to round-off in floating point)
+// what stepping it all along would have given, at a cost per step of one map per host
+// instead of an update per sub-sphere. Most sub-spheres of a bed are out of reach of
+// anything. This needs the exact integrator and no reaction
 // (with restoring_reaction the host feels every sub-sphere's R, and with the explicit
 // integrator the propagator is not Phi): otherwise every sub-sphere is stepped.
 #include "sipdem/neighbor/neighbor_list.hpp"
