@@ -19,16 +19,15 @@ bool host_ok(const Hosts& h, size_t i, double v_max) {
          std::isfinite(v2) && v2 <= v_max * v_max;
 }
 
-// A sub-sphere's own state (siphpm; a step does not write sub-sphere positions, which
-// follow from the host and the deviation): finite, and, where it holds the deviation
+// A sub-sphere's own state (siphpm; its position follows from the host and the
+// deviation): finite, and, where it holds the deviation
 // itself (a stepped sub-sphere, one in contact reach), no farther from the anchor than
 // its own diameter. Beyond that there is no pseudo-rigid skin left, and the restoring
 // spring's integration has failed.
 bool subs_ok(const SubSpheres& b, size_t m0, size_t m1) {
   if (!b.free_state) return true;
-  // One sum (a NaN or inf anywhere makes it non-finite) and one maximum, with no branch.
+  // One sum (a NaN or inf anywhere makes it non-finite) and one maximum.
   double sum = 0.0, excess = 0.0;
-#pragma omp simd reduction(+ : sum) reduction(max : excess)
   for (size_t m = m0; m < m1; ++m) {
     sum += b.zx[m] + b.zy[m] + b.zvx[m] + b.zvy[m];
     const double over = b.zx[m] * b.zx[m] + b.zy[m] * b.zy[m] - 4.0 * b.radius[m] * b.radius[m];
