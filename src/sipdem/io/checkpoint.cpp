@@ -19,10 +19,8 @@ void put_vec2(ByteWriter& w, Vec2 v) {
 }
 
 void put_hosts(ByteWriter& w, const Hosts& h) {
-  for (const auto* v : {&h.x, &h.y, &h.angle, &h.vx, &h.vy, &h.omega, &h.fx, &h.fy, &h.torque, &h.inv_mass,
-                        &h.inv_inertia, &h.mass, &h.reach})
-    w.f64s(*v);
-  for (const auto* v : {&h.sub_begin, &h.sub_count, &h.id, &h.layer, &h.shape}) w.i32s(*v);
+  for (const auto* v : host_doubles(h)) w.f64s(*v);
+  for (const auto* v : host_ints(h)) w.i32s(*v);
   w.vec(h.free_response, [&](const FreeResponse& fr) {
     for (Vec2 v : {fr.z0, fr.z_sx, fr.z_sy, fr.v0, fr.v_sx, fr.v_sy}) put_vec2(w, v);
     w.f64(fr.since);
@@ -31,8 +29,10 @@ void put_hosts(ByteWriter& w, const Hosts& h) {
 }
 
 void put_subs(ByteWriter& w, const SubSpheres& b) {
-  for (const auto* v : b.doubles()) w.f64s(*v);
-  for (const auto* v : b.ints()) w.i32s(*v);
+  for (const auto* v : base_doubles(b)) w.f64s(*v);
+  for (const auto* v : free_doubles(b)) w.f64s(*v);
+  for (const auto* v : base_ints(b)) w.i32s(*v);
+  for (const auto* v : free_ints(b)) w.i32s(*v);
 }
 
 void put_world(ByteWriter& w, const World& world) {
@@ -151,10 +151,8 @@ Vec2 get_vec2(ByteReader& r) {
 }
 
 void get_hosts(ByteReader& r, Hosts& h) {
-  for (auto* v : {&h.x, &h.y, &h.angle, &h.vx, &h.vy, &h.omega, &h.fx, &h.fy, &h.torque, &h.inv_mass, &h.inv_inertia,
-                  &h.mass, &h.reach})
-    *v = r.f64s();
-  for (auto* v : {&h.sub_begin, &h.sub_count, &h.id, &h.layer, &h.shape}) *v = r.i32s();
+  for (auto* v : host_doubles(h)) *v = r.f64s();
+  for (auto* v : host_ints(h)) *v = r.i32s();
   h.free_response = r.vec<FreeResponse>(8 * 14, [&] {
     FreeResponse fr;
     for (Vec2* v : {&fr.z0, &fr.z_sx, &fr.z_sy, &fr.v0, &fr.v_sx, &fr.v_sy}) *v = get_vec2(r);
@@ -165,8 +163,10 @@ void get_hosts(ByteReader& r, Hosts& h) {
 }
 
 void get_subs(ByteReader& r, SubSpheres& b) {
-  for (auto* v : b.doubles()) *v = r.f64s();
-  for (auto* v : b.ints()) *v = r.i32s();
+  for (auto* v : base_doubles(b)) *v = r.f64s();
+  for (auto* v : free_doubles(b)) *v = r.f64s();
+  for (auto* v : base_ints(b)) *v = r.i32s();
+  for (auto* v : free_ints(b)) *v = r.i32s();
   b.free_state = !b.fx.empty();
 }
 
@@ -287,6 +287,12 @@ bool same_size(size_t n, std::initializer_list<size_t> sizes) {
   return true;
 }
 
+// Every array of the list (host_doubles, free_ints, ...) holds n entries.
+template <class Arrays>
+bool all_sized(const Arrays& arrays, size_t n) {
+  return std::all_of(arrays.begin(), arrays.end(), [n](const auto* v) { return v->size() == n; });
+}
+
 // A CSR offset array of n + 1 entries rising from 0 to `total`.
 bool valid_offsets(const std::vector<int32_t>& v, size_t n, size_t total) {
   if (v.size() != n + 1 || v.front() != 0 || static_cast<size_t>(v.back()) != total) return false;
@@ -319,18 +325,10 @@ void validate(const HopperState& st) {
   const Hosts& h = w.hosts;
   const SubSpheres& b = w.subs;
   const size_t nh = h.size(), ns = b.size();
-  require(same_size(nh, {h.y.size(), h.angle.size(), h.vx.size(), h.vy.size(), h.omega.size(), h.fx.size(),
-                         h.fy.size(), h.torque.size(), h.inv_mass.size(), h.inv_inertia.size(), h.mass.size(),
-                         h.reach.size(), h.sub_begin.size(), h.sub_count.size(), h.id.size(), h.layer.size(),
-                         h.shape.size()}),
-          "the host arrays differ in length");
+  require(all_sized(host_doubles(h), nh) && all_sized(host_ints(h), nh), "the host arrays differ in length");
   const size_t nf = b.free_state ? ns : 0;  // the free-motion arrays: all sub-spheres or none
-  require(same_size(ns, {b.y.size(), b.vx.size(), b.vy.size(), b.ox.size(), b.oy.size(), b.radius.size(),
-                         b.host.size()}) &&
-              same_size(nf, {b.fx.size(), b.fy.size(), b.zx.size(), b.zy.size(), b.zvx.size(), b.zvy.size(),
-                             b.prev_vx.size(), b.prev_vy.size(), b.touching.size(),
-                             b.stepped.size()}) &&
-              h.free_response.size() == (b.free_state ? nh : 0) &&
+  require(all_sized(base_doubles(b), ns) && all_sized(base_ints(b), ns) && all_sized(free_doubles(b), nf) &&
+              all_sized(free_ints(b), nf) && h.free_response.size() == (b.free_state ? nh : 0) &&
               (b.free_state || ns == 0 || st.stepper.model == Model::rigid),
           "the sub-sphere arrays differ in length");
   require(all_below(h.shape, w.shapes.size()), "a host names a shape that does not exist");

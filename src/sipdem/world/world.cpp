@@ -55,8 +55,8 @@ void add_host(World& w, int32_t shape, Vec2 position, double angle, int32_t laye
 
 void allocate_free_state(World& w) {
   SubSpheres& b = w.subs;
-  for (auto* v : {&b.fx, &b.fy, &b.zx, &b.zy, &b.zvx, &b.zvy, &b.prev_vx, &b.prev_vy}) v->resize(b.size(), 0.0);
-  for (auto* v : {&b.touching, &b.stepped}) v->resize(b.size(), 0);
+  for (auto* v : free_doubles(b)) v->resize(b.size(), 0.0);
+  for (auto* v : free_ints(b)) v->resize(b.size(), 0);
   w.hosts.free_response.resize(w.hosts.size());
   b.free_state = true;
 }
@@ -109,14 +109,14 @@ void reorder_hosts(World& w, const std::vector<int32_t>& order, std::vector<int3
   const size_t n_hosts = order.size(), n_subs = static_cast<size_t>(next_sub);
   std::vector<double> scratch_d;
   std::vector<int32_t> scratch_i;
-  for (auto* v : {&h.x, &h.y, &h.angle, &h.vx, &h.vy, &h.omega, &h.fx, &h.fy, &h.torque, &h.inv_mass,
-                  &h.inv_inertia, &h.mass, &h.reach})
-    renumber(*v, host_map, n_hosts, scratch_d);
-  for (auto* v : {&h.sub_begin, &h.sub_count, &h.id, &h.layer, &h.shape}) renumber(*v, host_map, n_hosts, scratch_i);
+  for (auto* v : host_doubles(h)) renumber(*v, host_map, n_hosts, scratch_d);
+  for (auto* v : host_ints(h)) renumber(*v, host_map, n_hosts, scratch_i);
   std::vector<FreeResponse> scratch_r;
   renumber(h.free_response, host_map, n_hosts, scratch_r);
-  for (auto* v : b.doubles()) renumber(*v, sub_map, n_subs, scratch_d);
-  for (auto* v : b.ints()) renumber(*v, sub_map, n_subs, scratch_i);
+  for (auto* v : base_doubles(b)) renumber(*v, sub_map, n_subs, scratch_d);
+  for (auto* v : free_doubles(b)) renumber(*v, sub_map, n_subs, scratch_d);
+  for (auto* v : base_ints(b)) renumber(*v, sub_map, n_subs, scratch_i);
+  for (auto* v : free_ints(b)) renumber(*v, sub_map, n_subs, scratch_i);
 }
 
 void compute_host_rotations(const Hosts& h, HostRotations& out) {

@@ -80,15 +80,6 @@ struct SubSpheres {
 
   size_t size() const { return x.size(); }
 
-  // Every per-sub-sphere array, for code that treats them alike (renumbering, checkpoints).
-  auto doubles() {
-    return std::array{&x, &y, &vx, &vy, &ox, &oy, &radius, &fx, &fy, &zx, &zy, &zvx, &zvy, &prev_vx, &prev_vy};
-  }
-  auto doubles() const {
-    return std::array{&x, &y, &vx, &vy, &ox, &oy, &radius, &fx, &fy, &zx, &zy, &zvx, &zvy, &prev_vx, &prev_vy};
-  }
-  auto ints() { return std::array{&host, &touching, &stepped}; }
-  auto ints() const { return std::array{&host, &touching, &stepped}; }
 };
 
 // A rigid wall: a line segment from a to b. Walls do not move; a plug is switched off.
@@ -118,6 +109,36 @@ struct World {
   Vec2 gravity{0.0, -9.81};  // m/s^2
   double time = 0.0;         // s
 };
+
+// Every per-host and per-sub-sphere array in one fixed order, for code that treats them
+// alike (renumbering, checkpoints and their checks); the argument may be const. The base
+// arrays of the sub-spheres hold one entry per sub-sphere, the free-motion ones (siphpm)
+// one each or none. A new field goes into one of these lists and nowhere else.
+template <class H>
+auto host_doubles(H& h) {
+  return std::array{&h.x,  &h.y,      &h.angle,    &h.vx,          &h.vy,   &h.omega, &h.fx,
+                    &h.fy, &h.torque, &h.inv_mass, &h.inv_inertia, &h.mass, &h.reach};
+}
+template <class H>
+auto host_ints(H& h) {
+  return std::array{&h.sub_begin, &h.sub_count, &h.id, &h.layer, &h.shape};
+}
+template <class B>
+auto base_doubles(B& b) {
+  return std::array{&b.x, &b.y, &b.vx, &b.vy, &b.ox, &b.oy, &b.radius};
+}
+template <class B>
+auto base_ints(B& b) {
+  return std::array{&b.host};
+}
+template <class B>
+auto free_doubles(B& b) {
+  return std::array{&b.fx, &b.fy, &b.zx, &b.zy, &b.zvx, &b.zvy, &b.prev_vx, &b.prev_vy};
+}
+template <class B>
+auto free_ints(B& b) {
+  return std::array{&b.touching, &b.stepped};
+}
 
 // Sizes the free-motion arrays to every sub-sphere and the free responses to every host,
 // zeroed: at rest on their anchors, none stepped (siphpm; idempotent).
