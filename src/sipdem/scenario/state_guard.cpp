@@ -36,16 +36,17 @@ bool subs_ok(const SubSpheres& b, size_t m0, size_t m1) {
   return std::isfinite(sum) && excess <= 0.0;
 }
 
+// A host's free response (siphpm): finite.
+bool free_response_ok(const FreeResponse& r) {
+  double sum = r.residual_bound;
+  for (Vec2 v : {r.z0, r.z_sx, r.z_sy, r.v0, r.v_sx, r.v_sy}) sum += v.x + v.y;
+  return std::isfinite(sum);
+}
+
 bool subs_ok(const World& w, size_t i) {
   const Hosts& h = w.hosts;
   const size_t m0 = static_cast<size_t>(h.sub_begin[i]), m1 = m0 + static_cast<size_t>(h.sub_count[i]);
-  if (!h.free_response.empty()) {  // the host's free response (siphpm)
-    const FreeResponse& r = h.free_response[i];
-    double sum = r.residual_bound;
-    for (Vec2 v : {r.z0, r.z_sx, r.z_sy, r.v0, r.v_sx, r.v_sy}) sum += v.x + v.y;
-    if (!std::isfinite(sum)) return false;
-  }
-  return subs_ok(w.subs, m0, m1);
+  return (h.free_response.empty() || free_response_ok(h.free_response[i])) && subs_ok(w.subs, m0, m1);
 }
 
 std::string causes(const ResolvedCase& c) {
@@ -73,8 +74,7 @@ void check_state(const World& w, int64_t step, const ResolvedCase& c) {
     v2_max = std::max(v2_max, h.vx[i] * h.vx[i] + h.vy[i] * h.vy[i]);
   }
   if (std::isfinite(sum) && std::isfinite(v2_max) && v2_max <= v_max * v_max &&
-      std::all_of(h.free_response.begin(), h.free_response.end(),
-                  [](const FreeResponse& r) { return std::isfinite(r.residual_bound + r.z0.x + r.z0.y); }) &&
+      std::all_of(h.free_response.begin(), h.free_response.end(), free_response_ok) &&
       subs_ok(w.subs, 0, w.subs.size()))
     return;
   for (size_t i = 0; i < h.size(); ++i) {
