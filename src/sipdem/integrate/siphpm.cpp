@@ -62,18 +62,23 @@ struct AnchorFrame {
 // and each part of the map takes the oscillator step of advance_one,
 //     dzeta' = (1 - st.a) z_eq + st.a dzeta + st.b dzeta_dot,
 //     dzeta_dot' = -st.c z_eq + st.c dzeta + st.d dzeta_dot.
+// The s.y part of z_eq is the s.x part turned by 90 degrees, and the step's coefficients
+// are scalars, so the s.y columns of the map stay the s.x columns turned (from zero, and
+// rounding is symmetric in sign, so to the bit): they are set, not advanced.
 void advance_free_response(FreeResponse& h, const AnchorFrame& f, Vec2 g, const SiphpmParams& p, const Propagators& t) {
   const OscillatorStep& st = t.step[0];
   const double q = p.m_p * t.inv_stiffness[0];
   const double w = q * f.om * f.om, a = q * f.alpha;
   const double P = w * f.c + a * f.s, Q = a * f.c - w * f.s;
-  const std::array<Vec2, 3> z_eq{(g - f.A) * q, Vec2{P, -Q}, Vec2{Q, P}};
-  const std::array<Vec2*, 3> z{&h.z0, &h.z_sx, &h.z_sy}, v{&h.v0, &h.v_sx, &h.v_sy};
-  for (size_t k = 0; k < 3; ++k) {
+  const std::array<Vec2, 2> z_eq{(g - f.A) * q, Vec2{P, -Q}};
+  const std::array<Vec2*, 2> z{&h.z0, &h.z_sx}, v{&h.v0, &h.v_sx};
+  for (size_t k = 0; k < 2; ++k) {
     const Vec2 z_old = *z[k];
     *z[k] = z_eq[k] * (1.0 - st.a) + z_old * st.a + *v[k] * st.b;
     *v[k] = z_eq[k] * -st.c + z_old * st.c + *v[k] * st.d;
   }
+  h.z_sy = {-h.z_sx.y, h.z_sx.x};
+  h.v_sy = {-h.v_sx.y, h.v_sx.x};
 }
 
 // Steps sub-sphere m of host i by eq. 7 and stores where it now is and how it moves,
@@ -113,9 +118,14 @@ Deviation response_at(const FreeResponse& h, Vec2 s) {
   return {h.z0 + h.z_sx * s.x + h.z_sy * s.y, h.v0 + h.v_sx * s.x + h.v_sy * s.y};
 }
 
-// The largest |dzeta| the free response can give a sub-sphere of the host: s within reach.
-double response_bound(const FreeResponse& h, double reach) {
-  return norm(h.z0) + reach * (norm(h.z_sx) + norm(h.z_sy)) + h.residual_bound;
+// A bound on the largest |dzeta| the update leaves, from maxima of squares rooted once
+// at the end (roots per host or sub-sphere in the loop cost a tenth of it): the largest
+// |dzeta|^2 of a stepped sub-sphere, and over the hosts, the largest |z0|^2, reach^2
+// |z_sx|^2 and residual_bound. A sub-sphere that follows its host's free response is
+// within |z0| + reach (|z_sx| + |z_sy|) + residual_bound of its anchor (s within reach;
+// |z_sy| = |z_sx|), so within the sum of the largest of each term over the hosts.
+double deviation_bound(double stepped_sq, double z0_sq, double slope_sq, double residual) {
+  return std::max(std::sqrt(stepped_sq), std::sqrt(z0_sq) + 2.0 * std::sqrt(slope_sq) + residual);
 }
 
 }  // namespace
@@ -137,10 +147,8 @@ double advance_subspheres_siphpm(World& w, const NeighborList& list, const HostR
     reaction.torque.assign(h.size(), 0.0);
   }
   const long nh = static_cast<long>(h.size());
-  // The largest |dzeta|^2, rooted once at the end (the root is monotonic, so the same
-  // value): a root per sub-sphere in the loop's dependency chain cost a fifth of it.
-  double worst_sq = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : worst_sq)
+  double worst_sq = 0.0, z0_sq = 0.0, slope_sq = 0.0, residual = 0.0;  // the parts of a DeviationBound
+#pragma omp parallel for schedule(static) reduction(max : worst_sq, z0_sq, slope_sq, residual)
   for (long il = 0; il < nh; ++il) {
     const size_t i = static_cast<size_t>(il);
     const double inv_m = h.inv_mass[i], inv_i = h.inv_inertia[i];
@@ -157,14 +165,16 @@ double advance_subspheres_siphpm(World& w, const NeighborList& list, const HostR
       continue;
     }
     advance_free_response(h.free_response[i], f, g, p, t);
-    const double bound = response_bound(h.free_response[i], h.reach[i]);
-    worst_sq = std::max(worst_sq, bound * bound);
+    const FreeResponse& fr = h.free_response[i];
+    z0_sq = std::max(z0_sq, dot(fr.z0, fr.z0));
+    slope_sq = std::max(slope_sq, h.reach[i] * h.reach[i] * dot(fr.z_sx, fr.z_sx));
+    residual = std::max(residual, fr.residual_bound);
     for (int32_t k = list.forced_begin[i]; k < list.forced_begin[i + 1]; ++k) {
       const size_t m = static_cast<size_t>(list.forced_sub[static_cast<size_t>(k)]);
       worst_sq = std::max(worst_sq, step_subsphere(b, m, i, f, g, p, t, dt, reaction));
     }
   }
-  return std::sqrt(worst_sq);
+  return deviation_bound(worst_sq, z0_sq, slope_sq, residual);
 }
 
 void assign_stepped_subspheres(World& w, const NeighborList& list, const SiphpmParams& p) {
