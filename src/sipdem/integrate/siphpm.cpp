@@ -192,6 +192,7 @@ void assign_stepped_subspheres(World& w, const NeighborList& list, const SiphpmP
       FreeResponse& fr = h.free_response[i];
       // Every offset of the host is carried to now (one propagator for all, since they
       // were taken together at the last build), so they stay referred to one time.
+      const bool current = fr.since == w.time;  // place_subspheres_siphpm carried them
       const OscillatorStep& phi = offsets.since(fr.since);
       double bound_sq = 0.0;
       int32_t k = list.forced_begin[i];
@@ -199,7 +200,9 @@ void assign_stepped_subspheres(World& w, const NeighborList& list, const SiphpmP
         const size_t m = static_cast<size_t>(mi);
         const bool forced = k < list.forced_begin[i + 1] && list.forced_sub[static_cast<size_t>(k)] == mi;
         k += forced ? 1 : 0;
-        if (!forced) {  // no contact force can reach it before the next build
+        // No contact force can reach it before the next build. Only a sub-sphere that was
+        // stepped can hold sums (with the free response, the stepped ones were the forced set).
+        if (!forced && (b.stepped[m] || !free_response)) {
           b.fx[m] = 0.0;
           b.fy[m] = 0.0;
           b.touching[m] = 0;
@@ -216,7 +219,7 @@ void assign_stepped_subspheres(World& w, const NeighborList& list, const SiphpmP
           const Deviation r = response_at(fr, {b.ox[m], b.oy[m]});
           d = {z - r.z, zv - r.zv};
         } else {  // its offset carried to now, and if it enters the set, its deviation
-          d = carried(z, zv, phi);
+          d = current ? Deviation{z, zv} : carried(z, zv, phi);
           if (forced) {
             const Deviation r = response_at(fr, {b.ox[m], b.oy[m]});
             d = {r.z + d.z, r.zv + d.zv};
@@ -261,23 +264,41 @@ Deviation DeviationReader::operator()(size_t m) {
   return {r.z + y.z, r.zv + y.zv};  // as assign_stepped_subspheres restores it
 }
 
-void add_deviations(World& w, const SiphpmParams& p) {
-  const long nh = static_cast<long>(w.hosts.size());
+void place_subspheres_siphpm(World& w, const SiphpmParams& p, bool carry_offsets) {
+  Hosts& h = w.hosts;
+  SubSpheres& b = w.subs;
+  const long nh = static_cast<long>(h.size());
 #pragma omp parallel
   {
     DeviationReader read(w, p);
-    SubSpheres& b = w.subs;
+    OffsetPropagator offsets(p, w.time);
 #pragma omp for schedule(static)
     for (long il = 0; il < nh; ++il) {
       const size_t i = static_cast<size_t>(il);
-      for (int32_t mi = w.hosts.sub_begin[i]; mi < w.hosts.sub_begin[i] + w.hosts.sub_count[i]; ++mi) {
+      place_subspheres_rigidly(w, i, i + 1);
+      FreeResponse* fr = h.free_response.empty() ? nullptr : &h.free_response[i];
+      const bool carry = carry_offsets && fr != nullptr && fr->since != w.time;
+      const OscillatorStep* phi = carry ? &offsets.since(fr->since) : nullptr;
+      for (int32_t mi = h.sub_begin[i]; mi < h.sub_begin[i] + h.sub_count[i]; ++mi) {
         const size_t m = static_cast<size_t>(mi);
-        const Deviation d = read(m);
+        Deviation d;
+        if (carry && !b.stepped[m]) {  // as DeviationReader, keeping the carried offset
+          const Deviation y = carried({b.zx[m], b.zy[m]}, {b.zvx[m], b.zvy[m]}, *phi);
+          b.zx[m] = y.z.x;
+          b.zy[m] = y.z.y;
+          b.zvx[m] = y.zv.x;
+          b.zvy[m] = y.zv.y;
+          const Deviation r = response_at(*fr, {b.ox[m], b.oy[m]});
+          d = {r.z + y.z, r.zv + y.zv};
+        } else {
+          d = read(m);
+        }
         b.x[m] += d.z.x;
         b.y[m] += d.z.y;
         b.vx[m] += d.zv.x;
         b.vy[m] += d.zv.y;
       }
+      if (carry) fr->since = w.time;
     }
   }
 }

@@ -100,9 +100,14 @@ class DeviationReader {
   OffsetPropagator offsets_;
 };
 
-// Adds every sub-sphere's deviation to its stored position and velocity (placed at the
-// anchors first): sync_subspheres under siphpm.
-void add_deviations(World& w, const SiphpmParams& p);
+// Places every sub-sphere at its anchor plus its deviation, with the anchor's velocity
+// plus the deviation's rate (place_subspheres_rigidly, then dzeta and dzeta_dot, host by
+// host): sync_subspheres under siphpm. With `carry_offsets` (at a neighbour-list build)
+// the offsets of the sub-spheres not stepped are also stored carried to w.time, and
+// their host's since becomes w.time, so assign_stepped_subspheres takes them as they are
+// instead of carrying each again. Only at builds: carrying in two hops instead of one
+// changes the last bits, and output must not change the trajectory.
+void place_subspheres_siphpm(World& w, const SiphpmParams& p, bool carry_offsets);
 
 // How far the sub-spheres stand off their anchors on the border (zero under rigid).
 struct SkinDeviation {

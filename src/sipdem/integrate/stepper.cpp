@@ -12,17 +12,22 @@ void compute_forces(World& w, Stepper& s) {
                                       siphpm && s.siphpm.reaction ? &s.reaction : nullptr, s.pair_forces);
 }
 
-}  // namespace
-
-void sync_subspheres(World& w, const Stepper& s) {
+void place_all(World& w, const Stepper& s, bool carry_offsets) {
+  if (s.model == Model::siphpm) {
+    place_subspheres_siphpm(w, s.siphpm, carry_offsets);
+    return;
+  }
   const long n = static_cast<long>(w.hosts.size());
 #pragma omp parallel for schedule(static)
   for (long i = 0; i < n; ++i) place_subspheres_rigidly(w, static_cast<size_t>(i), static_cast<size_t>(i) + 1);
-  if (s.model == Model::siphpm) add_deviations(w, s.siphpm);
 }
 
+}  // namespace
+
+void sync_subspheres(World& w, const Stepper& s) { place_all(w, s, false); }
+
 void rebuild_neighbors(World& w, Stepper& s, const std::vector<int32_t>* sub_map) {
-  sync_subspheres(w, s);  // the cell list bins the sub-spheres where they are now
+  place_all(w, s, true);  // the cell list bins the sub-spheres where they are now
   std::swap(s.list, s.spare);
   build_neighbor_list(w, s.neighbor, s.spare, s.list, sub_map);
   s.list.deviation_ref = s.max_deviation;
