@@ -59,6 +59,14 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
     const double mi = h.mass[hi];
     Vec2 f_host;
     double t_host = 0.0;
+    if constexpr (free_subs) {  // the sums of the forced sub-spheres start from zero (the rest stay zero)
+      for (int32_t a = list.forced_begin[hi]; a < list.forced_begin[hi + 1]; ++a) {
+        const size_t m = static_cast<size_t>(list.forced_sub[static_cast<size_t>(a)]);
+        b.fx[m] = 0.0;
+        b.fy[m] = 0.0;
+        b.touching[m] = 0;
+      }
+    }
     // Only the host's sub-spheres with a listed pair or wall: most of a clump's are
     // inside the bed's skin of other clumps' reach, never near anything.
     for (int32_t a = list.near_begin[hi]; a < list.near_begin[hi + 1]; ++a) {
@@ -169,41 +177,16 @@ void gather(World& w, const NeighborList& list, const PairForces& pf, double dra
     Vec2 f = Vec2{h.fx[i], h.fy[i]} + w.gravity * h.mass[i] - Vec2{h.vx[i], h.vy[i]} * drag;
     double t = h.torque[i] - drag * h.omega[i] / (h.mass[i] * h.inv_inertia[i]);
     const size_t m0 = static_cast<size_t>(h.sub_begin[i]), m1 = m0 + static_cast<size_t>(h.sub_count[i]);
-    // The pair of transpose entry c, if it acts; -1 if not.
-    const auto acting = [&](int32_t c) {
-      const int32_t k = list.col_pair[static_cast<size_t>(c)];
-      return pf.active[static_cast<size_t>(k)] ? k : -1;
-    };
-    const auto add_to_host = [&](size_t k) {
+    for (int32_t c = list.col_begin[m0]; c < list.col_begin[m1]; ++c) {
+      const size_t k = static_cast<size_t>(list.col_pair[static_cast<size_t>(c)]);
+      if (!pf.active[k]) continue;
       f += Vec2{pf.fx[k], pf.fy[k]};
       t += pf.t_host[k];
-    };
-    if constexpr (free_subs) {
-      // Sub-sphere by sub-sphere, onto the i-side sums the contact stage wrote (for the
-      // sub-spheres it visits, those with a row or a wall) or onto zero: so no step needs
-      // to zero the forced set's sums first.
-      for (size_t m = m0; m < m1; ++m) {
-        const int32_t c0 = list.col_begin[m], c1 = list.col_begin[m + 1];
-        if (c0 == c1) continue;
-        const bool visited = list.row_begin[m + 1] > list.row_begin[m] || list.wall_begin[m + 1] > list.wall_begin[m];
-        Vec2 f_sub = visited ? Vec2{b.fx[m], b.fy[m]} : Vec2{};
-        int32_t touching = visited ? b.touching[m] : 0;
-        for (int32_t c = c0; c < c1; ++c) {
-          const int32_t ka = acting(c);
-          if (ka < 0) continue;
-          const size_t k = static_cast<size_t>(ka);
-          add_to_host(k);
-          f_sub += Vec2{pf.fx[k], pf.fy[k]};
-          ++touching;
-        }
-        b.fx[m] = f_sub.x;
-        b.fy[m] = f_sub.y;
-        b.touching[m] = touching;
-      }
-    } else {
-      for (int32_t c = list.col_begin[m0]; c < list.col_begin[m1]; ++c) {
-        const int32_t k = acting(c);
-        if (k >= 0) add_to_host(static_cast<size_t>(k));
+      if constexpr (free_subs) {  // onto the i-side sum of the contact stage (or zero)
+        const size_t m = static_cast<size_t>(list.partner[k]);
+        b.fx[m] += pf.fx[k];
+        b.fy[m] += pf.fy[k];
+        ++b.touching[m];
       }
     }
     if (reaction) {  // -R of the step at the anchors (siphpm)
