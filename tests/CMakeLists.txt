@@ -71,6 +71,13 @@ add_test(NAME cli.bench_models COMMAND sipdem bench --models rigid,siphpm --coun
   --steps 10)
 set_tests_properties(cli.bench_models PROPERTIES
   PASS_REGULAR_EXPRESSION "siphpm / rigid, 2000 particles, 1 thread\\(s\\): [0-9]")
+# `sipdem bench --ratio` times both models in one process, slice by slice in turn, and
+# prints the median ratio; a malformed COUNT:THREADS is refused with exit code 2.
+add_test(NAME cli.bench_ratio COMMAND sipdem bench --ratio 2000:1 --warmup 20 --steps 10)
+set_tests_properties(cli.bench_ratio PROPERTIES
+  PASS_REGULAR_EXPRESSION "siphpm / rigid, 2000 particles, 1 thread\\(s\\), slices in turn: median [0-9.]+ \\(slices")
+add_test(NAME cli.bench_ratio_refuses COMMAND sh -c
+  "out=$($<TARGET_FILE:sipdem> bench --ratio 2000 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q 'expected COUNT:THREADS'")
 
 # Visual output: a tiny run with frames every 0.05 s, read back with VTK's own readers
 # (tests/check_vtk.py, python3-vtk9), then `sipdem render --movie` and ffprobe on the

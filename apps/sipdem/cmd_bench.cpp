@@ -5,7 +5,9 @@
 // per sub-sphere (all of it, and the part above the program's own footprint at start,
 // "B/subsph>0": what a sub-sphere costs, which the total approaches at large counts).
 // Each case runs in a child process (the program itself, `bench --case`), so its peak
-// resident memory is its own.
+// resident memory is its own. `bench --ratio COUNT:THREADS` instead runs both models in
+// one process and takes their timed slices in turn, for the siphpm / rigid ratio on a
+// machine whose speed drifts.
 //
 // Every case starts from the default case (2000 hexagons) after `--warmup` steps of
 // filling, when the charge has fallen onto the plug and the lower bed is in contact.
@@ -16,6 +18,7 @@
 // contacts per step are printed so the load is visible.
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -54,6 +57,33 @@ double status_bytes(const std::string& field) {
   return 0.0;
 }
 
+// The benchmark bed of one model: the default case after `warmup` filling steps, tiled
+// side by side to `count` particles, prepared for timed steps.
+HopperState make_bed(Model model, int count, int warmup, ResolvedCase& c) {
+  HopperCase def;
+  def.subspheres.model = model;
+  c = resolve(def);
+  HopperState st = start_hopper(c);
+  advance_hopper(st, c, {}, warmup);
+  World& w = st.world;
+  const double pitch = 1.1 * c.def.hopper.width;
+  const int copies = std::max(1, (count + c.def.particles.count - 1) / c.def.particles.count);
+  if (copies > 1) {
+    const World base = w;
+    for (int k = 1; k < copies; ++k) append_shifted_copy(w, base, {k * pitch, 0.0});
+  }
+  st.stepper.neighbor.hi.x += (copies - 1) * pitch;
+  prepare(w, st.stepper);
+  return st;
+}
+
+// Wall seconds of n steps.
+double timed_steps(HopperState& st, int n) {
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < n; ++k) step(st.world, st.stepper);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 // The child: one case, one JSON line on stdout.
 int run_one(const std::string& spec, int warmup, int steps) {
   BenchCase b{};
@@ -68,30 +98,17 @@ int run_one(const std::string& spec, int warmup, int steps) {
   // what a sub-sphere costs is the peak above this, which is what large counts approach.
   const double start_bytes = status_bytes("VmRSS");
   omp_set_num_threads(b.threads);
-  HopperCase def;
-  def.subspheres.model = b.model;
-  const ResolvedCase c = resolve(def);
-  HopperState st = start_hopper(c);
-  advance_hopper(st, c, {}, warmup);
+  ResolvedCase c;
+  HopperState st = make_bed(b.model, b.count, warmup, c);
   World& w = st.world;
   Stepper& s = st.stepper;
-  const double pitch = 1.1 * c.def.hopper.width;
-  const int copies = std::max(1, (b.count + c.def.particles.count - 1) / c.def.particles.count);
-  if (copies > 1) {
-    const World base = w;
-    for (int k = 1; k < copies; ++k) append_shifted_copy(w, base, {k * pitch, 0.0});
-  }
-  s.neighbor.hi.x += (copies - 1) * pitch;
-  prepare(w, s);
   const int64_t builds0 = s.list.builds;
   // Ten timed slices; the contact count is sampled between them, outside the timing.
   int64_t contacts = 0;
   const int samples = 10;
   double wall = 0.0;
   for (int k = 0; k < samples; ++k) {
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int n = 0; n < steps / samples; ++n) step(w, s);
-    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    wall += timed_steps(st, steps / samples);
     contacts += s.contacts.contacts;
   }
   const double peak_bytes = status_bytes("VmHWM");
@@ -173,11 +190,51 @@ int run_all(const std::vector<int>& counts, const std::vector<int>& threads, con
   return exit_ok;
 }
 
+// Both models in one process, their timed slices taken in turn (rigid, siphpm, then
+// siphpm, rigid, ...), so a busy spell of the machine falls on both alike: the wall time
+// per simulated second, siphpm / rigid, as the median of the slices' ratios.
+int run_ratio(const std::string& spec, int warmup, int steps) {
+  int count = 0, threads = 0;
+  char rest = 0;
+  if (std::sscanf(spec.c_str(), "%d:%d%c", &count, &threads, &rest) != 2 || count < 1 || threads < 1) {
+    fmt::print(stderr, "error: --ratio {}: expected COUNT:THREADS, e.g. 2000:1\n", spec);
+    return exit_bad_input;
+  }
+  omp_set_num_threads(threads);
+  ResolvedCase cr, cs;
+  HopperState rigid = make_bed(Model::rigid, count, warmup, cr);
+  HopperState siphpm = make_bed(Model::siphpm, count, warmup, cs);
+  const int slices = 10, n = steps / slices;
+  std::vector<double> ratios;
+  double wall_r = 0.0, wall_s = 0.0;
+  for (int k = 0; k < slices; ++k) {
+    const bool rigid_first = k % 2 == 0;
+    double t_r = 0.0, t_s = 0.0;
+    (rigid_first ? t_r : t_s) = timed_steps(rigid_first ? rigid : siphpm, n);
+    (rigid_first ? t_s : t_r) = timed_steps(rigid_first ? siphpm : rigid, n);
+    ratios.push_back((t_s / cs.dt) / (t_r / cr.dt));
+    wall_r += t_r;
+    wall_s += t_s;
+  }
+  std::sort(ratios.begin(), ratios.end());
+  const double median = 0.5 * (ratios[slices / 2 - 1] + ratios[slices / 2]);
+  const auto ns_per_subsphere_step = [&](double wall, const HopperState& st) {
+    return 1e9 * wall / (static_cast<double>(st.world.subs.size()) * n * slices);
+  };
+  fmt::print("wall time per simulated second, siphpm / rigid, {} particles, {} thread(s), slices in turn: median {:.2f} "
+             "(slices {:.2f}-{:.2f}; all slices {:.2f}); {} steps each after {} filling steps, {:.2f} ns per "
+             "sub-sphere-step rigid, {:.2f} siphpm\n",
+             rigid.world.hosts.size(), threads, median, ratios.front(), ratios.back(),
+             (wall_s / cs.dt) / (wall_r / cr.dt), n * slices, warmup, ns_per_subsphere_step(wall_r, rigid),
+             ns_per_subsphere_step(wall_s, siphpm));
+  return exit_ok;
+}
+
 }  // namespace
 
 void add_bench_command(CLI::App& app, int& rc) {
   struct Options {
-    std::string counts = "2000,8000,32000", threads = "1,2", one_case, lammps_data;
+    std::string counts = "2000,8000,32000", threads = "1,2", one_case, ratio, lammps_data;
     std::vector<std::string> models = {"rigid", "siphpm"};
     int warmup = 16000, steps = 1000;
   };
@@ -190,7 +247,11 @@ void add_bench_command(CLI::App& app, int& rc) {
   bench->add_option("--steps", o->steps, "timed steps, in ten timed slices (so at least 10)")
       ->check(CLI::Range(10, 1000000000))
       ->capture_default_str();
-  bench->add_option("--case", o->one_case, "run one case MODEL:COUNT:THREADS and print it as JSON");
+  auto* one_case = bench->add_option("--case", o->one_case, "run one case MODEL:COUNT:THREADS and print it as JSON");
+  bench->add_option("--ratio", o->ratio,
+                    "time rigid and siphpm at COUNT:THREADS in one process, their slices in turn, and print the "
+                    "median ratio of wall time per simulated second (steadier on a busy machine)")
+      ->excludes(one_case);
   bench->add_option("--lammps-data", o->lammps_data,
                     "write the rigid 2000-hexagon case after --warmup steps as LAMMPS input files (bench/peers/lammps/)");
   bench->callback([o, &rc] {
@@ -200,6 +261,10 @@ void add_bench_command(CLI::App& app, int& rc) {
     }
     if (!o->one_case.empty()) {
       rc = run_one(o->one_case, o->warmup, o->steps);
+      return;
+    }
+    if (!o->ratio.empty()) {
+      rc = run_ratio(o->ratio, o->warmup, o->steps);
       return;
     }
     std::vector<int> counts, threads;
