@@ -119,7 +119,7 @@ Deviation response_at(const FreeResponse& h, Vec2 s) {
 }
 
 // A bound on the largest |dzeta| the update leaves, from maxima of squares rooted once
-// at the end (roots per host or sub-sphere in the loop cost a tenth of it): the largest
+// at the end (a root per host or sub-sphere would sit in the loop's chain): the largest
 // |dzeta|^2 of a stepped sub-sphere, and over the hosts, the largest |z0|^2, reach^2
 // |z_sx|^2 and residual_bound. A sub-sphere that follows its host's free response is
 // within |z0| + reach (|z_sx| + |z_sy|) + residual_bound of its anchor (s within reach;
@@ -147,7 +147,7 @@ double advance_subspheres_siphpm(World& w, const NeighborList& list, const HostR
     reaction.torque.assign(h.size(), 0.0);
   }
   const long nh = static_cast<long>(h.size());
-  double worst_sq = 0.0, z0_sq = 0.0, slope_sq = 0.0, residual = 0.0;  // the parts of a DeviationBound
+  double worst_sq = 0.0, z0_sq = 0.0, slope_sq = 0.0, residual = 0.0;  // deviation_bound's parts
 #pragma omp parallel for schedule(static) reduction(max : worst_sq, z0_sq, slope_sq, residual)
   for (long il = 0; il < nh; ++il) {
     const size_t i = static_cast<size_t>(il);
