@@ -22,7 +22,7 @@ void put_hosts(ByteWriter& w, const Hosts& h) {
   for (const auto* v : host_doubles(h)) w.f64s(*v);
   for (const auto* v : host_ints(h)) w.i32s(*v);
   w.vec(h.free_response, [&](const FreeResponse& fr) {
-    for (Vec2 v : {fr.z0, fr.z_sx, fr.z_sy, fr.v0, fr.v_sx, fr.v_sy}) put_vec2(w, v);
+    for (const Vec2* v : response_maps(fr)) put_vec2(w, *v);
     w.f64(fr.since);
     w.f64(fr.residual_bound);
   });
@@ -155,7 +155,7 @@ void get_hosts(ByteReader& r, Hosts& h) {
   for (auto* v : host_ints(h)) *v = r.i32s();
   h.free_response = r.vec<FreeResponse>(8 * 14, [&] {
     FreeResponse fr;
-    for (Vec2* v : {&fr.z0, &fr.z_sx, &fr.z_sy, &fr.v0, &fr.v_sx, &fr.v_sy}) *v = get_vec2(r);
+    for (Vec2* v : response_maps(fr)) *v = get_vec2(r);
     fr.since = r.f64();
     fr.residual_bound = r.f64();
     return fr;

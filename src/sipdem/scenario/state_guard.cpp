@@ -39,7 +39,7 @@ bool subs_ok(const SubSpheres& b, size_t m0, size_t m1) {
 // A host's free response (siphpm): finite.
 bool free_response_ok(const FreeResponse& r) {
   double sum = r.residual_bound;
-  for (Vec2 v : {r.z0, r.z_sx, r.z_sy, r.v0, r.v_sx, r.v_sy}) sum += v.x + v.y;
+  for (const Vec2* v : response_maps(r)) sum += v->x + v->y;
   return std::isfinite(sum);
 }
 

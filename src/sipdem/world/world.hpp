@@ -79,7 +79,6 @@ struct SubSpheres {
   bool free_state = false;            // the arrays above are allocated (add_host extends them)
 
   size_t size() const { return x.size(); }
-
 };
 
 // A rigid wall: a line segment from a to b. Walls do not move; a plug is switched off.
@@ -138,6 +137,11 @@ auto free_doubles(B& b) {
 template <class B>
 auto free_ints(B& b) {
   return std::array{&b.touching, &b.stepped};
+}
+// The six vectors of a free response's two affine maps (as above; the argument may be const).
+template <class R>
+auto response_maps(R& r) {
+  return std::array{&r.z0, &r.z_sx, &r.z_sy, &r.v0, &r.v_sx, &r.v_sy};
 }
 
 // Sizes the free-motion arrays to every sub-sphere and the free responses to every host,
