@@ -118,6 +118,12 @@ Deviation response_at(const FreeResponse& h, Vec2 s) {
   return {h.z0 + h.z_sx * s.x + h.z_sy * s.y, h.v0 + h.v_sx * s.x + h.v_sy * s.y};
 }
 
+// The deviation of a sub-sphere at offset s whose offset from the free response, now, is y.
+Deviation restored(const FreeResponse& h, Vec2 s, const Deviation& y) {
+  const Deviation r = response_at(h, s);
+  return {r.z + y.z, r.zv + y.zv};
+}
+
 // A bound on the largest |dzeta| the update leaves, from maxima of squares rooted once
 // at the end (a root per host or sub-sphere would sit in the loop's chain): the largest
 // |dzeta|^2 of a stepped sub-sphere, and over the hosts, the largest |z0|^2, reach^2
@@ -220,10 +226,7 @@ void assign_stepped_subspheres(World& w, const NeighborList& list, const SiphpmP
           d = {z - r.z, zv - r.zv};
         } else {  // its offset carried to now, and if it enters the set, its deviation
           d = current ? Deviation{z, zv} : carried(z, zv, phi);
-          if (forced) {
-            const Deviation r = response_at(fr, {b.ox[m], b.oy[m]});
-            d = {r.z + d.z, r.zv + d.zv};
-          }
+          if (forced) d = restored(fr, {b.ox[m], b.oy[m]}, d);
         }
         // The unforced oscillator does not gain energy w^2 |y|^2 + |y'|^2, so an offset's
         // |y| stays within its square root over w from now on.
@@ -259,9 +262,7 @@ Deviation DeviationReader::operator()(size_t m) {
   const Vec2 z{b.zx[m], b.zy[m]}, zv{b.zvx[m], b.zvy[m]};
   if (b.stepped[m]) return {z, zv};
   const FreeResponse& fr = w_.hosts.free_response[static_cast<size_t>(b.host[m])];
-  const Deviation y = carried(z, zv, offsets_.since(fr.since));
-  const Deviation r = response_at(fr, {b.ox[m], b.oy[m]});
-  return {r.z + y.z, r.zv + y.zv};  // as assign_stepped_subspheres restores it
+  return restored(fr, {b.ox[m], b.oy[m]}, carried(z, zv, offsets_.since(fr.since)));
 }
 
 void place_subspheres_siphpm(World& w, const SiphpmParams& p, bool carry_offsets) {
@@ -276,9 +277,9 @@ void place_subspheres_siphpm(World& w, const SiphpmParams& p, bool carry_offsets
     for (long il = 0; il < nh; ++il) {
       const size_t i = static_cast<size_t>(il);
       place_subspheres_rigidly(w, i, i + 1);
-      FreeResponse* fr = h.free_response.empty() ? nullptr : &h.free_response[i];
-      const bool carry = carry_offsets && fr != nullptr && fr->since != w.time;
-      const OscillatorStep* phi = carry ? &offsets.since(fr->since) : nullptr;
+      FreeResponse& fr = h.free_response[i];
+      const bool carry = carry_offsets && fr.since != w.time;
+      const OscillatorStep* phi = carry ? &offsets.since(fr.since) : nullptr;
       for (int32_t mi = h.sub_begin[i]; mi < h.sub_begin[i] + h.sub_count[i]; ++mi) {
         const size_t m = static_cast<size_t>(mi);
         Deviation d;
@@ -288,8 +289,7 @@ void place_subspheres_siphpm(World& w, const SiphpmParams& p, bool carry_offsets
           b.zy[m] = y.z.y;
           b.zvx[m] = y.zv.x;
           b.zvy[m] = y.zv.y;
-          const Deviation r = response_at(*fr, {b.ox[m], b.oy[m]});
-          d = {r.z + y.z, r.zv + y.zv};
+          d = restored(fr, {b.ox[m], b.oy[m]}, y);
         } else {
           d = read(m);
         }
@@ -298,7 +298,7 @@ void place_subspheres_siphpm(World& w, const SiphpmParams& p, bool carry_offsets
         b.vx[m] += d.zv.x;
         b.vy[m] += d.zv.y;
       }
-      if (carry) fr->since = w.time;
+      if (carry) fr.since = w.time;
     }
   }
 }
