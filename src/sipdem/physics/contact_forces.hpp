@@ -50,9 +50,10 @@ struct ContactStats {
 // touching counts (subs.fx, fy, touching), for the list's forced set.
 enum class SubSphereMotion { slaved, free };
 
-// Computes every pair force at the sub-spheres' current positions and velocities (from
-// the host poses, `rot` the rotations of the current angles, and the deviations:
-// w.subs.x, y, vx, vy are not read) and
+// Computes every pair force at the sub-spheres' current positions and velocities
+// (slaved ones from the host poses, `rot` the rotations of the current angles, without
+// reading w.subs.x, y, vx, vy; free ones as the siphpm update stored them there, for
+// the list's forced set) and
 // sums the right-hand sides of eq. 5-6 into hosts.fx, fy, torque: the contact forces on
 // the host's sub-spheres, their torques r x F about the centroid with the lever to the
 // contact point (eq. 2), plus M g, and `drag` (-c V, -c (I/M) Omega; filling only).
