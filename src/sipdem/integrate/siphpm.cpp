@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 
+#include "sipdem/geometry/lanes.hpp"
+
 namespace sipdem {
 
 namespace {
@@ -30,25 +32,28 @@ Propagators make_propagators(const SiphpmParams& p, double dt) {
 // One host as its sub-spheres' anchors see it: pose at t + dt, velocities at the half
 // step, accelerations from the forces of the previous step.
 struct AnchorFrame {
-  Vec2 X, V, A;
+  Lanes X, V, A;
   double om, alpha, c, s;
 };
 
 // Eq. 7 in the anchor frame for sub-sphere m, any force on it, either integrator:
 // m_p dzeta'' = F_{i,m} + R + m_p (g - a_anchor), with R by eq. 4. `r` is its lever
-// R(phi_i) s_m.
-[[gnu::always_inline]] inline Deviation advance_one(const AnchorFrame& f, const SubSpheres& b, size_t m, Vec2 r, Vec2 g,
-                                                    const SiphpmParams& p, const Propagators& t, double dt) {
-  const Vec2 a_anchor = f.A + cross(f.alpha, r) - r * (f.om * f.om);
-  const Vec2 f_c{b.fx[m], b.fy[m]};
-  const Vec2 drive = f_c + (g - a_anchor) * p.m_p;
-  Vec2 z{b.zx[m], b.zy[m]}, zv{b.zvx[m], b.zvy[m]};
+// R(phi_i) s_m. In Lanes: x and y at once, the same bits as the Vec2 form (this and the
+// position are the update's whole cost per stepped sub-sphere).
+struct LaneDeviation {
+  Lanes z, zv;
+};
+[[gnu::always_inline]] inline LaneDeviation advance_one(const AnchorFrame& f, Lanes f_c, int32_t touching, Lanes z,
+                                                        Lanes zv, Lanes r, Vec2 g, const SiphpmParams& p,
+                                                        const Propagators& t, double dt) {
+  const Lanes a_anchor = f.A + swapped(r) * perp_factor(f.alpha) - r * (f.om * f.om);
+  const Lanes drive = f_c + (lanes(g) - a_anchor) * p.m_p;
   if (p.integrator == RestoringIntegrator::exact) {
-    const size_t n = static_cast<size_t>(std::min(b.touching[m], max_touching));
+    const size_t n = static_cast<size_t>(std::min(touching, max_touching));
     const double k_lin = static_cast<double>(n) * p.k_c;
-    const Vec2 z_eq = (drive + z * k_lin) * t.inv_stiffness[n];
+    const Lanes z_eq = (drive + z * k_lin) * t.inv_stiffness[n];
     const OscillatorStep& st = t.step[n];
-    const Vec2 y0 = z - z_eq;
+    const Lanes y0 = z - z_eq;
     return {z_eq + y0 * st.a + zv * st.b, y0 * st.c + zv * st.d};
   }
   zv += (drive + restoring_force(p.k_r, p.eta_r, z, zv)) * (dt / p.m_p);
@@ -70,7 +75,7 @@ void advance_free_response(FreeResponse& h, const AnchorFrame& f, Vec2 g, const 
   const double q = p.m_p * t.inv_stiffness[0];
   const double w = q * f.om * f.om, a = q * f.alpha;
   const double P = w * f.c + a * f.s, Q = a * f.c - w * f.s;
-  const std::array<Vec2, 2> z_eq{(g - f.A) * q, Vec2{P, -Q}};
+  const std::array<Vec2, 2> z_eq{(g - vec2(f.A)) * q, Vec2{P, -Q}};
   const std::array<Vec2*, 2> z{&h.z0, &h.z_sx}, v{&h.v0, &h.v_sx};
   for (size_t k = 0; k < 2; ++k) {
     const Vec2 z_old = *z[k];
@@ -81,31 +86,32 @@ void advance_free_response(FreeResponse& h, const AnchorFrame& f, Vec2 g, const 
   h.v_sy = {-h.v_sx.y, h.v_sx.x};
 }
 
-// Steps sub-sphere m of host i by eq. 7 and stores where it now is and how it moves,
-// anchor + dzeta and u_m + dzeta_dot, for the contact stage (and with the reaction on,
-// adds its R to the host's sums). Returns its new |dzeta|^2.
+// Steps sub-sphere m of host i by eq. 7 (and with the reaction on, adds its R to the
+// host's sums), and stores where it now is, anchor + dzeta, for the contact stage (which
+// forms the velocity u_m + dzeta_dot itself, for the touching pairs alone). Returns its
+// new |dzeta|^2.
 [[gnu::always_inline]] inline double step_subsphere(SubSpheres& b, size_t m, size_t i, const AnchorFrame& f, Vec2 g,
                                                     const SiphpmParams& p, const Propagators& t, double dt,
                                                     RestoringReaction& reaction) {
-  const Vec2 r = rotate(Vec2{b.ox[m], b.oy[m]}, f.c, f.s);
-  const Deviation d = advance_one(f, b, m, r, g, p, t, dt);
-  const Vec2 x = f.X + r + d.z, v = f.V + cross(f.om, r) + d.zv;
+  const Lanes r = rotated(lanes(b.ox[m], b.oy[m]), f.c, f.s);
+  const Lanes f_c = lanes(b.fx[m], b.fy[m]);
+  const LaneDeviation d = advance_one(f, f_c, b.touching[m], lanes(b.zx[m], b.zy[m]), lanes(b.zvx[m], b.zvy[m]), r, g, p, t, dt);
   if (p.reaction) {  // the R of the step that balances m_p dv = (F + R + m_p g) dt
-    const Vec2 R = (v - Vec2{b.prev_vx[m], b.prev_vy[m]}) * (p.m_p / dt) - Vec2{b.fx[m], b.fy[m]} - g * p.m_p;
-    b.prev_vx[m] = v.x;
-    b.prev_vy[m] = v.y;
+    const Lanes v = f.V + swapped(r) * perp_factor(f.om) + d.zv;
+    const Vec2 R = vec2((v - lanes(b.prev_vx[m], b.prev_vy[m])) * (p.m_p / dt) - f_c - lanes(g) * p.m_p);
+    b.prev_vx[m] = v[0];
+    b.prev_vy[m] = v[1];
     reaction.fx[i] += R.x;
     reaction.fy[i] += R.y;
-    reaction.torque[i] += cross(r, R);
+    reaction.torque[i] += cross(vec2(r), R);
   }
-  b.zx[m] = d.z.x;
-  b.zy[m] = d.z.y;
-  b.zvx[m] = d.zv.x;
-  b.zvy[m] = d.zv.y;
-  b.x[m] = x.x;
-  b.y[m] = x.y;
-  b.vx[m] = v.x;
-  b.vy[m] = v.y;
+  b.zx[m] = d.z[0];
+  b.zy[m] = d.z[1];
+  b.zvx[m] = d.zv[0];
+  b.zvy[m] = d.zv[1];
+  const Lanes x = f.X + r + d.z;
+  b.x[m] = x[0];
+  b.y[m] = x[1];
   return dot(d.z, d.z);
 }
 
@@ -158,9 +164,9 @@ double advance_subspheres_siphpm(World& w, const NeighborList& list, const HostR
   for (long il = 0; il < nh; ++il) {
     const size_t i = static_cast<size_t>(il);
     const double inv_m = h.inv_mass[i], inv_i = h.inv_inertia[i];
-    const AnchorFrame f{.X = {h.x[i], h.y[i]},
-                        .V = {h.vx[i], h.vy[i]},
-                        .A = {h.fx[i] * inv_m, h.fy[i] * inv_m},
+    const AnchorFrame f{.X = lanes(h.x[i], h.y[i]),
+                        .V = lanes(h.vx[i], h.vy[i]),
+                        .A = lanes(h.fx[i], h.fy[i]) * inv_m,
                         .om = h.omega[i],
                         .alpha = h.torque[i] * inv_i,
                         .c = rot.cos[i],

@@ -6,13 +6,14 @@
 //   kick hosts (dt/2).
 // The model is chosen once per step, never per contact.
 //
-// A step writes the positions and velocities (w.subs.x, y, vx, vy) of few sub-spheres
-// or none: under `rigid` the contact stage computes those it needs from their host's
-// pose, and under siphpm the update writes those of the neighbour list's forced set, the
-// only ones the contact stage reads (the others follow their host's free response,
-// siphpm.hpp). All are brought up to date at a neighbour-list rebuild and by
-// sync_subspheres. Writing 60000 sub-sphere states every step cost a quarter of a rigid
-// step.
+// A step writes the positions (w.subs.x, y) of few sub-spheres or none, and no
+// velocities (vx, vy): under `rigid` the contact stage computes the positions and
+// velocities it needs from their host's pose, and under siphpm the update writes the
+// positions of the neighbour list's forced set, the only ones the contact stage reads
+// (the others follow their host's free response, siphpm.hpp), and the contact stage
+// forms the velocities of the touching ones from the host and the deviation rate. All
+// are brought up to date at a neighbour-list rebuild and by sync_subspheres. Writing
+// 60000 sub-sphere states every step cost a quarter of a rigid step.
 #include "sipdem/integrate/siphpm.hpp"
 #include "sipdem/neighbor/neighbor_list.hpp"
 #include "sipdem/physics/contact_forces.hpp"

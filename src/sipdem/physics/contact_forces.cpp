@@ -12,7 +12,7 @@ namespace {
 // Where sub-sphere m of host i is now. Slaved sub-spheres are placed here from the host
 // pose, X_i + R(phi_i) s_m (the same arithmetic as place_subspheres_rigidly), so a rigid
 // step writes no per-sub-sphere state; free ones are where the siphpm update put them
-// (it writes the positions of the forced set, all this stage reads).
+// (it writes the positions of the forced set, the only ones this stage reads).
 template <SubSphereMotion Motion>
 [[gnu::always_inline]] inline Vec2 subsphere_position(const World& w, const HostRotations& rot, size_t m, size_t i) {
   if constexpr (Motion == SubSphereMotion::free) {
@@ -23,15 +23,19 @@ template <SubSphereMotion Motion>
   }
 }
 
-// Its velocity, for position x: V_i + Omega_i x (x - X_i) if slaved; eq. 7's v_m, as the
-// update stored it, if free.
+// Its velocity, for position x: V_i + Omega_i x (x - X_i) if slaved; eq. 7's v_m = u_m +
+// dzeta_dot, u_m = V_i + Omega_i x R(phi_i) s_m, if free. The update does not store the
+// free one: only touching pairs need it, so it is formed here, for them alone.
 template <SubSphereMotion Motion>
-[[gnu::always_inline]] inline Vec2 subsphere_velocity(const World& w, size_t m, size_t i, Vec2 x) {
+[[gnu::always_inline]] inline Vec2 subsphere_velocity(const World& w, const HostRotations& rot, size_t m, size_t i,
+                                                      Vec2 x) {
+  const Hosts& h = w.hosts;
+  const Vec2 V{h.vx[i], h.vy[i]};
   if constexpr (Motion == SubSphereMotion::free) {
-    return {w.subs.vx[m], w.subs.vy[m]};
+    const Vec2 r = rotate(Vec2{w.subs.ox[m], w.subs.oy[m]}, rot.cos[i], rot.sin[i]);
+    return V + cross(h.omega[i], r) + Vec2{w.subs.zvx[m], w.subs.zvy[m]};
   } else {
-    const Hosts& h = w.hosts;
-    return Vec2{h.vx[i], h.vy[i]} + cross(h.omega[i], x - Vec2{h.x[i], h.y[i]});
+    return V + cross(h.omega[i], x - Vec2{h.x[i], h.y[i]});
   }
 }
 
@@ -74,7 +78,8 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
       const int32_t k0 = list.row_begin[si], k1 = list.row_begin[si + 1];
       const int32_t w0 = list.wall_begin[si], w1 = list.wall_begin[si + 1];
       const Vec2 xi = subsphere_position<Motion>(w, rot, si, hi);
-      const Vec2 vi = subsphere_velocity<Motion>(w, si, hi, xi);
+      // its velocity, for touching pairs only (most listed ones do not touch)
+      const auto vi = [&] { return subsphere_velocity<Motion>(w, rot, si, hi, xi); };
       const double ri = b.radius[si];
       Vec2 f_sub;
       int32_t touching = 0;
@@ -103,8 +108,8 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
         // Contact point at the middle of the overlap; levers from each sub-sphere centre.
         const Vec2 li = nrm * -(ri - 0.5 * overlap);
         const Vec2 lj = nrm * (rj - 0.5 * overlap);
-        const Vec2 vj = subsphere_velocity<Motion>(w, j, hj, xj);
-        const Vec2 v_rel = (vi + cross(om_i, li)) - (vj + cross(h.omega[hj], lj));
+        const Vec2 vj = subsphere_velocity<Motion>(w, rot, j, hj, xj);
+        const Vec2 v_rel = (vi() + cross(om_i, li)) - (vj + cross(h.omega[hj], lj));
         const double mj = h.mass[hj];
         const double eta = two_zeta_sqrt_k * std::sqrt(mi * mj / (mi + mj));
         const ContactCoefficients c{model.k_n, model.k_t, eta, eta, model.mu};
@@ -136,7 +141,7 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
         ++wall_contacts;
         max_overlap = std::max(max_overlap, overlap);
         const Vec2 li = nrm * -(ri - 0.5 * overlap);
-        const Vec2 v_rel = vi + cross(om_i, li);
+        const Vec2 v_rel = vi() + cross(om_i, li);
         const double eta = two_zeta_wall_sqrt_k * std::sqrt(mi);
         const ContactCoefficients c{model.k_n, model.k_t, eta, eta, wl.friction};
         const ContactForce f = contact_force(c, nrm, overlap, v_rel, dt, list.wall_history[sk]);

@@ -52,9 +52,9 @@ enum class SubSphereMotion { slaved, free };
 
 // Computes every pair force at the sub-spheres' current positions and velocities
 // (slaved ones from the host poses, `rot` the rotations of the current angles, without
-// reading w.subs.x, y, vx, vy; free ones as the siphpm update stored them there, for
-// the list's forced set) and
-// sums the right-hand sides of eq. 5-6 into hosts.fx, fy, torque: the contact forces on
+// reading w.subs.x, y, vx, vy; free ones at the positions the siphpm update stored
+// for the list's forced set, with the velocities of the touching ones formed here from
+// the host motion and the deviation rate) and sums the right-hand sides of eq. 5-6 into hosts.fx, fy, torque: the contact forces on
 // the host's sub-spheres, their torques r x F about the centroid with the lever to the
 // contact point (eq. 2), plus M g, and `drag` (-c V, -c (I/M) Omega; filling only).
 // The slip velocity at a contact is the sub-sphere's velocity plus the host spin times

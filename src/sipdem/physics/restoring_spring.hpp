@@ -38,8 +38,9 @@ struct RestoringReaction {
   std::vector<double> torque;  // N m
 };
 
-// Eq. 4.
-inline Vec2 restoring_force(double k_r, double eta_r, Vec2 dzeta, Vec2 dzeta_dot) {
+// Eq. 4, for a Vec2 or Lanes (lanes.hpp) deviation.
+template <class V>
+V restoring_force(double k_r, double eta_r, V dzeta, V dzeta_dot) {
   return dzeta * -k_r - dzeta_dot * eta_r;
 }
 
