@@ -143,7 +143,7 @@ TEST(StateGuard, NamesTheHostAndTheCause) {
   // Under siphpm a sub-sphere's own state is its deviation from the anchor.
   Fixture g = small("siphpm");
   EXPECT_NO_THROW(check_state(g.st.world, 300, g.c));
-  g.st.world.subs.zvx[11] = std::numeric_limits<double>::infinity();
+  g.st.world.subs.dzeta_rate[11].x = std::numeric_limits<double>::infinity();
   EXPECT_THROW(check_state(g.st.world, 300, g.c), NumericalFailure);
 }
 

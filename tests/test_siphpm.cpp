@@ -234,7 +234,7 @@ Vec2 total_momentum(World& w, const Stepper& s, double pending_dt) {
   if (!s.siphpm.reaction) sync_subspheres(w, s);
   const SubSpheres& b = w.subs;
   for (size_t m = 0; m < b.size(); ++m)
-    p += (s.siphpm.reaction ? Vec2{b.prev_vx[m], b.prev_vy[m]} : Vec2{b.vx[m], b.vy[m]}) * s.siphpm.m_p;
+    p += (s.siphpm.reaction ? b.prev_v[m] : Vec2{b.vx[m], b.vy[m]}) * s.siphpm.m_p;
   return p;
 }
 

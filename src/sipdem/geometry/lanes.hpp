@@ -4,16 +4,25 @@
 // both components. Each lane's arithmetic is the scalar arithmetic (no fused
 // multiply-add, -ffp-contract=off), so a kernel written in Lanes gives the same bits as
 // its Vec2 form when it keeps the operations in the same order.
+#include <cstring>
+#include <type_traits>
+
 #include "sipdem/geometry/vec2.hpp"
 
 namespace sipdem {
 
 using Lanes = double __attribute__((vector_size(16)));
 
-inline Lanes lanes(Vec2 v) { return Lanes{v.x, v.y}; }
+static_assert(sizeof(Vec2) == sizeof(Lanes) && std::is_trivially_copyable_v<Vec2>);
+inline Lanes lanes(const Vec2& v) {  // one unaligned load: a Vec2 is two adjacent doubles
+  Lanes l;
+  std::memcpy(&l, &v, sizeof l);
+  return l;
+}
 inline Lanes lanes(double x, double y) { return Lanes{x, y}; }
 inline Lanes splat(double a) { return Lanes{a, a}; }
 inline Vec2 vec2(Lanes v) { return {v[0], v[1]}; }
+inline void store(Vec2& to, Lanes v) { std::memcpy(static_cast<void*>(&to), &v, sizeof to); }
 // (y, x): with a sign pattern, the perpendicular and the cross products, e.g.
 // cross(omega, r) = (-omega, omega) * swapped(r).
 inline Lanes swapped(Lanes v) { return __builtin_shufflevector(v, v, 1, 0); }

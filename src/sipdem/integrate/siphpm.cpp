@@ -13,19 +13,29 @@ namespace {
 constexpr int max_touching = 8;  // the drive is linearised for 0..8 touching contacts
 
 // For n touching contacts, K = k_r + n k_c (the linearised drive, restoring_spring.hpp)
-// and the exact propagator of m_p y'' + eta_r y' + K y = 0 over dt.
+// and the exact propagator of m_p y'' + eta_r y' + K y = 0 over dt, each coefficient in
+// both lanes: a sub-sphere looks them up by its n and uses them as they are.
+struct Linearised {
+  Lanes a, b, c, d;  // the propagator (OscillatorStep)
+  Lanes inv_k;       // 1 / K: no division per sub-sphere
+  Lanes k_lin;       // n k_c
+};
 struct Propagators {
-  std::array<OscillatorStep, max_touching + 1> step;
-  std::array<double, max_touching + 1> inv_stiffness;  // 1 / K: no division per sub-sphere
+  std::array<Linearised, max_touching + 1> by_touching;
+  OscillatorStep free;  // n = 0, for the free response
+  double inv_k_r;
 };
 
 Propagators make_propagators(const SiphpmParams& p, double dt) {
   Propagators t;
   for (int n = 0; n <= max_touching; ++n) {
     const double k = p.k_r + n * p.k_c;
-    t.step[static_cast<size_t>(n)] = OscillatorStep::make(k / p.m_p, 0.5 * p.eta_r / p.m_p, dt);
-    t.inv_stiffness[static_cast<size_t>(n)] = 1.0 / k;
+    const OscillatorStep st = OscillatorStep::make(k / p.m_p, 0.5 * p.eta_r / p.m_p, dt);
+    t.by_touching[static_cast<size_t>(n)] = {splat(st.a), splat(st.b), splat(st.c), splat(st.d), splat(1.0 / k),
+                                             splat(n * p.k_c)};
+    if (n == 0) t.free = st;
   }
+  t.inv_k_r = 1.0 / p.k_r;
   return t;
 }
 
@@ -49,10 +59,8 @@ struct LaneDeviation {
   const Lanes a_anchor = f.A + swapped(r) * perp_factor(f.alpha) - r * (f.om * f.om);
   const Lanes drive = f_c + (lanes(g) - a_anchor) * p.m_p;
   if (p.integrator == RestoringIntegrator::exact) {
-    const size_t n = static_cast<size_t>(std::min(touching, max_touching));
-    const double k_lin = static_cast<double>(n) * p.k_c;
-    const Lanes z_eq = (drive + z * k_lin) * t.inv_stiffness[n];
-    const OscillatorStep& st = t.step[n];
+    const Linearised& st = t.by_touching[static_cast<size_t>(std::min(touching, max_touching))];
+    const Lanes z_eq = (drive + z * st.k_lin) * st.inv_k;
     const Lanes y0 = z - z_eq;
     return {z_eq + y0 * st.a + zv * st.b, y0 * st.c + zv * st.d};
   }
@@ -71,8 +79,8 @@ struct LaneDeviation {
 // are scalars, so the s.y columns of the map stay the s.x columns turned (from zero, and
 // rounding is symmetric in sign, so to the bit): they are set, not advanced.
 void advance_free_response(FreeResponse& h, const AnchorFrame& f, Vec2 g, const SiphpmParams& p, const Propagators& t) {
-  const OscillatorStep& st = t.step[0];
-  const double q = p.m_p * t.inv_stiffness[0];
+  const OscillatorStep& st = t.free;
+  const double q = p.m_p * t.inv_k_r;
   const double w = q * f.om * f.om, a = q * f.alpha;
   const double P = w * f.c + a * f.s, Q = a * f.c - w * f.s;
   const std::array<Vec2, 2> z_eq{(g - vec2(f.A)) * q, Vec2{P, -Q}};
@@ -86,29 +94,41 @@ void advance_free_response(FreeResponse& h, const AnchorFrame& f, Vec2 g, const 
   h.v_sy = {-h.v_sx.y, h.v_sx.x};
 }
 
+// The arrays the update reads and writes, as raw pointers held in registers: reached
+// through the vectors, every store of a Vec2 (a memcpy, lanes.hpp, which may alias
+// anything) would reload each data pointer.
+struct UpdateArrays {
+  const double *ox, *oy;
+  const Vec2* force;
+  const int32_t* touching;
+  Vec2 *dzeta, *dzeta_rate, *prev_v;
+  double *x, *y;
+
+  explicit UpdateArrays(SubSpheres& b)
+      : ox(b.ox.data()), oy(b.oy.data()), force(b.force.data()), touching(b.touching.data()), dzeta(b.dzeta.data()),
+        dzeta_rate(b.dzeta_rate.data()), prev_v(b.prev_v.data()), x(b.x.data()), y(b.y.data()) {}
+};
+
 // Steps sub-sphere m of host i by eq. 7 (and with the reaction on, adds its R to the
 // host's sums), and stores where it now is, anchor + dzeta, for the contact stage (which
 // forms the velocity u_m + dzeta_dot itself, for the touching pairs alone). Returns its
 // new |dzeta|^2.
-[[gnu::always_inline]] inline double step_subsphere(SubSpheres& b, size_t m, size_t i, const AnchorFrame& f, Vec2 g,
+[[gnu::always_inline]] inline double step_subsphere(const UpdateArrays& b, size_t m, size_t i, const AnchorFrame& f, Vec2 g,
                                                     const SiphpmParams& p, const Propagators& t, double dt,
                                                     RestoringReaction& reaction) {
   const Lanes r = rotated(lanes(b.ox[m], b.oy[m]), f.c, f.s);
-  const Lanes f_c = lanes(b.fx[m], b.fy[m]);
-  const LaneDeviation d = advance_one(f, f_c, b.touching[m], lanes(b.zx[m], b.zy[m]), lanes(b.zvx[m], b.zvy[m]), r, g, p, t, dt);
+  const Lanes f_c = lanes(b.force[m]);
+  const LaneDeviation d = advance_one(f, f_c, b.touching[m], lanes(b.dzeta[m]), lanes(b.dzeta_rate[m]), r, g, p, t, dt);
   if (p.reaction) {  // the R of the step that balances m_p dv = (F + R + m_p g) dt
     const Lanes v = f.V + swapped(r) * perp_factor(f.om) + d.zv;
-    const Vec2 R = vec2((v - lanes(b.prev_vx[m], b.prev_vy[m])) * (p.m_p / dt) - f_c - lanes(g) * p.m_p);
-    b.prev_vx[m] = v[0];
-    b.prev_vy[m] = v[1];
+    const Vec2 R = vec2((v - lanes(b.prev_v[m])) * (p.m_p / dt) - f_c - lanes(g) * p.m_p);
+    store(b.prev_v[m], v);
     reaction.fx[i] += R.x;
     reaction.fy[i] += R.y;
     reaction.torque[i] += cross(vec2(r), R);
   }
-  b.zx[m] = d.z[0];
-  b.zy[m] = d.z[1];
-  b.zvx[m] = d.zv[0];
-  b.zvy[m] = d.zv[1];
+  store(b.dzeta[m], d.z);
+  store(b.dzeta_rate[m], d.zv);
   const Lanes x = f.X + r + d.z;
   b.x[m] = x[0];
   b.y[m] = x[1];
@@ -160,7 +180,10 @@ double advance_subspheres_siphpm(World& w, const NeighborList& list, const HostR
   }
   const long nh = static_cast<long>(h.size());
   double worst_sq = 0.0, z0_sq = 0.0, slope_sq = 0.0, residual = 0.0;  // deviation_bound's parts
-#pragma omp parallel for schedule(static) reduction(max : worst_sq, z0_sq, slope_sq, residual)
+#pragma omp parallel reduction(max : worst_sq, z0_sq, slope_sq, residual)
+  {
+  const UpdateArrays a(b);
+#pragma omp for schedule(static)
   for (long il = 0; il < nh; ++il) {
     const size_t i = static_cast<size_t>(il);
     const double inv_m = h.inv_mass[i], inv_i = h.inv_inertia[i];
@@ -173,7 +196,7 @@ double advance_subspheres_siphpm(World& w, const NeighborList& list, const HostR
                         .s = rot.sin[i]};
     if (!free_response) {
       for (int32_t m = h.sub_begin[i]; m < h.sub_begin[i] + h.sub_count[i]; ++m)
-        worst_sq = std::max(worst_sq, step_subsphere(b, static_cast<size_t>(m), i, f, g, p, t, dt, reaction));
+        worst_sq = std::max(worst_sq, step_subsphere(a, static_cast<size_t>(m), i, f, g, p, t, dt, reaction));
       continue;
     }
     advance_free_response(h.free_response[i], f, g, p, t);
@@ -181,10 +204,11 @@ double advance_subspheres_siphpm(World& w, const NeighborList& list, const HostR
     z0_sq = std::max(z0_sq, dot(fr.z0, fr.z0));
     slope_sq = std::max(slope_sq, h.reach[i] * h.reach[i] * dot(fr.z_sx, fr.z_sx));
     residual = std::max(residual, fr.residual_bound);
-    for (int32_t k = list.forced_begin[i]; k < list.forced_begin[i + 1]; ++k) {
+    for (int32_t k = list.forced_begin[i], k1 = list.forced_begin[i + 1]; k < k1; ++k) {
       const size_t m = static_cast<size_t>(list.forced_sub[static_cast<size_t>(k)]);
-      worst_sq = std::max(worst_sq, step_subsphere(b, m, i, f, g, p, t, dt, reaction));
+      worst_sq = std::max(worst_sq, step_subsphere(a, m, i, f, g, p, t, dt, reaction));
     }
+  }
   }
   return deviation_bound(worst_sq, z0_sq, slope_sq, residual);
 }
@@ -215,8 +239,7 @@ void assign_stepped_subspheres(World& w, const NeighborList& list, const SiphpmP
         // No contact force can reach it before the next build. Only a sub-sphere that was
         // stepped can hold sums (with the free response, the stepped ones were the forced set).
         if (!forced && (b.stepped[m] || !free_response)) {
-          b.fx[m] = 0.0;
-          b.fy[m] = 0.0;
+          b.force[m] = {};
           b.touching[m] = 0;
         }
         if (!free_response) {  // every sub-sphere is stepped
@@ -225,7 +248,7 @@ void assign_stepped_subspheres(World& w, const NeighborList& list, const SiphpmP
         }
         const bool stepped = b.stepped[m] != 0;
         if (forced && stepped) continue;
-        const Vec2 z{b.zx[m], b.zy[m]}, zv{b.zvx[m], b.zvy[m]};
+        const Vec2 z = b.dzeta[m], zv = b.dzeta_rate[m];
         Deviation d;
         if (stepped) {  // leaves the forced set: its offset from the free response now
           const Deviation r = response_at(fr, {b.ox[m], b.oy[m]});
@@ -237,10 +260,8 @@ void assign_stepped_subspheres(World& w, const NeighborList& list, const SiphpmP
         // The unforced oscillator does not gain energy w^2 |y|^2 + |y'|^2, so an offset's
         // |y| stays within its square root over w from now on.
         if (!forced) bound_sq = std::max(bound_sq, dot(d.z, d.z) + dot(d.zv, d.zv) / w2);
-        b.zx[m] = d.z.x;
-        b.zy[m] = d.z.y;
-        b.zvx[m] = d.zv.x;
-        b.zvy[m] = d.zv.y;
+        b.dzeta[m] = d.z;
+        b.dzeta_rate[m] = d.zv;
         b.stepped[m] = forced ? 1 : 0;
       }
       if (!free_response) continue;
@@ -265,7 +286,7 @@ DeviationReader::DeviationReader(const World& w, const SiphpmParams& p) : w_(w),
 
 Deviation DeviationReader::operator()(size_t m) {
   const SubSpheres& b = w_.subs;
-  const Vec2 z{b.zx[m], b.zy[m]}, zv{b.zvx[m], b.zvy[m]};
+  const Vec2 z = b.dzeta[m], zv = b.dzeta_rate[m];
   if (b.stepped[m]) return {z, zv};
   const FreeResponse& fr = w_.hosts.free_response[static_cast<size_t>(b.host[m])];
   return restored(fr, {b.ox[m], b.oy[m]}, carried(z, zv, offsets_.since(fr.since)));
@@ -290,11 +311,9 @@ void place_subspheres_siphpm(World& w, const SiphpmParams& p, bool carry_offsets
         const size_t m = static_cast<size_t>(mi);
         Deviation d;
         if (carry && !b.stepped[m]) {  // as DeviationReader, keeping the carried offset
-          const Deviation y = carried({b.zx[m], b.zy[m]}, {b.zvx[m], b.zvy[m]}, *phi);
-          b.zx[m] = y.z.x;
-          b.zy[m] = y.z.y;
-          b.zvx[m] = y.zv.x;
-          b.zvy[m] = y.zv.y;
+          const Deviation y = carried(b.dzeta[m], b.dzeta_rate[m], *phi);
+          b.dzeta[m] = y.z;
+          b.dzeta_rate[m] = y.zv;
           d = restored(fr, {b.ox[m], b.oy[m]}, y);
         } else {
           d = read(m);

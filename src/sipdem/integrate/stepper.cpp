@@ -39,8 +39,7 @@ void prepare(World& w, Stepper& s) {
   rebuild_neighbors(w, s);
   compute_host_rotations(w.hosts, s.rotations);
   if (s.model == Model::siphpm) {  // each sub-sphere starts with its anchor's velocity, no restoring impulse yet
-    w.subs.prev_vx = w.subs.vx;
-    w.subs.prev_vy = w.subs.vy;
+    for (size_t m = 0; m < w.subs.size(); ++m) w.subs.prev_v[m] = {w.subs.vx[m], w.subs.vy[m]};
     for (auto* v : {&s.reaction.fx, &s.reaction.fy, &s.reaction.torque}) v->assign(w.hosts.size(), 0.0);
   }
   compute_forces(w, s);

@@ -30,7 +30,7 @@ void put_hosts(ByteWriter& w, const Hosts& h) {
 
 void put_subs(ByteWriter& w, const SubSpheres& b) {
   for (const auto* v : base_doubles(b)) w.f64s(*v);
-  for (const auto* v : free_doubles(b)) w.f64s(*v);
+  for (const auto* v : free_vec2s(b)) w.vec(*v, [&](Vec2 p) { put_vec2(w, p); });
   for (const auto* v : base_ints(b)) w.i32s(*v);
   for (const auto* v : free_ints(b)) w.i32s(*v);
 }
@@ -164,10 +164,10 @@ void get_hosts(ByteReader& r, Hosts& h) {
 
 void get_subs(ByteReader& r, SubSpheres& b) {
   for (auto* v : base_doubles(b)) *v = r.f64s();
-  for (auto* v : free_doubles(b)) *v = r.f64s();
+  for (auto* v : free_vec2s(b)) *v = r.vec<Vec2>(16, [&] { return get_vec2(r); });
   for (auto* v : base_ints(b)) *v = r.i32s();
   for (auto* v : free_ints(b)) *v = r.i32s();
-  b.free_state = !b.fx.empty();
+  b.free_state = !b.force.empty();
 }
 
 void get_world(ByteReader& r, World& world) {
@@ -327,7 +327,7 @@ void validate(const HopperState& st) {
   const size_t nh = h.size(), ns = b.size();
   require(all_sized(host_doubles(h), nh) && all_sized(host_ints(h), nh), "the host arrays differ in length");
   const size_t nf = b.free_state ? ns : 0;  // the free-motion arrays: all sub-spheres or none
-  require(all_sized(base_doubles(b), ns) && all_sized(base_ints(b), ns) && all_sized(free_doubles(b), nf) &&
+  require(all_sized(base_doubles(b), ns) && all_sized(base_ints(b), ns) && all_sized(free_vec2s(b), nf) &&
               all_sized(free_ints(b), nf) && h.free_response.size() == (b.free_state ? nh : 0) &&
               (b.free_state || ns == 0 || st.stepper.model == Model::rigid),
           "the sub-sphere arrays differ in length");

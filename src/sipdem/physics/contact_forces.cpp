@@ -33,7 +33,7 @@ template <SubSphereMotion Motion>
   const Vec2 V{h.vx[i], h.vy[i]};
   if constexpr (Motion == SubSphereMotion::free) {
     const Vec2 r = rotate(Vec2{w.subs.ox[m], w.subs.oy[m]}, rot.cos[i], rot.sin[i]);
-    return V + cross(h.omega[i], r) + Vec2{w.subs.zvx[m], w.subs.zvy[m]};
+    return V + cross(h.omega[i], r) + w.subs.dzeta_rate[m];
   } else {
     return V + cross(h.omega[i], x - Vec2{h.x[i], h.y[i]});
   }
@@ -66,8 +66,7 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
     if constexpr (free_subs) {  // the sums of the forced sub-spheres start from zero (the rest stay zero)
       for (int32_t a = list.forced_begin[hi]; a < list.forced_begin[hi + 1]; ++a) {
         const size_t m = static_cast<size_t>(list.forced_sub[static_cast<size_t>(a)]);
-        b.fx[m] = 0.0;
-        b.fy[m] = 0.0;
+        b.force[m] = {};
         b.touching[m] = 0;
       }
     }
@@ -153,8 +152,7 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
         }
       }
       if constexpr (free_subs) {  // the i-side sums; the gather adds the j side
-        b.fx[si] = f_sub.x;
-        b.fy[si] = f_sub.y;
+        b.force[si] = f_sub;
         b.touching[si] = touching;
       }
     }
@@ -189,8 +187,7 @@ void gather(World& w, const NeighborList& list, const PairForces& pf, double dra
       t += pf.t_host[k];
       if constexpr (free_subs) {  // onto the i-side sum of the contact stage (or zero)
         const size_t m = static_cast<size_t>(list.partner[k]);
-        b.fx[m] += pf.fx[k];
-        b.fy[m] += pf.fy[k];
+        b.force[m] += Vec2{pf.fx[k], pf.fy[k]};
         ++b.touching[m];
       }
     }

@@ -29,8 +29,8 @@ bool subs_ok(const SubSpheres& b, size_t m0, size_t m1) {
   // One sum (a NaN or inf anywhere makes it non-finite) and one maximum.
   double sum = 0.0, excess = 0.0;
   for (size_t m = m0; m < m1; ++m) {
-    sum += b.zx[m] + b.zy[m] + b.zvx[m] + b.zvy[m];
-    const double over = b.zx[m] * b.zx[m] + b.zy[m] * b.zy[m] - 4.0 * b.radius[m] * b.radius[m];
+    sum += b.dzeta[m].x + b.dzeta[m].y + b.dzeta_rate[m].x + b.dzeta_rate[m].y;
+    const double over = dot(b.dzeta[m], b.dzeta[m]) - 4.0 * b.radius[m] * b.radius[m];
     excess = std::max(excess, over * b.stepped[m]);
   }
   return std::isfinite(sum) && excess <= 0.0;

@@ -55,7 +55,7 @@ void add_host(World& w, int32_t shape, Vec2 position, double angle, int32_t laye
 
 void allocate_free_state(World& w) {
   SubSpheres& b = w.subs;
-  for (auto* v : free_doubles(b)) v->resize(b.size(), 0.0);
+  for (auto* v : free_vec2s(b)) v->resize(b.size(), Vec2{});
   for (auto* v : free_ints(b)) v->resize(b.size(), 0);
   w.hosts.free_response.resize(w.hosts.size());
   b.free_state = true;
@@ -114,7 +114,8 @@ void reorder_hosts(World& w, const std::vector<int32_t>& order, std::vector<int3
   std::vector<FreeResponse> scratch_r;
   renumber(h.free_response, host_map, n_hosts, scratch_r);
   for (auto* v : base_doubles(b)) renumber(*v, sub_map, n_subs, scratch_d);
-  for (auto* v : free_doubles(b)) renumber(*v, sub_map, n_subs, scratch_d);
+  std::vector<Vec2> scratch_v;
+  for (auto* v : free_vec2s(b)) renumber(*v, sub_map, n_subs, scratch_v);
   for (auto* v : base_ints(b)) renumber(*v, sub_map, n_subs, scratch_i);
   for (auto* v : free_ints(b)) renumber(*v, sub_map, n_subs, scratch_i);
 }

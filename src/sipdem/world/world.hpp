@@ -62,20 +62,21 @@ struct SubSpheres {
   // state of its own), sized by allocate_free_state. The sums of the last contact stage
   // on the sub-sphere (F_{i,m} of eq. 7), zero for every sub-sphere outside the
   // neighbour list's forced set (NeighborList::forced_sub):
-  std::vector<double> fx, fy;         // sum of contact forces F_{i,m}, N
+  std::vector<Vec2> force;            // sum of contact forces F_{i,m}, N
   std::vector<int32_t> touching;      // touching contacts
   // its deviation from the anchor on the border and its rate (eq. 4), the state eq. 7
   // advances, kept one of two ways (siphpm.hpp): a stepped sub-sphere holds its
   // deviation, advanced every step; any other holds its offset from its host's free
   // response, taken at the host's FreeResponse::since (it then evolves by the unforced
-  // oscillator alone).
-  std::vector<double> zx, zy;         // dzeta (or its offset), m
-  std::vector<double> zvx, zvy;       // dzeta_dot (or its offset), m/s
+  // oscillator alone). (Each Vec2 holds x and y side by side, so the update loads and
+  // stores it in one instruction, lanes.hpp.)
+  std::vector<Vec2> dzeta;            // dzeta (or its offset), m
+  std::vector<Vec2> dzeta_rate;       // dzeta_dot (or its offset), m/s
   std::vector<int32_t> stepped;       // 1: advanced every step; 0: kept as an offset
   // its velocity v_m = u_m + dzeta_dot at the last sub-sphere update, m/s: with
   // restoring_reaction the host's reaction is the R that balances the change of m_p v_m
   // over a step, so the previous value is state (written only with the reaction on).
-  std::vector<double> prev_vx, prev_vy;
+  std::vector<Vec2> prev_v;
   bool free_state = false;            // the arrays above are allocated (add_host extends them)
 
   size_t size() const { return x.size(); }
@@ -131,8 +132,8 @@ auto base_ints(B& b) {
   return std::array{&b.host};
 }
 template <class B>
-auto free_doubles(B& b) {
-  return std::array{&b.fx, &b.fy, &b.zx, &b.zy, &b.zvx, &b.zvy, &b.prev_vx, &b.prev_vy};
+auto free_vec2s(B& b) {
+  return std::array{&b.force, &b.dzeta, &b.dzeta_rate, &b.prev_v};
 }
 template <class B>
 auto free_ints(B& b) {
