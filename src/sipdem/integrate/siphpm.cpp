@@ -182,33 +182,36 @@ double advance_subspheres_siphpm(World& w, const NeighborList& list, const HostR
   double worst_sq = 0.0, z0_sq = 0.0, slope_sq = 0.0, residual = 0.0;  // deviation_bound's parts
 #pragma omp parallel reduction(max : worst_sq, z0_sq, slope_sq, residual)
   {
-  const UpdateArrays a(b);
-#pragma omp for schedule(static)
-  for (long il = 0; il < nh; ++il) {
-    const size_t i = static_cast<size_t>(il);
-    const double inv_m = h.inv_mass[i], inv_i = h.inv_inertia[i];
-    const AnchorFrame f{.X = lanes(h.x[i], h.y[i]),
-                        .V = lanes(h.vx[i], h.vy[i]),
-                        .A = lanes(h.fx[i], h.fy[i]) * inv_m,
-                        .om = h.omega[i],
-                        .alpha = h.torque[i] * inv_i,
-                        .c = rot.cos[i],
-                        .s = rot.sin[i]};
-    if (!free_response) {
-      for (int32_t m = h.sub_begin[i]; m < h.sub_begin[i] + h.sub_count[i]; ++m)
-        worst_sq = std::max(worst_sq, step_subsphere(a, static_cast<size_t>(m), i, f, g, p, t, dt, reaction));
-      continue;
+    const UpdateArrays a(b);
+    // The forced sub-spheres crowd into the bed's host range and their count per host
+    // varies: small chunks handed out as threads free up keep the loads even (each host's
+    // work is its own and the reductions are maxima, so the split changes no bit).
+#pragma omp for schedule(dynamic, 16)
+    for (long il = 0; il < nh; ++il) {
+      const size_t i = static_cast<size_t>(il);
+      const double inv_m = h.inv_mass[i], inv_i = h.inv_inertia[i];
+      const AnchorFrame f{.X = lanes(h.x[i], h.y[i]),
+                          .V = lanes(h.vx[i], h.vy[i]),
+                          .A = lanes(h.fx[i], h.fy[i]) * inv_m,
+                          .om = h.omega[i],
+                          .alpha = h.torque[i] * inv_i,
+                          .c = rot.cos[i],
+                          .s = rot.sin[i]};
+      if (!free_response) {
+        for (int32_t m = h.sub_begin[i]; m < h.sub_begin[i] + h.sub_count[i]; ++m)
+          worst_sq = std::max(worst_sq, step_subsphere(a, static_cast<size_t>(m), i, f, g, p, t, dt, reaction));
+        continue;
+      }
+      advance_free_response(h.free_response[i], f, g, p, t);
+      const FreeResponse& fr = h.free_response[i];
+      z0_sq = std::max(z0_sq, dot(fr.z0, fr.z0));
+      slope_sq = std::max(slope_sq, h.reach[i] * h.reach[i] * dot(fr.z_sx, fr.z_sx));
+      residual = std::max(residual, fr.residual_bound);
+      for (int32_t k = list.forced_begin[i], k1 = list.forced_begin[i + 1]; k < k1; ++k) {
+        const size_t m = static_cast<size_t>(list.forced_sub[static_cast<size_t>(k)]);
+        worst_sq = std::max(worst_sq, step_subsphere(a, m, i, f, g, p, t, dt, reaction));
+      }
     }
-    advance_free_response(h.free_response[i], f, g, p, t);
-    const FreeResponse& fr = h.free_response[i];
-    z0_sq = std::max(z0_sq, dot(fr.z0, fr.z0));
-    slope_sq = std::max(slope_sq, h.reach[i] * h.reach[i] * dot(fr.z_sx, fr.z_sx));
-    residual = std::max(residual, fr.residual_bound);
-    for (int32_t k = list.forced_begin[i], k1 = list.forced_begin[i + 1]; k < k1; ++k) {
-      const size_t m = static_cast<size_t>(list.forced_sub[static_cast<size_t>(k)]);
-      worst_sq = std::max(worst_sq, step_subsphere(a, m, i, f, g, p, t, dt, reaction));
-    }
-  }
   }
   return deviation_bound(worst_sq, z0_sq, slope_sq, residual);
 }
