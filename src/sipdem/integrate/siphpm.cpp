@@ -136,16 +136,16 @@ struct UpdateArrays {
 }
 
 // An offset y taken `phi` ago, carried to now by the unforced oscillator.
-Deviation carried(Vec2 y, Vec2 yv, const OscillatorStep& phi) {
+[[gnu::always_inline]] inline Deviation carried(Vec2 y, Vec2 yv, const OscillatorStep& phi) {
   return {y * phi.a + yv * phi.b, y * phi.c + yv * phi.d};
 }
 
-Deviation response_at(const FreeResponse& h, Vec2 s) {
+[[gnu::always_inline]] inline Deviation response_at(const FreeResponse& h, Vec2 s) {
   return {h.z0 + h.z_sx * s.x + h.z_sy * s.y, h.v0 + h.v_sx * s.x + h.v_sy * s.y};
 }
 
 // The deviation of a sub-sphere at offset s whose offset from the free response, now, is y.
-Deviation restored(const FreeResponse& h, Vec2 s, const Deviation& y) {
+[[gnu::always_inline]] inline Deviation restored(const FreeResponse& h, Vec2 s, const Deviation& y) {
   const Deviation r = response_at(h, s);
   return {r.z + y.z, r.zv + y.zv};
 }
