@@ -183,10 +183,11 @@ double advance_subspheres_siphpm(World& w, const NeighborList& list, const HostR
 #pragma omp parallel reduction(max : worst_sq, z0_sq, slope_sq, residual)
   {
     const UpdateArrays a(b);
-    // The forced sub-spheres crowd into the bed's host range and their count per host
-    // varies: small chunks handed out as threads free up keep the loads even (each host's
-    // work is its own and the reductions are maxima, so the split changes no bit).
-#pragma omp for schedule(dynamic, 16)
+    // The forced sub-spheres crowd into the bed's host range: interleaved chunks of 16
+    // keep the loads even, and they are the contact stage's own split, so each thread
+    // then reads the positions it has just written. (Each host's work is its own and the
+    // reductions are maxima, so the split changes no bit.)
+#pragma omp for schedule(static, 16)
     for (long il = 0; il < nh; ++il) {
       const size_t i = static_cast<size_t>(il);
       const double inv_m = h.inv_mass[i], inv_i = h.inv_inertia[i];
