@@ -113,8 +113,8 @@ struct UpdateArrays {
 // host's sums), and stores where it now is, anchor + dzeta, for the contact stage (which
 // forms the velocity u_m + dzeta_dot itself, for the touching pairs alone). Returns its
 // new |dzeta|^2.
-[[gnu::always_inline]] inline double step_subsphere(const UpdateArrays& b, size_t m, size_t i, const AnchorFrame& f, Vec2 g,
-                                                    const SiphpmParams& p, const Propagators& t, double dt,
+[[gnu::always_inline]] inline double step_subsphere(const UpdateArrays& b, size_t m, size_t i, const AnchorFrame& f,
+                                                    Vec2 g, const SiphpmParams& p, const Propagators& t, double dt,
                                                     RestoringReaction& reaction) {
   const Lanes r = rotated(lanes(b.ox[m], b.oy[m]), f.c, f.s);
   const Lanes f_c = lanes(b.force[m]);
