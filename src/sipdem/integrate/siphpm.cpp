@@ -78,20 +78,21 @@ struct LaneDeviation {
 // The s.y part of z_eq is the s.x part turned by 90 degrees, and the step's coefficients
 // are scalars, so the s.y columns of the map stay the s.x columns turned (from zero, and
 // rounding is symmetric in sign, so to the bit): they are set, not advanced.
+// In Lanes, as advance_one (the same bits as the Vec2 form).
 void advance_free_response(FreeResponse& h, const AnchorFrame& f, Vec2 g, const SiphpmParams& p, const Propagators& t) {
   const OscillatorStep& st = t.free;
   const double q = p.m_p * t.inv_k_r;
   const double w = q * f.om * f.om, a = q * f.alpha;
   const double P = w * f.c + a * f.s, Q = a * f.c - w * f.s;
-  const std::array<Vec2, 2> z_eq{(g - vec2(f.A)) * q, Vec2{P, -Q}};
-  const std::array<Vec2*, 2> z{&h.z0, &h.z_sx}, v{&h.v0, &h.v_sx};
-  for (size_t k = 0; k < 2; ++k) {
-    const Vec2 z_old = *z[k];
-    *z[k] = z_eq[k] * (1.0 - st.a) + z_old * st.a + *v[k] * st.b;
-    *v[k] = z_eq[k] * -st.c + z_old * st.c + *v[k] * st.d;
-  }
-  h.z_sy = {-h.z_sx.y, h.z_sx.x};
-  h.v_sy = {-h.v_sx.y, h.v_sx.x};
+  const auto advance = [&](Vec2& z, Vec2& v, Lanes z_eq) {
+    const Lanes z_old = lanes(z), v_old = lanes(v);
+    store(z, z_eq * (1.0 - st.a) + z_old * st.a + v_old * st.b);
+    store(v, z_eq * -st.c + z_old * st.c + v_old * st.d);
+  };
+  advance(h.z0, h.v0, (lanes(g) - f.A) * q);
+  advance(h.z_sx, h.v_sx, lanes(P, -Q));
+  store(h.z_sy, swapped(lanes(h.z_sx)) * Lanes{-1.0, 1.0});  // perp: exact, as the negation
+  store(h.v_sy, swapped(lanes(h.v_sx)) * Lanes{-1.0, 1.0});
 }
 
 // The arrays the update reads and writes, as raw pointers held in registers: reached
