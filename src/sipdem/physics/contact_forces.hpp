@@ -47,16 +47,17 @@ struct ContactStats {
 // slaved sub-spheres (rigid) sit at their anchors X + R(phi) s_m with the velocity
 // V + Omega x r, and need no force sums of their own; free sub-spheres (siphpm) sit at
 // anchor + dzeta with velocity u_m + dzeta_dot, and receive their own F_{i,m} and
-// touching counts (subs.fx, fy, touching), for the list's forced set.
+// touching counts (subs.force, touching), for the list's forced set.
 enum class SubSphereMotion { slaved, free };
 
 // Computes every pair force at the sub-spheres' current positions and velocities
 // (slaved ones from the host poses, `rot` the rotations of the current angles, without
-// reading w.subs.x, y, vx, vy; free ones at the positions the siphpm update stored
-// for the list's forced set, with the velocities of the touching ones formed here from
-// the host motion and the deviation rate) and sums the right-hand sides of eq. 5-6 into hosts.fx, fy, torque: the contact forces on
-// the host's sub-spheres, their torques r x F about the centroid with the lever to the
-// contact point (eq. 2), plus M g, and `drag` (-c V, -c (I/M) Omega; filling only).
+// reading w.subs.x, y, vx, vy; free ones at the positions the siphpm update stored for
+// the list's forced set, with the velocities of the touching ones formed here from the
+// host motion and the deviation rate) and sums the right-hand sides of eq. 5-6 into
+// hosts.fx, fy, torque: the contact forces on the host's sub-spheres, their torques
+// r x F about the centroid with the lever to the contact point (eq. 2), plus M g, and
+// `drag` (-c V, -c (I/M) Omega; filling only).
 // The slip velocity at a contact is the sub-sphere's velocity plus the host spin times
 // the lever from the sub-sphere centre, never a free sub-sphere spin (that would make
 // the sub-spheres ball bearings, and friction would vanish). With a `reaction` (siphpm,
