@@ -22,8 +22,6 @@ struct Linearised {
 };
 struct Propagators {
   std::array<Linearised, max_touching + 1> by_touching;
-  OscillatorStep free;  // n = 0, for the free response
-  double inv_k_r;
 };
 
 Propagators make_propagators(const SiphpmParams& p, double dt) {
@@ -33,9 +31,7 @@ Propagators make_propagators(const SiphpmParams& p, double dt) {
     const OscillatorStep st = OscillatorStep::make(k / p.m_p, 0.5 * p.eta_r / p.m_p, dt);
     t.by_touching[static_cast<size_t>(n)] = {splat(st.a), splat(st.b), splat(st.c), splat(st.d), splat(1.0 / k),
                                              splat(n * p.k_c)};
-    if (n == 0) t.free = st;
   }
-  t.inv_k_r = 1.0 / p.k_r;
   return t;
 }
 
@@ -80,8 +76,8 @@ struct LaneDeviation {
 // rounding is symmetric in sign, so to the bit): they are set, not advanced.
 // In Lanes, as advance_one (the same bits as the Vec2 form).
 void advance_free_response(FreeResponse& h, const AnchorFrame& f, Vec2 g, const SiphpmParams& p, const Propagators& t) {
-  const OscillatorStep& st = t.free;
-  const double q = p.m_p * t.inv_k_r;
+  const Linearised& st = t.by_touching[0];  // no contact: K = k_r
+  const double q = p.m_p * st.inv_k[0];
   const double w = q * f.om * f.om, a = q * f.alpha;
   const double P = w * f.c + a * f.s, Q = a * f.c - w * f.s;
   const auto advance = [&](Vec2& z, Vec2& v, Lanes z_eq) {
@@ -91,8 +87,8 @@ void advance_free_response(FreeResponse& h, const AnchorFrame& f, Vec2 g, const 
   };
   advance(h.z0, h.v0, (lanes(g) - f.A) * q);
   advance(h.z_sx, h.v_sx, lanes(P, -Q));
-  store(h.z_sy, swapped(lanes(h.z_sx)) * Lanes{-1.0, 1.0});  // perp: exact, as the negation
-  store(h.v_sy, swapped(lanes(h.v_sx)) * Lanes{-1.0, 1.0});
+  store(h.z_sy, swapped(lanes(h.z_sx)) * perp_factor(1.0));  // perp: exact, as the negation
+  store(h.v_sy, swapped(lanes(h.v_sx)) * perp_factor(1.0));
 }
 
 // The arrays the update reads and writes, as raw pointers held in registers: reached
