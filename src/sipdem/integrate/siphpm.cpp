@@ -96,8 +96,8 @@ void advance_free_response(FreeResponse& h, const AnchorFrame& f, Vec2 g, const 
 // anything) would reload each data pointer.
 struct UpdateArrays {
   const double *ox, *oy;
-  const Vec2* force;
-  const int32_t* touching;
+  Vec2* force;
+  int32_t* touching;
   Vec2 *dzeta, *dzeta_rate, *prev_v;
   double *x, *y;
 
@@ -108,14 +108,18 @@ struct UpdateArrays {
 
 // Steps sub-sphere m of host i by eq. 7 (and with the reaction on, adds its R to the
 // host's sums), and stores where it now is, anchor + dzeta, for the contact stage (which
-// forms the velocity u_m + dzeta_dot itself, for the touching pairs alone). Returns its
-// new |dzeta|^2.
+// forms the velocity u_m + dzeta_dot itself, for the touching pairs alone). Its force
+// sums, read here as the step's drive, are cleared for the contact stage to fill (their
+// cache lines are here already; a pass of the contact stage over the forced set cost
+// more). Returns its new |dzeta|^2.
 [[gnu::always_inline]] inline double step_subsphere(const UpdateArrays& b, size_t m, size_t i, const AnchorFrame& f,
                                                     Vec2 g, const SiphpmParams& p, const Propagators& t, double dt,
                                                     RestoringReaction& reaction) {
   const Lanes r = rotated(lanes(b.ox[m], b.oy[m]), f.c, f.s);
   const Lanes f_c = lanes(b.force[m]);
   const LaneDeviation d = advance_one(f, f_c, b.touching[m], lanes(b.dzeta[m]), lanes(b.dzeta_rate[m]), r, g, p, t, dt);
+  b.force[m] = {};
+  b.touching[m] = 0;
   if (p.reaction) {  // the R of the step that balances m_p dv = (F + R + m_p g) dt
     const Lanes v = f.V + swapped(r) * perp_factor(f.om) + d.zv;
     const Vec2 R = vec2((v - lanes(b.prev_v[m])) * (p.m_p / dt) - f_c - lanes(g) * p.m_p);

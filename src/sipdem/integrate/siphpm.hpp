@@ -57,7 +57,8 @@ bool uses_free_response(const SiphpmParams& p);
 // then anchor + dzeta and u_m + dzeta_dot; sync_subspheres writes them out). Call after
 // the hosts drifted (poses at t + dt, `rot` their rotations, velocities at the half
 // step); uses the contact forces of the sub-spheres and the forces of the hosts from the
-// end of the previous step as the frozen drive. `list` is the current neighbour list,
+// end of the previous step as the frozen drive, and clears the sub-sphere sums it read
+// (the contact stage refills them from zero). `list` is the current neighbour list,
 // whose forced set is the stepped set (assign_stepped_subspheres). With the reaction
 // on, fills `reaction` (and the sub-spheres' prev_vx, prev_vy). Returns a bound on the
 // largest |dzeta| (the largest itself over the stepped sub-spheres).
@@ -68,7 +69,8 @@ double advance_subspheres_siphpm(World& w, const NeighborList& list, const HostR
 // set, converting the sub-spheres that leave it to offsets and restoring the deviation
 // of those that enter it, carries the other offsets to w.time, and bounds each host's
 // offsets (where the free response is not used, every sub-sphere is stepped). Zeroes
-// the force sums outside the forced set: the contact stage writes those of the set alone.
+// the force sums outside the forced set: the contact stage writes those of the set alone
+// (a build between steps, after removals, may drop a sub-sphere that still holds sums).
 void assign_stepped_subspheres(World& w, const NeighborList& list, const SiphpmParams& p);
 
 struct Deviation {

@@ -1,5 +1,7 @@
 #include "sipdem/integrate/stepper.hpp"
 
+#include <algorithm>
+
 #include "sipdem/integrate/host_integration.hpp"
 
 namespace sipdem {
@@ -40,6 +42,9 @@ void prepare(World& w, Stepper& s) {
   compute_host_rotations(w.hosts, s.rotations);
   if (s.model == Model::siphpm) {  // each sub-sphere starts with its anchor's velocity, no restoring impulse yet
     for (size_t m = 0; m < w.subs.size(); ++m) w.subs.prev_v[m] = {w.subs.vx[m], w.subs.vy[m]};
+    // the contact stage fills the force sums from zero (in a step the update clears them)
+    std::fill(w.subs.force.begin(), w.subs.force.end(), Vec2{});
+    std::fill(w.subs.touching.begin(), w.subs.touching.end(), 0);
     for (auto* v : {&s.reaction.fx, &s.reaction.fy, &s.reaction.torque}) v->assign(w.hosts.size(), 0.0);
   }
   compute_forces(w, s);

@@ -63,13 +63,6 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
     const double mi = h.mass[hi];
     Vec2 f_host;
     double t_host = 0.0;
-    if constexpr (free_subs) {  // the sums of the forced sub-spheres start from zero (the rest stay zero)
-      for (int32_t a = list.forced_begin[hi]; a < list.forced_begin[hi + 1]; ++a) {
-        const size_t m = static_cast<size_t>(list.forced_sub[static_cast<size_t>(a)]);
-        b.force[m] = {};
-        b.touching[m] = 0;
-      }
-    }
     // Only the host's sub-spheres with a listed pair or wall: most of a clump's are
     // inside the bed's skin of other clumps' reach, never near anything.
     for (int32_t a = list.near_begin[hi]; a < list.near_begin[hi + 1]; ++a) {
@@ -151,7 +144,7 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
           touching += f.normal > 0.0;
         }
       }
-      if constexpr (free_subs) {  // the i-side sums; the gather adds the j side
+      if constexpr (free_subs) {  // the i-side sums (the entry's zero); the gather adds the j side
         b.force[si] = f_sub;
         b.touching[si] = touching;
       }

@@ -54,7 +54,8 @@ enum class SubSphereMotion { slaved, free };
 // (slaved ones from the host poses, `rot` the rotations of the current angles, without
 // reading w.subs.x, y, vx, vy; free ones at the positions the siphpm update stored for
 // the list's forced set, with the velocities of the touching ones formed here from the
-// host motion and the deviation rate) and sums the right-hand sides of eq. 5-6 into
+// host motion and the deviation rate; their force sums must be zero on entry, as the
+// siphpm update leaves them, and are filled here) and sums the right-hand sides of eq. 5-6 into
 // hosts.fx, fy, torque: the contact forces on the host's sub-spheres, their torques
 // r x F about the centroid with the lever to the contact point (eq. 2), plus M g, and
 // `drag` (-c V, -c (I/M) Omega; filling only).

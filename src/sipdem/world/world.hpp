@@ -61,7 +61,8 @@ struct SubSpheres {
   // The free-motion state, siphpm only: empty under `rigid` (a slaved sub-sphere has no
   // state of its own), sized by allocate_free_state. The sums of the last contact stage
   // on the sub-sphere (F_{i,m} of eq. 7), zero for every sub-sphere outside the
-  // neighbour list's forced set (NeighborList::forced_sub):
+  // neighbour list's forced set (NeighborList::forced_sub), and for all of them between
+  // the update, which reads and clears them, and the contact stage, which refills them:
   std::vector<Vec2> force;            // sum of contact forces F_{i,m}, N
   std::vector<int32_t> touching;      // touching contacts
   // its deviation from the anchor on the border and its rate (eq. 4), the state eq. 7
