@@ -144,7 +144,9 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
           touching += f.normal > 0.0;
         }
       }
-      if constexpr (free_subs) {  // the i-side sums (the entry's zero); the gather adds the j side
+      // The i-side sums; the gather adds the j side. Most near sub-spheres touch nothing
+      // and keep the zero they entered with, their cache lines unwritten.
+      if (free_subs && (touching != 0 || f_sub.x != 0.0 || f_sub.y != 0.0)) {
         b.force[si] = f_sub;
         b.touching[si] = touching;
       }
