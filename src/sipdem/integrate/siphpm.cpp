@@ -109,9 +109,9 @@ struct UpdateArrays {
 // Steps sub-sphere m of host i by eq. 7 (and with the reaction on, adds its R to the
 // host's sums), and stores where it now is, anchor + dzeta, for the contact stage (which
 // forms the velocity u_m + dzeta_dot itself, for the touching pairs alone). Its force
-// sums, read here as the step's drive, are cleared for the contact stage to fill (their
-// cache lines are here already; a pass of the contact stage over the forced set cost
-// more). Returns its new |dzeta|^2.
+// sums, read here as the step's drive, are cleared for the contact stage to fill: their
+// cache lines are here already, where the contact stage would need a pass over the
+// forced set. Returns its new |dzeta|^2.
 [[gnu::always_inline]] inline double step_subsphere(const UpdateArrays& b, size_t m, size_t i, const AnchorFrame& f,
                                                     Vec2 g, const SiphpmParams& p, const Propagators& t, double dt,
                                                     RestoringReaction& reaction) {

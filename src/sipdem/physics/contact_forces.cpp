@@ -146,9 +146,11 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
       }
       // The i-side sums; the gather adds the j side. Most near sub-spheres touch nothing
       // and keep the zero they entered with, their cache lines unwritten.
-      if (free_subs && (touching != 0 || f_sub.x != 0.0 || f_sub.y != 0.0)) {
-        b.force[si] = f_sub;
-        b.touching[si] = touching;
+      if constexpr (free_subs) {
+        if (touching != 0 || f_sub.x != 0.0 || f_sub.y != 0.0) {
+          b.force[si] = f_sub;
+          b.touching[si] = touching;
+        }
       }
     }
     h.fx[hi] = f_host.x;

@@ -55,10 +55,10 @@ enum class SubSphereMotion { slaved, free };
 // reading w.subs.x, y, vx, vy; free ones at the positions the siphpm update stored for
 // the list's forced set, with the velocities of the touching ones formed here from the
 // host motion and the deviation rate; their force sums must be zero on entry, as the
-// siphpm update leaves them, and are filled here) and sums the right-hand sides of eq. 5-6 into
-// hosts.fx, fy, torque: the contact forces on the host's sub-spheres, their torques
-// r x F about the centroid with the lever to the contact point (eq. 2), plus M g, and
-// `drag` (-c V, -c (I/M) Omega; filling only).
+// siphpm update leaves them, and are filled here) and sums the right-hand sides of
+// eq. 5-6 into hosts.fx, fy, torque: the contact forces on the host's sub-spheres, their
+// torques r x F about the centroid with the lever to the contact point (eq. 2), plus
+// M g, and `drag` (-c V, -c (I/M) Omega; filling only).
 // The slip velocity at a contact is the sub-sphere's velocity plus the host spin times
 // the lever from the sub-sphere centre, never a free sub-sphere spin (that would make
 // the sub-spheres ball bearings, and friction would vanish). With a `reaction` (siphpm,
