@@ -43,7 +43,9 @@ void BM_ContactLaw(benchmark::State& state) {
 }
 BENCHMARK(BM_ContactLaw);
 
-// Arg 0: threads; arg 1: 0 rigid (slaved sub-spheres), 1 siphpm (free).
+// Arg 0: threads; arg 1: 0 rigid (slaved sub-spheres), 1 siphpm (free). Under siphpm no
+// update runs between the calls to clear the sub-sphere sums the stage expects at zero
+// (stepper.cpp), so their j-side shares pile up from call to call: the same work.
 void BM_ContactStage(benchmark::State& state) {
   const bool free = state.range(1) != 0;
   HopperState& st = bed(free ? Model::siphpm : Model::rigid);
