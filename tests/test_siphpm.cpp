@@ -4,6 +4,7 @@
 // one is not, and what the restoring springs do to momentum.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -172,9 +173,10 @@ TEST(Siphpm, ExactRestoringIntegratorIsStableWhereExplicitDiverges) {
 }
 
 // A dozen hexagons dropped into a walled box, where sub-spheres come into and go out of
-// contact reach at every list build. Keeping the ones out of reach as offsets from their
-// host's free response (superposition) must give what stepping every sub-sphere gives,
-// to round-off: hosts and every deviation, over the whole pile-up.
+// contact all the time. Stepping only the sub-spheres a contact force has reached lately,
+// with all others on their host's free response (superposition), must give what
+// stepping every sub-sphere by its whole deviation gives, to round-off: hosts and every
+// deviation, over the whole pile-up.
 TEST(Siphpm, FreeResponseGivesWhatSteppingEverySubSphereGives) {
   auto pile = [](bool step_all, World& w) {
     w.shapes.push_back(hexagon());
@@ -193,27 +195,24 @@ TEST(Siphpm, FreeResponseGivesWhatSteppingEverySubSphereGives) {
   World wa, wb;
   Stepper sa = pile(false, wa), sb = pile(true, wb);
   double host_error = 0.0, deviation_error = 0.0, deviation_max = 0.0;
-  size_t fewest_stepped = wa.subs.size();
+  size_t most_stepped = 0;
   for (int n = 0; n < 12000; ++n) {  // 0.1 s: the pile falls, bounces and settles
     step(wa, sa);
     step(wb, sb);
-    fewest_stepped = std::min(fewest_stepped, sa.list.forced_sub.size());
+    most_stepped = std::max(most_stepped, static_cast<size_t>(std::count(wa.subs.stepped.begin(), wa.subs.stepped.end(), 1)));
     for (size_t i = 0; i < wa.hosts.size(); ++i)
       host_error = std::max(host_error, std::hypot(wa.hosts.x[i] - wb.hosts.x[i], wa.hosts.y[i] - wb.hosts.y[i]) +
                                             std::abs(wa.hosts.angle[i] - wb.hosts.angle[i]) * wa.hosts.reach[i]);
     if (n % 100 != 99) continue;
-    DeviationReader ra(wa, sa.siphpm), rb(wb, sb.siphpm);
     for (size_t m = 0; m < wa.subs.size(); ++m) {
-      deviation_error = std::max(deviation_error, norm(ra(m).z - rb(m).z));
-      deviation_max = std::max(deviation_max, norm(rb(m).z));
+      deviation_error = std::max(deviation_error, norm(deviation_of(wa, m).z - deviation_of(wb, m).z));
+      deviation_max = std::max(deviation_max, norm(deviation_of(wb, m).z));
     }
   }
-  std::printf("  %zu sub-spheres, at least %zu of them out of reach; %lld builds; host poses within %.2e d_s, "
+  std::printf("  %zu sub-spheres, at most %zu of them stepped at once; host poses within %.2e d_s, "
               "deviations within %.2e of the largest (%.2e d_s)\n",
-              wa.subs.size(), wa.subs.size() - fewest_stepped, static_cast<long long>(sa.list.builds),
-              host_error / d_s, deviation_error / deviation_max, deviation_max / d_s);
-  EXPECT_GT(sa.list.builds, 20);
-  EXPECT_LT(fewest_stepped, wa.subs.size() / 2);  // most sub-spheres were out of reach
+              wa.subs.size(), most_stepped, host_error / d_s, deviation_error / deviation_max, deviation_max / d_s);
+  EXPECT_LT(most_stepped, wa.subs.size() / 2);  // most sub-spheres followed their free response
   EXPECT_GT(sa.contacts.contacts, 10);            // a pile in contact
   EXPECT_LT(host_error / d_s, 1e-9);
   EXPECT_LT(deviation_error / deviation_max, 1e-9);

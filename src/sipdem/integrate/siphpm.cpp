@@ -95,99 +95,138 @@ void advance_free_response(FreeResponse& h, const AnchorFrame& f, Vec2 g, const 
 // through the vectors, every store of a Vec2 (a memcpy, lanes.hpp, which may alias
 // anything) would reload each data pointer.
 struct UpdateArrays {
-  const double *ox, *oy;
+  const double *ox, *oy, *radius;
   Vec2* force;
-  int32_t* touching;
+  int32_t *touching, *stepped;
   Vec2 *dzeta, *dzeta_rate, *prev_v;
-  double *x, *y;
+  Vec2 *placed, *placed_rate;
 
   explicit UpdateArrays(SubSpheres& b)
-      : ox(b.ox.data()), oy(b.oy.data()), force(b.force.data()), touching(b.touching.data()), dzeta(b.dzeta.data()),
-        dzeta_rate(b.dzeta_rate.data()), prev_v(b.prev_v.data()), x(b.x.data()), y(b.y.data()) {}
+      : ox(b.ox.data()), oy(b.oy.data()), radius(b.radius.data()), force(b.force.data()), touching(b.touching.data()),
+        stepped(b.stepped.data()), dzeta(b.dzeta.data()), dzeta_rate(b.dzeta_rate.data()), prev_v(b.prev_v.data()),
+        placed(b.placed.data()), placed_rate(b.placed_rate.data()) {}
+};
+
+[[gnu::always_inline]] inline Lanes response_z(const FreeResponse& h, Lanes s) {
+  return lanes(h.z0) + lanes(h.z_sx) * s[0] + lanes(h.z_sy) * s[1];
+}
+[[gnu::always_inline]] inline Lanes response_zv(const FreeResponse& h, Lanes s) {
+  return lanes(h.v0) + lanes(h.v_sx) * s[0] + lanes(h.v_sy) * s[1];
+}
+
+// One host's free frame (free_motion.hpp) from its pose, velocities and free response.
+[[gnu::always_inline]] inline FreeFrame free_frame(const Hosts& h, size_t i, double c, double s) {
+  const FreeResponse& r = h.free_response[i];
+  const double om = h.omega[i];
+  return {h.x[i] + r.z0.x,  h.y[i] + r.z0.y,  c + r.z_sx.x,      s + r.z_sx.y,
+          h.vx[i] + r.v0.x, h.vy[i] + r.v0.y, -om * s + r.v_sx.x, om * c + r.v_sx.y};
+}
+
+// How the update treats one host's stepped sub-spheres.
+struct StepContext {
+  const AnchorFrame& f;
+  const FreeResponse& before;  // the free response at the start of the step
+  const FreeResponse& after;   // and at its end
+  Lanes inv_rotation_c, inv_rotation_s;  // R'^-1 of the frame at the end, as rotated() factors
+  double vc, vs;                         // the frame's velocity map
+  bool keep_all;               // never dropped, always by the whole deviation (steps_every_subsphere)
 };
 
 // Steps sub-sphere m of host i by eq. 7 (and with the reaction on, adds its R to the
-// host's sums), and stores where it now is, anchor + dzeta, for the contact stage (which
-// forms the velocity u_m + dzeta_dot itself, for the touching pairs alone). Its force
-// sums, read here as the step's drive, are cleared for the contact stage to fill: their
-// cache lines are here already, where the contact stage would need a pass over the
-// forced set. Returns its new |dzeta|^2.
-[[gnu::always_inline]] inline double step_subsphere(const UpdateArrays& b, size_t m, size_t i, const AnchorFrame& f,
-                                                    Vec2 g, const SiphpmParams& p, const Propagators& t, double dt,
-                                                    RestoringReaction& reaction) {
-  const Lanes r = rotated(lanes(b.ox[m], b.oy[m]), f.c, f.s);
+// host's sums), and stores its offset from the free response and its placement offset.
+// With a force on it, by its whole deviation dzeta = dzeta_free(s) + y; without one, by
+// Phi on y alone (the same in exact arithmetic, and y then decays to zero in floating
+// point too instead of to the round-off of dzeta). Its force sums, read here as the
+// step's drive, are cleared for the contact stage to fill. Returns false if it is to be
+// dropped (its offset has died out: then it is set to zero, and m placed at s); updates
+// the maxima of |dzeta|^2 (forced) and |y|^2 (unforced).
+[[gnu::always_inline]] inline bool step_subsphere(const UpdateArrays& b, size_t m, size_t i, const StepContext& x,
+                                                  Vec2 g, const SiphpmParams& p, const Propagators& t, double dt,
+                                                  double inv_w2, RestoringReaction& reaction, double& forced_sq,
+                                                  double& offset_sq) {
+  const Lanes s = lanes(b.ox[m], b.oy[m]);
   const Lanes f_c = lanes(b.force[m]);
-  const LaneDeviation d = advance_one(f, f_c, b.touching[m], lanes(b.dzeta[m]), lanes(b.dzeta_rate[m]), r, g, p, t, dt);
-  b.force[m] = {};
-  b.touching[m] = 0;
-  if (p.reaction) {  // the R of the step that balances m_p dv = (F + R + m_p g) dt
-    const Lanes v = f.V + swapped(r) * perp_factor(f.om) + d.zv;
-    const Vec2 R = vec2((v - lanes(b.prev_v[m])) * (p.m_p / dt) - f_c - lanes(g) * p.m_p);
-    store(b.prev_v[m], v);
-    reaction.fx[i] += R.x;
-    reaction.fy[i] += R.y;
-    reaction.torque[i] += cross(vec2(r), R);
+  const int32_t touching = b.touching[m];
+  Lanes y = lanes(b.dzeta[m]), yv = lanes(b.dzeta_rate[m]);
+  if (!x.keep_all && touching == 0 && f_c[0] == 0.0 && f_c[1] == 0.0) {
+    const Linearised& phi = t.by_touching[0];
+    const Lanes y1 = y * phi.a + yv * phi.b;
+    yv = y * phi.c + yv * phi.d;
+    y = y1;
+    const double r_s = b.radius[m];  // below 1e-24 d_s: (1e-24 d_s)^2 = 4e-48 r_s^2
+    if (dot(y, y) + dot(yv, yv) * inv_w2 < 4e-48 * r_s * r_s) {
+      store(b.dzeta[m], splat(0.0));
+      store(b.dzeta_rate[m], splat(0.0));
+      b.placed[m] = {b.ox[m], b.oy[m]};
+      b.placed_rate[m] = {};
+      b.stepped[m] = 0;
+      return false;
+    }
+    offset_sq = std::max(offset_sq, dot(y, y));
+  } else {
+    const Lanes r = rotated(s, x.f.c, x.f.s);
+    const LaneDeviation d = advance_one(x.f, f_c, touching, response_z(x.before, s) + y,
+                                        response_zv(x.before, s) + yv, r, g, p, t, dt);
+    b.force[m] = {};
+    b.touching[m] = 0;
+    if (p.reaction) {  // the R of the step that balances m_p dv = (F + R + m_p g) dt
+      const Lanes v = x.f.V + swapped(r) * perp_factor(x.f.om) + d.zv;
+      const Vec2 R = vec2((v - lanes(b.prev_v[m])) * (p.m_p / dt) - f_c - lanes(g) * p.m_p);
+      store(b.prev_v[m], v);
+      reaction.fx[i] += R.x;
+      reaction.fy[i] += R.y;
+      reaction.torque[i] += cross(vec2(r), R);
+    }
+    forced_sq = std::max(forced_sq, dot(d.z, d.z));
+    y = d.z - response_z(x.after, s);
+    yv = d.zv - response_zv(x.after, s);
   }
-  store(b.dzeta[m], d.z);
-  store(b.dzeta_rate[m], d.zv);
-  const Lanes x = f.X + r + d.z;
-  b.x[m] = x[0];
-  b.y[m] = x[1];
-  return dot(d.z, d.z);
-}
-
-// An offset y taken `phi` ago, carried to now by the unforced oscillator.
-[[gnu::always_inline]] inline Deviation carried(Vec2 y, Vec2 yv, const OscillatorStep& phi) {
-  return {y * phi.a + yv * phi.b, y * phi.c + yv * phi.d};
-}
-
-[[gnu::always_inline]] inline Deviation response_at(const FreeResponse& h, Vec2 s) {
-  return {h.z0 + h.z_sx * s.x + h.z_sy * s.y, h.v0 + h.v_sx * s.x + h.v_sy * s.y};
-}
-
-// The deviation of a sub-sphere at offset s whose offset from the free response, now, is y.
-[[gnu::always_inline]] inline Deviation restored(const FreeResponse& h, Vec2 s, const Deviation& y) {
-  const Deviation r = response_at(h, s);
-  return {r.z + y.z, r.zv + y.zv};
+  store(b.dzeta[m], y);
+  store(b.dzeta_rate[m], yv);
+  const Lanes q = y * x.inv_rotation_c + swapped(y) * x.inv_rotation_s;  // R'^-1 y
+  store(b.placed[m], s + q);
+  store(b.placed_rate[m], yv - rotated(q, x.vc, x.vs));
+  return true;
 }
 
 // A bound on the largest |dzeta| the update leaves, from maxima of squares rooted once
 // at the end (a root per host or sub-sphere would sit in the loop's chain): the largest
-// |dzeta|^2 of a stepped sub-sphere, and over the hosts, the largest |z0|^2, reach^2
-// |z_sx|^2 and residual_bound. A sub-sphere that follows its host's free response is
-// within |z0| + reach (|z_sx| + |z_sy|) + residual_bound of its anchor (s within reach;
-// |z_sy| = |z_sx|), so within the sum of the largest of each term over the hosts.
-double deviation_bound(double stepped_sq, double z0_sq, double slope_sq, double residual) {
-  return std::max(std::sqrt(stepped_sq), std::sqrt(z0_sq) + 2.0 * std::sqrt(slope_sq) + residual);
+// |dzeta|^2 of a sub-sphere stepped with a force, and over the hosts, the largest |z0|^2
+// and reach^2 |z_sx|^2, and the largest |y|^2 of the others. Any other sub-sphere is
+// within |z0| + reach (|z_sx| + |z_sy|) + |y| of its anchor (s within reach; |z_sy| =
+// |z_sx|), so within the sum of the largest of each term.
+double deviation_bound(double forced_sq, double z0_sq, double slope_sq, double offset_sq) {
+  return std::max(std::sqrt(forced_sq), std::sqrt(z0_sq) + 2.0 * std::sqrt(slope_sq) + std::sqrt(offset_sq));
 }
 
 }  // namespace
 
-bool uses_free_response(const SiphpmParams& p) {
-  return p.integrator == RestoringIntegrator::exact && !p.reaction && !p.step_all;
-}
+bool uses_free_response(const SiphpmParams& p) { return p.integrator == RestoringIntegrator::exact && !p.reaction; }
 
-double advance_subspheres_siphpm(World& w, const NeighborList& list, const HostRotations& rot, const SiphpmParams& p,
+bool steps_every_subsphere(const SiphpmParams& p) { return !uses_free_response(p) || p.step_all; }
+
+double advance_subspheres_siphpm(World& w, FreeMotion& free, const HostRotations& rot, const SiphpmParams& p,
                                  double dt, RestoringReaction& reaction) {
   Hosts& h = w.hosts;
   SubSpheres& b = w.subs;
   const Propagators t = make_propagators(p, dt);
   const Vec2 g = w.gravity;
-  const bool free_response = uses_free_response(p);
+  const bool free_response = uses_free_response(p), keep_all = steps_every_subsphere(p);
+  const double inv_w2 = p.m_p / p.k_r;
   if (p.reaction) {
     reaction.fx.assign(h.size(), 0.0);
     reaction.fy.assign(h.size(), 0.0);
     reaction.torque.assign(h.size(), 0.0);
   }
+  free.frames.resize(h.size());
   const long nh = static_cast<long>(h.size());
-  double worst_sq = 0.0, z0_sq = 0.0, slope_sq = 0.0, residual = 0.0;  // deviation_bound's parts
-#pragma omp parallel reduction(max : worst_sq, z0_sq, slope_sq, residual)
+  double forced_sq = 0.0, z0_sq = 0.0, slope_sq = 0.0, offset_sq = 0.0;  // deviation_bound's parts
+#pragma omp parallel reduction(max : forced_sq, z0_sq, slope_sq, offset_sq)
   {
     const UpdateArrays a(b);
-    // The forced sub-spheres crowd into the bed's host range: interleaved chunks of 16
-    // keep the loads even, and they are the contact stage's own split, so each thread
-    // then reads the positions it has just written. (Each host's work is its own and the
-    // reductions are maxima, so the split changes no bit.)
+    // The stepped sub-spheres crowd into the bed's host range: interleaved chunks of 16
+    // keep the loads even, and they are the contact stage's own split. (Each host's work
+    // is its own and the reductions are maxima, so the split changes no bit.)
 #pragma omp for schedule(static, 16)
     for (long il = 0; il < nh; ++il) {
       const size_t i = static_cast<size_t>(il);
@@ -199,147 +238,85 @@ double advance_subspheres_siphpm(World& w, const NeighborList& list, const HostR
                           .alpha = h.torque[i] * inv_i,
                           .c = rot.cos[i],
                           .s = rot.sin[i]};
-      if (!free_response) {
-        for (int32_t m = h.sub_begin[i]; m < h.sub_begin[i] + h.sub_count[i]; ++m)
-          worst_sq = std::max(worst_sq, step_subsphere(a, static_cast<size_t>(m), i, f, g, p, t, dt, reaction));
-        continue;
-      }
-      advance_free_response(h.free_response[i], f, g, p, t);
-      const FreeResponse& fr = h.free_response[i];
+      FreeResponse& fr = h.free_response[i];
+      const FreeResponse before = fr;
+      if (free_response) advance_free_response(fr, f, g, p, t);
+      const FreeFrame ff = free_frame(h, i, f.c, f.s);
+      free.frames[i] = ff;
       z0_sq = std::max(z0_sq, dot(fr.z0, fr.z0));
       slope_sq = std::max(slope_sq, h.reach[i] * h.reach[i] * dot(fr.z_sx, fr.z_sx));
-      residual = std::max(residual, fr.residual_bound);
-      for (int32_t k = list.forced_begin[i], k1 = list.forced_begin[i + 1]; k < k1; ++k) {
-        const size_t m = static_cast<size_t>(list.forced_sub[static_cast<size_t>(k)]);
-        worst_sq = std::max(worst_sq, step_subsphere(a, m, i, f, g, p, t, dt, reaction));
+      int32_t* list = free.stepped.sub.data() + h.sub_begin[i];
+      const int32_t n = free.stepped.count[i];
+      if (n == 0) continue;
+      const double inv_det = 1.0 / (ff.c * ff.c + ff.s * ff.s);
+      const StepContext x{f, before, fr, splat(ff.c * inv_det), perp_factor(-ff.s * inv_det), ff.vc, ff.vs, keep_all};
+      int32_t kept = 0;
+      double host_forced_sq = 0.0, host_offset_sq = 0.0;  // in registers, not the reduction's memory
+      for (int32_t k = 0; k < n; ++k) {
+        const size_t m = static_cast<size_t>(list[k]);
+        if (step_subsphere(a, m, i, x, g, p, t, dt, inv_w2, reaction, host_forced_sq, host_offset_sq))
+          list[kept++] = list[k];
       }
+      free.stepped.count[i] = kept;
+      forced_sq = std::max(forced_sq, host_forced_sq);
+      offset_sq = std::max(offset_sq, host_offset_sq);
     }
   }
-  return deviation_bound(worst_sq, z0_sq, slope_sq, residual);
+  return deviation_bound(forced_sq, z0_sq, slope_sq, offset_sq);
 }
 
-void assign_stepped_subspheres(World& w, const NeighborList& list, const SiphpmParams& p) {
-  Hosts& h = w.hosts;
+void index_stepped_subspheres(World& w, const SiphpmParams& p, SteppedSubSpheres& out) {
+  const Hosts& h = w.hosts;
   SubSpheres& b = w.subs;
-  const bool free_response = uses_free_response(p);
-  const double w2 = p.k_r / p.m_p;
-  const long nh = static_cast<long>(h.size());
-#pragma omp parallel
-  {
-    OffsetPropagator offsets(p, w.time);
-#pragma omp for schedule(static, 16)
-    for (long il = 0; il < nh; ++il) {
-      const size_t i = static_cast<size_t>(il);
-      FreeResponse& fr = h.free_response[i];
-      // Every offset of the host is carried to now (one propagator for all, since they
-      // were taken together at the last build), so they stay referred to one time.
-      const bool current = fr.since == w.time;  // place_subspheres_siphpm carried them
-      const OscillatorStep& phi = offsets.since(fr.since);
-      double bound_sq = 0.0;
-      int32_t k = list.forced_begin[i];
-      for (int32_t mi = h.sub_begin[i]; mi < h.sub_begin[i] + h.sub_count[i]; ++mi) {
-        const size_t m = static_cast<size_t>(mi);
-        const bool forced = k < list.forced_begin[i + 1] && list.forced_sub[static_cast<size_t>(k)] == mi;
-        k += forced ? 1 : 0;
-        // No contact force can reach it before the next build. Only a sub-sphere that was
-        // stepped can hold sums (with the free response, the stepped ones were the forced set).
-        if (!forced && (b.stepped[m] || !free_response)) {
-          b.force[m] = {};
-          b.touching[m] = 0;
-        }
-        if (!free_response) {  // every sub-sphere is stepped
-          b.stepped[m] = 1;
-          continue;
-        }
-        const bool stepped = b.stepped[m] != 0;
-        if (forced && stepped) continue;
-        const Vec2 z = b.dzeta[m], zv = b.dzeta_rate[m];
-        Deviation d;
-        if (stepped) {  // leaves the forced set: its offset from the free response now
-          const Deviation r = response_at(fr, {b.ox[m], b.oy[m]});
-          d = {z - r.z, zv - r.zv};
-        } else {  // its offset carried to now, and if it enters the set, its deviation
-          d = current ? Deviation{z, zv} : carried(z, zv, phi);
-          if (forced) d = restored(fr, {b.ox[m], b.oy[m]}, d);
-        }
-        // The unforced oscillator does not gain energy w^2 |y|^2 + |y'|^2, so an offset's
-        // |y| stays within its square root over w from now on.
-        if (!forced) bound_sq = std::max(bound_sq, dot(d.z, d.z) + dot(d.zv, d.zv) / w2);
-        b.dzeta[m] = d.z;
-        b.dzeta_rate[m] = d.zv;
-        b.stepped[m] = forced ? 1 : 0;
-      }
-      if (!free_response) continue;
-      fr.since = w.time;
-      fr.residual_bound = std::sqrt(bound_sq);
-    }
+  if (steps_every_subsphere(p)) std::fill(b.stepped.begin(), b.stepped.end(), 1);
+  out.count.assign(h.size(), 0);
+  out.sub.resize(b.size());
+  for (size_t i = 0; i < h.size(); ++i) {
+    int32_t* list = out.sub.data() + h.sub_begin[i];
+    for (int32_t m = h.sub_begin[i]; m < h.sub_begin[i] + h.sub_count[i]; ++m)
+      if (b.stepped[static_cast<size_t>(m)]) list[out.count[i]++] = m;
   }
 }
 
-OffsetPropagator::OffsetPropagator(const SiphpmParams& p, double now)
-    : w2_(p.k_r / p.m_p), beta_(0.5 * p.eta_r / p.m_p), now_(now) {}
-
-const OscillatorStep& OffsetPropagator::since(double t) {
-  if (t != since_) {
-    since_ = t;
-    phi_ = OscillatorStep::make(w2_, beta_, now_ - t);
-  }
-  return phi_;
+void compute_free_frames(const World& w, const HostRotations& rot, FreeFrames& out) {
+  out.resize(w.hosts.size());
+  for (size_t i = 0; i < w.hosts.size(); ++i) out[i] = free_frame(w.hosts, i, rot.cos[i], rot.sin[i]);
 }
 
-DeviationReader::DeviationReader(const World& w, const SiphpmParams& p) : w_(w), offsets_(p, w.time) {}
-
-Deviation DeviationReader::operator()(size_t m) {
-  const SubSpheres& b = w_.subs;
-  const Vec2 z = b.dzeta[m], zv = b.dzeta_rate[m];
-  if (b.stepped[m]) return {z, zv};
-  const FreeResponse& fr = w_.hosts.free_response[static_cast<size_t>(b.host[m])];
-  return restored(fr, {b.ox[m], b.oy[m]}, carried(z, zv, offsets_.since(fr.since)));
+Deviation deviation_of(const World& w, size_t m) {
+  const SubSpheres& b = w.subs;
+  const FreeResponse& fr = w.hosts.free_response[static_cast<size_t>(b.host[m])];
+  const Lanes s = lanes(b.ox[m], b.oy[m]);
+  return {vec2(response_z(fr, s) + lanes(b.dzeta[m])), vec2(response_zv(fr, s) + lanes(b.dzeta_rate[m]))};
 }
 
-void place_subspheres_siphpm(World& w, const SiphpmParams& p, bool carry_offsets) {
-  Hosts& h = w.hosts;
+void place_subspheres_siphpm(World& w) {
+  const Hosts& h = w.hosts;
   SubSpheres& b = w.subs;
   const long nh = static_cast<long>(h.size());
-#pragma omp parallel
-  {
-    DeviationReader read(w, p);
-    OffsetPropagator offsets(p, w.time);
-#pragma omp for schedule(static)
-    for (long il = 0; il < nh; ++il) {
-      const size_t i = static_cast<size_t>(il);
-      place_subspheres_rigidly(w, i, i + 1);
-      FreeResponse& fr = h.free_response[i];
-      const bool carry = carry_offsets && fr.since != w.time;
-      const OscillatorStep* phi = carry ? &offsets.since(fr.since) : nullptr;
-      for (int32_t mi = h.sub_begin[i]; mi < h.sub_begin[i] + h.sub_count[i]; ++mi) {
-        const size_t m = static_cast<size_t>(mi);
-        Deviation d;
-        if (carry && !b.stepped[m]) {  // as DeviationReader, keeping the carried offset
-          const Deviation y = carried(b.dzeta[m], b.dzeta_rate[m], *phi);
-          b.dzeta[m] = y.z;
-          b.dzeta_rate[m] = y.zv;
-          d = restored(fr, {b.ox[m], b.oy[m]}, y);
-        } else {
-          d = read(m);
-        }
-        b.x[m] += d.z.x;
-        b.y[m] += d.z.y;
-        b.vx[m] += d.zv.x;
-        b.vy[m] += d.zv.y;
-      }
-      if (carry) fr.since = w.time;
+#pragma omp parallel for schedule(static)
+  for (long il = 0; il < nh; ++il) {
+    const size_t i = static_cast<size_t>(il);
+    // the contact stage's arithmetic (contact_forces.cpp), from the same cos and sin
+    const FreeFrame f = free_frame(h, i, std::cos(h.angle[i]), std::sin(h.angle[i]));
+    for (int32_t mi = h.sub_begin[i]; mi < h.sub_begin[i] + h.sub_count[i]; ++mi) {
+      const size_t m = static_cast<size_t>(mi);
+      const Vec2 r = rotate(b.placed[m], f.c, f.s);
+      const Vec2 v = Vec2{f.vx, f.vy} + rotate(b.placed[m], f.vc, f.vs) + b.placed_rate[m];
+      b.x[m] = f.x + r.x;
+      b.y[m] = f.y + r.y;
+      b.vx[m] = v.x;
+      b.vy[m] = v.y;
     }
   }
 }
 
-SkinDeviation skin_deviation(const World& w, const SiphpmParams& p) {
+SkinDeviation skin_deviation(const World& w) {
   SkinDeviation d;
   const SubSpheres& b = w.subs;
   if (!b.free_state) return d;  // rigid: no deviations
-  DeviationReader read(w, p);
   for (size_t m = 0; m < b.size(); ++m) {
-    const double z = norm(read(m).z);
+    const double z = norm(deviation_of(w, m).z);
     d.max = std::max(d.max, z);
     d.mean += z;
   }

@@ -9,24 +9,27 @@
 // a free sub-sphere spin (free spins would act as ball bearings and friction would
 // vanish), so the spin would feed nothing.
 //
-// Sub-spheres out of contact reach, by superposition. In the anchor frame eq. 7 is a
-// linear oscillator, m_p dzeta'' + eta_r dzeta' + k_r dzeta = F_{i,m} + m_p (g - a_anchor),
-// and for a sub-sphere with no contact force the drive m_p (g - a_anchor(s)) is affine in
-// its body-frame offset s, with coefficients set by its host's motion. So the deviation
-// of such a sub-sphere is its host's free response at s (FreeResponse, world.hpp: one
-// affine map per host, advanced once per step by the same exact update) plus an offset
-// that obeys the unforced oscillator, y(t) = Phi(t - since) y(since), Phi the exact
-// propagator. Only the sub-spheres in the neighbour list's forced set (a pair on either
-// side, or a wall) can feel a contact force before the next build; they alone are
-// stepped one by one. At each build, one that leaves the set is converted to its offset,
-// one that enters it gets back its deviation, and the other offsets are carried to the
-// build's time (since): exactly (in exact arithmetic; to round-off in floating point)
-// what stepping it all along would have given, at a cost per step of one map per host
-// instead of an update per sub-sphere. Most sub-spheres of a bed are out of reach of
-// anything. This needs the exact integrator and no reaction
-// (with restoring_reaction the host feels every sub-sphere's R, and with the explicit
-// integrator the propagator is not Phi): otherwise every sub-sphere is stepped.
-#include "sipdem/neighbor/neighbor_list.hpp"
+// Sub-spheres no contact force has reached lately, by superposition. In the anchor frame
+// eq. 7 is a linear oscillator, m_p dzeta'' + eta_r dzeta' + k_r dzeta = F_{i,m} + m_p
+// (g - a_anchor), and for a sub-sphere with no contact force the drive m_p (g -
+// a_anchor(s)) is affine in its body-frame offset s, with coefficients set by its host's
+// motion. So its deviation is its host's free response at s (FreeResponse, world.hpp:
+// one affine map per host, advanced once per step by the same exact update) plus an
+// offset y that obeys the unforced oscillator: y(t + dt) = Phi(dt) y(t), Phi the exact
+// propagator, which the restoring damping drives to zero within a few steps (by a
+// factor of about 200 a step at the auto parameters: w_r dt = 6, critical damping). Only the sub-spheres with an offset, the
+// stepped ones, are updated one by one: a sub-sphere becomes stepped in the contact
+// stage that first gives it a force, with y = 0 (its deviation is then exactly the free
+// response), and leaves once its force is gone and its offset has died below 1e-24 of
+// its diameter (then set to zero: the one change to what stepping every sub-sphere would
+// give, eight orders of magnitude below the round-off of any position). The others are
+// placed from their host's free frame (physics/free_motion.hpp) as rigid sub-spheres are
+// from their host's pose. Most sub-spheres of a bed touch nothing; a step costs one map
+// per host plus an update per stepped sub-sphere. This needs the exact integrator and no
+// reaction (with restoring_reaction the host feels every sub-sphere's R, and with the
+// explicit integrator the propagator is not Phi): otherwise the free response stays
+// zero, y is the deviation itself, and every sub-sphere is stepped.
+#include "sipdem/physics/free_motion.hpp"
 #include "sipdem/physics/restoring_spring.hpp"
 #include "sipdem/world/world.hpp"
 
@@ -44,78 +47,53 @@ struct SiphpmParams {
   double k_c = 0.0;      // contact stiffness, for the linearisation of the drive, N/m
   bool reaction = false; // restoring_reaction: the host receives -R (conserves momentum)
   RestoringIntegrator integrator = RestoringIntegrator::exact;
-  bool step_all = false; // step every sub-sphere, also out of contact reach: the reference
-                         // the free response is checked against (tests, benchmarks)
+  bool step_all = false; // step every sub-sphere by its whole deviation, every step: the
+                         // reference the free response is checked against (tests)
 };
 
-// Whether sub-spheres out of contact reach are kept as offsets from their host's free
-// response (the exact integrator without the reaction, unless step_all); otherwise every
-// one is stepped.
+// Whether the hosts' free responses are advanced (the exact integrator without the
+// reaction); otherwise they stay zero and each offset y is the whole deviation.
 bool uses_free_response(const SiphpmParams& p);
+// Whether every sub-sphere is stepped, every step (no free response, or step_all).
+bool steps_every_subsphere(const SiphpmParams& p);
 
-// Advances the deviation of every sub-sphere over dt (its position and velocity are
-// then anchor + dzeta and u_m + dzeta_dot; sync_subspheres writes them out). Call after
-// the hosts drifted (poses at t + dt, `rot` their rotations, velocities at the half
-// step); uses the contact forces of the sub-spheres and the forces of the hosts from the
-// end of the previous step as the frozen drive, and clears the sub-sphere sums it read
-// (the contact stage refills them from zero). `list` is the current neighbour list,
-// whose forced set is the stepped set (assign_stepped_subspheres). With the reaction
-// on, fills `reaction` (and the sub-spheres' prev_vx, prev_vy). Returns a bound on the
-// largest |dzeta| (the largest itself over the stepped sub-spheres).
-double advance_subspheres_siphpm(World& w, const NeighborList& list, const HostRotations& rot, const SiphpmParams& p,
+// Advances every host's free response and the offset of every stepped sub-sphere over
+// dt, stores their placement offsets, and fills `free.frames` for the contact stage.
+// Call after the hosts drifted (poses at t + dt, `rot` their rotations, velocities at
+// the half step); uses the contact forces of the sub-spheres and the forces of the hosts
+// from the end of the previous step as the frozen drive, and clears the sub-sphere sums
+// it read (the contact stage refills them from zero). Drops from `free.stepped` the
+// sub-spheres whose offset has died out. With the reaction on, fills `reaction` (and the
+// sub-spheres' prev_vx, prev_vy). Returns a bound on the largest |dzeta| (the largest
+// itself over the sub-spheres stepped with a force).
+double advance_subspheres_siphpm(World& w, FreeMotion& free, const HostRotations& rot, const SiphpmParams& p,
                                  double dt, RestoringReaction& reaction);
 
-// After a neighbour-list build at time w.time: makes the stepped set the list's forced
-// set, converting the sub-spheres that leave it to offsets and restoring the deviation
-// of those that enter it, carries the other offsets to w.time, and bounds each host's
-// offsets (where the free response is not used, every sub-sphere is stepped). Zeroes
-// the force sums outside the forced set: the contact stage writes those of the set alone
-// (a build between steps, after removals, may drop a sub-sphere that still holds sums).
-void assign_stepped_subspheres(World& w, const NeighborList& list, const SiphpmParams& p);
+// Lists each host's stepped sub-spheres from their flags (all of them flagged first where
+// steps_every_subsphere): at every neighbour-list build, after which sub-spheres may
+// have been renumbered, and after a checkpoint is read.
+void index_stepped_subspheres(World& w, const SiphpmParams& p, SteppedSubSpheres& out);
+
+// Every host's free frame from its current pose, velocities and free response.
+void compute_free_frames(const World& w, const HostRotations& rot, FreeFrames& out);
 
 struct Deviation {
   Vec2 z, zv;  // dzeta, m; dzeta_dot, m/s
 };
 
-// The unforced propagator Phi(now - since) that carries an offset taken at `since` to
-// `now`. One per thread: it keeps the last one (every host's offsets are carried to the
-// time of the last build, so all share it).
-class OffsetPropagator {
- public:
-  OffsetPropagator(const SiphpmParams& p, double now);
-  const OscillatorStep& since(double t);
-
- private:
-  double w2_, beta_, now_;
-  double since_ = -1.0;  // times are never negative
-  OscillatorStep phi_{};
-};
-
-// Reads the deviation of any sub-sphere at time w.time, however it is kept (one per thread).
-class DeviationReader {
- public:
-  DeviationReader(const World& w, const SiphpmParams& p);
-  Deviation operator()(size_t m);
-
- private:
-  const World& w_;
-  OffsetPropagator offsets_;
-};
+// The deviation of sub-sphere m now: its host's free response at its offset plus its own.
+Deviation deviation_of(const World& w, size_t m);
 
 // Places every sub-sphere at its anchor plus its deviation, with the anchor's velocity
-// plus the deviation's rate (place_subspheres_rigidly, then dzeta and dzeta_dot, host by
-// host): sync_subspheres under siphpm. With `carry_offsets` (at a neighbour-list build)
-// the offsets of the sub-spheres not stepped are also stored carried to w.time, and
-// their host's since becomes w.time, so assign_stepped_subspheres takes them as they are
-// instead of carrying each again. Only at builds: carrying in two hops instead of one
-// changes the last bits, and output must not change the trajectory.
-void place_subspheres_siphpm(World& w, const SiphpmParams& p, bool carry_offsets);
+// plus the deviation's rate, by the contact stage's own arithmetic (from each host's free
+// frame, computed here from its current state): sync_subspheres under siphpm.
+void place_subspheres_siphpm(World& w);
 
 // How far the sub-spheres stand off their anchors on the border (zero under rigid).
 struct SkinDeviation {
   double max = 0.0;   // largest |dzeta|, m
   double mean = 0.0;  // mean |dzeta|, m
 };
-SkinDeviation skin_deviation(const World& w, const SiphpmParams& p);
+SkinDeviation skin_deviation(const World& w);
 
 }  // namespace sipdem

@@ -9,14 +9,13 @@ namespace sipdem {
 namespace {
 void compute_forces(World& w, Stepper& s) {
   const bool siphpm = s.model == Model::siphpm;
-  s.contacts = compute_contact_forces(w, s.list, s.rotations, s.contact, s.dt, s.drag,
-                                      siphpm ? SubSphereMotion::free : SubSphereMotion::slaved,
+  s.contacts = compute_contact_forces(w, s.list, s.rotations, s.contact, s.dt, s.drag, siphpm ? &s.free : nullptr,
                                       siphpm && s.siphpm.reaction ? &s.reaction : nullptr, s.pair_forces);
 }
 
-void place_all(World& w, const Stepper& s, bool carry_offsets) {
+void place_all(World& w, const Stepper& s) {
   if (s.model == Model::siphpm) {
-    place_subspheres_siphpm(w, s.siphpm, carry_offsets);
+    place_subspheres_siphpm(w);
     return;
   }
   const long n = static_cast<long>(w.hosts.size());
@@ -26,14 +25,14 @@ void place_all(World& w, const Stepper& s, bool carry_offsets) {
 
 }  // namespace
 
-void sync_subspheres(World& w, const Stepper& s) { place_all(w, s, false); }
+void sync_subspheres(World& w, const Stepper& s) { place_all(w, s); }
 
 void rebuild_neighbors(World& w, Stepper& s, const std::vector<int32_t>* sub_map) {
-  place_all(w, s, true);  // the cell list bins the sub-spheres where they are now
+  place_all(w, s);  // the cell list bins the sub-spheres where they are now
   std::swap(s.list, s.spare);
   build_neighbor_list(w, s.neighbor, s.spare, s.list, sub_map);
   s.list.deviation_ref = s.max_deviation;
-  if (s.model == Model::siphpm) assign_stepped_subspheres(w, s.list, s.siphpm);
+  if (s.model == Model::siphpm) index_stepped_subspheres(w, s.siphpm, s.free.stepped);  // sub_map may renumber
 }
 
 void prepare(World& w, Stepper& s) {
@@ -46,6 +45,7 @@ void prepare(World& w, Stepper& s) {
     std::fill(w.subs.force.begin(), w.subs.force.end(), Vec2{});
     std::fill(w.subs.touching.begin(), w.subs.touching.end(), 0);
     for (auto* v : {&s.reaction.fx, &s.reaction.fy, &s.reaction.torque}) v->assign(w.hosts.size(), 0.0);
+    compute_free_frames(w, s.rotations, s.free.frames);  // in a step the update fills them
   }
   compute_forces(w, s);
 }
@@ -58,7 +58,7 @@ void step(World& w, Stepper& s) {
   // No sub-sphere is placed here: the contact stage places the listed ones from the host
   // poses (and the deviations this advances, siphpm), sync_subspheres all of them on demand.
   if (s.model == Model::siphpm)
-    s.max_deviation = advance_subspheres_siphpm(w, s.list, s.rotations, s.siphpm, s.dt, s.reaction);
+    s.max_deviation = advance_subspheres_siphpm(w, s.free, s.rotations, s.siphpm, s.dt, s.reaction);
   s.staleness = list_staleness(w, s.list, s.max_deviation);
   if (s.staleness > 1.0) {  // some sub-sphere may have moved more than skin/2
     rebuild_neighbors(w, s);

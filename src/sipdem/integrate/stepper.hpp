@@ -6,14 +6,12 @@
 //   kick hosts (dt/2).
 // The model is chosen once per step, never per contact.
 //
-// A step writes the positions (w.subs.x, y) of few sub-spheres or none, and no
-// velocities (vx, vy): under `rigid` the contact stage computes the positions and
-// velocities it needs from their host's pose, and under siphpm the update writes the
-// positions of the neighbour list's forced set, the only ones the contact stage reads
-// (the others follow their host's free response, siphpm.hpp), and the contact stage
-// forms the velocities of the touching ones from the host and the deviation rate. All
-// are brought up to date at a neighbour-list rebuild and by sync_subspheres. Writing
-// 60000 sub-sphere states every step cost a quarter of a rigid step.
+// A step writes no sub-sphere positions or velocities (w.subs.x, y, vx, vy): the contact
+// stage computes the ones it needs, under `rigid` from their host's pose, under siphpm
+// from their host's free frame (free_motion.hpp) and, for the few stepped ones, the
+// placement offsets the update stores. All are brought up to date at a neighbour-list
+// rebuild and by sync_subspheres. Writing 60000 sub-sphere states every step cost a
+// quarter of a rigid step.
 #include "sipdem/integrate/siphpm.hpp"
 #include "sipdem/neighbor/neighbor_list.hpp"
 #include "sipdem/physics/contact_forces.hpp"
@@ -35,6 +33,7 @@ struct Stepper {
   HostRotations rotations;   // of the host angles after the step's drift
   PairForces pair_forces;
   RestoringReaction reaction;  // siphpm with restoring_reaction: R of the step per host
+  FreeMotion free;           // siphpm: the free frames and the stepped sub-spheres (derived, not saved)
   ContactStats contacts;     // touching pairs and largest overlap at the last contact stage
   double max_deviation = 0.0;  // largest |dzeta| after the last step (siphpm), m
   double staleness = 0.0;      // list_staleness at the end of the last step (derived, not saved)

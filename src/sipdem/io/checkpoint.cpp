@@ -23,8 +23,6 @@ void put_hosts(ByteWriter& w, const Hosts& h) {
   for (const auto* v : host_ints(h)) w.i32s(*v);
   w.vec(h.free_response, [&](const FreeResponse& fr) {
     for (const Vec2* v : response_maps(fr)) put_vec2(w, *v);
-    w.f64(fr.since);
-    w.f64(fr.residual_bound);
   });
 }
 
@@ -153,11 +151,9 @@ Vec2 get_vec2(ByteReader& r) {
 void get_hosts(ByteReader& r, Hosts& h) {
   for (auto* v : host_doubles(h)) *v = r.f64s();
   for (auto* v : host_ints(h)) *v = r.i32s();
-  h.free_response = r.vec<FreeResponse>(8 * 14, [&] {
+  h.free_response = r.vec<FreeResponse>(8 * 12, [&] {
     FreeResponse fr;
     for (Vec2* v : response_maps(fr)) *v = get_vec2(r);
-    fr.since = r.f64();
-    fr.residual_bound = r.f64();
     return fr;
   });
 }
@@ -307,17 +303,22 @@ bool all_below(const std::vector<int32_t>& v, size_t n) {
   return true;
 }
 
-// siphpm: the stepped sub-spheres are the list's forced set (all of them without the
-// free response), or the offsets would be advanced as deviations.
+// siphpm: a sub-sphere that is not stepped follows its host's free response exactly (no
+// offset, placed at its body-frame offset, no force sums), and all are stepped where
+// the free response is not used; else the offsets would be lost or misread.
 void require_stepped_set(const HopperState& st) {
   const SubSpheres& b = st.world.subs;
   if (!b.free_state) return;
-  const std::vector<int32_t>& forced = st.stepper.list.forced_sub;
-  const bool all = !uses_free_response(st.stepper.siphpm);
-  const auto stepped = static_cast<size_t>(std::count(b.stepped.begin(), b.stepped.end(), 1));
-  require(stepped == (all ? b.size() : forced.size()) &&
-              std::all_of(forced.begin(), forced.end(), [&](int32_t m) { return b.stepped[static_cast<size_t>(m)] == 1; }),
-          "the stepped sub-spheres are not those the neighbour list can reach");
+  const bool all = steps_every_subsphere(st.stepper.siphpm);
+  bool ok = true;
+  for (size_t m = 0; m < b.size() && ok; ++m) {
+    if (b.stepped[m] == 1) continue;
+    ok = !all && b.stepped[m] == 0 && b.dzeta[m].x == 0.0 && b.dzeta[m].y == 0.0 && b.dzeta_rate[m].x == 0.0 &&
+         b.dzeta_rate[m].y == 0.0 && b.placed[m].x == b.ox[m] && b.placed[m].y == b.oy[m] &&
+         b.placed_rate[m].x == 0.0 && b.placed_rate[m].y == 0.0 && b.force[m].x == 0.0 &&
+         b.force[m].y == 0.0 && b.touching[m] == 0;
+  }
+  require(ok, "a sub-sphere that is not stepped holds an offset or a force of its own");
 }
 
 void validate(const HopperState& st) {
@@ -431,7 +432,10 @@ Checkpoint decode_checkpoint_payload(std::string_view payload) {
   validate(cp.state);
   index_near_subspheres(cp.state.world.hosts, cp.state.stepper.list);  // derived, not saved
   require_stepped_set(cp.state);
-  if (cp.state.stepper.model == Model::siphpm) allocate_free_state(cp.state.world);
+  if (cp.state.stepper.model == Model::siphpm) {
+    allocate_free_state(cp.state.world);
+    index_stepped_subspheres(cp.state.world, cp.state.stepper.siphpm, cp.state.stepper.free.stepped);  // derived
+  }
   return cp;
 }
 

@@ -312,8 +312,6 @@ void index_near_subspheres(const Hosts& h, NeighborList& list) {
     return list.row_begin[m + 1] > list.row_begin[m] || list.wall_begin[m + 1] > list.wall_begin[m];
   };
   index_subspheres(h, near, list.near_begin, list.near_sub);
-  index_subspheres(h, [&](size_t m) { return near(m) || list.col_begin[m + 1] > list.col_begin[m]; },
-                   list.forced_begin, list.forced_sub);
 }
 
 double list_staleness(const World& w, const NeighborList& list, double deviation) {

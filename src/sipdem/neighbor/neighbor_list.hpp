@@ -38,8 +38,6 @@ struct NeighborList {
   std::vector<double> wall_history; // tangential spring of each sub-sphere-wall pair, m
   std::vector<int32_t> near_begin;  // size n_host + 1: each host's range of near_sub
   std::vector<int32_t> near_sub;    // sub-spheres with a listed pair or wall, by host, ascending
-  std::vector<int32_t> forced_begin;  // size n_host + 1: each host's range of forced_sub
-  std::vector<int32_t> forced_sub;  // sub-spheres in any listed pair (either side) or wall, by host, ascending
   std::vector<double> x_ref, y_ref, angle_ref;  // host poses at the build
   double skin = 0.0;
   double deviation_ref = 0.0;       // largest |dzeta| at the build (siphpm), m
@@ -56,10 +54,8 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
 
 // Fills near_begin and near_sub from the rows and wall lists: the sub-spheres the
 // contact stage visits, those with a row of pairs or a wall (one that is only ever the
-// j side gets its share through the gather); and forced_begin, forced_sub: those with a
-// pair on either side or a wall, the only ones a contact force can reach until the next
-// build (siphpm keeps per-sub-sphere force sums for these alone). Part of every build;
-// derived, so a checkpoint does not store it.
+// j side gets its share through the gather). Part of every build; derived, so a
+// checkpoint does not store it.
 void index_near_subspheres(const Hosts& h, NeighborList& list);
 
 // How far the list is towards a rebuild: the largest displacement any sub-sphere may

@@ -9,14 +9,25 @@ namespace sipdem {
 
 namespace {
 
-// Where sub-sphere m of host i is now. Slaved sub-spheres are placed here from the host
-// pose, X_i + R(phi_i) s_m (the same arithmetic as place_subspheres_rigidly), so a rigid
-// step writes no per-sub-sphere state; free ones are where the siphpm update put them
-// (it writes the positions of the forced set, the only ones this stage reads).
+// How the sub-spheres move, which decides what the stage reads and writes: slaved
+// sub-spheres (rigid) sit at their anchors X + R(phi) s_m with the velocity V + Omega x
+// r, and need no force sums of their own; free sub-spheres (siphpm) sit at anchor +
+// dzeta with velocity u_m + dzeta_dot, and receive their own F_{i,m} and touching counts
+// (subs.force, touching).
+enum class SubSphereMotion { slaved, free };
+
+// Where sub-sphere m of host i stands: X_i + rotate(o_m, c_i, s_i), the same arithmetic
+// for both models. Slaved ones (rigid) are placed from their host's pose (X_i, phi_i) at
+// their body-frame offsets s_m, as place_subspheres_rigidly places them, so a rigid
+// step writes no per-sub-sphere state; free ones (siphpm) from their host's free frame
+// at their placement offsets (free_motion.hpp), as place_subspheres_siphpm places them.
 template <SubSphereMotion Motion>
-[[gnu::always_inline]] inline Vec2 subsphere_position(const World& w, const HostRotations& rot, size_t m, size_t i) {
+[[gnu::always_inline]] inline Vec2 subsphere_position(const World& w, const HostRotations& rot, const FreeFrames* f,
+                                                      size_t m, size_t i) {
   if constexpr (Motion == SubSphereMotion::free) {
-    return {w.subs.x[m], w.subs.y[m]};
+    const FreeFrame& fi = (*f)[i];
+    const Vec2 r = rotate(w.subs.placed[m], fi.c, fi.s);
+    return {fi.x + r.x, fi.y + r.y};
   } else {
     const Vec2 r = rotate(Vec2{w.subs.ox[m], w.subs.oy[m]}, rot.cos[i], rot.sin[i]);
     return {w.hosts.x[i] + r.x, w.hosts.y[i] + r.y};
@@ -24,27 +35,37 @@ template <SubSphereMotion Motion>
 }
 
 // Its velocity, for position x: V_i + Omega_i x (x - X_i) if slaved; eq. 7's v_m = u_m +
-// dzeta_dot, u_m = V_i + Omega_i x R(phi_i) s_m, if free. The update does not store the
-// free one: only touching pairs need it, so it is formed here, for them alone.
+// dzeta_dot if free, V' + rotate(placed, vc, vs) + placed_rate from the free frame
+// (free_motion.hpp). No velocity is stored: only touching pairs need one, so it is
+// formed here, for them alone.
 template <SubSphereMotion Motion>
-[[gnu::always_inline]] inline Vec2 subsphere_velocity(const World& w, const HostRotations& rot, size_t m, size_t i,
-                                                      Vec2 x) {
+[[gnu::always_inline]] inline Vec2 subsphere_velocity(const World& w, const FreeFrames* f, size_t m, size_t i, Vec2 x) {
   const Hosts& h = w.hosts;
-  const Vec2 V{h.vx[i], h.vy[i]};
   if constexpr (Motion == SubSphereMotion::free) {
-    const Vec2 r = rotate(Vec2{w.subs.ox[m], w.subs.oy[m]}, rot.cos[i], rot.sin[i]);
-    return V + cross(h.omega[i], r) + w.subs.dzeta_rate[m];
+    const SubSpheres& b = w.subs;
+    const FreeFrame& fi = (*f)[i];
+    return Vec2{fi.vx, fi.vy} + rotate(b.placed[m], fi.vc, fi.vs) + b.placed_rate[m];
   } else {
-    return V + cross(h.omega[i], x - Vec2{h.x[i], h.y[i]});
+    return Vec2{h.vx[i], h.vy[i]} + cross(h.omega[i], x - Vec2{h.x[i], h.y[i]});
   }
+}
+
+// A free sub-sphere given its first force joins its host's stepped ones (free_motion.hpp).
+// Called only by the thread that owns host i, and no other reads the flag in the stage.
+[[gnu::always_inline]] inline void mark_stepped(SubSpheres& b, SteppedSubSpheres& st, const Hosts& h, size_t m,
+                                                size_t i) {
+  if (b.stepped[m]) return;
+  b.stepped[m] = 1;
+  st.sub[static_cast<size_t>(h.sub_begin[i] + st.count[i]++)] = static_cast<int32_t>(m);
 }
 
 template <SubSphereMotion Motion>
 ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& rot, const ContactModel& model, double dt,
-                           PairForces& out) {
+                           FreeMotion* free, PairForces& out) {
   constexpr bool free_subs = Motion == SubSphereMotion::free;
   SubSpheres& b = w.subs;
   Hosts& h = w.hosts;
+  const FreeFrames* frames = free_subs ? &free->frames : nullptr;
   const double two_zeta_sqrt_k = 2.0 * model.zeta * std::sqrt(model.k_n);
   const double two_zeta_wall_sqrt_k = 2.0 * model.zeta_wall * std::sqrt(model.k_n);
   const long n_hosts = static_cast<long>(h.size());
@@ -69,9 +90,9 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
       const size_t si = static_cast<size_t>(list.near_sub[static_cast<size_t>(a)]);
       const int32_t k0 = list.row_begin[si], k1 = list.row_begin[si + 1];
       const int32_t w0 = list.wall_begin[si], w1 = list.wall_begin[si + 1];
-      const Vec2 xi = subsphere_position<Motion>(w, rot, si, hi);
+      const Vec2 xi = subsphere_position<Motion>(w, rot, frames, si, hi);
       // its velocity, for touching pairs only (most listed ones do not touch)
-      const auto vi = [&] { return subsphere_velocity<Motion>(w, rot, si, hi, xi); };
+      const auto vi = [&] { return subsphere_velocity<Motion>(w, frames, si, hi, xi); };
       const double ri = b.radius[si];
       Vec2 f_sub;
       int32_t touching = 0;
@@ -79,7 +100,7 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
         const size_t sk = static_cast<size_t>(k);
         const size_t j = static_cast<size_t>(list.partner[sk]);
         const size_t hj = static_cast<size_t>(b.host[j]);
-        const Vec2 xj = subsphere_position<Motion>(w, rot, j, hj);
+        const Vec2 xj = subsphere_position<Motion>(w, rot, frames, j, hj);
         const Vec2 d = xi - xj;
         const double rj = b.radius[j];
         const double rsum = ri + rj;
@@ -100,7 +121,7 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
         // Contact point at the middle of the overlap; levers from each sub-sphere centre.
         const Vec2 li = nrm * -(ri - 0.5 * overlap);
         const Vec2 lj = nrm * (rj - 0.5 * overlap);
-        const Vec2 vj = subsphere_velocity<Motion>(w, rot, j, hj, xj);
+        const Vec2 vj = subsphere_velocity<Motion>(w, frames, j, hj, xj);
         const Vec2 v_rel = (vi() + cross(om_i, li)) - (vj + cross(h.omega[hj], lj));
         const double mj = h.mass[hj];
         const double eta = two_zeta_sqrt_k * std::sqrt(mi * mj / (mi + mj));
@@ -150,6 +171,7 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
         if (touching != 0 || f_sub.x != 0.0 || f_sub.y != 0.0) {
           b.force[si] = f_sub;
           b.touching[si] = touching;
+          mark_stepped(b, free->stepped, h, si, hi);
         }
       }
     }
@@ -163,9 +185,10 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
 // Adds the reactions where the host's sub-spheres are the j side (their slots are
 // contiguous: the transpose is ordered by sub-sphere, and a host's sub-spheres are
 // contiguous), the body forces, and the restoring reaction; free sub-spheres receive
-// their j-side shares too, in the same fixed order.
+// their j-side shares too, in the same fixed order, and join the stepped ones.
 template <SubSphereMotion Motion>
-void gather(World& w, const NeighborList& list, const PairForces& pf, double drag, const RestoringReaction* reaction) {
+void gather(World& w, const NeighborList& list, const PairForces& pf, double drag, FreeMotion* free,
+            const RestoringReaction* reaction) {
   constexpr bool free_subs = Motion == SubSphereMotion::free;
   Hosts& h = w.hosts;
   SubSpheres& b = w.subs;
@@ -186,6 +209,7 @@ void gather(World& w, const NeighborList& list, const PairForces& pf, double dra
         const size_t m = static_cast<size_t>(list.partner[k]);
         b.force[m] += Vec2{pf.fx[k], pf.fy[k]};
         ++b.touching[m];
+        mark_stepped(b, free->stepped, h, m, i);
       }
     }
     if (reaction) {  // -R of the step at the anchors (siphpm)
@@ -201,20 +225,20 @@ void gather(World& w, const NeighborList& list, const PairForces& pf, double dra
 }  // namespace
 
 ContactStats compute_contact_forces(World& w, NeighborList& list, const HostRotations& rot, const ContactModel& model,
-                                    double dt, double drag, SubSphereMotion motion, const RestoringReaction* reaction,
+                                    double dt, double drag, FreeMotion* free, const RestoringReaction* reaction,
                                     PairForces& out) {
   const size_t pairs = list.pair_count();
   out.fx.resize(pairs);
   out.fy.resize(pairs);
   out.t_host.resize(pairs);
   out.active.resize(pairs);
-  if (motion == SubSphereMotion::free) {
-    const ContactStats stats = contact_stage<SubSphereMotion::free>(w, list, rot, model, dt, out);
-    gather<SubSphereMotion::free>(w, list, out, drag, reaction);
+  if (free) {
+    const ContactStats stats = contact_stage<SubSphereMotion::free>(w, list, rot, model, dt, free, out);
+    gather<SubSphereMotion::free>(w, list, out, drag, free, reaction);
     return stats;
   }
-  const ContactStats stats = contact_stage<SubSphereMotion::slaved>(w, list, rot, model, dt, out);
-  gather<SubSphereMotion::slaved>(w, list, out, drag, nullptr);
+  const ContactStats stats = contact_stage<SubSphereMotion::slaved>(w, list, rot, model, dt, nullptr, out);
+  gather<SubSphereMotion::slaved>(w, list, out, drag, nullptr, nullptr);
   return stats;
 }
 

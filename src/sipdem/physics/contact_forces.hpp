@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sipdem/neighbor/neighbor_list.hpp"
+#include "sipdem/physics/free_motion.hpp"
 #include "sipdem/physics/restoring_spring.hpp"
 #include "sipdem/world/world.hpp"
 
@@ -43,22 +44,15 @@ struct ContactStats {
   double max_overlap = 0.0;  // m
 };
 
-// How the sub-spheres move, which decides what the contact stage reads and writes:
-// slaved sub-spheres (rigid) sit at their anchors X + R(phi) s_m with the velocity
-// V + Omega x r, and need no force sums of their own; free sub-spheres (siphpm) sit at
-// anchor + dzeta with velocity u_m + dzeta_dot, and receive their own F_{i,m} and
-// touching counts (subs.force, touching), for the list's forced set.
-enum class SubSphereMotion { slaved, free };
-
 // Computes every pair force at the sub-spheres' current positions and velocities
-// (slaved ones from the host poses, `rot` the rotations of the current angles, without
-// reading w.subs.x, y, vx, vy; free ones at the positions the siphpm update stored for
-// the list's forced set, with the velocities of the touching ones formed here from the
-// host motion and the deviation rate; their force sums must be zero on entry, as the
-// siphpm update leaves them, and are filled here) and sums the right-hand sides of
-// eq. 5-6 into hosts.fx, fy, torque: the contact forces on the host's sub-spheres, their
-// torques r x F about the centroid with the lever to the contact point (eq. 2), plus
-// M g, and `drag` (-c V, -c (I/M) Omega; filling only).
+// (slaved ones from the host poses, `rot` the rotations of the current angles; free ones,
+// given `free`, from the free frames the siphpm update filled and their placement
+// offsets; neither reads w.subs.x, y, vx, vy) and sums the right-hand sides of eq. 5-6
+// into hosts.fx, fy, torque: the contact forces on the host's sub-spheres, their torques
+// r x F about the centroid with the lever to the contact point (eq. 2), plus M g, and
+// `drag` (-c V, -c (I/M) Omega; filling only). The force sums of free sub-spheres must
+// be zero on entry, as the siphpm update leaves them, and are filled here; a free
+// sub-sphere given its first force is flagged stepped and added to free->stepped.
 // The slip velocity at a contact is the sub-sphere's velocity plus the host spin times
 // the lever from the sub-sphere centre, never a free sub-sphere spin (that would make
 // the sub-spheres ball bearings, and friction would vanish). With a `reaction` (siphpm,
@@ -66,7 +60,7 @@ enum class SubSphereMotion { slaved, free };
 // so the restoring springs conserve momentum.
 // Returns the touching pairs and the largest overlap of this configuration.
 ContactStats compute_contact_forces(World& w, NeighborList& list, const HostRotations& rot, const ContactModel& model,
-                                    double dt, double drag, SubSphereMotion motion, const RestoringReaction* reaction,
+                                    double dt, double drag, FreeMotion* free, const RestoringReaction* reaction,
                                     PairForces& out);
 
 }  // namespace sipdem

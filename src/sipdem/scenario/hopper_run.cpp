@@ -111,7 +111,7 @@ void advance_hopper(HopperState& st, const ResolvedCase& c, const HopperCallback
   auto emit_series = [&](const BedState& bed) {
     const ContactStats& cs = s.contacts;
     const double area = g.interior_area_below(bed.surface);
-    const SkinDeviation dz = skin_deviation(w, s.siphpm);
+    const SkinDeviation dz = skin_deviation(w);
     SeriesRow row{w.time, st.phase, bed.kinetic_energy, cs.contacts, cs.wall_contacts, cs.max_overlap / f.d_s,
                   area > 0.0 ? 1.0 - bed.hosts * d.particles.area / area : 1.0,
                   r.inserted - r.discharged, r.discharged, dz.max / f.d_s, dz.mean / f.d_s};

@@ -19,26 +19,25 @@ bool host_ok(const Hosts& h, size_t i, double v_max) {
          std::isfinite(v2) && v2 <= v_max * v_max;
 }
 
-// A sub-sphere's own state (siphpm; its position follows from the host and the
-// deviation): finite, and, where it holds the deviation
-// itself (a stepped sub-sphere, one in contact reach), no farther from the anchor than
-// its own diameter. Beyond that there is no pseudo-rigid skin left, and the restoring
-// spring's integration has failed.
+// A sub-sphere's own state (siphpm; its position follows from the host, the host's free
+// response and its own offset y): finite, and its offset y no larger than its own
+// diameter (y is zero unless the sub-sphere is stepped; the free response is far
+// smaller). Beyond that there is no pseudo-rigid skin left, and the restoring spring's
+// integration has failed.
 bool subs_ok(const SubSpheres& b, size_t m0, size_t m1) {
   if (!b.free_state) return true;
   // One sum (a NaN or inf anywhere makes it non-finite) and one maximum.
   double sum = 0.0, excess = 0.0;
   for (size_t m = m0; m < m1; ++m) {
-    sum += b.dzeta[m].x + b.dzeta[m].y + b.dzeta_rate[m].x + b.dzeta_rate[m].y;
-    const double over = dot(b.dzeta[m], b.dzeta[m]) - 4.0 * b.radius[m] * b.radius[m];
-    excess = std::max(excess, over * b.stepped[m]);
+    sum += b.dzeta[m].x + b.dzeta[m].y + b.dzeta_rate[m].x + b.dzeta_rate[m].y + b.placed[m].x + b.placed[m].y;
+    excess = std::max(excess, dot(b.dzeta[m], b.dzeta[m]) - 4.0 * b.radius[m] * b.radius[m]);
   }
   return std::isfinite(sum) && excess <= 0.0;
 }
 
 // A host's free response (siphpm): finite.
 bool free_response_ok(const FreeResponse& r) {
-  double sum = r.residual_bound;
+  double sum = 0.0;
   for (const Vec2* v : response_maps(r)) sum += v->x + v->y;
   return std::isfinite(sum);
 }

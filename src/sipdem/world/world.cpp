@@ -55,6 +55,7 @@ void add_host(World& w, int32_t shape, Vec2 position, double angle, int32_t laye
 
 void allocate_free_state(World& w) {
   SubSpheres& b = w.subs;
+  for (size_t m = b.placed.size(); m < b.size(); ++m) b.placed.push_back({b.ox[m], b.oy[m]});
   for (auto* v : free_vec2s(b)) v->resize(b.size(), Vec2{});
   for (auto* v : free_ints(b)) v->resize(b.size(), 0);
   w.hosts.free_response.resize(w.hosts.size());

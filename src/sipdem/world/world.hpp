@@ -16,12 +16,11 @@ namespace sipdem {
 // it (eq. 7 driven by the host's motion alone, from rest on the anchor):
 //     dzeta(s) = z0 + s.x z_sx + s.y z_sy,   dzeta_dot(s) = v0 + s.x v_sx + s.y v_sy.
 // Eq. 7 is linear and that drive is affine in s, so one such map per host, advanced once
-// per step, stands for all of its sub-spheres out of contact reach (siphpm.hpp).
+// per step, stands for all of its sub-spheres that no contact force has reached lately
+// (siphpm.hpp).
 struct FreeResponse {
   Vec2 z0, z_sx, z_sy;  // m, and m per m of offset
   Vec2 v0, v_sx, v_sy;  // m/s, and m/s per m
-  double since = 0.0;           // time the offsets of its sub-spheres not stepped are taken at, s
-  double residual_bound = 0.0;  // bound on those offsets' |dzeta - dzeta(s)| from then on, m
 };
 
 struct Hosts {
@@ -60,20 +59,25 @@ struct SubSpheres {
   std::vector<int32_t> host;          // owner i
   // The free-motion state, siphpm only: empty under `rigid` (a slaved sub-sphere has no
   // state of its own), sized by allocate_free_state. The sums of the last contact stage
-  // on the sub-sphere (F_{i,m} of eq. 7), zero for every sub-sphere outside the
-  // neighbour list's forced set (NeighborList::forced_sub), and for all of them between
-  // the update, which reads and clears them, and the contact stage, which refills them:
+  // on the sub-sphere (F_{i,m} of eq. 7), zero for every sub-sphere that is not stepped,
+  // and for all of them between the update, which reads and clears them, and the
+  // contact stage, which refills them:
   std::vector<Vec2> force;            // sum of contact forces F_{i,m}, N
   std::vector<int32_t> touching;      // touching contacts
   // its deviation from the anchor on the border and its rate (eq. 4), the state eq. 7
-  // advances, kept one of two ways (siphpm.hpp): a stepped sub-sphere holds its
-  // deviation, advanced every step; any other holds its offset from its host's free
-  // response, taken at the host's FreeResponse::since (it then evolves by the unforced
-  // oscillator alone). (Each Vec2 holds x and y side by side, so the update loads and
-  // stores it in one instruction, lanes.hpp.)
-  std::vector<Vec2> dzeta;            // dzeta (or its offset), m
-  std::vector<Vec2> dzeta_rate;       // dzeta_dot (or its offset), m/s
-  std::vector<int32_t> stepped;       // 1: advanced every step; 0: kept as an offset
+  // advances, as the offset y from its host's free response: dzeta = dzeta_free(s) + y
+  // (siphpm.hpp). y is exactly zero unless the sub-sphere is stepped, which it is from
+  // the contact stage that first gives it a force until its offset has died out. (Each
+  // Vec2 holds x and y side by side, so the update loads and stores it in one
+  // instruction, lanes.hpp.)
+  std::vector<Vec2> dzeta;            // y, m
+  std::vector<Vec2> dzeta_rate;       // y', m/s
+  std::vector<int32_t> stepped;       // 1: advanced every step; 0: y = 0, follows the free response
+  // where the contact stage places it from its host's free frame: s + R'^-1 y
+  // (free_motion.hpp), the body-frame offset s itself where y = 0; and what it adds to
+  // the frame's velocity at that offset, y' - rotate(R'^-1 y, vc, vs), zero where y = 0.
+  std::vector<Vec2> placed;           // m
+  std::vector<Vec2> placed_rate;      // m/s
   // its velocity v_m = u_m + dzeta_dot at the last sub-sphere update, m/s: with
   // restoring_reaction the host's reaction is the R that balances the change of m_p v_m
   // over a step, so the previous value is state (written only with the reaction on).
@@ -134,7 +138,7 @@ auto base_ints(B& b) {
 }
 template <class B>
 auto free_vec2s(B& b) {
-  return std::array{&b.force, &b.dzeta, &b.dzeta_rate, &b.prev_v};
+  return std::array{&b.force, &b.dzeta, &b.dzeta_rate, &b.prev_v, &b.placed, &b.placed_rate};
 }
 template <class B>
 auto free_ints(B& b) {
@@ -146,8 +150,9 @@ auto response_maps(R& r) {
   return std::array{&r.z0, &r.z_sx, &r.z_sy, &r.v0, &r.v_sx, &r.v_sy};
 }
 
-// Sizes the free-motion arrays to every sub-sphere and the free responses to every host,
-// zeroed: at rest on their anchors, none stepped (siphpm; idempotent).
+// Sizes the free-motion arrays to every sub-sphere and the free responses to every host:
+// at rest on their anchors, none stepped, placed at their body-frame offsets (siphpm;
+// idempotent).
 void allocate_free_state(World& w);
 
 // Appends a host of shape s at pose (position, angle) at rest; sub-spheres placed rigidly.
