@@ -50,8 +50,7 @@ struct Hosts {
 struct SubSpheres {
   // Where each sub-sphere is and how it moves. Derived from the host poses (and, under
   // siphpm, the deviations below) and brought up to date by sync_subspheres and at every
-  // neighbour-list build; between those, a step writes only the positions of the siphpm
-  // forced set (stepper.hpp).
+  // neighbour-list build; a step writes none of them (stepper.hpp).
   std::vector<double> x, y;           // centre x_m, m
   std::vector<double> vx, vy;         // centre velocity, m/s
   std::vector<double> ox, oy;         // body-frame offset s_m from the host centroid, m
