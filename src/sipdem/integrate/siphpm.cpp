@@ -297,14 +297,14 @@ void place_subspheres_siphpm(World& w) {
 #pragma omp parallel for schedule(static)
   for (long il = 0; il < nh; ++il) {
     const size_t i = static_cast<size_t>(il);
-    // the contact stage's arithmetic (contact_forces.cpp), from the same cos and sin
+    // the contact stage's frame, from the same cos and sin
     const FreeFrame f = free_frame(h, i, std::cos(h.angle[i]), std::sin(h.angle[i]));
     for (int32_t mi = h.sub_begin[i]; mi < h.sub_begin[i] + h.sub_count[i]; ++mi) {
       const size_t m = static_cast<size_t>(mi);
-      const Vec2 r = rotate(b.placed[m], f.c, f.s);
-      const Vec2 v = Vec2{f.vx, f.vy} + rotate(b.placed[m], f.vc, f.vs) + b.placed_rate[m];
-      b.x[m] = f.x + r.x;
-      b.y[m] = f.y + r.y;
+      const Vec2 x = frame_position(f, b.placed[m]);
+      const Vec2 v = frame_velocity(f, b.placed[m], b.placed_rate[m]);
+      b.x[m] = x.x;
+      b.y[m] = x.y;
       b.vx[m] = v.x;
       b.vy[m] = v.y;
     }

@@ -25,9 +25,7 @@ template <SubSphereMotion Motion>
 [[gnu::always_inline]] inline Vec2 subsphere_position(const World& w, const HostRotations& rot, const FreeFrames* f,
                                                       size_t m, size_t i) {
   if constexpr (Motion == SubSphereMotion::free) {
-    const FreeFrame& fi = (*f)[i];
-    const Vec2 r = rotate(w.subs.placed[m], fi.c, fi.s);
-    return {fi.x + r.x, fi.y + r.y};
+    return frame_position((*f)[i], w.subs.placed[m]);
   } else {
     const Vec2 r = rotate(Vec2{w.subs.ox[m], w.subs.oy[m]}, rot.cos[i], rot.sin[i]);
     return {w.hosts.x[i] + r.x, w.hosts.y[i] + r.y};
@@ -42,9 +40,7 @@ template <SubSphereMotion Motion>
 [[gnu::always_inline]] inline Vec2 subsphere_velocity(const World& w, const FreeFrames* f, size_t m, size_t i, Vec2 x) {
   const Hosts& h = w.hosts;
   if constexpr (Motion == SubSphereMotion::free) {
-    const SubSpheres& b = w.subs;
-    const FreeFrame& fi = (*f)[i];
-    return Vec2{fi.vx, fi.vy} + rotate(b.placed[m], fi.vc, fi.vs) + b.placed_rate[m];
+    return frame_velocity((*f)[i], w.subs.placed[m], w.subs.placed_rate[m]);
   } else {
     return Vec2{h.vx[i], h.vy[i]} + cross(h.omega[i], x - Vec2{h.x[i], h.y[i]});
   }

@@ -37,6 +37,18 @@ struct alignas(64) FreeFrame {
 };
 using FreeFrames = std::vector<FreeFrame>;
 
+// Where a sub-sphere at placement offset `placed` stands, and how fast it moves (`rate`
+// its placed_rate), by its host's free frame: the one arithmetic of the contact stage
+// and of place_subspheres_siphpm, so that a build bins the sub-spheres exactly where the
+// contact stage sees them.
+inline Vec2 frame_position(const FreeFrame& f, Vec2 placed) {
+  const Vec2 r = rotate(placed, f.c, f.s);
+  return {f.x + r.x, f.y + r.y};
+}
+inline Vec2 frame_velocity(const FreeFrame& f, Vec2 placed, Vec2 rate) {
+  return Vec2{f.vx, f.vy} + rotate(placed, f.vc, f.vs) + rate;
+}
+
 // Each host's stepped sub-spheres (those with an offset y of their own, or a contact
 // force; SubSpheres::stepped flags them): host i's are sub[sub_begin[i] ..
 // sub_begin[i] + count[i]), in no particular order (each one's update is its own). The
