@@ -56,7 +56,8 @@ void step(World& w, Stepper& s) {
   w.time += s.dt;  // the poses, and below the deviations, are those of the step's end
   compute_host_rotations(h, s.rotations);
   // No sub-sphere is placed here: the contact stage places the listed ones from the host
-  // poses (and the deviations this advances, siphpm), sync_subspheres all of them on demand.
+  // poses (siphpm: from the free frames and placement offsets this update writes),
+  // sync_subspheres all of them on demand.
   if (s.model == Model::siphpm)
     s.max_deviation = advance_subspheres_siphpm(w, s.free, s.rotations, s.siphpm, s.dt, s.reaction);
   s.staleness = list_staleness(w, s.list, s.max_deviation);
