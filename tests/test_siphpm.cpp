@@ -209,9 +209,11 @@ TEST(Siphpm, FreeResponseGivesWhatSteppingEverySubSphereGives) {
       deviation_max = std::max(deviation_max, norm(deviation_of(wb, m).z));
     }
   }
-  std::printf("  %zu sub-spheres, at most %zu of them stepped at once; host poses within %.2e d_s, "
+  std::printf("  %zu sub-spheres, at most %zu of them stepped at once; %lld builds; host poses within %.2e d_s, "
               "deviations within %.2e of the largest (%.2e d_s)\n",
-              wa.subs.size(), most_stepped, host_error / d_s, deviation_error / deviation_max, deviation_max / d_s);
+              wa.subs.size(), most_stepped, static_cast<long long>(sa.list.builds), host_error / d_s,
+              deviation_error / deviation_max, deviation_max / d_s);
+  EXPECT_GT(sa.list.builds, 20);  // the stepped lists are rebuilt from their flags at every build
   EXPECT_LT(most_stepped, wa.subs.size() / 2);  // most sub-spheres followed their free response
   EXPECT_GT(sa.contacts.contacts, 10);            // a pile in contact
   EXPECT_LT(host_error / d_s, 1e-9);
