@@ -172,63 +172,6 @@ TEST(Siphpm, ExactRestoringIntegratorIsStableWhereExplicitDiverges) {
   EXPECT_FALSE(std::isfinite(explicit_));
 }
 
-// One update of a spinning, accelerating host whose sub-spheres carry forces (0 to 9
-// touching contacts), offsets of their own, or neither: stepped on their offsets from the
-// host's free response (the offset step), their deviations must be what stepping each
-// whole deviation from the same state gives (restoring_reaction on, which keeps the free
-// response at zero and y the whole deviation), to round-off.
-TEST(Siphpm, OffsetStepIsTheWholeDeviationStepLessTheFreeResponse) {
-  auto host = [](bool whole, World& w) {
-    w.shapes.push_back(hexagon());
-    w.gravity = {0.3, -9.81};
-    add_host(w, 0, {0.0, 0.0}, 0.4, 0);
-    Stepper s = make_stepper(w, Model::siphpm, 10.0, RestoringIntegrator::exact, whole, contact_dt(w.shapes[0]),
-                             {-0.01, -0.01}, {0.01, 0.01});
-    prepare(w, s);
-    Hosts& h = w.hosts;
-    h.vx[0] = 0.2, h.vy[0] = -0.1, h.omega[0] = 7.0;
-    h.fx[0] = 3e-3, h.fy[0] = -2e-3, h.torque[0] = 4e-7;  // the frozen drive of the step
-    FreeResponse& r = h.free_response[0];
-    r = {};
-    if (!whole) {  // any state will do: the algebra, not the physics, is under test
-      r.z0 = {2e-7, -1e-7}, r.z_sx = {3e-5, 1e-5}, r.v0 = {-4e-4, 2e-4}, r.v_sx = {0.05, -0.02};
-      r.z_sy = {-r.z_sx.y, r.z_sx.x}, r.v_sy = {-r.v_sx.y, r.v_sx.x};
-    }
-    return s;
-  };
-  World wa, wb;
-  Stepper sa = host(false, wa), sb = host(true, wb);
-  SubSpheres& a = wa.subs;
-  for (size_t m = 0; m < a.size(); ++m) {
-    const double k = static_cast<double>(m);
-    a.touching[m] = static_cast<int32_t>(m % 10);
-    if (m % 3 != 0) a.force[m] = {1e-3 * std::cos(k), 2e-3 * std::sin(k)};
-    if (m % 2 == 0) a.dzeta[m] = {1e-7 * std::sin(3.0 * k), -1e-7 * std::cos(k)}, a.dzeta_rate[m] = {1e-3, -2e-3 * k};
-    const bool forced = a.touching[m] != 0 || m % 3 != 0;
-    a.stepped[m] = forced || m % 2 == 0;  // the others sit on the free response
-    const Deviation d = deviation_of(wa, m);
-    wb.subs.touching[m] = a.touching[m], wb.subs.force[m] = a.force[m];
-    wb.subs.dzeta[m] = d.z, wb.subs.dzeta_rate[m] = d.zv;
-  }
-  index_stepped_subspheres(wa, sa.siphpm, sa.free.stepped);
-  index_stepped_subspheres(wb, sb.siphpm, sb.free.stepped);
-  advance_subspheres_siphpm(wa, sa.free, sa.rotations, sa.siphpm, sa.dt, sa.reaction);
-  advance_subspheres_siphpm(wb, sb.free, sb.rotations, sb.siphpm, sb.dt, sb.reaction);
-  double error = 0.0, rate_error = 0.0, largest = 0.0, largest_rate = 0.0;
-  for (size_t m = 0; m < a.size(); ++m) {
-    const Deviation da = deviation_of(wa, m), db = deviation_of(wb, m);
-    error = std::max(error, norm(da.z - db.z));
-    rate_error = std::max(rate_error, norm(da.zv - db.zv));
-    largest = std::max(largest, norm(db.z));
-    largest_rate = std::max(largest_rate, norm(db.zv));
-  }
-  std::printf("  %zu sub-spheres: deviations within %.2e of the largest (%.2e d_s), rates within %.2e\n", a.size(),
-              error / largest, largest / d_s, rate_error / largest_rate);
-  EXPECT_GT(largest, 1e-8);
-  EXPECT_LT(error / largest, 1e-13);
-  EXPECT_LT(rate_error / largest_rate, 1e-13);
-}
-
 // A dozen hexagons dropped into a walled box, where sub-spheres come into and go out of
 // contact all the time. Stepping only the sub-spheres a contact force has reached lately,
 // with all others on their host's free response (superposition), must give what

@@ -12,36 +12,6 @@ namespace {
 
 constexpr int max_touching = 8;  // the drive is linearised for 0..8 touching contacts
 
-// The step of a forced sub-sphere written on its offset y from the free response
-// alone. With U(s) = m_p (g - a_anchor(s)), Z(s), Z'(s) the host's free response at the
-// step's start, and for n touching contacts lambda = 1 / K, kappa = n k_c / K, the exact
-// step of advance_one on dzeta = Z + y, less the free response's own step (n = 0, the
-// propagator a0 .. d0 and 1 / k_r), is
-//     y'  = (1 - a) lambda F + ((1 - a) kappa + a) y + b y'
-//           + ((1 - a) lambda - (1 - a0) / k_r) U + ((1 - a) kappa + a - a0) Z + (b - b0) Z',
-//     y'' = -c lambda F + c (1 - kappa) y + d y'
-//           + (c0 / k_r - c lambda) U + (c (1 - kappa) - c0) Z + (d - d0) Z'.
-// The last three terms are affine in s, as U, Z and Z' are, and vanish for n = 0: there
-// y' = Phi y + (1 - a0) F / k_r, the unforced offset's own step. Their coefficients of
-// U, Z and Z' are those below; OffsetDrive combines them per host and n into one map.
-struct OffsetCoefficients {
-  Lanes force, offset, rate;  // of F, y and y'
-  double u, z, zv;            // of U(s), Z(s) and Z'(s)
-};
-struct OffsetStep {
-  OffsetCoefficients to_offset, to_rate;  // for y and for y'
-};
-
-OffsetStep offset_step(const OscillatorStep& st, const OscillatorStep& free, double kappa, double lambda,
-                       double inv_k_r) {
-  const OffsetCoefficients y{splat((1.0 - st.a) * lambda), splat((1.0 - st.a) * kappa + st.a), splat(st.b),
-                             (1.0 - st.a) * lambda - (1.0 - free.a) * inv_k_r, (1.0 - st.a) * kappa + st.a - free.a,
-                             st.b - free.b};
-  const OffsetCoefficients v{splat(-st.c * lambda), splat(st.c * (1.0 - kappa)), splat(st.d),
-                             free.c * inv_k_r - st.c * lambda, st.c * (1.0 - kappa) - free.c, st.d - free.d};
-  return {y, v};
-}
-
 // For n touching contacts, K = k_r + n k_c (the linearised drive, restoring_spring.hpp)
 // and the exact propagator of m_p y'' + eta_r y' + K y = 0 over dt, each coefficient in
 // both lanes: a sub-sphere looks them up by its n and uses them as they are.
@@ -49,7 +19,6 @@ struct Linearised {
   Lanes a, b, c, d;  // the propagator (OscillatorStep)
   Lanes inv_k;       // 1 / K: no division per sub-sphere
   Lanes k_lin;       // n k_c
-  OffsetStep offset; // the same step on the offset from the free response (below)
 };
 struct Propagators {
   std::array<Linearised, max_touching + 1> by_touching;
@@ -57,13 +26,11 @@ struct Propagators {
 
 Propagators make_propagators(const SiphpmParams& p, double dt) {
   Propagators t;
-  const OscillatorStep free = OscillatorStep::make(p.k_r / p.m_p, 0.5 * p.eta_r / p.m_p, dt);
   for (int n = 0; n <= max_touching; ++n) {
     const double k = p.k_r + n * p.k_c;
     const OscillatorStep st = OscillatorStep::make(k / p.m_p, 0.5 * p.eta_r / p.m_p, dt);
-    t.by_touching[static_cast<size_t>(n)] = {splat(st.a),     splat(st.b),      splat(st.c),
-                                             splat(st.d),     splat(1.0 / k),   splat(n * p.k_c),
-                                             offset_step(st, free, n * p.k_c / k, 1.0 / k, 1.0 / p.k_r)};
+    t.by_touching[static_cast<size_t>(n)] = {splat(st.a), splat(st.b), splat(st.c), splat(st.d), splat(1.0 / k),
+                                             splat(n * p.k_c)};
   }
   return t;
 }
@@ -160,75 +127,34 @@ struct StepContext {
   const AnchorFrame& f;
   const FreeResponse& before;  // the free response at the start of the step
   const FreeResponse& after;   // and at its end
-  Lanes u0, u1;                // U(s) = m_p (g - a_anchor(s)) = u0 + rotated(u1, s) (OffsetStep)
   Lanes inv_rotation_c, inv_rotation_s;  // R'^-1 of the frame at the end, as rotated() factors
   double vc, vs;                         // the frame's velocity map
-  bool whole_deviation;  // no free response (!uses_free_response): each by its whole deviation
-  bool keep_all;         // never dropped (steps_every_subsphere)
+  bool keep_all;               // never dropped, always by the whole deviation (steps_every_subsphere)
 };
-
-// One host's affine terms of the offset step (OffsetStep) for n touching contacts: y
-// gains e0 + rotated(e1, s), y' gains h0 + rotated(h1, s) (each map's s.y part is its
-// s.x part turned, as in the free response). Formed the first time one of the host's
-// sub-spheres touches n contacts in a step, and shared by the others that do.
-struct OffsetDrive {
-  Lanes e0, e1, h0, h1;
-};
-struct HostDrives {
-  std::array<OffsetDrive, max_touching + 1> by_touching;
-  uint32_t known = 0;  // bit n: by_touching[n] is this step's
-};
-
-[[gnu::always_inline]] inline const OffsetDrive& offset_drive(size_t n, const StepContext& x, const Propagators& t,
-                                                              HostDrives& d) {
-  if (!(d.known >> n & 1u)) {
-    const OffsetStep& st = t.by_touching[n].offset;
-    const auto map = [](const OffsetCoefficients& c, Lanes u, const Vec2& z, const Vec2& zv) {
-      return u * c.u + lanes(z) * c.z + lanes(zv) * c.zv;
-    };
-    const FreeResponse& r = x.before;
-    d.by_touching[n] = {map(st.to_offset, x.u0, r.z0, r.v0), map(st.to_offset, x.u1, r.z_sx, r.v_sx),
-                        map(st.to_rate, x.u0, r.z0, r.v0), map(st.to_rate, x.u1, r.z_sx, r.v_sx)};
-    d.known |= 1u << n;
-  }
-  return d.by_touching[n];
-}
 
 // Steps sub-sphere m of host i by eq. 7 (and with the reaction on, adds its R to the
 // host's sums), and stores its offset from the free response and its placement offset.
-// On the free response, by the offset step (OffsetStep) on y alone: without a force
-// that is Phi on y, so y decays to zero in floating point too instead of to the
-// round-off of dzeta. Without one (the reaction, or the explicit integrator) y is the
-// whole deviation and advance_one steps it. Its force sums, read here as the step's
-// drive, are cleared for the contact stage to fill. Returns false if it is to be
+// With a force on it, by its whole deviation dzeta = dzeta_free(s) + y; without one, by
+// Phi on y alone (the same in exact arithmetic, and y then decays to zero in floating
+// point too instead of to the round-off of dzeta). Its force sums, read here as the
+// step's drive, are cleared for the contact stage to fill. Returns false if it is to be
 // dropped (its offset has died out: then it is set to zero, and m placed at s); updates
-// the maxima of |dzeta|^2 (whole deviations) and |y|^2 (offsets).
+// the maxima of |dzeta|^2 (forced) and |y|^2 (unforced).
 [[gnu::always_inline]] inline bool step_subsphere(const UpdateArrays& b, size_t m, size_t i, const StepContext& x,
-                                                  HostDrives& drives, Vec2 g, const SiphpmParams& p,
-                                                  const Propagators& t, double dt, double inv_w2,
-                                                  RestoringReaction& reaction, double& forced_sq, double& offset_sq) {
+                                                  Vec2 g, const SiphpmParams& p, const Propagators& t, double dt,
+                                                  double inv_w2, RestoringReaction& reaction, double& forced_sq,
+                                                  double& offset_sq) {
   const Lanes s = lanes(b.ox[m], b.oy[m]);
   const Lanes f_c = lanes(b.force[m]);
   const int32_t touching = b.touching[m];
   Lanes y = lanes(b.dzeta[m]), yv = lanes(b.dzeta_rate[m]);
-  const bool forced = touching != 0 || f_c[0] != 0.0 || f_c[1] != 0.0;
-  if (forced) {
-    b.force[m] = {};
-    b.touching[m] = 0;
-  }
-  if (!x.whole_deviation) {
-    const size_t n = static_cast<size_t>(std::min(touching, max_touching));
-    const OffsetStep& st = t.by_touching[n].offset;
-    const Lanes y1 = f_c * st.to_offset.force + y * st.to_offset.offset + yv * st.to_offset.rate;
-    yv = f_c * st.to_rate.force + y * st.to_rate.offset + yv * st.to_rate.rate;
+  if (!x.keep_all && touching == 0 && f_c[0] == 0.0 && f_c[1] == 0.0) {
+    const Linearised& phi = t.by_touching[0];
+    const Lanes y1 = y * phi.a + yv * phi.b;
+    yv = y * phi.c + yv * phi.d;
     y = y1;
-    if (n != 0) {  // the affine terms, zero for n = 0
-      const OffsetDrive& d = offset_drive(n, x, t, drives);
-      y += d.e0 + rotated(d.e1, s[0], s[1]);
-      yv += d.h0 + rotated(d.h1, s[0], s[1]);
-    }
-    // below 1e-24 d_s: (1e-24 d_s)^2 = 4e-48 r_s^2
-    if (!forced && !x.keep_all && dot(y, y) + dot(yv, yv) * inv_w2 < 4e-48 * b.radius[m] * b.radius[m]) {
+    const double r_s = b.radius[m];  // below 1e-24 d_s: (1e-24 d_s)^2 = 4e-48 r_s^2
+    if (dot(y, y) + dot(yv, yv) * inv_w2 < 4e-48 * r_s * r_s) {
       store(b.dzeta[m], splat(0.0));
       store(b.dzeta_rate[m], splat(0.0));
       b.placed[m] = {b.ox[m], b.oy[m]};
@@ -241,6 +167,8 @@ struct HostDrives {
     const Lanes r = rotated(s, x.f.c, x.f.s);
     const LaneDeviation d = advance_one(x.f, f_c, touching, response_z(x.before, s) + y,
                                         response_zv(x.before, s) + yv, r, g, p, t, dt);
+    b.force[m] = {};
+    b.touching[m] = 0;
     if (p.reaction) {  // the R of the step that balances m_p dv = (F + R + m_p g) dt
       const Lanes v = x.f.V + swapped(r) * perp_factor(x.f.om) + d.zv;
       const Vec2 R = vec2((v - lanes(b.prev_v[m])) * (p.m_p / dt) - f_c - lanes(g) * p.m_p);
@@ -263,10 +191,10 @@ struct HostDrives {
 
 // A bound on the largest |dzeta| the update leaves, from maxima of squares rooted once
 // at the end (a root per host or sub-sphere would sit in the loop's chain): the largest
-// |dzeta|^2 of a sub-sphere stepped by its whole deviation, and over the hosts, the
-// largest |z0|^2 and reach^2 |z_sx|^2, and the largest |y|^2 of the stepped ones. Any
-// other sub-sphere is within |z0| + reach (|z_sx| + |z_sy|) + |y| of its anchor (s
-// within reach; |z_sy| = |z_sx|), so within the sum of the largest of each term.
+// |dzeta|^2 of a sub-sphere stepped with a force, and over the hosts, the largest |z0|^2
+// and reach^2 |z_sx|^2, and the largest |y|^2 of the others. Any other sub-sphere is
+// within |z0| + reach (|z_sx| + |z_sy|) + |y| of its anchor (s within reach; |z_sy| =
+// |z_sx|), so within the sum of the largest of each term.
 double deviation_bound(double forced_sq, double z0_sq, double slope_sq, double offset_sq) {
   return std::max(std::sqrt(forced_sq), std::sqrt(z0_sq) + 2.0 * std::sqrt(slope_sq) + std::sqrt(offset_sq));
 }
@@ -321,24 +249,12 @@ double advance_subspheres_siphpm(World& w, FreeMotion& free, const HostRotations
       const int32_t n = free.stepped.count[i];
       if (n == 0) continue;
       const double inv_det = 1.0 / (ff.c * ff.c + ff.s * ff.s);
-      const double w2 = f.om * f.om;
-      const StepContext x{f,
-                          before,
-                          fr,
-                          (lanes(g) - f.A) * p.m_p,
-                          lanes(w2 * f.c + f.alpha * f.s, w2 * f.s - f.alpha * f.c) * p.m_p,
-                          splat(ff.c * inv_det),
-                          perp_factor(-ff.s * inv_det),
-                          ff.vc,
-                          ff.vs,
-                          !free_response,
-                          keep_all};
-      HostDrives drives;
+      const StepContext x{f, before, fr, splat(ff.c * inv_det), perp_factor(-ff.s * inv_det), ff.vc, ff.vs, keep_all};
       int32_t kept = 0;
       double host_forced_sq = 0.0, host_offset_sq = 0.0;  // in registers, not the reduction's memory
       for (int32_t k = 0; k < n; ++k) {
         const size_t m = static_cast<size_t>(list[k]);
-        if (step_subsphere(a, m, i, x, drives, g, p, t, dt, inv_w2, reaction, host_forced_sq, host_offset_sq))
+        if (step_subsphere(a, m, i, x, g, p, t, dt, inv_w2, reaction, host_forced_sq, host_offset_sq))
           list[kept++] = list[k];
       }
       free.stepped.count[i] = kept;

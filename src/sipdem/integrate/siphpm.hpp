@@ -25,11 +25,7 @@
 // give, eight orders of magnitude below the round-off of any position). The others are
 // placed from their host's free frame (physics/free_motion.hpp) as rigid sub-spheres are
 // from their host's pose. Most sub-spheres of a bed touch nothing; a step costs one map
-// per host plus an update per stepped sub-sphere, on its offset y alone also while a
-// force acts: the exact step of its whole deviation less the free response's own step is
-// linear in F, y, y' plus an affine map of s per host and touching count (OffsetStep,
-// siphpm.cpp), so no sub-sphere evaluates its host's free response or its anchor's
-// acceleration. This needs the exact integrator and no
+// per host plus an update per stepped sub-sphere. This needs the exact integrator and no
 // reaction (with restoring_reaction the host feels every sub-sphere's R, and with the
 // explicit integrator the propagator is not Phi): otherwise the free response stays
 // zero, y is the deviation itself, and every sub-sphere is stepped.
@@ -51,15 +47,14 @@ struct SiphpmParams {
   double k_c = 0.0;      // contact stiffness, for the linearisation of the drive, N/m
   bool reaction = false; // restoring_reaction: the host receives -R (conserves momentum)
   RestoringIntegrator integrator = RestoringIntegrator::exact;
-  bool step_all = false; // step every sub-sphere every step and never drop one: the
-                         // reference the stepped set is checked against (tests)
+  bool step_all = false; // step every sub-sphere by its whole deviation, every step: the
+                         // reference the free response is checked against (tests)
 };
 
 // Whether the hosts' free responses are advanced (the exact integrator without the
 // reaction); otherwise they stay zero and each offset y is the whole deviation.
 bool uses_free_response(const SiphpmParams& p);
-// Whether every sub-sphere is stepped, every step, and none dropped (no free response, or
-// step_all).
+// Whether every sub-sphere is stepped, every step (no free response, or step_all).
 bool steps_every_subsphere(const SiphpmParams& p);
 
 // Advances every host's free response and the offset of every stepped sub-sphere over
@@ -70,7 +65,7 @@ bool steps_every_subsphere(const SiphpmParams& p);
 // it read (the contact stage refills them from zero). Drops from `free.stepped` the
 // sub-spheres whose offset has died out. With the reaction on, fills `reaction` (and the
 // sub-spheres' prev_vx, prev_vy). Returns a bound on the largest |dzeta| (the largest
-// itself where y is the whole deviation, the free response being zero).
+// itself over the sub-spheres stepped with a force).
 double advance_subspheres_siphpm(World& w, FreeMotion& free, const HostRotations& rot, const SiphpmParams& p,
                                  double dt, RestoringReaction& reaction);
 
