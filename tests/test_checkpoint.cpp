@@ -8,6 +8,7 @@
 #include <limits>
 #include <string>
 
+#include "sipdem/integrate/siphpm.hpp"
 #include "sipdem/io/case_file.hpp"
 #include "sipdem/io/checkpoint.hpp"
 #include "sipdem/scenario/hopper_run.hpp"
@@ -122,11 +123,11 @@ TEST(Checkpoint, RefusesInconsistentState) {
 
 TEST(StateGuard, NamesTheHostAndTheCause) {
   Fixture f = small("rigid");
-  EXPECT_NO_THROW(check_state(f.st.world, 300, f.c));
+  EXPECT_NO_THROW(check_state(f.st.world, f.st.stepper.free.stepped, 300, f.c));
   Hosts& h = f.st.world.hosts;
   h.vy[7] = std::numeric_limits<double>::quiet_NaN();
   try {
-    check_state(f.st.world, 300, f.c);
+    check_state(f.st.world, f.st.stepper.free.stepped, 300, f.c);
     ADD_FAILURE() << "a NaN velocity passed the guard";
   } catch (const NumericalFailure& e) {
     const std::string m = e.what();
@@ -137,14 +138,18 @@ TEST(StateGuard, NamesTheHostAndTheCause) {
   }
   h.vy[7] = 0.0;
   h.vx[3] = 1e3;  // finite, but no grain falls that fast in a 0.65 m bin
-  EXPECT_THROW(check_state(f.st.world, 300, f.c), NumericalFailure);
+  EXPECT_THROW(check_state(f.st.world, f.st.stepper.free.stepped, 300, f.c), NumericalFailure);
   h.vx[3] = 0.0;
-  EXPECT_NO_THROW(check_state(f.st.world, 300, f.c));
+  EXPECT_NO_THROW(check_state(f.st.world, f.st.stepper.free.stepped, 300, f.c));
   // Under siphpm a sub-sphere's own state is its deviation from the anchor.
   Fixture g = small("siphpm");
-  EXPECT_NO_THROW(check_state(g.st.world, 300, g.c));
+  const SteppedSubSpheres& stepped = g.st.stepper.free.stepped;
+  EXPECT_NO_THROW(check_state(g.st.world, stepped, 300, g.c));
+  // only a stepped one has an offset of its own to go wrong
+  g.st.world.subs.stepped[11] = 1;
+  index_stepped_subspheres(g.st.world, g.st.stepper.siphpm, g.st.stepper.free.stepped);
   g.st.world.subs.dzeta_rate[11].x = std::numeric_limits<double>::infinity();
-  EXPECT_THROW(check_state(g.st.world, 300, g.c), NumericalFailure);
+  EXPECT_THROW(check_state(g.st.world, stepped, 300, g.c), NumericalFailure);
 }
 
 }  // namespace

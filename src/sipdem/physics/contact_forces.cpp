@@ -92,6 +92,7 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
       const double ri = b.radius[si];
       Vec2 f_sub;
       int32_t touching = 0;
+      bool reached = false;  // an overlap gave it a force (perhaps zero): one register, not three tests
       for (int32_t k = k0; k < k1; ++k) {
         const size_t sk = static_cast<size_t>(k);
         const size_t j = static_cast<size_t>(list.partner[sk]);
@@ -133,6 +134,7 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
         if constexpr (free_subs) {
           f_sub += f.force;
           touching += f.normal > 0.0;
+          reached = true;
         }
       }
       for (int32_t k = w0; k < w1; ++k) {
@@ -159,12 +161,13 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
         if constexpr (free_subs) {
           f_sub += f.force;
           touching += f.normal > 0.0;
+          reached = true;
         }
       }
       // The i-side sums; the gather adds the j side. Most near sub-spheres touch nothing
       // and keep the zero they entered with, their cache lines unwritten.
       if constexpr (free_subs) {
-        if (touching != 0 || f_sub.x != 0.0 || f_sub.y != 0.0) {
+        if (reached) {  // with a zero force it is stepped once and dropped, y still zero
           b.force[si] = f_sub;
           b.touching[si] = touching;
           mark_stepped(b, free->stepped, h, si, hi);

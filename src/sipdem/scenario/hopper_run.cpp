@@ -196,7 +196,7 @@ void advance_hopper(HopperState& st, const ResolvedCase& c, const HopperCallback
     ++r.steps;
     r.subsphere_steps += static_cast<int64_t>(w.subs.size());
     // Before the exit count: a NaN centroid would otherwise count as an exit.
-    if (r.steps % guard_interval == 0) check_state(w, r.steps, c);
+    if (r.steps % guard_interval == 0) check_state(w, s.free.stepped, r.steps, c);
 
     if (st.phase == Phase::discharge) {
       st.counted.resize(w.hosts.size(), 0);
@@ -229,7 +229,7 @@ void advance_hopper(HopperState& st, const ResolvedCase& c, const HopperCallback
   }
   // The caller may read or checkpoint this state: make sure it is whole and a good one.
   sync_subspheres(w, s);
-  if (!st.done) check_state(w, r.steps, c);
+  if (!st.done) check_state(w, s.free.stepped, r.steps, c);
 }
 
 HopperResult run_hopper(const ResolvedCase& c, const HopperCallbacks& cb) {

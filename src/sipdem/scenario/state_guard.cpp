@@ -21,18 +21,36 @@ bool host_ok(const Hosts& h, size_t i, double v_max) {
 
 // A sub-sphere's own state (siphpm; its position follows from the host, the host's free
 // response and its own offset y): finite, and its offset y no larger than its own
-// diameter (y is zero unless the sub-sphere is stepped; the free response is far
-// smaller). Beyond that there is no pseudo-rigid skin left, and the restoring spring's
-// integration has failed.
-bool subs_ok(const SubSpheres& b, size_t m0, size_t m1) {
-  if (!b.free_state) return true;
-  // One sum (a NaN or inf anywhere makes it non-finite) and one maximum.
+// diameter (the free response is far smaller). Beyond that there is no pseudo-rigid
+// skin left, and the restoring spring's integration has failed. One sum (a NaN or inf
+// anywhere makes it non-finite) and one maximum, sub-sphere after sub-sphere.
+struct SubSphereCheck {
   double sum = 0.0, excess = 0.0;
-  for (size_t m = m0; m < m1; ++m) {
+  void add(const SubSpheres& b, size_t m) {
     sum += b.dzeta[m].x + b.dzeta[m].y + b.dzeta_rate[m].x + b.dzeta_rate[m].y + b.placed[m].x + b.placed[m].y;
     excess = std::max(excess, dot(b.dzeta[m], b.dzeta[m]) - 4.0 * b.radius[m] * b.radius[m]);
   }
-  return std::isfinite(sum) && excess <= 0.0;
+  bool ok() const { return std::isfinite(sum) && excess <= 0.0; }
+};
+
+bool subs_ok(const SubSpheres& b, size_t m0, size_t m1) {
+  if (!b.free_state) return true;
+  SubSphereCheck c;
+  for (size_t m = m0; m < m1; ++m) c.add(b, m);
+  return c.ok();
+}
+
+// The fast pass reads only the stepped sub-spheres: the others hold no offset, force or
+// placement of their own (y = 0, placed at s; a checkpoint read checks it), so they can
+// go wrong only with their host's free response, which is checked on its own.
+bool stepped_ok(const World& w, const SteppedSubSpheres& st) {
+  if (!w.subs.free_state || st.count.empty()) return true;
+  SubSphereCheck c;
+  for (size_t i = 0; i < w.hosts.size(); ++i) {
+    const int32_t* list = st.sub.data() + w.hosts.sub_begin[i];
+    for (int32_t k = 0; k < st.count[i]; ++k) c.add(w.subs, static_cast<size_t>(list[k]));
+  }
+  return c.ok();
 }
 
 // A host's free response (siphpm): finite.
@@ -63,7 +81,7 @@ std::string causes(const ResolvedCase& c) {
 
 }  // namespace
 
-void check_state(const World& w, int64_t step, const ResolvedCase& c) {
+void check_state(const World& w, const SteppedSubSpheres& stepped, int64_t step, const ResolvedCase& c) {
   const Hosts& h = w.hosts;
   const double v_max = speed_limit(c);
   // Fast pass: one sum and one maximum; a NaN or inf anywhere makes the sum non-finite.
@@ -73,8 +91,7 @@ void check_state(const World& w, int64_t step, const ResolvedCase& c) {
     v2_max = std::max(v2_max, h.vx[i] * h.vx[i] + h.vy[i] * h.vy[i]);
   }
   if (std::isfinite(sum) && std::isfinite(v2_max) && v2_max <= v_max * v_max &&
-      std::all_of(h.free_response.begin(), h.free_response.end(), free_response_ok) &&
-      subs_ok(w.subs, 0, w.subs.size()))
+      std::all_of(h.free_response.begin(), h.free_response.end(), free_response_ok) && stepped_ok(w, stepped))
     return;
   for (size_t i = 0; i < h.size(); ++i) {
     if (host_ok(h, i, v_max) && subs_ok(w, i)) continue;

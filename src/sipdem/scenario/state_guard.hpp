@@ -4,6 +4,7 @@
 // the step and the likely cause named, before the bad state reaches a checkpoint.
 #include <cstdint>
 
+#include "sipdem/physics/free_motion.hpp"
 #include "sipdem/scenario/hopper_case.hpp"
 #include "sipdem/world/world.hpp"
 
@@ -21,7 +22,9 @@ inline constexpr double blowup_speed_factor = 20.0;
 // Throws NumericalFailure (hopper_run.hpp) naming the first host (by its id) whose
 // pose or velocity is not finite, whose speed exceeds the bound, or (siphpm) one of whose
 // sub-spheres is not finite or farther from its anchor than its own diameter, with the
-// likely causes for this case and what to change.
-void check_state(const World& w, int64_t step, const ResolvedCase& c);
+// likely causes for this case and what to change. Under siphpm `stepped` lists the
+// sub-spheres with an offset of their own (Stepper::free), the only ones whose own state
+// can go wrong; empty under rigid.
+void check_state(const World& w, const SteppedSubSpheres& stepped, int64_t step, const ResolvedCase& c);
 
 }  // namespace sipdem
