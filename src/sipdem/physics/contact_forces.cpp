@@ -90,9 +90,19 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
       // its velocity, for touching pairs only (most listed ones do not touch)
       const auto vi = [&] { return subsphere_velocity<Motion>(w, frames, si, hi, xi); };
       const double ri = b.radius[si];
+      // Its own sums (free only), from the pairs and walls where it overlaps: `reached`
+      // decides whether they are written, one flag rather than a test of the count and
+      // both force components per near sub-sphere.
       Vec2 f_sub;
       int32_t touching = 0;
-      bool reached = false;  // an overlap gave it a force (perhaps zero): one register, not three tests
+      bool reached = false;
+      const auto add_to_own = [&](const ContactForce& f) {
+        if constexpr (free_subs) {
+          f_sub += f.force;
+          touching += f.normal > 0.0;
+          reached = true;
+        }
+      };
       for (int32_t k = k0; k < k1; ++k) {
         const size_t sk = static_cast<size_t>(k);
         const size_t j = static_cast<size_t>(list.partner[sk]);
@@ -131,11 +141,7 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
         out.fx[sk] = -f.force.x;
         out.fy[sk] = -f.force.y;
         out.t_host[sk] = cross(point - Xj, -f.force);
-        if constexpr (free_subs) {
-          f_sub += f.force;
-          touching += f.normal > 0.0;
-          reached = true;
-        }
+        add_to_own(f);
       }
       for (int32_t k = w0; k < w1; ++k) {
         const size_t sk = static_cast<size_t>(k);
@@ -158,11 +164,7 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
         const ContactForce f = contact_force(c, nrm, overlap, v_rel, dt, list.wall_history[sk]);
         f_host += f.force;
         t_host += cross(xi + li - Xi, f.force);
-        if constexpr (free_subs) {
-          f_sub += f.force;
-          touching += f.normal > 0.0;
-          reached = true;
-        }
+        add_to_own(f);
       }
       // The i-side sums; the gather adds the j side. Most near sub-spheres touch nothing
       // and keep the zero they entered with, their cache lines unwritten.
