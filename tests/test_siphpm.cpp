@@ -199,7 +199,8 @@ TEST(Siphpm, FreeResponseGivesWhatSteppingEverySubSphereGives) {
   for (int n = 0; n < 12000; ++n) {  // 0.1 s: the pile falls, bounces and settles
     step(wa, sa);
     step(wb, sb);
-    most_stepped = std::max(most_stepped, static_cast<size_t>(std::count(wa.subs.stepped.begin(), wa.subs.stepped.end(), 1)));
+    const auto stepped_now = std::count(wa.subs.stepped.begin(), wa.subs.stepped.end(), 1);
+    most_stepped = std::max(most_stepped, static_cast<size_t>(stepped_now));
     for (size_t i = 0; i < wa.hosts.size(); ++i)
       host_error = std::max(host_error, std::hypot(wa.hosts.x[i] - wb.hosts.x[i], wa.hosts.y[i] - wb.hosts.y[i]) +
                                             std::abs(wa.hosts.angle[i] - wb.hosts.angle[i]) * wa.hosts.reach[i]);

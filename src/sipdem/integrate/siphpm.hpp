@@ -17,12 +17,13 @@
 // one affine map per host, advanced once per step by the same exact update) plus an
 // offset y that obeys the unforced oscillator: y(t + dt) = Phi(dt) y(t), Phi the exact
 // propagator, which the restoring damping drives to zero within a few steps (by a
-// factor of about 200 a step at the auto parameters: w_r dt = 6, critical damping). Only the sub-spheres with an offset, the
-// stepped ones, are updated one by one: a sub-sphere becomes stepped in the contact
-// stage that first gives it a force, with y = 0 (its deviation is then exactly the free
-// response), and leaves once its force is gone and its offset has died below 1e-24 of
-// its diameter (then set to zero: the one change to what stepping every sub-sphere would
-// give, eight orders of magnitude below the round-off of any position). The others are
+// factor of about 200 a step at the auto parameters: w_r dt = 6, critical damping).
+// Only the sub-spheres with an offset, the stepped ones, are updated one by one: a
+// sub-sphere becomes stepped in the contact stage that first gives it a force, with
+// y = 0 (its deviation is then exactly the free response), and leaves once its force is
+// gone and its offset has died below 1e-24 of its diameter (then set to zero: the one
+// change to what stepping every sub-sphere would give, eight orders of magnitude below
+// the round-off of any position). The others are
 // placed from their host's free frame (physics/free_motion.hpp) as rigid sub-spheres are
 // from their host's pose. Most sub-spheres of a bed touch nothing; a step costs one map
 // per host plus an update per stepped sub-sphere. This needs the exact integrator and no
