@@ -30,15 +30,17 @@
 #include "sipdem/physics/restitution.hpp"
 #include "sipdem/world/world.hpp"
 
+#include "paper_grain.hpp"
+
 namespace sipdem {
 namespace {
 
 constexpr double pi = std::numbers::pi;
-constexpr double kArea = 6.5e-6;        // m^2
-constexpr double kDensity = 2500.0;     // kg/m^3
-constexpr double kThickness = 2.877e-3; // m
-constexpr double kDs = 3.6e-4;          // m
-constexpr double kK = 2500.0;           // N/m, k_n = k_t
+using grain::kArea;
+using grain::kDensity;
+using grain::kThickness;
+using grain::kK;
+using grain::host_shape;
 
 // The systems here hold one to a few sub-spheres: an OpenMP fork/join per stage costs far
 // more than the work (and on a loaded machine the spin-waits make it orders of magnitude
@@ -190,10 +192,6 @@ TEST(ContactCalibration, NoTensionForceVanishesAtContactTime) {
 }
 
 // --- 3. collisions through the stepper --------------------------------------------------
-
-HostShape host_shape(ShapeDef shape) {
-  return make_host_shape(shape, kDs, Placement::on_border, kDensity, kThickness);
-}
 
 void configure(Stepper& s, double zeta, double mu, double dt) {
   s.model = Model::rigid;

@@ -28,17 +28,18 @@
 #include "sipdem/physics/restitution.hpp"
 #include "sipdem/world/world.hpp"
 
+#include "paper_grain.hpp"
+
 namespace sipdem {
 namespace {
 
 constexpr double pi = std::numbers::pi;
-constexpr double kArea = 6.5e-6;         // m^2
-constexpr double kDensity = 2500.0;      // kg/m^3
-constexpr double kThickness = 2.877e-3;  // m
-constexpr double kDs = 3.6e-4;           // m
-constexpr double kK = 2500.0;            // N/m, k_n = k_t
-constexpr double kG = 9.81;              // m/s^2
-constexpr double kMu = 0.4;              // wall friction
+using grain::kArea;
+using grain::kDs;
+using grain::kK;
+using grain::host_shape;
+constexpr double kG = 9.81;  // m/s^2
+constexpr double kMu = 0.4;  // wall friction
 const double kDeq = std::sqrt(4.0 * kArea / pi);
 
 double deg(double d) { return d * pi / 180.0; }
@@ -50,7 +51,7 @@ class SquareOnFloor {
   explicit SquareOnFloor(double wall_mu) : saved_threads_(omp_get_max_threads()) {
     omp_set_num_threads(1);
     const ShapeDef square{4, kArea};
-    const HostShape hs = make_host_shape(square, kDs, Placement::on_border, kDensity, kThickness);
+    const HostShape hs = host_shape(square);
     per_side = hs.decoration.per_side;
     mass = hs.mass;
     w.shapes.push_back(hs);

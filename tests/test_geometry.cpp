@@ -14,12 +14,14 @@
 #include "sipdem/geometry/decoration.hpp"
 #include "sipdem/geometry/polygon.hpp"
 
+#include "paper_grain.hpp"
+
 namespace sipdem {
 namespace {
 
 constexpr double pi = std::numbers::pi;
-constexpr double kArea = 6.5e-6;  // m^2, the paper's A_p
-constexpr double kDs = 3.6e-4;    // m, d_s = d_eq / 8 (DESIGN.md defaults)
+using grain::kArea;
+using grain::kDs;
 const std::vector<int> kSides = {3, 4, 5, 6, 7, 8, 9, 10, 12, 20, 64};
 
 double rel(double got, double want) { return std::abs(got - want) / std::abs(want); }

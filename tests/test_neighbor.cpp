@@ -20,10 +20,12 @@
 #include "sipdem/neighbor/spatial_order.hpp"
 #include "sipdem/world/world.hpp"
 
+#include "paper_grain.hpp"
+
 namespace sipdem {
 namespace {
 
-constexpr double kDs = 3.6e-4;  // m, sub-sphere diameter
+using grain::kDs;
 constexpr double kSkin = 0.5 * kDs;
 
 struct Scene {
@@ -33,7 +35,7 @@ struct Scene {
 
 Scene jittered_hexagons(int nx, int ny, unsigned seed) {
   Scene sc;
-  sc.w.shapes.push_back(make_host_shape(ShapeDef{6, 6.5e-6}, kDs, Placement::on_border, 2500.0, 2.877e-3));
+  sc.w.shapes.push_back(grain::host_shape(ShapeDef{6, grain::kArea}));
   const double reach = sc.w.shapes[0].decoration.max_reach;
   const double pitch = 1.85 * reach;  // closer than 2 reach: corners interlock
   std::mt19937 rng(seed);

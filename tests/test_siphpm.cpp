@@ -14,12 +14,14 @@
 #include "sipdem/physics/restitution.hpp"
 #include "sipdem/world/world.hpp"
 
+#include "paper_grain.hpp"
+
 namespace sipdem {
 namespace {
 
-constexpr double area = 6.5e-6, density = 2500.0, thickness = 2.877e-3, d_s = 3.6e-4, k_c = 2500.0;
+constexpr double d_s = grain::kDs, k_c = grain::kK;
 
-HostShape hexagon() { return make_host_shape({6, area}, d_s, Placement::on_border, density, thickness); }
+HostShape hexagon() { return grain::host_shape({6, grain::kArea}); }
 
 Stepper make_stepper(const World& w, Model model, double k_r_factor, RestoringIntegrator integrator, bool reaction,
                      double dt, Vec2 lo, Vec2 hi) {
@@ -109,7 +111,7 @@ double trajectory_error(const std::vector<Pose>& a, const std::vector<Pose>& b, 
 
 void expect_convergence(const char* what, const std::function<std::vector<Pose>(Model, double)>& run) {
   const std::vector<Pose> rigid = run(Model::rigid, 0.0);
-  const double radius = shape_properties({6, area}).circumradius;
+  const double radius = shape_properties({6, grain::kArea}).circumradius;
   const std::vector<double> factors = {10.0, 30.0, 100.0, 300.0, 1000.0, 3000.0};
   std::vector<double> errors;
   for (double f : factors) errors.push_back(trajectory_error(run(Model::siphpm, f), rigid, radius));
