@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <utility>
 #include <vector>
 
 #include <omp.h>
@@ -220,84 +221,83 @@ double kinetic_energy(const World& w) {
   return ke;
 }
 
+// A world without gravity holding the disc shape of the paper's area, with the contact
+// time of restitution e for effective mass M_eff = mass_share x the disc's mass.
+struct DiscScene {
+  World w;
+  double r = 0.0, M = 0.0;  // the disc's sub-sphere radius (its own radius), its mass
+  double zeta = 0.0, tc = 0.0;
+  double gap = 2e-5;  // m, the approach starts this far from contact
+};
+DiscScene disc_scene(double e, double mass_share) {
+  DiscScene d;
+  d.w.gravity = {0.0, 0.0};
+  d.w.shapes.push_back(host_shape(ShapeDef{0, kArea}));
+  d.r = d.w.shapes[0].decoration.subspheres[0].radius;
+  d.M = d.w.shapes[0].mass;
+  d.zeta = damping_ratio_for_restitution(e);
+  d.tc = contact_time(kK, mass_share * d.M, d.zeta);
+  return d;
+}
+
+// Steps through the approach at speed v and three contact times more, recording the
+// touching count and overlap; `normal(st, c)` gives the step's touching count and the
+// normal force on host 0 (no tension, eq. 1: it must never pull).
+template <class Normal>
+Collision collide(DiscScene& d, double dt_fraction, double v, Normal normal) {
+  Stepper s;
+  configure(s, d.zeta, 0.5, d.tc * dt_fraction);
+  prepare(d.w, s);
+  Collision c;
+  c.v_before = v;  // the normal approach speed
+  c.ke_before = kinetic_energy(d.w);
+  const int steps = static_cast<int>((d.gap / v + 3.0 * d.tc) / s.dt);
+  for (int k = 0; k < steps; ++k) {
+    step(d.w, s);
+    const auto [pairs, fn] = normal(s.contacts, c);
+    c.max_pairs = std::max(c.max_pairs, pairs);
+    c.max_overlap = std::max(c.max_overlap, s.contacts.max_overlap);
+    EXPECT_GE(fn, 0.0);
+    if (fn > 0.0) c.force_time += s.dt;
+  }
+  c.ke_after = kinetic_energy(d.w);
+  return c;
+}
+
 // Two equal circles approach head-on along x at +-v/2 from a gap g0; runs until they
 // have separated again.
 Collision disc_disc(double e, double dt_fraction, double v = 0.1) {
-  const ShapeDef circle{0, kArea};
-  World w;
-  w.gravity = {0.0, 0.0};
-  w.shapes.push_back(host_shape(circle));
-  const double r = w.shapes[0].decoration.subspheres[0].radius;
-  const double M = w.shapes[0].mass;
-  const double zeta = damping_ratio_for_restitution(e);
-  const double tc = contact_time(kK, 0.5 * M, zeta);
-  const double gap = 2e-5;
-  add_host(w, 0, {-r - 0.5 * gap, 0.0}, 0.0, 0);
-  add_host(w, 0, {r + 0.5 * gap, 0.0}, 0.0, 0);
+  DiscScene d = disc_scene(e, 0.5);
+  World& w = d.w;
+  add_host(w, 0, {-d.r - 0.5 * d.gap, 0.0}, 0.0, 0);
+  add_host(w, 0, {d.r + 0.5 * d.gap, 0.0}, 0.0, 0);
   w.hosts.vx[0] = 0.5 * v;
   w.hosts.vx[1] = -0.5 * v;
-  Stepper s;
-  configure(s, zeta, 0.5, tc * dt_fraction);
-  prepare(w, s);
-
-  Collision c;
-  c.v_before = w.hosts.vx[0] - w.hosts.vx[1];
-  c.ke_before = kinetic_energy(w);
-  const double p0 = M * (w.hosts.vx[0] + w.hosts.vx[1]);
-  const int steps = static_cast<int>((gap / v + 3.0 * tc) / s.dt);
-  for (int k = 0; k < steps; ++k) {
-    step(w, s);
-    const ContactStats& st = s.contacts;
-    c.max_pairs = std::max(c.max_pairs, st.contacts);
-    c.max_overlap = std::max(c.max_overlap, st.max_overlap);
+  const double p0 = d.M * (w.hosts.vx[0] + w.hosts.vx[1]);
+  Collision c = collide(d, dt_fraction, v, [&](const ContactStats& st, Collision& rec) {
+    rec.px_drift = std::max(rec.px_drift, std::abs(d.M * (w.hosts.vx[0] + w.hosts.vx[1]) - p0));
     // Normal force on host 0 from host 1 (eq. 5 with g = 0: the host force is the contact
     // force; n points from 1 to 0, i.e. -x, so F_n = -F_x).
-    const double fn = -w.hosts.fx[0];
-    EXPECT_GE(fn, 0.0);  // no tension (eq. 1)
-    if (fn > 0.0) c.force_time += s.dt;
-    c.px_drift = std::max(c.px_drift, std::abs(M * (w.hosts.vx[0] + w.hosts.vx[1]) - p0));
-  }
-  EXPECT_GT(w.hosts.x[1] - w.hosts.x[0], 2.0 * r) << "the discs must have separated";
+    return std::pair{st.contacts, -w.hosts.fx[0]};
+  });
+  EXPECT_GT(w.hosts.x[1] - w.hosts.x[0], 2.0 * d.r) << "the discs must have separated";
   c.v_after = w.hosts.vx[1] - w.hosts.vx[0];
-  c.ke_after = kinetic_energy(w);
   return c;
 }
 
 // A circle falls (gravity off, so the approach speed is exactly v) onto a long horizontal
 // wall segment at y = 0.
 Collision disc_wall(double e, double dt_fraction, double v = 0.1) {
-  const ShapeDef circle{0, kArea};
-  World w;
-  w.gravity = {0.0, 0.0};
-  w.shapes.push_back(host_shape(circle));
-  const double r = w.shapes[0].decoration.subspheres[0].radius;
-  const double M = w.shapes[0].mass;
-  const double zeta = damping_ratio_for_restitution(e);
-  const double tc = contact_time(kK, M, zeta);  // m_eff = M against a wall
-  const double gap = 2e-5;
+  DiscScene d = disc_scene(e, 1.0);  // m_eff = M against a wall
+  World& w = d.w;
   w.walls.push_back(Wall{{-0.005, 0.0}, {0.005, 0.0}, 0.5, true});
-  add_host(w, 0, {0.0, r + gap}, 0.0, 0);
+  add_host(w, 0, {0.0, d.r + d.gap}, 0.0, 0);
   w.hosts.vy[0] = -v;
-  Stepper s;
-  configure(s, zeta, 0.5, tc * dt_fraction);
-  prepare(w, s);
-
-  Collision c;
-  c.v_before = -w.hosts.vy[0];
-  c.ke_before = kinetic_energy(w);
-  const int steps = static_cast<int>((gap / v + 3.0 * tc) / s.dt);
-  for (int k = 0; k < steps; ++k) {
-    step(w, s);
-    const ContactStats& st = s.contacts;
-    c.max_pairs = std::max(c.max_pairs, st.wall_contacts);
-    c.max_overlap = std::max(c.max_overlap, st.max_overlap);
-    const double fn = w.hosts.fy[0];  // the wall's normal is +y; g = 0
-    EXPECT_GE(fn, 0.0);  // no tension against the wall either
-    if (fn > 0.0) c.force_time += s.dt;
-  }
-  EXPECT_GT(w.hosts.y[0], r) << "the disc must have left the wall";
+  Collision c = collide(d, dt_fraction, v, [&](const ContactStats& st, Collision&) {
+    return std::pair{st.wall_contacts, w.hosts.fy[0]};  // the wall's normal is +y; g = 0
+  });
+  EXPECT_GT(w.hosts.y[0], d.r) << "the disc must have left the wall";
   c.v_after = w.hosts.vy[0];
-  c.ke_after = kinetic_energy(w);
   return c;
 }
 
@@ -311,20 +311,25 @@ Collision disc_wall(double e, double dt_fraction, double v = 0.1) {
 // counted in whole steps, so it is resolved to dt = 0.1 % of t_c.
 constexpr double kDtFraction = 1.0 / 1000.0;
 
+// One collision against its closed forms: e = v_after / v_before and the contact time of
+// eq. 1 for effective mass m_eff, with exactly one sub-sphere touching (`what` says which).
+void expect_restitution_and_contact_time(const char* what, const Collision& c, double e, double m_eff) {
+  const double tc = contact_time(kK, m_eff, damping_ratio_for_restitution(e));
+  const double e_meas = c.v_after / c.v_before;
+  std::printf("  %s e = %.2f: measured e = %.5f (%.3f %%), t_c = %.5g s vs %.5g s (%.3f %%), max overlap %.3g m\n",
+              what, e, e_meas, 100.0 * (e_meas / e - 1.0), c.force_time, tc, 100.0 * (c.force_time / tc - 1.0),
+              c.max_overlap);
+  EXPECT_EQ(c.max_pairs, 1) << what << ": exactly one sub-sphere pair must touch";
+  EXPECT_NEAR(e_meas, e, 0.01 * e) << what << ": restitution within 1 %";
+  EXPECT_NEAR(c.force_time, tc, 0.02 * tc) << what << ": contact time within 2 %";
+}
+
 TEST(ContactCollision, DiscDiscRestitutionAndContactTime) {
   const SingleThread one_thread;
   const double M = kDensity * kArea * kThickness;
   for (double e : {0.3, 0.5, 0.8}) {
     const Collision c = disc_disc(e, kDtFraction);
-    const double tc = contact_time(kK, 0.5 * M, damping_ratio_for_restitution(e));
-    const double e_meas = c.v_after / c.v_before;
-    std::printf("  disc-disc e = %.2f: measured e = %.5f (%.3f %%), t_c = %.5g s vs %.5g s (%.3f %%), "
-                "max overlap %.3g m\n",
-                e, e_meas, 100.0 * (e_meas / e - 1.0), c.force_time, tc, 100.0 * (c.force_time / tc - 1.0),
-                c.max_overlap);
-    EXPECT_EQ(c.max_pairs, 1) << "exactly one sub-sphere pair must touch";
-    EXPECT_NEAR(e_meas, e, 0.01 * e) << "restitution within 1 %";
-    EXPECT_NEAR(c.force_time, tc, 0.02 * tc) << "contact time within 2 %";
+    expect_restitution_and_contact_time("disc-disc", c, e, 0.5 * M);
     // Pairwise +-F: total momentum is conserved to round-off.
     EXPECT_LT(c.px_drift, 1e-12 * M * c.v_before);
   }
@@ -333,18 +338,7 @@ TEST(ContactCollision, DiscDiscRestitutionAndContactTime) {
 TEST(ContactCollision, DiscWallRestitutionAndContactTime) {
   const SingleThread one_thread;
   const double M = kDensity * kArea * kThickness;
-  for (double e : {0.3, 0.5, 0.8}) {
-    const Collision c = disc_wall(e, kDtFraction);
-    const double tc = contact_time(kK, M, damping_ratio_for_restitution(e));
-    const double e_meas = c.v_after / c.v_before;
-    std::printf("  disc-wall e = %.2f: measured e = %.5f (%.3f %%), t_c = %.5g s vs %.5g s (%.3f %%), "
-                "max overlap %.3g m\n",
-                e, e_meas, 100.0 * (e_meas / e - 1.0), c.force_time, tc, 100.0 * (c.force_time / tc - 1.0),
-                c.max_overlap);
-    EXPECT_EQ(c.max_pairs, 1) << "exactly one sub-sphere touches the wall";
-    EXPECT_NEAR(e_meas, e, 0.01 * e) << "restitution within 1 %";
-    EXPECT_NEAR(c.force_time, tc, 0.02 * tc) << "contact time within 2 %";
-  }
+  for (double e : {0.3, 0.5, 0.8}) expect_restitution_and_contact_time("disc-wall", disc_wall(e, kDtFraction), e, M);
 }
 
 TEST(ContactCollision, OverdampedRestitutionBelowExpMinus2) {
