@@ -241,7 +241,7 @@ DiscScene disc_scene(double e, double mass_share) {
 }
 
 // Steps through the approach at speed v and three contact times more, recording the
-// touching count and overlap; `normal(st, c)` gives the step's touching count and the
+// touching count and overlap; `normal(st)` gives the step's touching count and the
 // normal force on host 0 (no tension, eq. 1: it must never pull).
 template <class Normal>
 Collision collide(DiscScene& d, double dt_fraction, double v, Normal normal) {
@@ -254,7 +254,7 @@ Collision collide(DiscScene& d, double dt_fraction, double v, Normal normal) {
   const int steps = static_cast<int>((d.gap / v + 3.0 * d.tc) / s.dt);
   for (int k = 0; k < steps; ++k) {
     step(d.w, s);
-    const auto [pairs, fn] = normal(s.contacts, c);
+    const auto [pairs, fn] = normal(s.contacts);
     c.max_pairs = std::max(c.max_pairs, pairs);
     c.max_overlap = std::max(c.max_overlap, s.contacts.max_overlap);
     EXPECT_GE(fn, 0.0);
@@ -274,13 +274,15 @@ Collision disc_disc(double e, double dt_fraction, double v = 0.1) {
   w.hosts.vx[0] = 0.5 * v;
   w.hosts.vx[1] = -0.5 * v;
   const double p0 = d.M * (w.hosts.vx[0] + w.hosts.vx[1]);
-  Collision c = collide(d, dt_fraction, v, [&](const ContactStats& st, Collision& rec) {
-    rec.px_drift = std::max(rec.px_drift, std::abs(d.M * (w.hosts.vx[0] + w.hosts.vx[1]) - p0));
+  double px_drift = 0.0;
+  Collision c = collide(d, dt_fraction, v, [&](const ContactStats& st) {
+    px_drift = std::max(px_drift, std::abs(d.M * (w.hosts.vx[0] + w.hosts.vx[1]) - p0));
     // Normal force on host 0 from host 1 (eq. 5 with g = 0: the host force is the contact
     // force; n points from 1 to 0, i.e. -x, so F_n = -F_x).
     return std::pair{st.contacts, -w.hosts.fx[0]};
   });
   EXPECT_GT(w.hosts.x[1] - w.hosts.x[0], 2.0 * d.r) << "the discs must have separated";
+  c.px_drift = px_drift;
   c.v_after = w.hosts.vx[1] - w.hosts.vx[0];
   return c;
 }
@@ -293,7 +295,7 @@ Collision disc_wall(double e, double dt_fraction, double v = 0.1) {
   w.walls.push_back(Wall{{-0.005, 0.0}, {0.005, 0.0}, 0.5, true});
   add_host(w, 0, {0.0, d.r + d.gap}, 0.0, 0);
   w.hosts.vy[0] = -v;
-  Collision c = collide(d, dt_fraction, v, [&](const ContactStats& st, Collision&) {
+  Collision c = collide(d, dt_fraction, v, [&](const ContactStats& st) {
     return std::pair{st.wall_contacts, w.hosts.fy[0]};  // the wall's normal is +y; g = 0
   });
   EXPECT_GT(w.hosts.y[0], d.r) << "the disc must have left the wall";
@@ -319,7 +321,7 @@ void expect_restitution_and_contact_time(const char* what, const Collision& c, d
   std::printf("  %s e = %.2f: measured e = %.5f (%.3f %%), t_c = %.5g s vs %.5g s (%.3f %%), max overlap %.3g m\n",
               what, e, e_meas, 100.0 * (e_meas / e - 1.0), c.force_time, tc, 100.0 * (c.force_time / tc - 1.0),
               c.max_overlap);
-  EXPECT_EQ(c.max_pairs, 1) << what << ": exactly one sub-sphere pair must touch";
+  EXPECT_EQ(c.max_pairs, 1) << what << ": exactly one sub-sphere must touch";
   EXPECT_NEAR(e_meas, e, 0.01 * e) << what << ": restitution within 1 %";
   EXPECT_NEAR(c.force_time, tc, 0.02 * tc) << what << ": contact time within 2 %";
 }
