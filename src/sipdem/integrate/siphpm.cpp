@@ -73,7 +73,8 @@ struct LaneDeviation {
 //     dzeta_dot' = -st.c z_eq + st.c dzeta + st.d dzeta_dot.
 // The s.y part of z_eq is the s.x part turned by 90 degrees, and the step's coefficients
 // are scalars, so the s.y columns of the map stay the s.x columns turned (from zero, and
-// rounding is symmetric in sign, so to the bit): they are set, not advanced.
+// rounding is symmetric in sign, so to the bit): they are not advanced, nor stored
+// (response_z forms them).
 // In Lanes, as advance_one (the same bits as the Vec2 form).
 void advance_free_response(FreeResponse& h, const AnchorFrame& f, Vec2 g, const SiphpmParams& p, const Propagators& t) {
   const Linearised& st = t.by_touching[0];  // no contact: K = k_r
@@ -87,8 +88,6 @@ void advance_free_response(FreeResponse& h, const AnchorFrame& f, Vec2 g, const 
   };
   advance(h.z0, h.v0, (lanes(g) - f.A) * q);
   advance(h.z_sx, h.v_sx, lanes(P, -Q));
-  store(h.z_sy, swapped(lanes(h.z_sx)) * perp_factor(1.0));  // perp: exact, as the negation
-  store(h.v_sy, swapped(lanes(h.v_sx)) * perp_factor(1.0));
 }
 
 // The arrays the update reads and writes, as raw pointers held in registers: reached
@@ -107,11 +106,13 @@ struct UpdateArrays {
         placed(b.placed.data()), placed_rate(b.placed_rate.data()) {}
 };
 
+// A map's s.y column from its s.x column: perp, exact (as the negation).
+[[gnu::always_inline]] inline Lanes turned(Vec2 column) { return swapped(lanes(column)) * perp_factor(1.0); }
 [[gnu::always_inline]] inline Lanes response_z(const FreeResponse& h, Lanes s) {
-  return lanes(h.z0) + lanes(h.z_sx) * s[0] + lanes(h.z_sy) * s[1];
+  return lanes(h.z0) + lanes(h.z_sx) * s[0] + turned(h.z_sx) * s[1];
 }
 [[gnu::always_inline]] inline Lanes response_zv(const FreeResponse& h, Lanes s) {
-  return lanes(h.v0) + lanes(h.v_sx) * s[0] + lanes(h.v_sy) * s[1];
+  return lanes(h.v0) + lanes(h.v_sx) * s[0] + turned(h.v_sx) * s[1];
 }
 
 // One host's free frame (free_motion.hpp) from its pose, velocities and free response.
@@ -193,8 +194,8 @@ struct StepContext {
 // at the end (a root per host or sub-sphere would sit in the loop's chain): the largest
 // |dzeta|^2 of a sub-sphere stepped with a force, and over the hosts, the largest |z0|^2
 // and reach^2 |z_sx|^2, and the largest |y|^2 of the others. Any other sub-sphere is
-// within |z0| + reach (|z_sx| + |z_sy|) + |y| of its anchor (s within reach; |z_sy| =
-// |z_sx|), so within the sum of the largest of each term.
+// within |z0| + reach (|z_sx| + |z_sy|) + |y| of its anchor (s within reach; z_sy =
+// perp(z_sx)), so within the sum of the largest of each term.
 double deviation_bound(double forced_sq, double z0_sq, double slope_sq, double offset_sq) {
   return std::max(std::sqrt(forced_sq), std::sqrt(z0_sq) + 2.0 * std::sqrt(slope_sq) + std::sqrt(offset_sq));
 }

@@ -17,10 +17,12 @@ namespace sipdem {
 //     dzeta(s) = z0 + s.x z_sx + s.y z_sy,   dzeta_dot(s) = v0 + s.x v_sx + s.y v_sy.
 // Eq. 7 is linear and that drive is affine in s, so one such map per host, advanced once
 // per step, stands for all of its sub-spheres that no contact force has reached lately
-// (siphpm.hpp).
-struct FreeResponse {
-  Vec2 z0, z_sx, z_sy;  // m, and m per m of offset
-  Vec2 v0, v_sx, v_sy;  // m/s, and m/s per m
+// (siphpm.hpp). The s.y columns are the s.x columns turned by 90 degrees, z_sy =
+// perp(z_sx) and v_sy = perp(v_sx), so they are formed where they are used, not stored:
+// the update reads and writes every host's map each step, and so it is one cache line.
+struct alignas(64) FreeResponse {
+  Vec2 z0, z_sx;  // m, and m per m of offset
+  Vec2 v0, v_sx;  // m/s, and m/s per m
 };
 
 struct Hosts {
@@ -143,10 +145,10 @@ template <class B>
 auto free_ints(B& b) {
   return std::array{&b.touching, &b.stepped};
 }
-// The six vectors of a free response's two affine maps (as above; the argument may be const).
+// The four vectors of a free response's two affine maps (as above; the argument may be const).
 template <class R>
 auto response_maps(R& r) {
-  return std::array{&r.z0, &r.z_sx, &r.z_sy, &r.v0, &r.v_sx, &r.v_sy};
+  return std::array{&r.z0, &r.z_sx, &r.v0, &r.v_sx};
 }
 
 // Sizes the free-motion arrays to every sub-sphere and the free responses to every host:
