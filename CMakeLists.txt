@@ -89,6 +89,7 @@ add_executable(sipdem
   apps/sipdem/cmd_run.cpp
   apps/sipdem/cmd_check.cpp
   apps/sipdem/cmd_bench.cpp
+  apps/sipdem/bench_run_ratio.cpp
   apps/sipdem/stop_signals.cpp
   apps/sipdem/run_checkpoints.cpp
   apps/sipdem/cmd_render.cpp

@@ -78,6 +78,21 @@ set_tests_properties(cli.bench_ratio PROPERTIES
   PASS_REGULAR_EXPRESSION "siphpm / rigid, 2000 particles, 1 thread\\(s\\), slices in turn: median [0-9.]+ \\(slices")
 add_test(NAME cli.bench_ratio_refuses COMMAND sh -c
   "out=$($<TARGET_FILE:sipdem> bench --ratio 2000 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q 'expected COUNT:THREADS'")
+# `sipdem bench --ratio-case` runs a case to its end under both models, slices in turn:
+# both runs must empty the hopper, and the whole-run and per-phase ratios are printed.
+# A --set of the model is refused (exit code 2), as is a --set without --ratio-case.
+add_test(NAME cli.bench_ratio_case COMMAND sh -c
+  "out=$($<TARGET_FILE:sipdem> bench --ratio-case ${E2E_CASE} --set particles.count=60 --set simulation.threads=1 \
+     --slice 500 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 0 ] &&
+   echo \"$out\" | grep -q '^rigid: empty at t = [0-9.]* s, 60 of 60 particles discharged' &&
+   echo \"$out\" | grep -q '^siphpm: empty at t = [0-9.]* s, 60 of 60 particles discharged' &&
+   echo \"$out\" | grep -q '^fill .* [0-9.]*$' && echo \"$out\" | grep -q '^discharge .* [0-9.]*$' &&
+   echo \"$out\" | grep -q 'whole runs, 1 thread(s), slices in turn: [0-9.]* (median of [1-9][0-9]* slice pairs'")
+add_test(NAME cli.bench_ratio_case_refuses COMMAND sh -c
+  "out=$($<TARGET_FILE:sipdem> bench --ratio-case ${E2E_CASE} --set subspheres.model=siphpm 2>&1); rc=$?;
+   echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q 'runs the case under both models' &&
+   out=$($<TARGET_FILE:sipdem> bench --set particles.count=60 2>&1); rc=$?;
+   echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q 'requires --ratio-case'")
 
 # Visual output: a tiny run with frames every 0.05 s, read back with VTK's own readers
 # (tests/check_vtk.py, python3-vtk9), then `sipdem render --movie` and ffprobe on the

@@ -7,7 +7,8 @@
 // Each case runs in a child process (the program itself, `bench --case`), so its peak
 // resident memory is its own. `bench --ratio COUNT:THREADS` instead runs both models in
 // one process and takes their timed slices in turn, for the siphpm / rigid ratio on a
-// machine whose speed drifts.
+// machine whose speed drifts; `bench --ratio-case CASE` does the same over whole runs of
+// a case (bench_run_ratio.hpp).
 //
 // Every case starts from the default case (2000 hexagons) after `--warmup` steps of
 // filling, when the charge has fallen onto the plug and the lower bed is in contact.
@@ -32,6 +33,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "bench_run_ratio.hpp"
 #include "commands.hpp"
 #include "sipdem/io/lammps_data.hpp"
 #include "sipdem/physics/contact_forces.hpp"
@@ -190,6 +192,20 @@ int run_all(const std::vector<int>& counts, const std::vector<int>& threads, con
   return exit_ok;
 }
 
+// The table of cases: --counts and --threads as comma-separated lists.
+int run_table(const std::string& counts, const std::string& threads, const std::vector<std::string>& models,
+              int warmup, int steps) {
+  std::vector<int> n, t;
+  try {
+    n = parse_list(counts);
+    t = parse_list(threads);
+  } catch (const std::exception&) {
+    fmt::print(stderr, "error: --counts and --threads take comma-separated whole numbers, e.g. --counts 2000,8000\n");
+    return exit_bad_input;
+  }
+  return run_all(n, t, models, warmup, steps);
+}
+
 // Both models in one process, their timed slices taken in turn (rigid, siphpm, then
 // siphpm, rigid, ...), so a busy spell of the machine falls on both alike: the wall time
 // per simulated second, siphpm / rigid, as the median of the slices' ratios.
@@ -234,9 +250,9 @@ int run_ratio(const std::string& spec, int warmup, int steps) {
 
 void add_bench_command(CLI::App& app, int& rc) {
   struct Options {
-    std::string counts = "2000,8000,32000", threads = "1,2", one_case, ratio, lammps_data;
-    std::vector<std::string> models = {"rigid", "siphpm"};
-    int warmup = 16000, steps = 1000;
+    std::string counts = "2000,8000,32000", threads = "1,2", one_case, ratio, ratio_case, lammps_data;
+    std::vector<std::string> models = {"rigid", "siphpm"}, sets;
+    int warmup = 16000, steps = 1000, slice = 2000;
   };
   auto o = std::make_shared<Options>();
   auto* bench = app.add_subcommand("bench", "throughput benchmark of standard hopper cases");
@@ -252,31 +268,28 @@ void add_bench_command(CLI::App& app, int& rc) {
                     "time rigid and siphpm at COUNT:THREADS in one process, their slices in turn, and print the "
                     "median ratio of wall time per simulated second (steadier on a busy machine)")
       ->excludes(one_case);
+  auto* ratio_case =
+      bench->add_option("--ratio-case", o->ratio_case,
+                        "run CASE (a case file) to its end under rigid and under siphpm in one process, their slices "
+                        "in turn, and print the ratio of wall time per simulated second, whole runs and by phase "
+                        "(threads: the case's simulation.threads)")
+          ->excludes(one_case)
+          ->excludes("--ratio");
+  bench->add_option("--set", o->sets, "with --ratio-case: override a case key, e.g. --set particles.count=500")
+      ->needs(ratio_case);
+  bench->add_option("--slice", o->slice, "with --ratio-case: steps per timed slice")
+      ->check(CLI::Range(1, 1000000000))
+      ->needs(ratio_case)
+      ->capture_default_str();
   bench->add_option("--lammps-data", o->lammps_data,
                     "write the rigid 2000-hexagon case after --warmup steps as LAMMPS input files (bench/peers/lammps/)");
   bench->callback([o, &rc] {
-    if (!o->lammps_data.empty()) {
-      rc = lammps_bench_export(o->lammps_data, o->warmup, o->steps);
-      return;
-    }
-    if (!o->one_case.empty()) {
-      rc = run_one(o->one_case, o->warmup, o->steps);
-      return;
-    }
-    if (!o->ratio.empty()) {
-      rc = run_ratio(o->ratio, o->warmup, o->steps);
-      return;
-    }
-    std::vector<int> counts, threads;
-    try {
-      counts = parse_list(o->counts);
-      threads = parse_list(o->threads);
-    } catch (const std::exception&) {
-      fmt::print(stderr, "error: --counts and --threads take comma-separated whole numbers, e.g. --counts 2000,8000\n");
-      rc = exit_bad_input;
-      return;
-    }
-    rc = run_all(counts, threads, o->models, o->warmup, o->steps);
+    // one mode per call, first match wins (--case, --ratio and --ratio-case exclude each other)
+    if (!o->lammps_data.empty()) rc = lammps_bench_export(o->lammps_data, o->warmup, o->steps);
+    else if (!o->one_case.empty()) rc = run_one(o->one_case, o->warmup, o->steps);
+    else if (!o->ratio.empty()) rc = run_ratio(o->ratio, o->warmup, o->steps);
+    else if (!o->ratio_case.empty()) rc = run_ratio_case(o->ratio_case, o->sets, o->slice);
+    else rc = run_table(o->counts, o->threads, o->models, o->warmup, o->steps);
   });
 }
 

@@ -1,0 +1,140 @@
+#include "bench_run_ratio.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "sipdem/scenario/hopper_run.hpp"
+
+namespace sipdem::cli {
+
+namespace {
+
+constexpr std::array<Model, 2> models = {Model::rigid, Model::siphpm};
+constexpr std::array<Phase, 3> phases = {Phase::fill, Phase::settle, Phase::discharge};
+
+// Wall and simulated seconds spent in one phase by one model.
+struct PhaseCost {
+  double wall = 0.0, simulated = 0.0;
+  double per_simulated_second() const { return wall / simulated; }
+};
+
+// One slice of a run: its wall seconds, the simulated seconds it covered (charged to the
+// phase the slice began in: a slice is a few hundredths of a simulated second), and its
+// steps (fewer than asked in the slice that ends the run).
+struct Slice {
+  double wall = 0.0, simulated = 0.0;
+  int64_t steps = 0;
+};
+
+Slice timed_slice(HopperState& st, const ResolvedCase& c, int steps) {
+  const double t0 = st.world.time;
+  const int64_t n0 = st.result.steps;
+  const auto w0 = std::chrono::steady_clock::now();
+  advance_hopper(st, c, {}, steps);
+  return {std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count(), st.world.time - t0,
+          st.result.steps - n0};
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
+int run_ratio_case(const std::string& path, const std::vector<std::string>& sets, int slice_steps) {
+  for (const std::string& s : sets)
+    if (s.rfind("subspheres.model", 0) == 0) {
+      fmt::print(stderr, "error: --set {}: --ratio-case runs the case under both models, rigid and siphpm; drop "
+                         "the --set of subspheres.model\nnothing was written.\n", s);
+      return exit_bad_input;
+    }
+  std::array<ResolvedCase, 2> c;
+  for (size_t m = 0; m < models.size(); ++m) {
+    std::vector<std::string> with_model = sets;
+    with_model.push_back("subspheres.model=" + to_string(models[m]));
+    LoadedCase lc = load_case(path, with_model);
+    if (!lc.ok()) return report_errors(lc);
+    c[m] = std::move(lc.resolved);
+  }
+  const int threads = c[0].def.simulation.threads > 0 ? c[0].def.simulation.threads : omp_get_num_procs();
+  omp_set_num_threads(threads);
+  fmt::print("sipdem bench --ratio-case {}: {} particles, {} thread(s); rigid and siphpm run to their ends in one "
+             "process, slices of {} steps in turn (dt {:.4g} s and {:.4g} s)\n",
+             path, c[0].def.particles.count, threads, slice_steps, c[0].dt, c[1].dt);
+  std::fflush(stdout);  // before the progress lines on stderr
+
+  std::array<std::optional<HopperState>, 2> st;
+  std::array<std::array<PhaseCost, phases.size()>, 2> cost{};
+  std::vector<double> pair_ratios;  // of the rounds where both models took a slice
+  try {
+    for (size_t m = 0; m < models.size(); ++m) st[m].emplace(start_hopper(c[m]));
+    auto last_note = std::chrono::steady_clock::now();
+    for (int round = 0; !st[0]->done || !st[1]->done; ++round) {
+      // rigid first in even rounds, siphpm first in odd ones
+      std::array<std::optional<Slice>, 2> slice;
+      for (size_t k = 0; k < models.size(); ++k) {
+        const size_t m = round % 2 == 0 ? k : 1 - k;
+        if (st[m]->done) continue;
+        const Phase phase = st[m]->phase;
+        slice[m] = timed_slice(*st[m], c[m], slice_steps);
+        PhaseCost& pc = cost[m][static_cast<size_t>(phase)];
+        pc.wall += slice[m]->wall;
+        pc.simulated += slice[m]->simulated;
+      }
+      if (slice[0] && slice[1] && slice[0]->steps == slice_steps && slice[1]->steps == slice_steps)
+        pair_ratios.push_back((slice[1]->wall / slice[1]->simulated) / (slice[0]->wall / slice[0]->simulated));
+      if (std::chrono::steady_clock::now() - last_note > std::chrono::seconds(10)) {
+        last_note = std::chrono::steady_clock::now();
+        fmt::print(stderr, "  t = {:.3f} s rigid ({}), {:.3f} s siphpm ({}): siphpm / rigid {:.2f} so far\n",
+                   st[0]->world.time, to_string(st[0]->phase), st[1]->world.time, to_string(st[1]->phase),
+                   pair_ratios.empty() ? 0.0 : median(pair_ratios));
+      }
+    }
+  } catch (const NumericalFailure& e) {
+    fmt::print(stderr, "error: numerical failure: {}\n", e.what());
+    return exit_runtime;
+  }
+
+  const auto total = [&](size_t m) {
+    PhaseCost t;
+    for (const PhaseCost& p : cost[m]) {
+      t.wall += p.wall;
+      t.simulated += p.simulated;
+    }
+    return t;
+  };
+  fmt::print("{:<10} {:>14} {:>12} {:>14} {:>12} {:>14}\n", "phase", "rigid sim (s)", "wall (s)", "siphpm sim (s)",
+             "wall (s)", "siphpm/rigid");
+  for (size_t p = 0; p < phases.size(); ++p) {
+    const PhaseCost &r = cost[0][p], &s = cost[1][p];
+    if (r.simulated <= 0.0 || s.simulated <= 0.0) continue;  // a phase one run never reached
+    fmt::print("{:<10} {:>14.4f} {:>12.2f} {:>14.4f} {:>12.2f} {:>14.2f}\n", to_string(phases[p]), r.simulated,
+               r.wall, s.simulated, s.wall, s.per_simulated_second() / r.per_simulated_second());
+  }
+  const PhaseCost r = total(0), s = total(1);
+  for (size_t m = 0; m < models.size(); ++m) {
+    const HopperResult& res = st[m]->result;
+    fmt::print("{}: {} at t = {:.4f} s, {} of {} particles discharged, {} steps, {:.1f} s wall\n",
+               to_string(models[m]), res.stop_reason, res.t_end, res.discharged, res.inserted, res.steps,
+               total(m).wall);
+  }
+  fmt::print("wall time per simulated second, siphpm / rigid, whole runs, {} thread(s), slices in turn: {:.2f} "
+             "(median of {} slice pairs {:.2f}, slices {:.2f}-{:.2f})\n",
+             threads, s.per_simulated_second() / r.per_simulated_second(), pair_ratios.size(),
+             pair_ratios.empty() ? 0.0 : median(pair_ratios),
+             pair_ratios.empty() ? 0.0 : *std::min_element(pair_ratios.begin(), pair_ratios.end()),
+             pair_ratios.empty() ? 0.0 : *std::max_element(pair_ratios.begin(), pair_ratios.end()));
+  return exit_ok;
+}
+
+}  // namespace sipdem::cli

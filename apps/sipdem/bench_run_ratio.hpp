@@ -1,0 +1,17 @@
+#pragma once
+// `sipdem bench --ratio-case CASE`: the siphpm / rigid cost over a whole run of a case,
+// both models in one process with their slices of steps taken in turn, so that the
+// drifts of a shared machine's speed fall on both alike (runs timed one after the other
+// differ by more than the effect). Writes no files.
+#include <string>
+#include <vector>
+
+namespace sipdem::cli {
+
+// Runs the case (with the --set overrides) to its end under rigid and under siphpm, in
+// slices of `slice_steps` steps, and prints the wall time per simulated second of siphpm
+// over rigid for the whole runs and for each phase (fill, settle, discharge). Returns an
+// exit code.
+int run_ratio_case(const std::string& path, const std::vector<std::string>& sets, int slice_steps);
+
+}  // namespace sipdem::cli
