@@ -74,7 +74,7 @@ struct LaneDeviation {
 // The s.y part of z_eq is the s.x part turned by 90 degrees, and the step's coefficients
 // are scalars, so the s.y columns of the map stay the s.x columns turned (from zero, and
 // rounding is symmetric in sign, so to the bit): they are not advanced, nor stored
-// (response_z forms them).
+// (maps_of forms them).
 // In Lanes, as advance_one (the same bits as the Vec2 form).
 void advance_free_response(FreeResponse& h, const AnchorFrame& f, Vec2 g, const SiphpmParams& p, const Propagators& t) {
   const Linearised& st = t.by_touching[0];  // no contact: K = k_r
@@ -106,13 +106,20 @@ struct UpdateArrays {
         placed(b.placed.data()), placed_rate(b.placed_rate.data()) {}
 };
 
-// A map's s.y column from its s.x column: perp, exact (as the negation).
+// A free response's maps with their s.y columns formed (perp of the s.x columns: exact,
+// as the negation), once per host, for the sub-spheres that evaluate it at their s.
+struct ResponseMaps {
+  Lanes z0, z_sx, z_sy, v0, v_sx, v_sy;
+};
 [[gnu::always_inline]] inline Lanes turned(Vec2 column) { return swapped(lanes(column)) * perp_factor(1.0); }
-[[gnu::always_inline]] inline Lanes response_z(const FreeResponse& h, Lanes s) {
-  return lanes(h.z0) + lanes(h.z_sx) * s[0] + turned(h.z_sx) * s[1];
+[[gnu::always_inline]] inline ResponseMaps maps_of(const FreeResponse& r) {
+  return {lanes(r.z0), lanes(r.z_sx), turned(r.z_sx), lanes(r.v0), lanes(r.v_sx), turned(r.v_sx)};
 }
-[[gnu::always_inline]] inline Lanes response_zv(const FreeResponse& h, Lanes s) {
-  return lanes(h.v0) + lanes(h.v_sx) * s[0] + turned(h.v_sx) * s[1];
+[[gnu::always_inline]] inline Lanes response_z(const ResponseMaps& h, Lanes s) {
+  return h.z0 + h.z_sx * s[0] + h.z_sy * s[1];
+}
+[[gnu::always_inline]] inline Lanes response_zv(const ResponseMaps& h, Lanes s) {
+  return h.v0 + h.v_sx * s[0] + h.v_sy * s[1];
 }
 
 // One host's free frame (free_motion.hpp) from its pose, velocities and free response.
@@ -126,8 +133,8 @@ struct UpdateArrays {
 // How the update treats one host's stepped sub-spheres.
 struct StepContext {
   const AnchorFrame& f;
-  const FreeResponse& before;  // the free response at the start of the step
-  const FreeResponse& after;   // and at its end
+  ResponseMaps before;  // the free response at the start of the step
+  ResponseMaps after;   // and at its end
   Lanes inv_rotation_c, inv_rotation_s;  // R'^-1 of the frame at the end, as rotated() factors
   double vc, vs;                         // the frame's velocity map
   bool keep_all;               // never dropped, always by the whole deviation (steps_every_subsphere)
@@ -240,7 +247,7 @@ double advance_subspheres_siphpm(World& w, FreeMotion& free, const HostRotations
                           .c = rot.cos[i],
                           .s = rot.sin[i]};
       FreeResponse& fr = h.free_response[i];
-      const FreeResponse before = fr;
+      const ResponseMaps before = maps_of(fr);
       if (free_response) advance_free_response(fr, f, g, p, t);
       const FreeFrame ff = free_frame(h, i, f.c, f.s);
       free.frames[i] = ff;
@@ -250,7 +257,8 @@ double advance_subspheres_siphpm(World& w, FreeMotion& free, const HostRotations
       const int32_t n = free.stepped.count[i];
       if (n == 0) continue;
       const double inv_det = 1.0 / (ff.c * ff.c + ff.s * ff.s);
-      const StepContext x{f, before, fr, splat(ff.c * inv_det), perp_factor(-ff.s * inv_det), ff.vc, ff.vs, keep_all};
+      const StepContext x{f, before, maps_of(fr), splat(ff.c * inv_det), perp_factor(-ff.s * inv_det),
+                          ff.vc, ff.vs, keep_all};
       int32_t kept = 0;
       double host_forced_sq = 0.0, host_offset_sq = 0.0;  // in registers, not the reduction's memory
       for (int32_t k = 0; k < n; ++k) {
@@ -288,7 +296,8 @@ Deviation deviation_of(const World& w, size_t m) {
   const SubSpheres& b = w.subs;
   const FreeResponse& fr = w.hosts.free_response[static_cast<size_t>(b.host[m])];
   const Lanes s = lanes(b.ox[m], b.oy[m]);
-  return {vec2(response_z(fr, s) + lanes(b.dzeta[m])), vec2(response_zv(fr, s) + lanes(b.dzeta_rate[m]))};
+  const ResponseMaps maps = maps_of(fr);
+  return {vec2(response_z(maps, s) + lanes(b.dzeta[m])), vec2(response_zv(maps, s) + lanes(b.dzeta_rate[m]))};
 }
 
 void place_subspheres_siphpm(World& w) {
