@@ -43,13 +43,13 @@ Slice timed_slice(HopperState& st, const ResolvedCase& c, int steps) {
           st.result.steps - n0};
 }
 
+}  // namespace
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
-
-}  // namespace
 
 int run_ratio_case(const std::string& path, const std::vector<std::string>& sets, int slice_steps) {
   for (const std::string& s : sets)
@@ -105,14 +105,12 @@ int run_ratio_case(const std::string& path, const std::vector<std::string>& sets
     return exit_runtime;
   }
 
-  const auto total = [&](size_t m) {
-    PhaseCost t;
+  std::array<PhaseCost, 2> total{};
+  for (size_t m = 0; m < models.size(); ++m)
     for (const PhaseCost& p : cost[m]) {
-      t.wall += p.wall;
-      t.simulated += p.simulated;
+      total[m].wall += p.wall;
+      total[m].simulated += p.simulated;
     }
-    return t;
-  };
   fmt::print("{:<10} {:>14} {:>12} {:>14} {:>12} {:>14}\n", "phase", "rigid sim (s)", "wall (s)", "siphpm sim (s)",
              "wall (s)", "siphpm/rigid");
   for (size_t p = 0; p < phases.size(); ++p) {
@@ -121,16 +119,15 @@ int run_ratio_case(const std::string& path, const std::vector<std::string>& sets
     fmt::print("{:<10} {:>14.4f} {:>12.2f} {:>14.4f} {:>12.2f} {:>14.2f}\n", to_string(phases[p]), r.simulated,
                r.wall, s.simulated, s.wall, s.per_simulated_second() / r.per_simulated_second());
   }
-  const PhaseCost r = total(0), s = total(1);
   for (size_t m = 0; m < models.size(); ++m) {
     const HopperResult& res = st[m]->result;
     fmt::print("{}: {} at t = {:.4f} s, {} of {} particles discharged, {} steps, {:.1f} s wall\n",
                to_string(models[m]), res.stop_reason, res.t_end, res.discharged, res.inserted, res.steps,
-               total(m).wall);
+               total[m].wall);
   }
   fmt::print("wall time per simulated second, siphpm / rigid, whole runs, {} thread(s), slices in turn: {:.2f} "
              "(median of {} slice pairs {:.2f}, slices {:.2f}-{:.2f})\n",
-             threads, s.per_simulated_second() / r.per_simulated_second(), pair_ratios.size(),
+             threads, total[1].per_simulated_second() / total[0].per_simulated_second(), pair_ratios.size(),
              pair_ratios.empty() ? 0.0 : median(pair_ratios),
              pair_ratios.empty() ? 0.0 : *std::min_element(pair_ratios.begin(), pair_ratios.end()),
              pair_ratios.empty() ? 0.0 : *std::max_element(pair_ratios.begin(), pair_ratios.end()));

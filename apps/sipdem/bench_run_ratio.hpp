@@ -14,4 +14,7 @@ namespace sipdem::cli {
 // exit code.
 int run_ratio_case(const std::string& path, const std::vector<std::string>& sets, int slice_steps);
 
+// The median of a sample (of slice ratios; --ratio takes it too). Not empty.
+double median(std::vector<double> v);
+
 }  // namespace sipdem::cli

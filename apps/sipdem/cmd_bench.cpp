@@ -233,14 +233,13 @@ int run_ratio(const std::string& spec, int warmup, int steps) {
     wall_s += t_s;
   }
   std::sort(ratios.begin(), ratios.end());
-  const double median = 0.5 * (ratios[slices / 2 - 1] + ratios[slices / 2]);
   const auto ns_per_subsphere_step = [&](double wall, const HopperState& st) {
     return 1e9 * wall / (static_cast<double>(st.world.subs.size()) * n * slices);
   };
   fmt::print("wall time per simulated second, siphpm / rigid, {} particles, {} thread(s), slices in turn: median {:.2f} "
              "(slices {:.2f}-{:.2f}; all slices {:.2f}); {} steps each after {} filling steps, {:.2f} ns per "
              "sub-sphere-step rigid, {:.2f} siphpm\n",
-             rigid.world.hosts.size(), threads, median, ratios.front(), ratios.back(),
+             rigid.world.hosts.size(), threads, median(ratios), ratios.front(), ratios.back(),
              (wall_s / cs.dt) / (wall_r / cr.dt), n * slices, warmup, ns_per_subsphere_step(wall_r, rigid),
              ns_per_subsphere_step(wall_s, siphpm));
   return exit_ok;
