@@ -63,6 +63,13 @@ add_library(sipdem_core
   src/sipdem/measure/fingerprint.cpp
 )
 target_include_directories(sipdem_core PUBLIC src)
+# GCC's SLP vectorizer packs the contact stage's scalar pair arithmetic into two-lane
+# operations with shuffles and keeps scalar copies of the same loads for the touching
+# branch: 49 instructions per listed pair instead of 41 under siphpm, and both models'
+# contact stages run 10-16 % more instructions with it (callgrind; same bits without).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(src/sipdem/physics/contact_forces.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-slp-vectorize)
+endif()
 target_compile_options(sipdem_core PRIVATE ${SIPDEM_FLAGS})
 target_link_libraries(sipdem_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt)
 
