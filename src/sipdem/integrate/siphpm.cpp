@@ -19,6 +19,9 @@ struct Linearised {
   Lanes a, b, c, d;  // the propagator (OscillatorStep)
   Lanes inv_k;       // 1 / K: no division per sub-sphere
   Lanes k_lin;       // n k_c
+  // advance_one's step as a linear map of (F_{i,m}, dzeta, dzeta_dot) (ForcedMaps):
+  Lanes e, beta;     // (1 - a) / K, e n k_c + a: dzeta' = e (F + ...) + beta dzeta + b dzeta_dot
+  Lanes mu, gamma;   // -c / K, c + mu n k_c:    dzeta_dot' = mu (F + ...) + gamma dzeta + d dzeta_dot
 };
 struct Propagators {
   std::array<Linearised, max_touching + 1> by_touching;
@@ -29,8 +32,11 @@ Propagators make_propagators(const SiphpmParams& p, double dt) {
   for (int n = 0; n <= max_touching; ++n) {
     const double k = p.k_r + n * p.k_c;
     const OscillatorStep st = OscillatorStep::make(k / p.m_p, 0.5 * p.eta_r / p.m_p, dt);
-    t.by_touching[static_cast<size_t>(n)] = {splat(st.a), splat(st.b), splat(st.c), splat(st.d), splat(1.0 / k),
-                                             splat(n * p.k_c)};
+    const double e = (1.0 - st.a) / k, mu = -st.c / k;
+    t.by_touching[static_cast<size_t>(n)] = {splat(st.a),  splat(st.b),  splat(st.c),
+                                             splat(st.d),  splat(1.0 / k), splat(n * p.k_c),
+                                             splat(e),     splat(e * (n * p.k_c) + st.a),
+                                             splat(mu),    splat(st.c + mu * (n * p.k_c))};
   }
   return t;
 }
@@ -44,8 +50,10 @@ struct AnchorFrame {
 
 // Eq. 7 in the anchor frame for sub-sphere m, any force on it, either integrator:
 // m_p dzeta'' = F_{i,m} + R + m_p (g - a_anchor), with R by eq. 4. `r` is its lever
-// R(phi_i) s_m. In Lanes: x and y at once, the same bits as the Vec2 form (this and the
-// position are the update's whole cost per stepped sub-sphere).
+// R(phi_i) s_m. In Lanes: x and y at once, the same bits as the Vec2 form. The exact
+// integrator without the reaction takes the same step written out as a linear map per
+// host (ForcedMaps); this form serves the explicit integrator and the reaction, which
+// need the rate and lever of each sub-sphere.
 struct LaneDeviation {
   Lanes z, zv;
 };
@@ -111,7 +119,8 @@ struct UpdateArrays {
 struct ResponseMaps {
   Lanes z0, z_sx, z_sy, v0, v_sx, v_sy;
 };
-[[gnu::always_inline]] inline Lanes turned(Vec2 column) { return swapped(lanes(column)) * perp_factor(1.0); }
+[[gnu::always_inline]] inline Lanes turned(Lanes column) { return swapped(column) * perp_factor(1.0); }
+[[gnu::always_inline]] inline Lanes turned(Vec2 column) { return turned(lanes(column)); }
 [[gnu::always_inline]] inline ResponseMaps maps_of(const FreeResponse& r) {
   return {lanes(r.z0), lanes(r.z_sx), turned(r.z_sx), lanes(r.v0), lanes(r.v_sx), turned(r.v_sx)};
 }
@@ -138,6 +147,43 @@ struct StepContext {
   Lanes inv_rotation_c, inv_rotation_s;  // R'^-1 of the frame at the end, as rotated() factors
   double vc, vs;                         // the frame's velocity map
   bool keep_all;               // never dropped, always by the whole deviation (steps_every_subsphere)
+  // advance_one's drive without the contact force, m_p (g - a_anchor(s)) = g_part + s_part s,
+  // s_part a column (as z_sx): m_p (g - A) and -m_p (-Omega^2 + i alpha) (c + i s)
+  Lanes g_part, s_part;
+};
+
+// The exact step of a sub-sphere with a force on it (advance_one with the free response
+// before and after it), written out: with Z = dzeta_free(s) + y, the drive and z_eq
+// affine in s and Z, the new offset is linear in (F_{i,m}, y, y', 1, s),
+//     y'  = e F + beta y + b y' + p0 + p1 s,   y_dot' = mu F + gamma y + d y' + q0 + q1 s,
+// with e, beta, b, mu, gamma, d of the touching count n alone (Linearised) and p, q of
+// the host and n: p0 = e g_part + beta z0 + b v0 - z0', p1 = e s_part + beta z_sx +
+// b v_sx - z_sx', and q likewise with (mu, gamma, d) and v0', v_sx' (primes: the free
+// response at the end of the step; a column times s is s.x column + s.y turned column).
+// A host's forced sub-spheres share a few touching counts, so the maps are formed once
+// per count met (ForcedMapCache) and each forced sub-sphere costs twelve products.
+struct ForcedMaps {
+  Lanes p0, p1, p1_turned, q0, q1, q1_turned;
+};
+ForcedMaps forced_maps(const Linearised& st, const StepContext& x) {
+  const ResponseMaps &b = x.before, &a = x.after;
+  const Lanes p1 = x.s_part * st.e + b.z_sx * st.beta + b.v_sx * st.b - a.z_sx;
+  const Lanes q1 = x.s_part * st.mu + b.z_sx * st.gamma + b.v_sx * st.d - a.v_sx;
+  return {x.g_part * st.e + b.z0 * st.beta + b.v0 * st.b - a.z0, p1, turned(p1),
+          x.g_part * st.mu + b.z0 * st.gamma + b.v0 * st.d - a.v0, q1, turned(q1)};
+}
+// One host's forced maps, by touching count, formed when first needed.
+struct ForcedMapCache {
+  std::array<ForcedMaps, max_touching + 1> by_touching;
+  uint32_t formed = 0;  // bit n: by_touching[n] is this host's
+
+  const ForcedMaps& get(size_t n, const Linearised& st, const StepContext& x) {
+    if (!(formed >> n & 1u)) {
+      by_touching[n] = forced_maps(st, x);
+      formed |= 1u << n;
+    }
+    return by_touching[n];
+  }
 };
 
 // Steps sub-sphere m of host i by eq. 7 (and with the reaction on, adds its R to the
@@ -147,11 +193,13 @@ struct StepContext {
 // point too instead of to the round-off of dzeta). Its force sums, read here as the
 // step's drive, are cleared for the contact stage to fill. Returns false if it is to be
 // dropped (its offset has died out: then it is set to zero, and m placed at s); updates
-// the maxima of |dzeta|^2 (forced) and |y|^2 (unforced).
+// the maxima of |dzeta|^2 (forced) and |y|^2 (unforced). `Linear`: the exact integrator
+// without the reaction (uses_free_response), by ForcedMaps; otherwise by advance_one.
+template <bool Linear>
 [[gnu::always_inline]] inline bool step_subsphere(const UpdateArrays& b, size_t m, size_t i, const StepContext& x,
-                                                  Vec2 g, const SiphpmParams& p, const Propagators& t, double dt,
-                                                  double inv_w2, RestoringReaction& reaction, double& forced_sq,
-                                                  double& offset_sq) {
+                                                  ForcedMapCache& maps, Vec2 g, const SiphpmParams& p,
+                                                  const Propagators& t, double dt, double inv_w2,
+                                                  RestoringReaction& reaction, double& forced_sq, double& offset_sq) {
   const Lanes s = lanes(b.ox[m], b.oy[m]);
   const Lanes f_c = lanes(b.force[m]);
   const int32_t touching = b.touching[m];
@@ -171,6 +219,17 @@ struct StepContext {
       return false;
     }
     offset_sq = std::max(offset_sq, dot(y, y));
+  } else if constexpr (Linear) {
+    const size_t n = static_cast<size_t>(std::min(touching, max_touching));
+    const Linearised& st = t.by_touching[n];
+    const ForcedMaps& fm = maps.get(n, st, x);
+    const Lanes y1 = f_c * st.e + y * st.beta + yv * st.b + fm.p0 + fm.p1 * s[0] + fm.p1_turned * s[1];
+    yv = f_c * st.mu + y * st.gamma + yv * st.d + fm.q0 + fm.q1 * s[0] + fm.q1_turned * s[1];
+    y = y1;
+    b.force[m] = {};
+    b.touching[m] = 0;
+    const Lanes z = y + response_z(x.after, s);
+    forced_sq = std::max(forced_sq, dot(z, z));
   } else {
     const Lanes r = rotated(s, x.f.c, x.f.s);
     const LaneDeviation d = advance_one(x.f, f_c, touching, response_z(x.before, s) + y,
@@ -257,15 +316,32 @@ double advance_subspheres_siphpm(World& w, FreeMotion& free, const HostRotations
       const int32_t n = free.stepped.count[i];
       if (n == 0) continue;
       const double inv_det = 1.0 / (ff.c * ff.c + ff.s * ff.s);
-      const StepContext x{f, before, maps_of(fr), splat(ff.c * inv_det), perp_factor(-ff.s * inv_det),
-                          ff.vc, ff.vs, keep_all};
+      const double om2 = f.om * f.om;
+      const StepContext x{f,
+                          before,
+                          maps_of(fr),
+                          splat(ff.c * inv_det),
+                          perp_factor(-ff.s * inv_det),
+                          ff.vc,
+                          ff.vs,
+                          keep_all,
+                          (lanes(g) - f.A) * p.m_p,
+                          lanes(om2 * f.c + f.alpha * f.s, om2 * f.s - f.alpha * f.c) * p.m_p};
+      ForcedMapCache maps;
       int32_t kept = 0;
       double host_forced_sq = 0.0, host_offset_sq = 0.0;  // in registers, not the reduction's memory
-      for (int32_t k = 0; k < n; ++k) {
-        const size_t m = static_cast<size_t>(list[k]);
-        if (step_subsphere(a, m, i, x, g, p, t, dt, inv_w2, reaction, host_forced_sq, host_offset_sq))
-          list[kept++] = list[k];
-      }
+      const auto step_all_of_host = [&]<bool Linear>() {
+        for (int32_t k = 0; k < n; ++k) {
+          const size_t m = static_cast<size_t>(list[k]);
+          if (step_subsphere<Linear>(a, m, i, x, maps, g, p, t, dt, inv_w2, reaction, host_forced_sq,
+                                     host_offset_sq))
+            list[kept++] = list[k];
+        }
+      };
+      if (free_response)
+        step_all_of_host.template operator()<true>();
+      else
+        step_all_of_host.template operator()<false>();
       free.stepped.count[i] = kept;
       forced_sq = std::max(forced_sq, host_forced_sq);
       offset_sq = std::max(offset_sq, host_offset_sq);
