@@ -65,8 +65,8 @@ add_library(sipdem_core
 target_include_directories(sipdem_core PUBLIC src)
 # GCC's SLP vectorizer packs the contact stage's scalar pair arithmetic into two-lane
 # operations with shuffles and keeps scalar copies of the same loads for the touching
-# branch: 49 instructions per listed pair instead of 41 under siphpm, and both models'
-# contact stages run 10-16 % more instructions with it (callgrind; same bits without).
+# branch: under siphpm 49 instructions per listed pair instead of 42. With it the stage
+# runs 10 % (rigid) and 18 % (siphpm) more instructions (callgrind); same bits without.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(src/sipdem/physics/contact_forces.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-slp-vectorize)
 endif()
