@@ -148,7 +148,7 @@ TEST(StateGuard, NamesTheHostAndTheCause) {
   // only a stepped one has an offset of its own to go wrong
   g.st.world.subs.stepped[11] = 1;
   index_stepped_subspheres(g.st.world, g.st.stepper.siphpm, g.st.stepper.free.stepped);
-  g.st.world.subs.dzeta_rate[11].x = std::numeric_limits<double>::infinity();
+  g.st.world.subs.own[11].dzeta_rate.x = std::numeric_limits<double>::infinity();
   EXPECT_THROW(check_state(g.st.world, stepped, 300, g.c), NumericalFailure);
 }
 

@@ -103,15 +103,13 @@ void advance_free_response(FreeResponse& h, const AnchorFrame& f, Vec2 g, const 
 // anything) would reload each data pointer.
 struct UpdateArrays {
   const double *ox, *oy, *radius;
-  Vec2* force;
+  OwnState* own;
   int32_t *touching, *stepped;
-  Vec2 *dzeta, *dzeta_rate, *prev_v;
-  Vec2 *placed, *placed_rate;
+  Vec2 *prev_v, *placed;
 
   explicit UpdateArrays(SubSpheres& b)
-      : ox(b.ox.data()), oy(b.oy.data()), radius(b.radius.data()), force(b.force.data()), touching(b.touching.data()),
-        stepped(b.stepped.data()), dzeta(b.dzeta.data()), dzeta_rate(b.dzeta_rate.data()), prev_v(b.prev_v.data()),
-        placed(b.placed.data()), placed_rate(b.placed_rate.data()) {}
+      : ox(b.ox.data()), oy(b.oy.data()), radius(b.radius.data()), own(b.own.data()), touching(b.touching.data()),
+        stepped(b.stepped.data()), prev_v(b.prev_v.data()), placed(b.placed.data()) {}
 };
 
 // A free response's maps with their s.y columns formed (perp of the s.x columns: exact,
@@ -201,9 +199,10 @@ template <bool Linear>
                                                   const Propagators& t, double dt, double inv_w2,
                                                   RestoringReaction& reaction, double& forced_sq, double& offset_sq) {
   const Lanes s = lanes(b.ox[m], b.oy[m]);
-  const Lanes f_c = lanes(b.force[m]);
+  OwnState& o = b.own[m];
+  const Lanes f_c = lanes(o.force);
   const int32_t touching = b.touching[m];
-  Lanes y = lanes(b.dzeta[m]), yv = lanes(b.dzeta_rate[m]);
+  Lanes y = lanes(o.dzeta), yv = lanes(o.dzeta_rate);
   if (!x.keep_all && touching == 0 && f_c[0] == 0.0 && f_c[1] == 0.0) {
     const Linearised& phi = t.by_touching[0];
     const Lanes y1 = y * phi.a + yv * phi.b;
@@ -211,10 +210,8 @@ template <bool Linear>
     y = y1;
     const double r_s = b.radius[m];  // below 1e-24 d_s: (1e-24 d_s)^2 = 4e-48 r_s^2
     if (dot(y, y) + dot(yv, yv) * inv_w2 < 4e-48 * r_s * r_s) {
-      store(b.dzeta[m], splat(0.0));
-      store(b.dzeta_rate[m], splat(0.0));
+      o = {};
       b.placed[m] = {b.ox[m], b.oy[m]};
-      b.placed_rate[m] = {};
       b.stepped[m] = 0;
       return false;
     }
@@ -226,7 +223,7 @@ template <bool Linear>
     const Lanes y1 = f_c * st.e + y * st.beta + yv * st.b + fm.p0 + fm.p1 * s[0] + fm.p1_turned * s[1];
     yv = f_c * st.mu + y * st.gamma + yv * st.d + fm.q0 + fm.q1 * s[0] + fm.q1_turned * s[1];
     y = y1;
-    b.force[m] = {};
+    o.force = {};
     b.touching[m] = 0;
     const Lanes z = y + response_z(x.after, s);
     forced_sq = std::max(forced_sq, dot(z, z));
@@ -234,7 +231,7 @@ template <bool Linear>
     const Lanes r = rotated(s, x.f.c, x.f.s);
     const LaneDeviation d = advance_one(x.f, f_c, touching, response_z(x.before, s) + y,
                                         response_zv(x.before, s) + yv, r, g, p, t, dt);
-    b.force[m] = {};
+    o.force = {};
     b.touching[m] = 0;
     if (p.reaction) {  // the R of the step that balances m_p dv = (F + R + m_p g) dt
       const Lanes v = x.f.V + swapped(r) * perp_factor(x.f.om) + d.zv;
@@ -248,11 +245,11 @@ template <bool Linear>
     y = d.z - response_z(x.after, s);
     yv = d.zv - response_zv(x.after, s);
   }
-  store(b.dzeta[m], y);
-  store(b.dzeta_rate[m], yv);
+  store(o.dzeta, y);
+  store(o.dzeta_rate, yv);
   const Lanes q = y * x.inv_rotation_c + swapped(y) * x.inv_rotation_s;  // R'^-1 y
   store(b.placed[m], s + q);
-  store(b.placed_rate[m], yv - rotated(q, x.vc, x.vs));
+  store(o.placed_rate, yv - rotated(q, x.vc, x.vs));
   return true;
 }
 
@@ -373,7 +370,7 @@ Deviation deviation_of(const World& w, size_t m) {
   const FreeResponse& fr = w.hosts.free_response[static_cast<size_t>(b.host[m])];
   const Lanes s = lanes(b.ox[m], b.oy[m]);
   const ResponseMaps maps = maps_of(fr);
-  return {vec2(response_z(maps, s) + lanes(b.dzeta[m])), vec2(response_zv(maps, s) + lanes(b.dzeta_rate[m]))};
+  return {vec2(response_z(maps, s) + lanes(b.own[m].dzeta)), vec2(response_zv(maps, s) + lanes(b.own[m].dzeta_rate))};
 }
 
 void place_subspheres_siphpm(World& w) {
@@ -388,7 +385,7 @@ void place_subspheres_siphpm(World& w) {
     for (int32_t mi = h.sub_begin[i]; mi < h.sub_begin[i] + h.sub_count[i]; ++mi) {
       const size_t m = static_cast<size_t>(mi);
       const Vec2 x = frame_position(f, b.placed[m]);
-      const Vec2 v = frame_velocity(f, b.placed[m], b.placed_rate[m]);
+      const Vec2 v = frame_velocity(f, b.placed[m], b.own[m].placed_rate);
       b.x[m] = x.x;
       b.y[m] = x.y;
       b.vx[m] = v.x;

@@ -29,6 +29,9 @@ void put_hosts(ByteWriter& w, const Hosts& h) {
 void put_subs(ByteWriter& w, const SubSpheres& b) {
   for (const auto* v : base_doubles(b)) w.f64s(*v);
   for (const auto* v : free_vec2s(b)) w.vec(*v, [&](Vec2 p) { put_vec2(w, p); });
+  w.vec(b.own, [&](const OwnState& o) {
+    for (auto f : own_fields) put_vec2(w, o.*f);
+  });
   for (const auto* v : base_ints(b)) w.i32s(*v);
   for (const auto* v : free_ints(b)) w.i32s(*v);
 }
@@ -151,7 +154,8 @@ Vec2 get_vec2(ByteReader& r) {
 void get_hosts(ByteReader& r, Hosts& h) {
   for (auto* v : host_doubles(h)) *v = r.f64s();
   for (auto* v : host_ints(h)) *v = r.i32s();
-  h.free_response = r.vec<FreeResponse>(8 * 12, [&] {
+  static_assert(sizeof(FreeResponse) == 4 * sizeof(Vec2));  // the four maps, no padding
+  h.free_response = r.vec<FreeResponse>(sizeof(FreeResponse), [&] {
     FreeResponse fr;
     for (Vec2* v : response_maps(fr)) *v = get_vec2(r);
     return fr;
@@ -161,9 +165,14 @@ void get_hosts(ByteReader& r, Hosts& h) {
 void get_subs(ByteReader& r, SubSpheres& b) {
   for (auto* v : base_doubles(b)) *v = r.f64s();
   for (auto* v : free_vec2s(b)) *v = r.vec<Vec2>(16, [&] { return get_vec2(r); });
+  b.own = r.vec<OwnState>(sizeof(Vec2) * own_fields.size(), [&] {
+    OwnState o;
+    for (auto f : own_fields) o.*f = get_vec2(r);
+    return o;
+  });
   for (auto* v : base_ints(b)) *v = r.i32s();
   for (auto* v : free_ints(b)) *v = r.i32s();
-  b.free_state = !b.force.empty();
+  b.free_state = !b.own.empty();
 }
 
 void get_world(ByteReader& r, World& world) {
@@ -313,10 +322,8 @@ void require_stepped_set(const HopperState& st) {
   bool ok = true;
   for (size_t m = 0; m < b.size() && ok; ++m) {
     if (b.stepped[m] == 1) continue;
-    ok = !all && b.stepped[m] == 0 && b.dzeta[m].x == 0.0 && b.dzeta[m].y == 0.0 && b.dzeta_rate[m].x == 0.0 &&
-         b.dzeta_rate[m].y == 0.0 && b.placed[m].x == b.ox[m] && b.placed[m].y == b.oy[m] &&
-         b.placed_rate[m].x == 0.0 && b.placed_rate[m].y == 0.0 && b.force[m].x == 0.0 &&
-         b.force[m].y == 0.0 && b.touching[m] == 0;
+    ok = !all && b.stepped[m] == 0 && b.placed[m].x == b.ox[m] && b.placed[m].y == b.oy[m] && b.touching[m] == 0;
+    for (auto f : own_fields) ok = ok && (b.own[m].*f).x == 0.0 && (b.own[m].*f).y == 0.0;
   }
   require(ok, "a sub-sphere that is not stepped holds an offset or a force of its own");
 }
@@ -329,7 +336,7 @@ void validate(const HopperState& st) {
   require(all_sized(host_doubles(h), nh) && all_sized(host_ints(h), nh), "the host arrays differ in length");
   const size_t nf = b.free_state ? ns : 0;  // the free-motion arrays: all sub-spheres or none
   require(all_sized(base_doubles(b), ns) && all_sized(base_ints(b), ns) && all_sized(free_vec2s(b), nf) &&
-              all_sized(free_ints(b), nf) && h.free_response.size() == (b.free_state ? nh : 0) &&
+              b.own.size() == nf && all_sized(free_ints(b), nf) && h.free_response.size() == (b.free_state ? nh : 0) &&
               (b.free_state || ns == 0 || st.stepper.model == Model::rigid),
           "the sub-sphere arrays differ in length");
   require(all_below(h.shape, w.shapes.size()), "a host names a shape that does not exist");

@@ -23,7 +23,7 @@
 namespace sipdem {
 
 // Bump on any change of the payload (a new field of HopperState included).
-inline constexpr uint32_t checkpoint_format_version = 5;
+inline constexpr uint32_t checkpoint_format_version = 6;
 
 // How long an output file was when the checkpoint was written, so a resumed run can cut
 // it back to that point and append from there.

@@ -13,7 +13,7 @@ namespace {
 // sub-spheres (rigid) sit at their anchors X + R(phi) s_m with the velocity V + Omega x
 // r, and need no force sums of their own; free sub-spheres (siphpm) sit at anchor +
 // dzeta with velocity u_m + dzeta_dot, and receive their own F_{i,m} and touching counts
-// (subs.force, touching).
+// (subs.own[m].force, touching).
 enum class SubSphereMotion { slaved, free };
 
 // The arrays the contact stage reads and writes, as raw pointers taken once per thread
@@ -25,8 +25,8 @@ struct StageArrays {
   const double *ox, *oy, *radius;
   const int32_t* host;
   const FreeFrame* frames;
-  const Vec2 *placed, *placed_rate;
-  Vec2* force;
+  const Vec2* placed;
+  OwnState* own;
   int32_t *touching, *stepped;
   double *host_fx, *host_fy, *host_torque;
   const int32_t *near_begin, *near_sub, *row_begin, *partner, *wall_begin, *wall;
@@ -39,7 +39,7 @@ struct StageArrays {
         omega(w.hosts.omega.data()), mass(w.hosts.mass.data()), cos(rot.cos.data()), sin(rot.sin.data()),
         ox(w.subs.ox.data()), oy(w.subs.oy.data()), radius(w.subs.radius.data()), host(w.subs.host.data()),
         frames(free ? free->frames.data() : nullptr), placed(w.subs.placed.data()),
-        placed_rate(w.subs.placed_rate.data()), force(w.subs.force.data()), touching(w.subs.touching.data()),
+        own(w.subs.own.data()), touching(w.subs.touching.data()),
         stepped(w.subs.stepped.data()), host_fx(w.hosts.fx.data()), host_fy(w.hosts.fy.data()),
         host_torque(w.hosts.torque.data()), near_begin(list.near_begin.data()), near_sub(list.near_sub.data()),
         row_begin(list.row_begin.data()), partner(list.partner.data()), wall_begin(list.wall_begin.data()),
@@ -69,7 +69,7 @@ template <SubSphereMotion Motion>
 template <SubSphereMotion Motion>
 [[gnu::always_inline]] inline Vec2 subsphere_velocity(const StageArrays& a, size_t m, size_t i, Vec2 x) {
   if constexpr (Motion == SubSphereMotion::free) {
-    return frame_velocity(a.frames[i], a.placed[m], a.placed_rate[m]);
+    return frame_velocity(a.frames[i], a.placed[m], a.own[m].placed_rate);
   } else {
     return Vec2{a.hvx[i], a.hvy[i]} + cross(a.omega[i], x - Vec2{a.hx[i], a.hy[i]});
   }
@@ -198,7 +198,7 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
         // and keep the zero they entered with, their cache lines unwritten.
         if constexpr (free_subs) {
           if (reached) {  // with a zero force it is stepped once and dropped, y still zero
-            a.force[si] = f_sub;
+            a.own[si].force = f_sub;
             a.touching[si] = touching;
             mark_stepped(a.stepped, free->stepped, w.hosts, si, hi);
           }
@@ -219,7 +219,7 @@ struct GatherArrays {
   const int32_t *sub_begin, *sub_count, *col_begin, *col_pair, *partner;
   const uint8_t* active;
   const double *pair_fx, *pair_fy, *pair_t_host;
-  Vec2* force;
+  OwnState* own;
   int32_t *touching, *stepped;
 
   GatherArrays(World& w, const NeighborList& list, const PairForces& pf)
@@ -228,7 +228,7 @@ struct GatherArrays {
         torque(w.hosts.torque.data()), sub_begin(w.hosts.sub_begin.data()), sub_count(w.hosts.sub_count.data()),
         col_begin(list.col_begin.data()), col_pair(list.col_pair.data()), partner(list.partner.data()),
         active(pf.active.data()), pair_fx(pf.fx.data()), pair_fy(pf.fy.data()), pair_t_host(pf.t_host.data()),
-        force(w.subs.force.data()), touching(w.subs.touching.data()), stepped(w.subs.stepped.data()) {}
+        own(w.subs.own.data()), touching(w.subs.touching.data()), stepped(w.subs.stepped.data()) {}
 };
 
 // Adds the reactions where the host's sub-spheres are the j side (their slots are
@@ -258,7 +258,7 @@ void gather(World& w, const NeighborList& list, const PairForces& pf, double dra
         t += a.pair_t_host[k];
         if constexpr (free_subs) {  // onto the i-side sum of the contact stage (or zero)
           const size_t m = static_cast<size_t>(a.partner[k]);
-          a.force[m] += Vec2{a.pair_fx[k], a.pair_fy[k]};
+          a.own[m].force += Vec2{a.pair_fx[k], a.pair_fy[k]};
           ++a.touching[m];
           mark_stepped(a.stepped, free->stepped, w.hosts, m, i);
         }

@@ -27,8 +27,9 @@ bool host_ok(const Hosts& h, size_t i, double v_max) {
 struct SubSphereCheck {
   double sum = 0.0, excess = 0.0;
   void add(const SubSpheres& b, size_t m) {
-    sum += b.dzeta[m].x + b.dzeta[m].y + b.dzeta_rate[m].x + b.dzeta_rate[m].y + b.placed[m].x + b.placed[m].y;
-    excess = std::max(excess, dot(b.dzeta[m], b.dzeta[m]) - 4.0 * b.radius[m] * b.radius[m]);
+    const OwnState& o = b.own[m];
+    sum += o.dzeta.x + o.dzeta.y + o.dzeta_rate.x + o.dzeta_rate.y + b.placed[m].x + b.placed[m].y;
+    excess = std::max(excess, dot(o.dzeta, o.dzeta) - 4.0 * b.radius[m] * b.radius[m]);
   }
   bool ok() const { return std::isfinite(sum) && excess <= 0.0; }
 };

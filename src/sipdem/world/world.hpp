@@ -25,6 +25,27 @@ struct alignas(64) FreeResponse {
   Vec2 v0, v_sx;  // m/s, and m/s per m
 };
 
+// siphpm: what a sub-sphere's own update reads and writes while it is stepped, and what
+// the contact stage reads and writes for it where it touches, as one cache line: most
+// sub-spheres are not stepped, so the update and the contact stage touch one line per
+// stepped or touching sub-sphere, not a line in each of four arrays that every step
+// streams whole. Zero for every sub-sphere that is not stepped.
+struct alignas(64) OwnState {
+  // The sums of the last contact stage on the sub-sphere (F_{i,m} of eq. 7), zero
+  // between the update, which reads and clears them, and the contact stage, which
+  // refills them.
+  Vec2 force;        // N
+  // Its deviation from the anchor on the border and its rate (eq. 4), the state eq. 7
+  // advances, as the offset y from its host's free response: dzeta = dzeta_free(s) + y
+  // (siphpm.hpp). y is exactly zero unless the sub-sphere is stepped, which it is from
+  // the contact stage that first gives it a force until its offset has died out.
+  Vec2 dzeta;        // y, m
+  Vec2 dzeta_rate;   // y', m/s
+  // What it adds to its host's free-frame velocity at its placement offset,
+  // y' - rotate(R'^-1 y, vc, vs) (free_motion.hpp).
+  Vec2 placed_rate;  // m/s
+};
+
 struct Hosts {
   // hot state, SI units
   std::vector<double> x, y;           // centroid X_i, m
@@ -59,26 +80,15 @@ struct SubSpheres {
   std::vector<double> radius;         // m
   std::vector<int32_t> host;          // owner i
   // The free-motion state, siphpm only: empty under `rigid` (a slaved sub-sphere has no
-  // state of its own), sized by allocate_free_state. The sums of the last contact stage
-  // on the sub-sphere (F_{i,m} of eq. 7), zero for every sub-sphere that is not stepped,
-  // and for all of them between the update, which reads and clears them, and the
-  // contact stage, which refills them:
-  std::vector<Vec2> force;            // sum of contact forces F_{i,m}, N
-  std::vector<int32_t> touching;      // touching contacts
-  // its deviation from the anchor on the border and its rate (eq. 4), the state eq. 7
-  // advances, as the offset y from its host's free response: dzeta = dzeta_free(s) + y
-  // (siphpm.hpp). y is exactly zero unless the sub-sphere is stepped, which it is from
-  // the contact stage that first gives it a force until its offset has died out. (Each
-  // Vec2 holds x and y side by side, so the update loads and stores it in one
-  // instruction, lanes.hpp.)
-  std::vector<Vec2> dzeta;            // y, m
-  std::vector<Vec2> dzeta_rate;       // y', m/s
+  // state of its own), sized by allocate_free_state. (Each Vec2 holds x and y side by
+  // side, so the update loads and stores it in one instruction, lanes.hpp.)
+  std::vector<OwnState> own;          // force sums, offset and rate, placed rate (above)
+  std::vector<int32_t> touching;      // touching contacts of the last contact stage (as own.force)
   std::vector<int32_t> stepped;       // 1: advanced every step; 0: y = 0, follows the free response
   // where the contact stage places it from its host's free frame: s + R'^-1 y
-  // (free_motion.hpp), the body-frame offset s itself where y = 0; and what it adds to
-  // the frame's velocity at that offset, y' - rotate(R'^-1 y, vc, vs), zero where y = 0.
+  // (free_motion.hpp), the body-frame offset s itself where y = 0. Every listed pair
+  // reads it, touching or not, so it is an array of its own.
   std::vector<Vec2> placed;           // m
-  std::vector<Vec2> placed_rate;      // m/s
   // its velocity v_m = u_m + dzeta_dot at the last sub-sphere update, m/s: with
   // restoring_reaction the host's reaction is the R that balances the change of m_p v_m
   // over a step, so the previous value is state (written only with the reaction on).
@@ -139,12 +149,15 @@ auto base_ints(B& b) {
 }
 template <class B>
 auto free_vec2s(B& b) {
-  return std::array{&b.force, &b.dzeta, &b.dzeta_rate, &b.prev_v, &b.placed, &b.placed_rate};
+  return std::array{&b.prev_v, &b.placed};
 }
 template <class B>
 auto free_ints(B& b) {
   return std::array{&b.touching, &b.stepped};
 }
+// The four vectors of a sub-sphere's own state (as above).
+inline constexpr std::array own_fields{&OwnState::force, &OwnState::dzeta, &OwnState::dzeta_rate,
+                                       &OwnState::placed_rate};
 // The four vectors of a free response's two affine maps (as above; the argument may be const).
 template <class R>
 auto response_maps(R& r) {
