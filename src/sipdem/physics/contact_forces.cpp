@@ -118,17 +118,17 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
         // its velocity, for touching pairs only (most listed ones do not touch)
         const auto vi = [&] { return subsphere_velocity<Motion>(a, si, hi, xi); };
         const double ri = a.radius[si];
-        // Its own sums (free only), from the pairs and walls where it overlaps: `reached`
-        // decides whether they are written, one flag rather than a test of the count and
-        // both force components per near sub-sphere.
-        Vec2 f_sub;
-        int32_t touching = 0;
-        bool reached = false;
+        // Its own sums (free only): the i side, from the pairs and walls where it
+        // overlaps, added where it overlaps (the gather adds the j side). They enter at
+        // zero, as the update leaves them, so most near sub-spheres, which touch nothing,
+        // keep the zero and their lines unwritten; one that overlaps is stepped, with a
+        // zero force once and then dropped, its offset still zero. The record is the one
+        // vi() read its placed_rate from.
         const auto add_to_own = [&](const ContactForce& f) {
           if constexpr (free_subs) {
-            f_sub += f.force;
-            touching += f.normal > 0.0;
-            reached = true;
+            a.own[si].force += f.force;
+            a.touching[si] += f.normal > 0.0;
+            mark_stepped(a.stepped, free->stepped, w.hosts, si, hi);
           }
         };
         for (int32_t k = k0; k < k1; ++k) {
@@ -193,15 +193,6 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
           f_host += f.force;
           t_host += cross(xi + li - Xi, f.force);
           add_to_own(f);
-        }
-        // The i-side sums; the gather adds the j side. Most near sub-spheres touch nothing
-        // and keep the zero they entered with, their cache lines unwritten.
-        if constexpr (free_subs) {
-          if (reached) {  // with a zero force it is stepped once and dropped, y still zero
-            a.own[si].force = f_sub;
-            a.touching[si] = touching;
-            mark_stepped(a.stepped, free->stepped, w.hosts, si, hi);
-          }
         }
       }
       a.host_fx[hi] = f_host.x;
