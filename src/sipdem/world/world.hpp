@@ -129,7 +129,8 @@ struct World {
 // Every per-host and per-sub-sphere array in one fixed order, for code that treats them
 // alike (renumbering, checkpoints and their checks); the argument may be const. The base
 // arrays of the sub-spheres hold one entry per sub-sphere, the free-motion ones (siphpm)
-// one each or none. A new field goes into one of these lists and nowhere else.
+// one each or none, and so does SubSpheres::own, whose fields own_fields lists. A new
+// field goes into one of these lists and nowhere else.
 template <class H>
 auto host_doubles(H& h) {
   return std::array{&h.x,  &h.y,      &h.angle,    &h.vx,          &h.vy,   &h.omega, &h.fx,
@@ -155,7 +156,7 @@ template <class B>
 auto free_ints(B& b) {
   return std::array{&b.touching, &b.stepped};
 }
-// The four vectors of a sub-sphere's own state (as above).
+// The four vectors of a sub-sphere's own state (OwnState), in checkpoint order.
 inline constexpr std::array own_fields{&OwnState::force, &OwnState::dzeta, &OwnState::dzeta_rate,
                                        &OwnState::placed_rate};
 // The four vectors of a free response's two affine maps (as above; the argument may be const).
