@@ -84,6 +84,22 @@ template <SubSphereMotion Motion>
   st.sub[static_cast<size_t>(h.sub_begin[i] + st.count[i]++)] = static_cast<int32_t>(m);
 }
 
+// Where a sub-sphere of radius ri overlaps another or a wall: d from the other's centre
+// (or the wall's nearest point) to it, dist2 = |d|^2 > 0, contact within `reach` (r_i +
+// r_j, or r_i). The contact point is at the middle of the overlap; `lever` runs to it
+// from the sub-sphere's centre.
+struct Overlap {
+  Vec2 nrm;       // unit normal, from the other towards this sub-sphere
+  double overlap; // m
+  Vec2 lever;     // m
+};
+[[gnu::always_inline]] inline Overlap overlap_of(Vec2 d, double dist2, double reach, double ri) {
+  const double dist = std::sqrt(dist2);
+  const Vec2 nrm = d * (1.0 / dist);
+  const double overlap = reach - dist;
+  return {nrm, overlap, nrm * -(ri - 0.5 * overlap)};
+}
+
 template <SubSphereMotion Motion>
 ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& rot, const ContactModel& model, double dt,
                            FreeMotion* free, PairForces& out) {
@@ -147,15 +163,11 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
             if (a.history[sk] != 0.0) a.history[sk] = 0.0;
             continue;
           }
-          const double dist = std::sqrt(dist2);
-          const Vec2 nrm = d * (1.0 / dist);
-          const double overlap = rsum - dist;
+          const auto [nrm, overlap, li] = overlap_of(d, dist2, rsum, ri);
           ++contacts;
           max_overlap = std::max(max_overlap, overlap);
           const Vec2 Xj{a.hx[hj], a.hy[hj]};
-          // Contact point at the middle of the overlap; levers from each sub-sphere centre.
-          const Vec2 li = nrm * -(ri - 0.5 * overlap);
-          const Vec2 lj = nrm * (rj - 0.5 * overlap);
+          const Vec2 lj = nrm * (rj - 0.5 * overlap);  // the lever from j's centre
           const Vec2 vj = subsphere_velocity<Motion>(a, j, hj, xj);
           const Vec2 v_rel = (vi() + cross(om_i, li)) - (vj + cross(a.omega[hj], lj));
           const double mj = a.mass[hj];
@@ -180,12 +192,9 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
             if (a.wall_history[sk] != 0.0) a.wall_history[sk] = 0.0;
             continue;
           }
-          const double dist = std::sqrt(dist2);
-          const Vec2 nrm = d * (1.0 / dist);
-          const double overlap = ri - dist;
+          const auto [nrm, overlap, li] = overlap_of(d, dist2, ri, ri);
           ++wall_contacts;
           max_overlap = std::max(max_overlap, overlap);
-          const Vec2 li = nrm * -(ri - 0.5 * overlap);
           const Vec2 v_rel = vi() + cross(om_i, li);
           const double eta = two_zeta_wall_sqrt_k * std::sqrt(mi);
           const ContactCoefficients c{model.k_n, model.k_t, eta, eta, wl.friction};
