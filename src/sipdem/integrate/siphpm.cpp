@@ -223,16 +223,12 @@ template <bool Linear>
     const Lanes y1 = f_c * st.e + y * st.beta + yv * st.b + fm.p0 + fm.p1 * s[0] + fm.p1_turned * s[1];
     yv = f_c * st.mu + y * st.gamma + yv * st.d + fm.q0 + fm.q1 * s[0] + fm.q1_turned * s[1];
     y = y1;
-    o.force = {};
-    b.touching[m] = 0;
     const Lanes z = y + response_z(x.after, s);
     forced_sq = std::max(forced_sq, dot(z, z));
   } else {
     const Lanes r = rotated(s, x.f.c, x.f.s);
     const LaneDeviation d = advance_one(x.f, f_c, touching, response_z(x.before, s) + y,
                                         response_zv(x.before, s) + yv, r, g, p, t, dt);
-    o.force = {};
-    b.touching[m] = 0;
     if (p.reaction) {  // the R of the step that balances m_p dv = (F + R + m_p g) dt
       const Lanes v = x.f.V + swapped(r) * perp_factor(x.f.om) + d.zv;
       const Vec2 R = vec2((v - lanes(b.prev_v[m])) * (p.m_p / dt) - f_c - lanes(g) * p.m_p);
@@ -245,6 +241,8 @@ template <bool Linear>
     y = d.z - response_z(x.after, s);
     yv = d.zv - response_zv(x.after, s);
   }
+  o.force = {};  // read as this step's drive; the contact stage refills it (zero if unforced)
+  b.touching[m] = 0;
   store(o.dzeta, y);
   store(o.dzeta_rate, yv);
   const Lanes q = y * x.inv_rotation_c + swapped(y) * x.inv_rotation_s;  // R'^-1 y
