@@ -44,7 +44,7 @@ Propagators make_propagators(const SiphpmParams& p, double dt) {
 // One host as its sub-spheres' anchors see it: pose at t + dt, velocities at the half
 // step, accelerations from the forces of the previous step.
 struct AnchorFrame {
-  Lanes X, V, A;
+  Lanes V, A;
   double om, alpha, c, s;
 };
 
@@ -102,14 +102,26 @@ void advance_free_response(FreeResponse& h, const AnchorFrame& f, Vec2 g, const 
 // through the vectors, every store of a Vec2 (a memcpy, lanes.hpp, which may alias
 // anything) would reload each data pointer.
 struct UpdateArrays {
+  const double *x, *y, *vx, *vy, *fx, *fy, *omega, *torque, *inv_mass, *inv_inertia, *reach, *cos, *sin;
+  const int32_t* sub_begin;
+  FreeResponse* response;
+  FreeFrame* frames;
+  int32_t *stepped_count, *stepped_list;
   const double *ox, *oy, *radius;
   OwnState* own;
   int32_t *touching, *stepped;
   Vec2 *prev_v, *placed;
 
-  explicit UpdateArrays(SubSpheres& b)
-      : ox(b.ox.data()), oy(b.oy.data()), radius(b.radius.data()), own(b.own.data()), touching(b.touching.data()),
-        stepped(b.stepped.data()), prev_v(b.prev_v.data()), placed(b.placed.data()) {}
+  UpdateArrays(World& w, FreeMotion& free, const HostRotations& rot)
+      : x(w.hosts.x.data()), y(w.hosts.y.data()), vx(w.hosts.vx.data()), vy(w.hosts.vy.data()),
+        fx(w.hosts.fx.data()), fy(w.hosts.fy.data()), omega(w.hosts.omega.data()), torque(w.hosts.torque.data()),
+        inv_mass(w.hosts.inv_mass.data()), inv_inertia(w.hosts.inv_inertia.data()), reach(w.hosts.reach.data()),
+        cos(rot.cos.data()), sin(rot.sin.data()), sub_begin(w.hosts.sub_begin.data()),
+        response(w.hosts.free_response.data()), frames(free.frames.data()),
+        stepped_count(free.stepped.count.data()), stepped_list(free.stepped.sub.data()), ox(w.subs.ox.data()),
+        oy(w.subs.oy.data()), radius(w.subs.radius.data()), own(w.subs.own.data()),
+        touching(w.subs.touching.data()), stepped(w.subs.stepped.data()), prev_v(w.subs.prev_v.data()),
+        placed(w.subs.placed.data()) {}
 };
 
 // A free response's maps with their s.y columns formed (perp of the s.x columns: exact,
@@ -129,12 +141,15 @@ struct ResponseMaps {
   return h.v0 + h.v_sx * s[0] + h.v_sy * s[1];
 }
 
-// One host's free frame (free_motion.hpp) from its pose, velocities and free response.
+// One host's free frame (free_motion.hpp) from its pose (X, cos and sin phi), velocities
+// and free response.
+[[gnu::always_inline]] inline FreeFrame free_frame(const FreeResponse& r, Vec2 X, Vec2 V, double om, double c,
+                                                   double s) {
+  return {X.x + r.z0.x, X.y + r.z0.y, c + r.z_sx.x, s + r.z_sx.y, V.x + r.v0.x, V.y + r.v0.y, -om * s + r.v_sx.x,
+          om * c + r.v_sx.y};
+}
 [[gnu::always_inline]] inline FreeFrame free_frame(const Hosts& h, size_t i, double c, double s) {
-  const FreeResponse& r = h.free_response[i];
-  const double om = h.omega[i];
-  return {h.x[i] + r.z0.x,  h.y[i] + r.z0.y,  c + r.z_sx.x,      s + r.z_sx.y,
-          h.vx[i] + r.v0.x, h.vy[i] + r.v0.y, -om * s + r.v_sx.x, om * c + r.v_sx.y};
+  return free_frame(h.free_response[i], {h.x[i], h.y[i]}, {h.vx[i], h.vy[i]}, h.omega[i], c, s);
 }
 
 // How the update treats one host's stepped sub-spheres.
@@ -191,8 +206,9 @@ struct ForcedMapCache {
 // point too instead of to the round-off of dzeta). Its force sums, read here as the
 // step's drive, are cleared for the contact stage to fill. Returns false if it is to be
 // dropped (its offset has died out: then it is set to zero, and m placed at s); updates
-// the maxima of |dzeta|^2 (forced) and |y|^2 (unforced). `Linear`: the exact integrator
-// without the reaction (uses_free_response), by ForcedMaps; otherwise by advance_one.
+// the maxima of |dzeta|^2 (advance_one, which forms dzeta) and |y|^2 (the others).
+// `Linear`: the exact integrator without the reaction (uses_free_response), by ForcedMaps;
+// otherwise by advance_one.
 template <bool Linear>
 [[gnu::always_inline]] inline bool step_subsphere(const UpdateArrays& b, size_t m, size_t i, const StepContext& x,
                                                   ForcedMapCache& maps, Vec2 g, const SiphpmParams& p,
@@ -223,8 +239,7 @@ template <bool Linear>
     const Lanes y1 = f_c * st.e + y * st.beta + yv * st.b + fm.p0 + fm.p1 * s[0] + fm.p1_turned * s[1];
     yv = f_c * st.mu + y * st.gamma + yv * st.d + fm.q0 + fm.q1 * s[0] + fm.q1_turned * s[1];
     y = y1;
-    const Lanes z = y + response_z(x.after, s);
-    forced_sq = std::max(forced_sq, dot(z, z));
+    offset_sq = std::max(offset_sq, dot(y, y));  // its |dzeta| within the free response's bound plus |y|
   } else {
     const Lanes r = rotated(s, x.f.c, x.f.s);
     const LaneDeviation d = advance_one(x.f, f_c, touching, response_z(x.before, s) + y,
@@ -253,10 +268,13 @@ template <bool Linear>
 
 // A bound on the largest |dzeta| the update leaves, from maxima of squares rooted once
 // at the end (a root per host or sub-sphere would sit in the loop's chain): the largest
-// |dzeta|^2 of a sub-sphere stepped with a force, and over the hosts, the largest |z0|^2
-// and reach^2 |z_sx|^2, and the largest |y|^2 of the others. Any other sub-sphere is
-// within |z0| + reach (|z_sx| + |z_sy|) + |y| of its anchor (s within reach; z_sy =
-// perp(z_sx)), so within the sum of the largest of each term.
+// |dzeta|^2 of a sub-sphere stepped by advance_one, and over the hosts, the largest
+// |z0|^2 and reach^2 |z_sx|^2, and the largest |y|^2 of the others. Any other sub-sphere
+// is within |z0| + reach (|z_sx| + |z_sy|) + |y| of its anchor (s within reach; z_sy =
+// perp(z_sx)), so within the sum of the largest of each term. (The forced sub-spheres of
+// the linear step count by |y| too: forming dzeta itself would cost them a sixteenth of
+// their update, and the bound exceeds their largest |dzeta| by at most the free
+// response's part, which list_staleness only needs bounded.)
 double deviation_bound(double forced_sq, double z0_sq, double slope_sq, double offset_sq) {
   return std::max(std::sqrt(forced_sq), std::sqrt(z0_sq) + 2.0 * std::sqrt(slope_sq) + std::sqrt(offset_sq));
 }
@@ -267,48 +285,44 @@ bool uses_free_response(const SiphpmParams& p) { return p.integrator == Restorin
 
 bool steps_every_subsphere(const SiphpmParams& p) { return !uses_free_response(p) || p.step_all; }
 
-double advance_subspheres_siphpm(World& w, FreeMotion& free, const HostRotations& rot, const SiphpmParams& p,
-                                 double dt, RestoringReaction& reaction) {
-  Hosts& h = w.hosts;
-  SubSpheres& b = w.subs;
+namespace {
+
+// The update of every host, `Linear` as step_subsphere's. One instantiation per form, so
+// that each carries only the state its sub-sphere step reads.
+template <bool Linear>
+double advance_all_hosts(World& w, FreeMotion& free, const HostRotations& rot, const SiphpmParams& p, double dt,
+                         RestoringReaction& reaction) {
   const Propagators t = make_propagators(p, dt);
   const Vec2 g = w.gravity;
-  const bool free_response = uses_free_response(p), keep_all = steps_every_subsphere(p);
+  const bool keep_all = steps_every_subsphere(p);
   const double inv_w2 = p.m_p / p.k_r;
-  if (p.reaction) {
-    reaction.fx.assign(h.size(), 0.0);
-    reaction.fy.assign(h.size(), 0.0);
-    reaction.torque.assign(h.size(), 0.0);
-  }
-  free.frames.resize(h.size());
-  const long nh = static_cast<long>(h.size());
+  const long nh = static_cast<long>(w.hosts.size());
   double forced_sq = 0.0, z0_sq = 0.0, slope_sq = 0.0, offset_sq = 0.0;  // deviation_bound's parts
 #pragma omp parallel reduction(max : forced_sq, z0_sq, slope_sq, offset_sq)
   {
-    const UpdateArrays a(b);
+    const UpdateArrays a(w, free, rot);
     // The stepped sub-spheres crowd into the bed's host range: interleaved chunks of 16
     // keep the loads even, and they are the contact stage's own split. (Each host's work
     // is its own and the reductions are maxima, so the split changes no bit.)
 #pragma omp for schedule(static, 16)
     for (long il = 0; il < nh; ++il) {
       const size_t i = static_cast<size_t>(il);
-      const double inv_m = h.inv_mass[i], inv_i = h.inv_inertia[i];
-      const AnchorFrame f{.X = lanes(h.x[i], h.y[i]),
-                          .V = lanes(h.vx[i], h.vy[i]),
-                          .A = lanes(h.fx[i], h.fy[i]) * inv_m,
-                          .om = h.omega[i],
-                          .alpha = h.torque[i] * inv_i,
-                          .c = rot.cos[i],
-                          .s = rot.sin[i]};
-      FreeResponse& fr = h.free_response[i];
+      const double inv_m = a.inv_mass[i];
+      const AnchorFrame f{.V = lanes(a.vx[i], a.vy[i]),
+                          .A = lanes(a.fx[i], a.fy[i]) * inv_m,
+                          .om = a.omega[i],
+                          .alpha = a.torque[i] * a.inv_inertia[i],
+                          .c = a.cos[i],
+                          .s = a.sin[i]};
+      FreeResponse& fr = a.response[i];
       const ResponseMaps before = maps_of(fr);
-      if (free_response) advance_free_response(fr, f, g, p, t);
-      const FreeFrame ff = free_frame(h, i, f.c, f.s);
-      free.frames[i] = ff;
+      if constexpr (Linear) advance_free_response(fr, f, g, p, t);
+      const FreeFrame ff = free_frame(fr, {a.x[i], a.y[i]}, vec2(f.V), f.om, f.c, f.s);
+      a.frames[i] = ff;
       z0_sq = std::max(z0_sq, dot(fr.z0, fr.z0));
-      slope_sq = std::max(slope_sq, h.reach[i] * h.reach[i] * dot(fr.z_sx, fr.z_sx));
-      int32_t* list = free.stepped.sub.data() + h.sub_begin[i];
-      const int32_t n = free.stepped.count[i];
+      slope_sq = std::max(slope_sq, a.reach[i] * a.reach[i] * dot(fr.z_sx, fr.z_sx));
+      int32_t* list = a.stepped_list + a.sub_begin[i];
+      const int32_t n = a.stepped_count[i];
       if (n == 0) continue;
       const double inv_det = 1.0 / (ff.c * ff.c + ff.s * ff.s);
       const double om2 = f.om * f.om;
@@ -325,24 +339,31 @@ double advance_subspheres_siphpm(World& w, FreeMotion& free, const HostRotations
       ForcedMapCache maps;
       int32_t kept = 0;
       double host_forced_sq = 0.0, host_offset_sq = 0.0;  // in registers, not the reduction's memory
-      const auto step_all_of_host = [&]<bool Linear>() {
-        for (int32_t k = 0; k < n; ++k) {
-          const size_t m = static_cast<size_t>(list[k]);
-          if (step_subsphere<Linear>(a, m, i, x, maps, g, p, t, dt, inv_w2, reaction, host_forced_sq,
-                                     host_offset_sq))
-            list[kept++] = list[k];
-        }
-      };
-      if (free_response)
-        step_all_of_host.template operator()<true>();
-      else
-        step_all_of_host.template operator()<false>();
-      free.stepped.count[i] = kept;
+      for (int32_t k = 0; k < n; ++k) {
+        const size_t m = static_cast<size_t>(list[k]);
+        if (step_subsphere<Linear>(a, m, i, x, maps, g, p, t, dt, inv_w2, reaction, host_forced_sq, host_offset_sq))
+          list[kept++] = list[k];
+      }
+      a.stepped_count[i] = kept;
       forced_sq = std::max(forced_sq, host_forced_sq);
       offset_sq = std::max(offset_sq, host_offset_sq);
     }
   }
   return deviation_bound(forced_sq, z0_sq, slope_sq, offset_sq);
+}
+
+}  // namespace
+
+double advance_subspheres_siphpm(World& w, FreeMotion& free, const HostRotations& rot, const SiphpmParams& p,
+                                 double dt, RestoringReaction& reaction) {
+  if (p.reaction) {
+    reaction.fx.assign(w.hosts.size(), 0.0);
+    reaction.fy.assign(w.hosts.size(), 0.0);
+    reaction.torque.assign(w.hosts.size(), 0.0);
+  }
+  free.frames.resize(w.hosts.size());
+  if (uses_free_response(p)) return advance_all_hosts<true>(w, free, rot, p, dt, reaction);
+  return advance_all_hosts<false>(w, free, rot, p, dt, reaction);
 }
 
 void index_stepped_subspheres(World& w, const SiphpmParams& p, SteppedSubSpheres& out) {

@@ -66,7 +66,8 @@ bool steps_every_subsphere(const SiphpmParams& p);
 // it read (the contact stage refills them from zero). Drops from `free.stepped` the
 // sub-spheres whose offset has died out. With the reaction on, fills `reaction` (and the
 // sub-spheres' prev_vx, prev_vy). Returns a bound on the largest |dzeta| (the largest
-// itself over the sub-spheres stepped with a force).
+// itself over the sub-spheres that advance_one steps, the explicit integrator's and the
+// reaction's).
 double advance_subspheres_siphpm(World& w, FreeMotion& free, const HostRotations& rot, const SiphpmParams& p,
                                  double dt, RestoringReaction& reaction);
 
