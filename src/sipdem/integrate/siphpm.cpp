@@ -109,7 +109,7 @@ struct UpdateArrays {
   int32_t *stepped_count, *stepped_list;
   const double *ox, *oy, *radius;
   OwnState* own;
-  int32_t *touching, *stepped;
+  int16_t *touching, *stepped;
   Vec2 *prev_v, *placed;
 
   UpdateArrays(World& w, FreeMotion& free, const HostRotations& rot)

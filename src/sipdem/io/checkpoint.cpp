@@ -1,6 +1,7 @@
 #include "sipdem/io/checkpoint.hpp"
 
 #include <algorithm>
+#include <cstdint>
 
 #include <fmt/format.h>
 
@@ -33,7 +34,7 @@ void put_subs(ByteWriter& w, const SubSpheres& b) {
     for (auto f : own_fields) put_vec2(w, o.*f);
   });
   for (const auto* v : base_ints(b)) w.i32s(*v);
-  for (const auto* v : free_ints(b)) w.i32s(*v);
+  for (const auto* v : free_ints(b)) w.vec(*v, [&](int16_t x) { w.i32(x); });  // as int32, format 6
 }
 
 void put_world(ByteWriter& w, const World& world) {
@@ -146,6 +147,13 @@ E get_enum(ByteReader& r, uint8_t last, const char* what) {
   return static_cast<E>(v);
 }
 
+// A count or flag the state keeps in two bytes, stored in four.
+int16_t get_i16(ByteReader& r) {
+  const int32_t v = r.i32();
+  if (v < INT16_MIN || v > INT16_MAX) throw DecodeError(fmt::format("a sub-sphere count holds {}: corrupt", v));
+  return static_cast<int16_t>(v);
+}
+
 Vec2 get_vec2(ByteReader& r) {
   const double x = r.f64();
   return {x, r.f64()};
@@ -171,7 +179,7 @@ void get_subs(ByteReader& r, SubSpheres& b) {
     return o;
   });
   for (auto* v : base_ints(b)) *v = r.i32s();
-  for (auto* v : free_ints(b)) *v = r.i32s();
+  for (auto* v : free_ints(b)) *v = r.vec<int16_t>(4, [&] { return get_i16(r); });
   b.free_state = !b.own.empty();
 }
 

@@ -27,7 +27,7 @@ struct StageArrays {
   const FreeFrame* frames;
   const Vec2* placed;
   OwnState* own;
-  int32_t *touching, *stepped;
+  int16_t *touching, *stepped;
   double *host_fx, *host_fy, *host_torque;
   const int32_t *near_begin, *near_sub, *row_begin, *partner, *wall_begin, *wall;
   double *history, *wall_history;
@@ -47,18 +47,41 @@ struct StageArrays {
         active(out.active.data()), pair_fx(out.fx.data()), pair_fy(out.fy.data()), pair_t_host(out.t_host.data()) {}
 };
 
-// Where sub-sphere m of host i stands: X_i + rotate(o_m, c_i, s_i), the same arithmetic
-// for both models. Slaved ones (rigid) are placed from their host's pose (X_i, phi_i) at
-// their body-frame offsets s_m, as place_subspheres_rigidly places them, so a rigid
-// step writes no per-sub-sphere state; free ones (siphpm) from their host's free frame
-// at their placement offsets (free_motion.hpp), as place_subspheres_siphpm places them.
+// How host i places its sub-spheres, the same arithmetic for both models: slaved ones
+// (rigid) from its pose (X_i, phi_i) at their body-frame offsets s_m, as
+// place_subspheres_rigidly places them, so a rigid step writes no per-sub-sphere state;
+// free ones (siphpm) from its free frame at their placement offsets (free_motion.hpp), as
+// place_subspheres_siphpm places them. A free frame is copied once per host for the
+// host's own sub-spheres: the stage's stores (the own sums, of doubles) may alias it,
+// and every near sub-sphere would read it again. The slaved pose is read where it is
+// used: held in registers, it crowds the pair loop.
 template <SubSphereMotion Motion>
-[[gnu::always_inline]] inline Vec2 subsphere_position(const StageArrays& a, size_t m, size_t i) {
+struct HostFrame;
+template <>
+struct HostFrame<SubSphereMotion::slaved> {
+  size_t i;
+};
+template <>
+struct HostFrame<SubSphereMotion::free> {
+  FreeFrame f;
+};
+template <SubSphereMotion Motion>
+[[gnu::always_inline]] inline HostFrame<Motion> host_frame(const StageArrays& a, size_t i) {
   if constexpr (Motion == SubSphereMotion::free) {
-    return frame_position(a.frames[i], a.placed[m]);
+    return {a.frames[i]};
   } else {
-    const Vec2 r = rotate(Vec2{a.ox[m], a.oy[m]}, a.cos[i], a.sin[i]);
-    return {a.hx[i] + r.x, a.hy[i] + r.y};
+    return {i};
+  }
+}
+
+// Where sub-sphere m of the host of frame f stands: X_i + rotate(o_m, c_i, s_i).
+template <SubSphereMotion Motion>
+[[gnu::always_inline]] inline Vec2 subsphere_position(const StageArrays& a, size_t m, const HostFrame<Motion>& f) {
+  if constexpr (Motion == SubSphereMotion::free) {
+    return frame_position(f.f, a.placed[m]);
+  } else {
+    const Vec2 r = rotate(Vec2{a.ox[m], a.oy[m]}, a.cos[f.i], a.sin[f.i]);
+    return {a.hx[f.i] + r.x, a.hy[f.i] + r.y};
   }
 }
 
@@ -67,17 +90,18 @@ template <SubSphereMotion Motion>
 // (free_motion.hpp). No velocity is stored: only touching pairs need one, so it is
 // formed here, for them alone.
 template <SubSphereMotion Motion>
-[[gnu::always_inline]] inline Vec2 subsphere_velocity(const StageArrays& a, size_t m, size_t i, Vec2 x) {
+[[gnu::always_inline]] inline Vec2 subsphere_velocity(const StageArrays& a, size_t m, const HostFrame<Motion>& f,
+                                                      Vec2 x) {
   if constexpr (Motion == SubSphereMotion::free) {
-    return frame_velocity(a.frames[i], a.placed[m], a.own[m].placed_rate);
+    return frame_velocity(f.f, a.placed[m], a.own[m].placed_rate);
   } else {
-    return Vec2{a.hvx[i], a.hvy[i]} + cross(a.omega[i], x - Vec2{a.hx[i], a.hy[i]});
+    return Vec2{a.hvx[f.i], a.hvy[f.i]} + cross(a.omega[f.i], x - Vec2{a.hx[f.i], a.hy[f.i]});
   }
 }
 
 // A free sub-sphere given its first force joins its host's stepped ones (free_motion.hpp).
 // Called only by the thread that owns host i, and no other reads the flag in the stage.
-[[gnu::always_inline]] inline void mark_stepped(int32_t* stepped, SteppedSubSpheres& st, const Hosts& h, size_t m,
+[[gnu::always_inline]] inline void mark_stepped(int16_t* stepped, SteppedSubSpheres& st, const Hosts& h, size_t m,
                                                 size_t i) {
   if (stepped[m]) return;
   stepped[m] = 1;
@@ -119,6 +143,7 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
 #pragma omp for schedule(static, 16)
     for (long il = 0; il < n_hosts; ++il) {
       const size_t hi = static_cast<size_t>(il);
+      const HostFrame<Motion> fi = host_frame<Motion>(a, hi);
       const Vec2 Xi{a.hx[hi], a.hy[hi]};
       const double om_i = a.omega[hi];
       const double mi = a.mass[hi];
@@ -130,28 +155,31 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
         const size_t si = static_cast<size_t>(a.near_sub[static_cast<size_t>(n)]);
         const int32_t k0 = a.row_begin[si], k1 = a.row_begin[si + 1];
         const int32_t w0 = a.wall_begin[si], w1 = a.wall_begin[si + 1];
-        const Vec2 xi = subsphere_position<Motion>(a, si, hi);
+        const Vec2 xi = subsphere_position<Motion>(a, si, fi);
         // its velocity, for touching pairs only (most listed ones do not touch)
-        const auto vi = [&] { return subsphere_velocity<Motion>(a, si, hi, xi); };
+        const auto vi = [&] { return subsphere_velocity<Motion>(a, si, fi, xi); };
         const double ri = a.radius[si];
         // Its own sums (free only): the i side, from the pairs and walls where it
         // overlaps, added where it overlaps (the gather adds the j side). They enter at
         // zero, as the update leaves them, so most near sub-spheres, which touch nothing,
         // keep the zero and their lines unwritten; one that overlaps is stepped, with a
         // zero force once and then dropped, its offset still zero. The record is the one
-        // vi() read its placed_rate from.
+        // vi() read its placed_rate from. Its touching count and its flag are written
+        // once, after its pairs and walls: the pair loop then holds two counts, not three
+        // more arrays.
+        int32_t overlaps = 0, touches = 0;
         const auto add_to_own = [&](const ContactForce& f) {
           if constexpr (free_subs) {
             a.own[si].force += f.force;
-            a.touching[si] += f.normal > 0.0;
-            mark_stepped(a.stepped, free->stepped, w.hosts, si, hi);
+            ++overlaps;
+            touches += f.normal > 0.0;
           }
         };
         for (int32_t k = k0; k < k1; ++k) {
           const size_t sk = static_cast<size_t>(k);
           const size_t j = static_cast<size_t>(a.partner[sk]);
           const size_t hj = static_cast<size_t>(a.host[j]);
-          const Vec2 xj = subsphere_position<Motion>(a, j, hj);
+          const Vec2 xj = subsphere_position<Motion>(a, j, host_frame<Motion>(a, hj));
           const Vec2 d = xi - xj;
           const double rj = a.radius[j];
           const double rsum = ri + rj;
@@ -168,7 +196,7 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
           max_overlap = std::max(max_overlap, overlap);
           const Vec2 Xj{a.hx[hj], a.hy[hj]};
           const Vec2 lj = nrm * (rj - 0.5 * overlap);  // the lever from j's centre
-          const Vec2 vj = subsphere_velocity<Motion>(a, j, hj, xj);
+          const Vec2 vj = subsphere_velocity<Motion>(a, j, host_frame<Motion>(a, hj), xj);
           const Vec2 v_rel = (vi() + cross(om_i, li)) - (vj + cross(a.omega[hj], lj));
           const double mj = a.mass[hj];
           const double eta = two_zeta_sqrt_k * std::sqrt(mi * mj / (mi + mj));
@@ -203,6 +231,12 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
           t_host += cross(xi + li - Xi, f.force);
           add_to_own(f);
         }
+        if constexpr (free_subs) {
+          if (overlaps > 0) {
+            a.touching[si] = static_cast<int16_t>(a.touching[si] + touches);
+            mark_stepped(a.stepped, free->stepped, w.hosts, si, hi);
+          }
+        }
       }
       a.host_fx[hi] = f_host.x;
       a.host_fy[hi] = f_host.y;
@@ -220,7 +254,7 @@ struct GatherArrays {
   const uint8_t* active;
   const double *pair_fx, *pair_fy, *pair_t_host;
   OwnState* own;
-  int32_t *touching, *stepped;
+  int16_t *touching, *stepped;
 
   GatherArrays(World& w, const NeighborList& list, const PairForces& pf)
       : vx(w.hosts.vx.data()), vy(w.hosts.vy.data()), omega(w.hosts.omega.data()), mass(w.hosts.mass.data()),

@@ -121,7 +121,8 @@ void reorder_hosts(World& w, const std::vector<int32_t>& order, std::vector<int3
   std::vector<OwnState> scratch_o;
   renumber(b.own, sub_map, n_subs, scratch_o);
   for (auto* v : base_ints(b)) renumber(*v, sub_map, n_subs, scratch_i);
-  for (auto* v : free_ints(b)) renumber(*v, sub_map, n_subs, scratch_i);
+  std::vector<int16_t> scratch_s;
+  for (auto* v : free_ints(b)) renumber(*v, sub_map, n_subs, scratch_s);
 }
 
 void compute_host_rotations(const Hosts& h, HostRotations& out) {

@@ -83,8 +83,10 @@ struct SubSpheres {
   // state of its own), sized by allocate_free_state. (Each Vec2 holds x and y side by
   // side, so the update loads and stores it in one instruction, lanes.hpp.)
   std::vector<OwnState> own;          // force sums, offset and rate, placed rate (above)
-  std::vector<int32_t> touching;      // touching contacts of the last contact stage (as own.force)
-  std::vector<int32_t> stepped;       // 1: advanced every step; 0: y = 0, follows the free response
+  // (two bytes each, so that a host's fit in one cache line: the contact stage, the
+  // gather and the update each touch them at random, for the sub-spheres that touch)
+  std::vector<int16_t> touching;      // touching contacts of the last contact stage (as own.force)
+  std::vector<int16_t> stepped;       // 1: advanced every step; 0: y = 0, follows the free response
   // where the contact stage places it from its host's free frame: s + R'^-1 y
   // (free_motion.hpp), the body-frame offset s itself where y = 0. Every listed pair
   // reads it, touching or not, so it is an array of its own.
