@@ -176,14 +176,26 @@ struct StepContext {
 // A host's forced sub-spheres share a few touching counts, so the maps are formed once
 // per count met (ForcedMapCache) and each forced sub-sphere costs twelve products.
 struct ForcedMaps {
+  Lanes e, beta, b, mu, gamma, d;  // n's (Linearised), copied beside the host's: the
+                                   // sub-sphere's step then reads one record
   Lanes p0, p1, p1_turned, q0, q1, q1_turned;
 };
 ForcedMaps forced_maps(const Linearised& st, const StepContext& x) {
   const ResponseMaps &b = x.before, &a = x.after;
   const Lanes p1 = x.s_part * st.e + b.z_sx * st.beta + b.v_sx * st.b - a.z_sx;
   const Lanes q1 = x.s_part * st.mu + b.z_sx * st.gamma + b.v_sx * st.d - a.v_sx;
-  return {x.g_part * st.e + b.z0 * st.beta + b.v0 * st.b - a.z0, p1, turned(p1),
-          x.g_part * st.mu + b.z0 * st.gamma + b.v0 * st.d - a.v0, q1, turned(q1)};
+  return {st.e,
+          st.beta,
+          st.b,
+          st.mu,
+          st.gamma,
+          st.d,
+          x.g_part * st.e + b.z0 * st.beta + b.v0 * st.b - a.z0,
+          p1,
+          turned(p1),
+          x.g_part * st.mu + b.z0 * st.gamma + b.v0 * st.d - a.v0,
+          q1,
+          turned(q1)};
 }
 // One host's forced maps, by touching count, formed when first needed.
 struct ForcedMapCache {
@@ -234,10 +246,9 @@ template <bool Linear>
     offset_sq = std::max(offset_sq, dot(y, y));
   } else if constexpr (Linear) {
     const size_t n = static_cast<size_t>(std::min(touching, max_touching));
-    const Linearised& st = t.by_touching[n];
-    const ForcedMaps& fm = maps.get(n, st, x);
-    const Lanes y1 = f_c * st.e + y * st.beta + yv * st.b + fm.p0 + fm.p1 * s[0] + fm.p1_turned * s[1];
-    yv = f_c * st.mu + y * st.gamma + yv * st.d + fm.q0 + fm.q1 * s[0] + fm.q1_turned * s[1];
+    const ForcedMaps& fm = maps.get(n, t.by_touching[n], x);
+    const Lanes y1 = f_c * fm.e + y * fm.beta + yv * fm.b + fm.p0 + fm.p1 * s[0] + fm.p1_turned * s[1];
+    yv = f_c * fm.mu + y * fm.gamma + yv * fm.d + fm.q0 + fm.q1 * s[0] + fm.q1_turned * s[1];
     y = y1;
     offset_sq = std::max(offset_sq, dot(y, y));  // its |dzeta| within the free response's bound plus |y|
   } else {
