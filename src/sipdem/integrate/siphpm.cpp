@@ -283,9 +283,9 @@ template <bool Linear>
 // |z0|^2 and reach^2 |z_sx|^2, and the largest |y|^2 of the others. Any other sub-sphere
 // is within |z0| + reach (|z_sx| + |z_sy|) + |y| of its anchor (s within reach; z_sy =
 // perp(z_sx)), so within the sum of the largest of each term. (The forced sub-spheres of
-// the linear step count by |y| too: forming dzeta itself would cost them a sixteenth of
-// their update, and the bound exceeds their largest |dzeta| by at most the free
-// response's part, which list_staleness only needs bounded.)
+// the linear step count by |y| too: forming dzeta itself cost them about four
+// instructions of their hundred, and the bound exceeds their largest |dzeta| by at most
+// the free response's part, which list_staleness only needs bounded.)
 double deviation_bound(double forced_sq, double z0_sq, double slope_sq, double offset_sq) {
   return std::max(std::sqrt(forced_sq), std::sqrt(z0_sq) + 2.0 * std::sqrt(slope_sq) + std::sqrt(offset_sq));
 }
@@ -352,10 +352,15 @@ double advance_all_hosts(World& w, FreeMotion& free, const HostRotations& rot, c
       double host_forced_sq = 0.0, host_offset_sq = 0.0;  // in registers, not the reduction's memory
       for (int32_t k = 0; k < n; ++k) {
         const size_t m = static_cast<size_t>(list[k]);
-        if (step_subsphere<Linear>(a, m, i, x, maps, g, p, t, dt, inv_w2, reaction, host_forced_sq, host_offset_sq))
-          list[kept++] = list[k];
+        if (!step_subsphere<Linear>(a, m, i, x, maps, g, p, t, dt, inv_w2, reaction, host_forced_sq, host_offset_sq))
+          continue;
+        if (kept != k) list[kept] = list[k];
+        ++kept;
       }
-      a.stepped_count[i] = kept;
+      // The list and its count are written only where one dropped out: the lines at the
+      // ends of a chunk's hosts are shared with the next chunk's, which the other thread
+      // writes.
+      if (kept != n) a.stepped_count[i] = kept;
       forced_sq = std::max(forced_sq, host_forced_sq);
       offset_sq = std::max(offset_sq, host_offset_sq);
     }
