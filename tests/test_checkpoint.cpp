@@ -9,6 +9,7 @@
 #include <string>
 
 #include "sipdem/integrate/siphpm.hpp"
+#include "sipdem/io/byte_codec.hpp"
 #include "sipdem/io/case_file.hpp"
 #include "sipdem/io/checkpoint.hpp"
 #include "sipdem/scenario/hopper_run.hpp"
@@ -119,6 +120,35 @@ TEST(Checkpoint, RefusesInconsistentState) {
   ASSERT_GT(g.st.stepper.list.partner.size(), 0u);
   g.st.stepper.list.partner.back() = static_cast<int32_t>(g.st.world.subs.size());
   EXPECT_THROW(decode_checkpoint(encode_checkpoint(0, g.st, {}), 0), DecodeError);
+}
+
+// siphpm keeps each sub-sphere's touching count and stepped flag in two bytes and stores
+// them in four (format 6): a stored value outside int16 is refused, not cut short. The
+// payload is changed after the 28-byte header and before the 4-byte checksum, as the
+// fuzzer feeds it, so that the checksum does not refuse it first.
+TEST(Checkpoint, RefusesASubSphereCountOutsideTwoBytes) {
+  Fixture f = small("siphpm");
+  SubSpheres& b = f.st.world.subs;
+  ASSERT_GE(b.touching.size(), 2u);
+  b.touching[0] = 12345;  // two counts side by side, a pattern no other field holds
+  b.touching[1] = -23456;
+  const std::string file = encode_checkpoint(0, f.st, {});
+  std::string payload = file.substr(28, file.size() - 28 - 4);
+  ByteWriter pattern;
+  pattern.i32(12345);
+  pattern.i32(-23456);
+  const size_t at = payload.find(pattern.bytes());
+  ASSERT_NE(at, std::string::npos);
+  ASSERT_EQ(payload.find(pattern.bytes(), at + 1), std::string::npos);
+  ByteWriter beyond;
+  beyond.i32(40000);
+  payload.replace(at, 4, beyond.bytes());
+  try {
+    decode_checkpoint_payload(payload);
+    ADD_FAILURE() << "accepted a count of 40000";
+  } catch (const DecodeError& e) {
+    EXPECT_NE(std::string(e.what()).find("holds 40000"), std::string::npos) << e.what();
+  }
 }
 
 TEST(StateGuard, NamesTheHostAndTheCause) {
