@@ -1,7 +1,7 @@
 // libFuzzer target: the checkpoint reader. Any bytes must decode or be refused with a
 // DecodeError; never a crash, a hang, an allocation beyond the input or a sanitizer
 // report. The CRC stops nearly every mutation of a whole file, so the payload after a
-// checkpoint's 28-byte header is fed to the payload decoder as well; what it accepts
+// checkpoint's header is fed to the payload decoder as well; what it accepts
 // must encode back to the very same bytes.
 #include <cstddef>
 #include <cstdint>
@@ -10,7 +10,7 @@
 #include "sipdem/io/checkpoint.hpp"
 
 namespace {
-constexpr size_t header = 28, checksum = 4;
+constexpr size_t header = sipdem::checkpoint_header_size, checksum = sipdem::checkpoint_checksum_size;
 
 void payload(std::string_view bytes) {
   try {

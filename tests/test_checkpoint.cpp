@@ -124,8 +124,8 @@ TEST(Checkpoint, RefusesInconsistentState) {
 
 // siphpm keeps each sub-sphere's touching count and stepped flag in two bytes and stores
 // them in four (format 6): a stored value outside int16 is refused, not cut short. The
-// payload is changed after the 28-byte header and before the 4-byte checksum, as the
-// fuzzer feeds it, so that the checksum does not refuse it first.
+// payload is changed between the header and the checksum, as the fuzzer feeds it, so
+// that the checksum does not refuse it first.
 TEST(Checkpoint, RefusesASubSphereCountOutsideTwoBytes) {
   Fixture f = small("siphpm");
   SubSpheres& b = f.st.world.subs;
@@ -133,7 +133,8 @@ TEST(Checkpoint, RefusesASubSphereCountOutsideTwoBytes) {
   b.touching[0] = 12345;  // two counts side by side, a pattern no other field holds
   b.touching[1] = -23456;
   const std::string file = encode_checkpoint(0, f.st, {});
-  std::string payload = file.substr(28, file.size() - 28 - 4);
+  std::string payload =
+      file.substr(checkpoint_header_size, file.size() - checkpoint_header_size - checkpoint_checksum_size);
   ByteWriter pattern;
   pattern.i32(12345);
   pattern.i32(-23456);

@@ -10,7 +10,7 @@ namespace sipdem {
 namespace {
 
 constexpr std::string_view magic = "SIPDEMCK";
-constexpr size_t header_size = 8 + 4 + 8 + 8;
+static_assert(checkpoint_header_size == magic.size() + 4 + 8 + 8);  // mark, version, fingerprint, length
 
 // ---- writing, one function per part of the state ----
 
@@ -457,8 +457,9 @@ Checkpoint decode_checkpoint_payload(std::string_view payload) {
 Checkpoint decode_checkpoint(std::string_view bytes, uint64_t expected_fingerprint) {
   if (bytes.size() < magic.size() || bytes.substr(0, magic.size()) != magic)
     throw DecodeError("not a sipdem checkpoint (no SIPDEMCK mark at the start)");
-  if (bytes.size() < header_size + 4)
-    throw DecodeError(fmt::format("truncated: {} bytes, shorter than the {}-byte frame", bytes.size(), header_size + 4));
+  if (bytes.size() < checkpoint_header_size + checkpoint_checksum_size)
+    throw DecodeError(fmt::format("truncated: {} bytes, shorter than the {}-byte frame", bytes.size(),
+                                  checkpoint_header_size + checkpoint_checksum_size));
   ByteReader head(bytes.substr(magic.size()));
   const uint32_t version = head.u32();
   if (version != checkpoint_format_version)
@@ -467,10 +468,10 @@ Checkpoint decode_checkpoint(std::string_view bytes, uint64_t expected_fingerpri
                                   version, checkpoint_format_version));
   const uint64_t fingerprint = head.u64();
   const uint64_t payload_size = head.u64();
-  if (payload_size != bytes.size() - header_size - 4)
+  if (payload_size != bytes.size() - checkpoint_header_size - checkpoint_checksum_size)
     throw DecodeError(fmt::format("truncated or padded: its header announces {} payload bytes, the file holds {}",
-                                  payload_size, bytes.size() - header_size - 4));
-  const size_t body = bytes.size() - 4;
+                                  payload_size, bytes.size() - checkpoint_header_size - checkpoint_checksum_size));
+  const size_t body = bytes.size() - checkpoint_checksum_size;
   ByteReader tail(bytes.substr(body));
   const uint32_t stored = tail.u32();
   if (stored != crc32(bytes.substr(0, body)))
@@ -479,7 +480,7 @@ Checkpoint decode_checkpoint(std::string_view bytes, uint64_t expected_fingerpri
     throw DecodeError(fmt::format("written for another case (fingerprint {:016x}, this case has {:016x}): resume "
                                   "with the same case file and --set options, or start again with --force",
                                   fingerprint, expected_fingerprint));
-  Checkpoint cp = decode_checkpoint_payload(bytes.substr(header_size, payload_size));
+  Checkpoint cp = decode_checkpoint_payload(bytes.substr(checkpoint_header_size, payload_size));
   cp.case_fingerprint = fingerprint;
   return cp;
 }

@@ -11,6 +11,7 @@
 //   payload  every field of HopperState, one by one (checkpoint.cpp), then the sizes
 //            of the output files at the checkpoint
 //   u32      CRC-32 of everything before it
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -24,6 +25,11 @@ namespace sipdem {
 
 // Bump on any change of the payload (a new field of HopperState included).
 inline constexpr uint32_t checkpoint_format_version = 6;
+
+// A checkpoint file is its header (the SIPDEMCK mark, the format version, the case
+// fingerprint and the payload's length), the payload, and a CRC-32 of all before it.
+inline constexpr size_t checkpoint_header_size = 8 + 4 + 8 + 8;
+inline constexpr size_t checkpoint_checksum_size = 4;
 
 // How long an output file was when the checkpoint was written, so a resumed run can cut
 // it back to that point and append from there.
