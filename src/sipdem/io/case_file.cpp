@@ -65,7 +65,7 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& schema() {
       {"particles", {"shape", "sides", "area", "count", "density", "thickness"}},
       {"subspheres", {"model", "diameter", "placement", "mass_fraction", "restoring_stiffness", "restoring_damping",
                       "restoring_reaction", "restoring_integrator"}},
-      {"contact", {"stiffness", "restitution", "friction", "wall_friction"}},
+      {"contact", {"stiffness", "restitution", "friction", "wall_friction", "damping"}},
       {"hopper", {"width", "height", "base_angle", "orifice", "clog_time"}},
       {"output", {"dir", "series_interval", "frame_interval", "colour", "checkpoint_interval", "checkpoint_wall_interval"}},
   };
@@ -304,6 +304,10 @@ HopperCase read_case(Reader& rd) {
   auto non_negative = [](double v) { return v >= 0.0; };
   k.friction = rd.number_or("contact", "friction", k.friction, non_negative, "a friction coefficient >= 0", "0.5");
   k.wall_friction = rd.number_or("contact", "wall_friction", k.wall_friction, non_negative, "a friction coefficient >= 0", "0.5");
+  k.damping = rd.choice("contact", "damping", "per_subsphere_pair", {"per_subsphere_pair", "per_host_pair"}) ==
+                      "per_host_pair"
+                  ? Damping::per_host_pair
+                  : Damping::per_subsphere_pair;
 
   auto& h = c.hopper;
   h.width = rd.number_or("hopper", "width", h.width, positive, "a bin width in m > 0", "0.2");
@@ -386,9 +390,9 @@ void check_consistency(Reader& rd, const HopperCase& c, std::vector<CaseError>& 
   if (c.simulation.dt && *c.simulation.dt > r.limits.stability_limit)
     rd.error_near(
         "simulation.dt", {{"simulation", "dt"}},
-        fmt::format("dt = {:.3g} s is above the stability limit: expected dt <= {:.3g} s (2 / w_max, w_max = "
-                    "{:.3g} rad/s for k_c = {:.4g} N/m); use dt = \"auto\" ({:.3g} s) or a value below the limit",
-                    *c.simulation.dt, r.limits.stability_limit, r.limits.w_max, r.k_c, r.limits.dt));
+        fmt::format("dt = {:.3g} s is above the stability limit: expected dt <= {:.3g} s, the bound of {} "
+                    "(k_c = {:.4g} N/m); use dt = \"auto\" ({:.3g} s) or a value below the limit",
+                    *c.simulation.dt, r.limits.stability_limit, r.limits.stability_mode, r.k_c, r.limits.dt));
 }
 
 // Applies "a.b=value" to the table; the value is parsed as TOML, or taken as a bare string.
@@ -556,6 +560,7 @@ std::string describe_resolved(const ResolvedCase& r) {
   append_line(s, "restitution = {}      # damping ratio zeta = {:.6f} (no-tension law)", c.contact.restitution, r.zeta);
   append_line(s, "friction = {}", c.contact.friction);
   append_line(s, "wall_friction = {}", c.contact.wall_friction);
+  append_line(s, "damping = \"{}\"", to_string(c.contact.damping));
   append_line(s, "\n[hopper]");
   append_line(s, "width = {}", c.hopper.width);
   append_line(s, "height = {}", c.hopper.height);

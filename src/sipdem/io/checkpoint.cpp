@@ -91,6 +91,7 @@ void put_stepper(ByteWriter& w, const Stepper& s) {
   w.f64(s.contact.zeta);
   w.f64(s.contact.zeta_wall);
   w.f64(s.contact.mu);
+  w.u8(static_cast<uint8_t>(s.contact.damping));
   w.f64(s.siphpm.m_p);
   w.f64(s.siphpm.k_r);
   w.f64(s.siphpm.eta_r);
@@ -240,6 +241,7 @@ void get_stepper(ByteReader& r, Stepper& s) {
   s.contact.zeta = r.f64();
   s.contact.zeta_wall = r.f64();
   s.contact.mu = r.f64();
+  s.contact.damping = get_enum<Damping>(r, static_cast<uint8_t>(Damping::per_host_pair), "the damping rule");
   s.siphpm.m_p = r.f64();
   s.siphpm.k_r = r.f64();
   s.siphpm.eta_r = r.f64();
@@ -405,6 +407,7 @@ uint64_t case_fingerprint(const ResolvedCase& c) {
   w.f64(c.zeta_wall);
   w.f64(d.contact.friction);
   w.f64(d.contact.wall_friction);
+  w.u8(static_cast<uint8_t>(d.contact.damping));
   w.f64(d.hopper.width);
   w.f64(d.hopper.height);
   w.f64(d.hopper.base_angle);

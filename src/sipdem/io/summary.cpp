@@ -28,7 +28,7 @@ nlohmann::json resolved_inputs_json(const ResolvedCase& r) {
     j["subspheres"]["restoring_integrator"] = to_string(r.siphpm.integrator);
   }
   j["contact"] = {{"stiffness", r.k_c}, {"restitution", c.contact.restitution}, {"friction", c.contact.friction},
-                  {"wall_friction", c.contact.wall_friction}};
+                  {"wall_friction", c.contact.wall_friction}, {"damping", to_string(c.contact.damping)}};
   j["hopper"] = {{"width", c.hopper.width}, {"height", c.hopper.height}, {"base_angle", c.hopper.base_angle},
                  {"orifice", c.hopper.orifice}, {"clog_time", c.hopper.clog_time}};
   j["output"] = {{"dir", c.output.dir}, {"series_interval", c.output.series_interval},
@@ -43,7 +43,8 @@ nlohmann::json summary_json(const ResolvedCase& r, const HopperResult& res, cons
   j["dt"] = r.dt;
   j["dt_reason"] = r.dt_reason;
   j["dt_limits"] = {{"contact_time", r.limits.contact_time}, {"contact_limit", r.limits.contact_limit},
-                    {"stiffest_mode_limit", r.limits.stiffest_limit}, {"stability_limit", r.limits.stability_limit}};
+                    {"stiffest_mode_limit", r.limits.stiffest_limit}, {"damped_limit", r.limits.damped_limit},
+                    {"stability_limit", r.limits.stability_limit}, {"stability_mode", r.limits.stability_mode}};
   j["stiffness"] = r.k_c;
   j["stiffness_reason"] = r.k_c_reason;
   j["damping_ratio"] = r.zeta;

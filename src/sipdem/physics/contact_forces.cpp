@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "sipdem/physics/contact_law.hpp"
 
@@ -124,10 +125,67 @@ struct Overlap {
   return {nrm, overlap, nrm * -(ri - 0.5 * overlap)};
 }
 
+// Host i's listed sub-sphere pairs with one other host or wall: d from the other's centre
+// (or the wall's nearest point) to x_i, dist2 = |d|^2; they touch where 0 < dist2 < reach^2.
+struct Gap {
+  Vec2 d;
+  double dist2;
+  bool touches(double reach) const { return dist2 < reach * reach && dist2 != 0.0; }
+};
+[[gnu::always_inline]] inline Gap wall_gap(Vec2 xi, const Wall& wl) {
+  const Vec2 d = xi - closest_point_on_segment(xi, wl.a, wl.b);
+  return {d, wl.active ? dot(d, d) : 0.0};
+}
+
+// per_host_pair damping: the touching sub-sphere pairs n between host i and each other
+// host, and each wall, at this step, whose dashpots get eta / sqrt(n). Every pair of i
+// with a host j > i is in i's rows (a host's sub-spheres are numbered together), so the
+// thread that owns i counts them all. A host touches a handful of others: a short list.
+struct HostPairCounts {
+  std::vector<std::pair<int32_t, int32_t>> partners;  // (host j, or -1 - wall index; n)
+
+  void add(int32_t key) {
+    for (auto& [k, n] : partners)
+      if (k == key) {
+        ++n;
+        return;
+      }
+    partners.emplace_back(key, 1);
+  }
+  double damping_scale(int32_t key) const {
+    for (const auto& [k, n] : partners)
+      if (k == key) return 1.0 / std::sqrt(static_cast<double>(n));
+    return 1.0;
+  }
+};
+
+// Counts host hi's touching pairs, by the same tests as the contact stage's.
 template <SubSphereMotion Motion>
+void count_host_pairs(const World& w, const StageArrays& a, size_t hi, const HostFrame<Motion>& fi,
+                      HostPairCounts& counts) {
+  counts.partners.clear();
+  for (int32_t n = a.near_begin[hi]; n < a.near_begin[hi + 1]; ++n) {
+    const size_t si = static_cast<size_t>(a.near_sub[static_cast<size_t>(n)]);
+    const Vec2 xi = subsphere_position<Motion>(a, si, fi);
+    const double ri = a.radius[si];
+    for (int32_t k = a.row_begin[si]; k < a.row_begin[si + 1]; ++k) {
+      const size_t j = static_cast<size_t>(a.partner[static_cast<size_t>(k)]);
+      const size_t hj = static_cast<size_t>(a.host[j]);
+      const Vec2 d = xi - subsphere_position<Motion>(a, j, host_frame<Motion>(a, hj));
+      if (Gap{d, dot(d, d)}.touches(ri + a.radius[j])) counts.add(static_cast<int32_t>(hj));
+    }
+    for (int32_t k = a.wall_begin[si]; k < a.wall_begin[si + 1]; ++k) {
+      const int32_t wi = a.wall[static_cast<size_t>(k)];
+      if (wall_gap(xi, w.walls[static_cast<size_t>(wi)]).touches(ri)) counts.add(-1 - wi);
+    }
+  }
+}
+
+template <SubSphereMotion Motion, Damping DampingRule>
 ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& rot, const ContactModel& model, double dt,
                            FreeMotion* free, PairForces& out) {
   constexpr bool free_subs = Motion == SubSphereMotion::free;
+  constexpr bool per_host_pair = DampingRule == Damping::per_host_pair;
   const double two_zeta_sqrt_k = 2.0 * model.zeta * std::sqrt(model.k_n);
   const double two_zeta_wall_sqrt_k = 2.0 * model.zeta_wall * std::sqrt(model.k_n);
   const long n_hosts = static_cast<long>(w.hosts.size());
@@ -140,10 +198,12 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
 #pragma omp parallel reduction(+ : contacts, wall_contacts) reduction(max : max_overlap)
   {
     const StageArrays a(w, rot, free, list, out);
+    HostPairCounts counts;
 #pragma omp for schedule(static, 16)
     for (long il = 0; il < n_hosts; ++il) {
       const size_t hi = static_cast<size_t>(il);
       const HostFrame<Motion> fi = host_frame<Motion>(a, hi);
+      if constexpr (per_host_pair) count_host_pairs<Motion>(w, a, hi, fi, counts);
       const Vec2 Xi{a.hx[hi], a.hy[hi]};
       const double om_i = a.omega[hi];
       const double mi = a.mass[hi];
@@ -187,7 +247,7 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
           const double rj = a.radius[j];
           const double rsum = ri + rj;
           const double dist2 = dot(d, d);
-          if (dist2 >= rsum * rsum || dist2 == 0.0) {
+          if (!Gap{d, dist2}.touches(rsum)) {
             // Only a flag is written for the many listed pairs that do not touch: the
             // gather skips them, and a spring that is already zero stays unwritten.
             a.active[sk] = 0;
@@ -202,7 +262,8 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
           const Vec2 vj = subsphere_velocity<Motion>(a, j, host_frame<Motion>(a, hj), xj);
           const Vec2 v_rel = (vi() + cross(om_i, li)) - (vj + cross(a.omega[hj], lj));
           const double mj = a.mass[hj];
-          const double eta = two_zeta_sqrt_k * std::sqrt(mi * mj / (mi + mj));
+          double eta = two_zeta_sqrt_k * std::sqrt(mi * mj / (mi + mj));
+          if constexpr (per_host_pair) eta *= counts.damping_scale(static_cast<int32_t>(hj));
           const ContactCoefficients c{model.k_n, model.k_t, eta, eta, model.mu};
           const ContactForce f = contact_force(c, nrm, overlap, v_rel, dt, a.history[sk]);
           const Vec2 point = xi + li;
@@ -216,18 +277,19 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
         }
         for (int32_t k = w0; k < w1; ++k) {
           const size_t sk = static_cast<size_t>(k);
-          const Wall& wl = w.walls[static_cast<size_t>(a.wall[sk])];
-          const Vec2 d = xi - closest_point_on_segment(xi, wl.a, wl.b);
-          const double dist2 = dot(d, d);
-          if (!wl.active || dist2 >= ri * ri || dist2 == 0.0) {
+          const int32_t wi = a.wall[sk];
+          const Wall& wl = w.walls[static_cast<size_t>(wi)];
+          const Gap g = wall_gap(xi, wl);
+          if (!g.touches(ri)) {
             if (a.wall_history[sk] != 0.0) a.wall_history[sk] = 0.0;
             continue;
           }
-          const auto [nrm, overlap, li] = overlap_of(d, dist2, ri, ri);
+          const auto [nrm, overlap, li] = overlap_of(g.d, g.dist2, ri, ri);
           ++wall_contacts;
           max_overlap = std::max(max_overlap, overlap);
           const Vec2 v_rel = vi() + cross(om_i, li);
-          const double eta = two_zeta_wall_sqrt_k * std::sqrt(mi);
+          double eta = two_zeta_wall_sqrt_k * std::sqrt(mi);
+          if constexpr (per_host_pair) eta *= counts.damping_scale(-1 - wi);
           const ContactCoefficients c{model.k_n, model.k_t, eta, eta, wl.friction};
           const ContactForce f = contact_force(c, nrm, overlap, v_rel, dt, a.wall_history[sk]);
           f_host += f.force;
@@ -321,12 +383,19 @@ ContactStats compute_contact_forces(World& w, NeighborList& list, const HostRota
   out.fy.resize(pairs);
   out.t_host.resize(pairs);
   out.active.resize(pairs);
+  const bool per_host_pair = model.damping == Damping::per_host_pair;
   if (free) {
-    const ContactStats stats = contact_stage<SubSphereMotion::free>(w, list, rot, model, dt, free, out);
+    const ContactStats stats =
+        per_host_pair ? contact_stage<SubSphereMotion::free, Damping::per_host_pair>(w, list, rot, model, dt, free, out)
+                      : contact_stage<SubSphereMotion::free, Damping::per_subsphere_pair>(w, list, rot, model, dt, free,
+                                                                                          out);
     gather<SubSphereMotion::free>(w, list, out, drag, free, reaction);
     return stats;
   }
-  const ContactStats stats = contact_stage<SubSphereMotion::slaved>(w, list, rot, model, dt, nullptr, out);
+  const ContactStats stats =
+      per_host_pair ? contact_stage<SubSphereMotion::slaved, Damping::per_host_pair>(w, list, rot, model, dt, nullptr, out)
+                    : contact_stage<SubSphereMotion::slaved, Damping::per_subsphere_pair>(w, list, rot, model, dt,
+                                                                                          nullptr, out);
   gather<SubSphereMotion::slaved>(w, list, out, drag, nullptr, nullptr);
   return stats;
 }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sipdem/neighbor/neighbor_list.hpp"
+#include "sipdem/physics/contact_law.hpp"
 #include "sipdem/physics/free_motion.hpp"
 #include "sipdem/physics/restoring_spring.hpp"
 #include "sipdem/world/world.hpp"
@@ -28,7 +29,9 @@ struct ContactModel {
   double zeta = 0.0;          // damping ratio of particle-particle contacts
   double zeta_wall = 0.0;     // damping ratio of particle-wall contacts
   double mu = 0.5;            // particle-particle friction
+  Damping damping = Damping::per_subsphere_pair;
 };
+
 
 // Reactions on the j side of each pair, from the last contact stage.
 struct PairForces {

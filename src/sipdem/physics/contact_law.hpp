@@ -16,10 +16,23 @@
 // the stored spring never exceeds the Coulomb bound and a reversal starts from it.
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "sipdem/geometry/vec2.hpp"
 
 namespace sipdem {
+
+// How the dashpots of eq. 1 are sized where n sub-sphere pairs touch between the same two
+// hosts (or a host and a wall) at once, as along a face: n springs and dashpots in
+// parallel have n k and n eta, so a face contact's damping ratio is sqrt(n) zeta.
+enum class Damping {
+  per_subsphere_pair,  // every pair has eta = 2 zeta sqrt(k m_eff) (the paper's model)
+  per_host_pair,       // each of the n pairs has eta / sqrt(n): the host contact has zeta, whatever n
+};
+
+inline std::string to_string(Damping d) {
+  return d == Damping::per_host_pair ? "per_host_pair" : "per_subsphere_pair";
+}
 
 struct ContactCoefficients {
   double k_n;    // N/m, normal spring k_c

@@ -70,7 +70,7 @@ ResolvedCase resolve(const HopperCase& c) {
                                           : "auto: critical damping of the sub-sphere oscillator, 2 sqrt(k_r m_p)";
   }
   TimeStepInputs ts{r.mass, r.inertia, r.decoration.max_reach, r.decoration.per_side > 0 ? r.decoration.per_side : 1,
-                    r.k_c, r.zeta};
+                    r.k_c, r.zeta, c.contact.damping == Damping::per_host_pair};
   if (siphpm) {
     ts.m_p = r.siphpm.m_p;
     ts.k_r = r.siphpm.k_r;

@@ -46,6 +46,7 @@ struct ContactDef {
   double restitution = 0.5;         // e, (0, 1]
   double friction = 0.5;            // mu particle-particle
   double wall_friction = 0.5;       // mu particle-wall
+  Damping damping = Damping::per_subsphere_pair;  // dashpots of sub-sphere pairs touching in parallel
 };
 
 struct HopperDef {

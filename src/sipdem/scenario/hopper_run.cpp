@@ -83,7 +83,7 @@ HopperState start_hopper(const ResolvedCase& c) {
   Stepper& s = st.stepper;
   s.model = d.subspheres.model;
   s.dt = c.dt;
-  s.contact = {c.k_c, c.k_c, c.zeta, c.zeta_wall, d.contact.friction};
+  s.contact = {c.k_c, c.k_c, c.zeta, c.zeta_wall, d.contact.friction, d.contact.damping};
   s.siphpm = c.siphpm;
   s.drag = c.mass * 9.81 / fill_terminal_speed;
   const double r_min = c.decoration.subspheres.front().radius;
