@@ -1,0 +1,231 @@
+#include "sipdem/geometry/spheropolygon.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+namespace sipdem {
+
+namespace {
+constexpr double pi = std::numbers::pi;
+
+// B's edge becomes the reference only if its separation beats A's by this fraction of the
+// contact's length scale (ra + rb + A's edge length), so exactly parallel faces keep A's edge
+// under round-off; a reference so chosen misstates the overlap by at most that much.
+constexpr double kReferenceTolerance = 1e-10;
+
+// Outward unit normals of a core's edges (edge k from vertex k to k+1: its direction turned by
+// -90 degrees); a segment core's two edges face opposite ways. Returns the edge count.
+int edge_normals(const Vec2* v, int n, Vec2* normal) {
+  if (n < 2) return 0;
+  for (int k = 0; k < n; ++k) {
+    const Vec2 e = v[(k + 1) % n] - v[k];
+    normal[k] = Vec2{e.y, -e.x} * (1.0 / norm(e));
+  }
+  return n;
+}
+
+struct FaceSeparation {
+  double separation = -std::numeric_limits<double>::infinity();
+  int edge = -1;
+};
+
+// Separating-axis search: the edge of `core` whose line the other core's vertices clear by the
+// most (the least vertex separation per edge, maximised over the edges).
+FaceSeparation max_separation(const Vec2* core, const Vec2* normal, int edges, const Vec2* other,
+                              int m) {
+  FaceSeparation best;
+  for (int k = 0; k < edges; ++k) {
+    double s = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < m && s > best.separation; ++j) s = std::min(s, dot(normal[k], other[j] - core[k]));
+    if (s > best.separation) best = {s, k};
+  }
+  return best;
+}
+
+// The incident edge: the one of `core` whose normal is most anti-parallel to the reference
+// normal (0 for a point core, whose "edge" is its vertex).
+int incident_edge(const Vec2* normal, int edges, Vec2 reference_normal) {
+  int best = 0;
+  double least = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < edges; ++k) {
+    const double d = dot(normal[k], reference_normal);
+    if (d < least) least = d, best = k;
+  }
+  return best;
+}
+
+// Closest point of segment [p, q] to x: squared distance and where it lies (0 at p, 1 at q,
+// -1 inside). A projection beyond an end by no more than `slack` (m) counts as inside, so
+// faces whose ends line up exactly are not taken for vertex-vertex pairs by round-off.
+struct SegmentClosest {
+  double distance2;
+  int end;
+};
+SegmentClosest closest_on_segment(Vec2 x, Vec2 p, Vec2 q, double slack) {
+  const Vec2 e = q - p;
+  const double ee = dot(e, e);
+  const double t = dot(x - p, e), margin = slack * std::sqrt(ee);
+  if (t < -margin) return {dot(x - p, x - p), 0};
+  if (t > ee + margin) return {dot(x - q, x - q), 1};
+  const Vec2 d = x - (p + e * (std::clamp(t, 0.0, ee) / ee));
+  return {dot(d, d), -1};
+}
+
+// One point between vertex ia of A (at va) and ib of B (at vb), normal along the line between
+// them; coincident vertices (two concentric discs) take +y.
+Manifold vertex_vertex(Vec2 va, Vec2 vb, int ia, int ib, double ra, double rb, Vec2 origin) {
+  Manifold m;
+  const Vec2 d = va - vb;
+  const double dist = norm(d);
+  m.normal = dist > 0.0 ? d * (1.0 / dist) : Vec2{0.0, 1.0};
+  if (!(dist < ra + rb)) return m;
+  m.count = 1;
+  m.points[0] = {origin + (va + vb) * 0.5 + m.normal * (0.5 * (rb - ra)), ra + rb - dist,
+                 vertex_vertex_feature(ia, ib)};
+  return m;
+}
+}  // namespace
+
+Spheropolygon spheropolygon_of(const ShapeDef& shape, double rounding) {
+  if (!(shape.area > 0.0) || !std::isfinite(shape.area))
+    throw std::invalid_argument(fmt::format("spheropolygon: shape area {} m^2 is not a positive number", shape.area));
+  if (shape.sides == 0) return {{Vec2{0.0, 0.0}}, std::sqrt(shape.area / pi)};
+  if (shape.sides < 3 || shape.sides > kMaxCoreVertices)
+    throw std::invalid_argument(
+        fmt::format("spheropolygon: sides = {} is neither 0 (circle) nor 3..{}", shape.sides, kMaxCoreVertices));
+  if (!(rounding > 0.0))
+    throw std::invalid_argument(fmt::format("spheropolygon: rounding {} m is not positive", rounding));
+  const double free_area = shape.area - pi * rounding * rounding;
+  if (!(free_area > 0.0))
+    throw std::invalid_argument(fmt::format(
+        "spheropolygon: rounding {} m leaves no core: pi r^2 = {} m^2 is not below the shape's area {} m^2",
+        rounding, pi * rounding * rounding, shape.area));
+  // The core is the shape's polygon scaled by s: s^2 A + s P r = A - pi r^2, whose positive
+  // root is taken in the form free of cancellation.
+  const double p = shape_properties(shape).perimeter;
+  const double s = 2.0 * free_area / (p * rounding + std::sqrt(p * p * rounding * rounding + 4.0 * shape.area * free_area));
+  return {regular_polygon_vertices(shape.sides, s * s * shape.area), rounding};
+}
+
+double dilated_area(const std::vector<Vec2>& core, double rounding) {
+  if (core.empty()) throw std::invalid_argument("dilated_area: the core has no vertex");
+  const double disc = pi * rounding * rounding;
+  if (core.size() == 1) return disc;
+  if (core.size() == 2) return 2.0 * norm(core[1] - core[0]) * rounding + disc;
+  double perimeter = 0.0;
+  for (size_t k = 0; k < core.size(); ++k) perimeter += norm(core[(k + 1) % core.size()] - core[k]);
+  return polygon_area(core) + perimeter * rounding + disc;
+}
+
+double spheropolygon_reach(const Spheropolygon& s) {
+  double r = 0.0;
+  for (const Vec2& v : s.core) r = std::max(r, norm(v));
+  return r + s.rounding;
+}
+
+Manifold collide_spheropolygons(const Vec2* core_a, int na, double ra, const Vec2* core_b, int nb,
+                                double rb) {
+  // Work relative to A's first vertex, so separations carry round-off of the bodies' size,
+  // not of their distance from the world origin.
+  const Vec2 origin = core_a[0];
+  Vec2 a[kMaxCoreVertices], b[kMaxCoreVertices];
+  for (int k = 0; k < na; ++k) a[k] = core_a[k] - origin;
+  for (int k = 0; k < nb; ++k) b[k] = core_b[k] - origin;
+  if (na == 1 && nb == 1) return vertex_vertex(a[0], b[0], 0, 0, ra, rb, origin);
+
+  Vec2 normal_a[kMaxCoreVertices], normal_b[kMaxCoreVertices];
+  const int edges_a = edge_normals(a, na, normal_a);
+  const int edges_b = edge_normals(b, nb, normal_b);
+  const FaceSeparation sa = max_separation(a, normal_a, edges_a, b, nb);
+  const FaceSeparation sb = max_separation(b, normal_b, edges_b, a, na);
+  const double r = ra + rb;
+  Manifold m;
+  if (std::max(sa.separation, sb.separation) > r) return m;
+
+  const double length_a = edges_a > 0 ? norm(a[(sa.edge + 1) % na] - a[sa.edge]) : 0.0;
+  const double tolerance = kReferenceTolerance * (r + length_a);
+  const bool flip = sb.separation > sa.separation + tolerance;  // B's edge is the reference
+  const Vec2* ref = flip ? b : a;
+  const Vec2* inc = flip ? a : b;
+  const int n_ref = flip ? nb : na, n_inc = flip ? na : nb;
+  const double r_ref = flip ? rb : ra, r_inc = flip ? ra : rb;
+  const FaceSeparation face = flip ? sb : sa;
+  const Vec2 n = flip ? normal_b[sb.edge] : normal_a[sa.edge];
+  const int ie = incident_edge(flip ? normal_a : normal_b, flip ? edges_a : edges_b, n);
+
+  const int i1 = face.edge, i2 = (face.edge + 1) % n_ref;  // reference edge v1 -> v2
+  const int j1 = ie, j2 = (ie + 1) % n_inc;                // incident edge w1 -> w2 (w1 == w2 for a point)
+  const Vec2 v1 = ref[i1], v2 = ref[i2], w1 = inc[j1], w2 = inc[j2];
+
+  // Cores apart: if the two edges are closest at an end of each, the contact is vertex-vertex.
+  if (face.separation > tolerance) {
+    struct Candidate {
+      SegmentClosest c;
+      int ref_vertex, inc_vertex;  // the pair's vertices when c.end >= 0
+    };
+    Candidate cand[4];
+    int count = 0;
+    SegmentClosest c = closest_on_segment(w1, v1, v2, tolerance);
+    cand[count++] = {c, c.end == 1 ? i2 : i1, j1};
+    if (n_inc > 1) {
+      c = closest_on_segment(w2, v1, v2, tolerance);
+      cand[count++] = {c, c.end == 1 ? i2 : i1, j2};
+      c = closest_on_segment(v1, w1, w2, tolerance);
+      cand[count++] = {c, i1, c.end == 1 ? j2 : j1};
+      c = closest_on_segment(v2, w1, w2, tolerance);
+      cand[count++] = {c, i2, c.end == 1 ? j2 : j1};
+    }
+    const Candidate* best = &cand[0];
+    for (int k = 1; k < count; ++k) {
+      const Candidate& x = cand[k];
+      if (x.c.distance2 < best->c.distance2 || (x.c.distance2 == best->c.distance2 && x.c.end < 0 && best->c.end >= 0))
+        best = &x;
+    }
+    if (best->c.end >= 0) {
+      const int ia = flip ? best->inc_vertex : best->ref_vertex;
+      const int ib = flip ? best->ref_vertex : best->inc_vertex;
+      return vertex_vertex(a[ia], b[ib], ia, ib, ra, rb, origin);
+    }
+  }
+
+  // Face contact: clip the incident edge to the reference edge's extent 0 <= x <= L along its
+  // tangent; each end keeps its separation y along the reference normal.
+  m.normal = flip ? n : -n;
+  const double length = norm(v2 - v1);
+  const Vec2 t = (v2 - v1) * (1.0 / length);
+  const double x1 = dot(w1 - v1, t), x2 = dot(w2 - v1, t);
+  double lo = 0.0, hi = 1.0;
+  if (x1 != x2) {
+    const double l0 = -x1 / (x2 - x1), l1 = (length - x1) / (x2 - x1);
+    lo = std::max(0.0, std::min(l0, l1));
+    hi = std::min(1.0, std::max(l0, l1));
+  } else if (x1 < 0.0 || x1 > length) {
+    lo = 1.0, hi = 0.0;
+  }
+  Vec2 ends[2];
+  int vertex[2];
+  int n_ends = 0;
+  if (lo > hi) {  // the incident edge lies beyond the reference edge (cores interpenetrating): its deeper end
+    const bool second = dot(w2 - v1, n) < dot(w1 - v1, n);
+    ends[n_ends] = second ? w2 : w1, vertex[n_ends++] = second ? j2 : j1;
+  } else {
+    ends[n_ends] = lo > 0.0 ? w1 + (w2 - w1) * lo : w1, vertex[n_ends++] = j1;
+    if (j2 != j1 && hi > lo) ends[n_ends] = hi < 1.0 ? w1 + (w2 - w1) * hi : w2, vertex[n_ends++] = j2;
+  }
+  for (int k = 0; k < n_ends; ++k) {
+    const double y = dot(ends[k] - v1, n);
+    const double overlap = r - y;
+    if (!(overlap > 0.0)) continue;
+    // Midway between the reference surface (y = r_ref) and the incident one (y - r_inc).
+    m.points[m.count++] = {origin + ends[k] + n * (0.5 * (r_ref - r_inc - y)), overlap,
+                           face_feature(flip, i1, vertex[k])};
+  }
+  return m;
+}
+
+}  // namespace sipdem

@@ -1,0 +1,71 @@
+#pragma once
+// Spheropolygons (Alonso-Marroquin, EPL 83 (2008) 14001; Box2D's rounded polygons): a convex
+// core polygon dilated by a disc of radius `rounding`, the bump-free limit of a sub-sphere
+// cover. Two touch where their cores come closer than the sum of their roundings; the
+// contact manifold is found by reference-face / incident-face clipping of the closest features.
+#include <cstdint>
+#include <vector>
+
+#include "sipdem/geometry/polygon.hpp"
+#include "sipdem/geometry/vec2.hpp"
+
+namespace sipdem {
+
+// The most vertices a core may have (a ShapeDef's 64 sides).
+inline constexpr int kMaxCoreVertices = 64;
+
+// A disc is a one-vertex core (the point {0,0}).
+struct Spheropolygon {
+  std::vector<Vec2> core;  // body-frame vertices, counter-clockwise about the centroid
+  double rounding = 0.0;   // m
+};
+
+// The spheropolygon of `shape` whose dilated area is exactly shape.area: a regular core similar
+// to the shape's polygon (same orientation), scaled by s so that s^2 A + s P r + pi r^2 = A.
+// A circle is the point core with rounding sqrt(A/pi) (the rounding argument is ignored).
+// Throws std::invalid_argument naming the value if the rounding is not positive or so large that
+// no core exists (pi r^2 >= A), or if the shape's sides or area are out of range.
+Spheropolygon spheropolygon_of(const ShapeDef& shape, double rounding);
+
+// Area of a convex core dilated by r: A_core + P_core r + pi r^2 (one vertex: pi r^2;
+// two: 2 L r + pi r^2).
+double dilated_area(const std::vector<Vec2>& core, double rounding);
+
+// Bounding radius about the body origin: max |vertex| + rounding.
+double spheropolygon_reach(const Spheropolygon& s);
+
+// Feature keys of manifold points, non-negative int32:
+//   face pair:          bit 16 = 1 when B's edge is the reference (0: A's), bits 8-15 the
+//                       reference edge index (edge k runs from vertex k to k+1), bits 0-7 the
+//                       incident core's vertex at that end of the clipped incident edge;
+//   vertex-vertex pair: bit 17 set, bits 8-15 A's vertex index, bits 0-7 B's vertex index.
+inline constexpr int32_t kVertexVertexFeatureBit = 1 << 17;
+inline constexpr int32_t kReferenceOnBBit = 1 << 16;
+constexpr int32_t face_feature(bool reference_on_b, int reference_edge, int incident_vertex) {
+  return (reference_on_b ? kReferenceOnBBit : 0) | (reference_edge << 8) | incident_vertex;
+}
+constexpr int32_t vertex_vertex_feature(int vertex_a, int vertex_b) {
+  return kVertexVertexFeatureBit | (vertex_a << 8) | vertex_b;
+}
+
+// One contact of a manifold.
+struct ManifoldPoint {
+  Vec2 point;       // world frame: the middle of the overlap along the normal, m
+  double overlap;   // ra + rb - (core separation along the normal) > 0, m
+  int32_t feature;  // the closest-feature pair (stable while the same features touch)
+};
+
+// normal: unit, pointing from B towards A (the force on A is along +normal). count = 0, 1 or 2.
+struct Manifold {
+  Vec2 normal;
+  int count = 0;
+  ManifoldPoint points[2];
+};
+
+// The contacts between two dilated convex cores given in world coordinates (counter-clockwise),
+// 1 <= na, nb <= kMaxCoreVertices vertices (1: a disc's point core; 2: a segment core such as a
+// wall of rounding 0). No heap allocation.
+Manifold collide_spheropolygons(const Vec2* core_a, int na, double ra, const Vec2* core_b, int nb,
+                                double rb);
+
+}  // namespace sipdem
