@@ -310,6 +310,18 @@ TEST(SpheropolygonManifold, FaceOnFaceGivesTwoEqualContactsAtTheFaceEnds) {
   }
 }
 
+TEST(SpheropolygonManifold, InterpenetratingCoresKeepTheFaceNormal) {
+  // Overlap beyond 2 r (the cores themselves overlap by 0.5 r): still the two face contacts.
+  const Square q;
+  const double r = q.s.rounding, depth = 2.5 * r;
+  const std::vector<Vec2> b = placed(q.s.core, 0.0, {0.0, 0.0});
+  const std::vector<Vec2> a = placed(q.s.core, 0.0, {0.1 * q.side, 2.0 * q.half + 2.0 * r - depth});
+  const Manifold m = collide(a, r, b, r);
+  ASSERT_EQ(m.count, 2);
+  EXPECT_LT(norm(m.normal - Vec2{0.0, 1.0}), 1e-15);
+  for (int k = 0; k < 2; ++k) EXPECT_LT(std::abs(m.points[k].overlap - depth), 1e-12 * r);
+}
+
 TEST(SpheropolygonManifold, FacesOfDifferentLengthsMeetAtTheShorterFaceEnds) {
   const Square big;
   const Spheropolygon small = spheropolygon_of({4, kArea / 4.0}, kRounding);

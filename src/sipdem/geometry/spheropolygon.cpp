@@ -210,7 +210,7 @@ Manifold collide_spheropolygons(const Vec2* core_a, int na, double ra, const Vec
   Vec2 ends[2];
   int vertex[2];
   int n_ends = 0;
-  if (lo > hi) {  // the incident edge lies beyond the reference edge (cores interpenetrating): its deeper end
+  if (lo > hi) {  // incident edge beyond the reference edge's ends (cores interpenetrating): its deeper end
     const bool second = dot(w2 - v1, n) < dot(w1 - v1, n);
     ends[n_ends] = second ? w2 : w1, vertex[n_ends++] = second ? j2 : j1;
   } else {
