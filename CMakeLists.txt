@@ -55,6 +55,7 @@ add_library(sipdem_core
   src/sipdem/scenario/pour.cpp
   src/sipdem/scenario/hopper_run.cpp
   src/sipdem/scenario/state_guard.cpp
+  src/sipdem/scenario/probe.cpp
   src/sipdem/measure/discharge.cpp
   src/sipdem/measure/bed.cpp
   src/sipdem/measure/outline.cpp
@@ -100,6 +101,7 @@ add_executable(sipdem
   apps/sipdem/stop_signals.cpp
   apps/sipdem/run_checkpoints.cpp
   apps/sipdem/cmd_render.cpp
+  apps/sipdem/cmd_probe.cpp
 )
 target_compile_options(sipdem PRIVATE ${SIPDEM_FLAGS})
 target_link_libraries(sipdem PRIVATE sipdem_io CLI11::CLI11)

@@ -13,6 +13,7 @@ add_executable(sipdem_tests
   test_fields.cpp
   test_frame_output.cpp
   test_neighbor.cpp
+  test_probe.cpp
 )
 target_compile_options(sipdem_tests PRIVATE ${SIPDEM_FLAGS})
 target_link_libraries(sipdem_tests PRIVATE sipdem_io GTest::gtest_main)

@@ -18,5 +18,6 @@ void add_shape_command(CLI::App& app, int& rc);
 void add_bench_command(CLI::App& app, int& rc);
 void add_render_command(CLI::App& app, int& rc);
 void add_study_command(CLI::App& app, int& rc);
+void add_probe_command(CLI::App& app, int& rc);
 
 }  // namespace sipdem::cli

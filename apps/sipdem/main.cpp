@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   add_bench_command(app, rc);
   add_render_command(app, rc);
   add_study_command(app, rc);
+  add_probe_command(app, rc);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -88,4 +88,18 @@ ResolvedCase resolve(const HopperCase& c) {
   return r;
 }
 
+Stepper case_stepper(const ResolvedCase& c) {
+  Stepper s;
+  s.model = c.def.subspheres.model;
+  s.dt = c.dt;
+  s.contact = {c.k_c, c.k_c, c.zeta, c.zeta_wall, c.def.contact.friction};
+  s.siphpm = c.siphpm;
+  // Half a sub-sphere diameter: the fastest whole discharge of the default case (frames
+  // off, 2 threads: 91 s, against 110 s at a whole diameter with half the rebuilds and
+  // 116 s at a quarter with twice as many). Fewer listed pairs per step outweigh the
+  // cheap host-by-host rebuilds.
+  s.neighbor.skin = c.decoration.subspheres.front().radius;
+  return s;
+}
+
 }  // namespace sipdem

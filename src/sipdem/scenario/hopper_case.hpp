@@ -109,6 +109,11 @@ inline constexpr double assumed_solid_fraction = 0.8;
 // Computes every derived quantity; assumes the definition passed validation.
 ResolvedCase resolve(const HopperCase& c);
 
+// The stepper settings a case selects, the same for every scene built on it (the hopper,
+// the probe's benches): model, dt, contact law, siphpm parameters and neighbour skin. The
+// scene sets its own neighbour box and drag.
+Stepper case_stepper(const ResolvedCase& c);
+
 // The overlap budget of "auto" stiffness: the weight of the full bed column above one
 // particle (hydrostatic, phi rho g h over the particle's width d_eq and thickness t),
 // shared by the two contacts it rests on, compresses each by at most this fraction of d_s.

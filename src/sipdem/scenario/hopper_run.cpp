@@ -81,17 +81,8 @@ HopperState start_hopper(const ResolvedCase& c) {
     add_host(w, 0, site.position, site.angle, 0);
 
   Stepper& s = st.stepper;
-  s.model = d.subspheres.model;
-  s.dt = c.dt;
-  s.contact = {c.k_c, c.k_c, c.zeta, c.zeta_wall, d.contact.friction};
-  s.siphpm = c.siphpm;
+  s = case_stepper(c);
   s.drag = c.mass * 9.81 / fill_terminal_speed;
-  const double r_min = c.decoration.subspheres.front().radius;
-  // Half a sub-sphere diameter: the fastest whole discharge of the default case (frames
-  // off, 2 threads: 91 s, against 110 s at a whole diameter with half the rebuilds and
-  // 116 s at a quarter with twice as many). Fewer listed pairs per step outweigh the
-  // cheap host-by-host rebuilds.
-  s.neighbor.skin = r_min;
   const double margin = 4.0 * c.decoration.max_reach;
   s.neighbor.lo = {-0.5 * f.geometry.width - margin, f.y_exit - margin};
   s.neighbor.hi = {0.5 * f.geometry.width + margin, f.geometry.height + margin};

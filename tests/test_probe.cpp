@@ -1,0 +1,184 @@
+// The calibration probe (scenario/probe.hpp) against closed forms of the linear
+// spring-dashpot with no tension (restitution.hpp), on the paper's grain (the default
+// case: A = 6.5 mm^2, d_s = 0.36 mm, rigid, e = 0.5, mu = 0.5).
+//  - One contact realises the configured e: a circle dropped on a wall (one disc), a
+//    hexagon dropped on a vertex (one sub-sphere pair).
+//  - A face dropped flat engages the n sub-spheres of the face in parallel, each with the
+//    dashpot of the host's mass: stiffness n k, dashpot n eta, so the damping ratio of the
+//    host is sqrt(n) zeta and the face rebounds with e(sqrt(n) zeta) < e.
+//  - A square resting face-on on a fixed square is held by its sub-spheres nested in the
+//    grooves of the other face beyond atan(mu): it tips before it slides.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <unistd.h>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "sipdem/physics/restitution.hpp"
+#include "sipdem/scenario/probe.hpp"
+
+namespace sipdem {
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+ResolvedCase case_of(int sides, double restitution = 0.5) {
+  HopperCase d;
+  d.particles.circle = sides == 0;
+  d.particles.sides = sides == 0 ? 6 : sides;
+  d.contact.restitution = restitution;
+  return resolve(d);
+}
+
+TEST(ProbeDrop, CircleOnWallRealisesTheSetRestitution) {
+  // One disc, m_eff = M: the configured e, resolved in 300+ steps a contact.
+  for (const double e : {0.1, 0.5, 0.9}) {
+    HopperCase d;
+    d.particles.circle = true;
+    d.contact.restitution = e;
+    d.simulation.dt = 1e-6;
+    const DropResult r = drop_test(resolve(d), 0.0, ProbeTarget::wall);
+    EXPECT_EQ(r.max_pairs, 1);
+    EXPECT_NEAR(r.restitution, e, 0.02 * e) << "e = " << e;
+    EXPECT_NEAR(r.spin_after, 0.0, 1e-9);
+  }
+  // And at the auto dt (40-80 steps a contact). The overdamped dashpot of e = 0.1
+  // (zeta > 1), read at half-step velocities, rebounds lower there (docs/probe.md).
+  for (const double e : {0.5, 0.9}) {
+    const DropResult r = drop_test(case_of(0, e), 0.0, ProbeTarget::wall);
+    EXPECT_NEAR(r.restitution, e, 0.02 * e) << "e = " << e << " at the auto dt";
+  }
+}
+
+TEST(ProbeDrop, HexagonCornerOnWallRealisesTheSetRestitution) {
+  const DropResult r = drop_test(case_of(6), pi / 6.0, ProbeTarget::wall);
+  EXPECT_EQ(r.max_pairs, 1);  // the vertex sub-sphere alone
+  EXPECT_NEAR(r.restitution, 0.5, 0.05 * 0.5);
+}
+
+TEST(ProbeDrop, FaceOnWallRealisesTheSqrtNDampingRatio) {
+  // The closed form is the no-tension e(zeta) of restitution.hpp at zeta' = sqrt(n) zeta:
+  // the textbook exp(-pi z / sqrt(1 - z^2)) assumes a dashpot that may pull and gives
+  // 0.08 for the hexagon's zeta' = 0.63, where the law stops at zero force.
+  // At dt = 1 us a face contact lasts 150 steps: the continuum law, not its stepping, is
+  // compared (at the auto dt, 18 steps, the phase mean lies 5-7 % lower; docs/probe.md).
+  for (const int sides : {4, 6}) {
+    HopperCase d;
+    d.particles.sides = sides;
+    d.simulation.dt = 1e-6;
+    const ResolvedCase c = resolve(d);
+    const int n = c.decoration.per_side;
+    const DropResult r = drop_test(c, 0.0, ProbeTarget::wall);
+    EXPECT_EQ(r.max_pairs, n) << sides;
+    const double expected = restitution_for_damping_ratio(std::sqrt(n) * c.zeta);
+    EXPECT_LT(r.restitution, 0.8 * 0.5) << sides;
+    EXPECT_NEAR(r.restitution, expected, 0.05 * expected) << sides << "-gon, n = " << n;
+    EXPECT_NEAR(r.spin_after, 0.0, 1e-6) << sides;  // symmetric: no spin
+  }
+}
+
+TEST(ProbeDrop, CornerOnCopyRealisesTheSetRestitution) {
+  // A square's face has a sub-sphere at its middle (9 per side): the vertex lands on it,
+  // on the line of centres, one pair with m_eff = M/2. (A hexagon's 6 per side leave a
+  // groove there: two pairs, inclined.)
+  const DropResult r = drop_test(case_of(4), pi / 4.0, ProbeTarget::copy);
+  EXPECT_EQ(r.max_pairs, 1);
+  EXPECT_NEAR(r.restitution, 0.5, 0.05 * 0.5);
+}
+
+TEST(ProbeOnset, SquareOnFixedSquareTipsBeforeItSlides) {
+  const ResolvedCase c = case_of(4);
+  // At twice the probe's rate, to keep the test short: the detected tilt then lies
+  // 0.16 deg later (docs/probe.md), well inside the bounds below.
+  const OnsetResult r = tilt_onset(c, ProbeTarget::copy, 2.0 * probe_tilt_rate);
+  EXPECT_EQ(r.mode, OnsetMode::tip);
+  // Far beyond atan(mu) = 26.6 deg: the nested sub-spheres interlock, so it never slides.
+  EXPECT_GT(r.angle_deg, std::atan(c.def.contact.friction) * 180.0 / pi + 5.0);
+  // And below the tilt that would tip it about a pivot that holds, the contact of the
+  // downhill-most pair: the particle sits l/2 downhill, its centre line
+  // sqrt(d_s^2 - (l/2)^2) above the copy's; that pair's contact lies at x = s/2 + l/4.
+  const double a = c.props.inradius, half_side = 0.5 * c.props.side, ds = c.def.subspheres.diameter;
+  const double l = c.props.side / (c.decoration.per_side - 1);
+  const double rise = std::sqrt(ds * ds - 0.25 * l * l);
+  const double pivot_deg = std::atan((half_side - 0.25 * l) / (a + 0.5 * rise)) * 180.0 / pi;
+  EXPECT_LT(r.angle_deg, pivot_deg);
+}
+
+TEST(ProbeEnvelope, MatchesTheClosedFormOfTheCover) {
+  const ResolvedCase circle = case_of(0);
+  EXPECT_NEAR(cover_envelope_area(circle.decoration), circle.def.particles.area, 1e-6 * circle.def.particles.area);
+  // An on_border cover is the polygon grown by r (A + P r + pi r^2, the vertex discs
+  // filling the corner sectors) less a scallop under each of the N (n - 1) gaps of
+  // spacing l between neighbouring discs: l r - 2 int_0^{l/2} sqrt(r^2 - x^2) dx.
+  for (const int sides : {3, 4, 6, 10}) {
+    const ResolvedCase c = case_of(sides);
+    const double r = 0.5 * c.def.subspheres.diameter;
+    const int gaps = c.decoration.per_side - 1;
+    const double l = c.props.side / gaps, h = 0.5 * l;
+    const double under_arc = h * std::sqrt(r * r - h * h) + r * r * std::asin(h / r);  // 2 int_0^h
+    const double expected = c.def.particles.area + c.props.perimeter * r + pi * r * r - sides * gaps * (l * r - under_arc);
+    EXPECT_NEAR(cover_envelope_area(c.decoration), expected, 1e-6 * expected) << sides;
+  }
+}
+
+// The command, through the program: a circle probes fast (one disc rolls at once).
+struct Outcome {
+  int status = -1;
+  std::string out, err;
+};
+
+std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Outcome run_probe_command(const std::string& args) {
+  const auto dir = std::filesystem::temp_directory_path() / ("sipdem_probe_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string cmd = "timeout 120 '" + std::string(SIPDEM_BINARY) + "' probe '" + SIPDEM_EXAMPLES_DIR +
+                          "/hopper_hexagon.toml' " + args + " >'" + (dir / "out").string() + "' 2>'" +
+                          (dir / "err").string() + "'";
+  const int raw = std::system(cmd.c_str());
+  Outcome o;
+  if (raw != -1 && WIFEXITED(raw)) o.status = WEXITSTATUS(raw);
+  o.out = read_text(dir / "out");
+  o.err = read_text(dir / "err");
+  std::filesystem::remove_all(dir);
+  return o;
+}
+
+TEST(ProbeCommand, JsonHasEveryField) {
+  const Outcome o = run_probe_command("--set particles.shape=\"circle\"");
+  ASSERT_EQ(o.status, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  for (const char* k : {"face_restitution", "corner_restitution", "face_restitution_on_copy",
+                        "corner_restitution_on_copy", "face_on_face_onset_deg", "onset_mode",
+                        "face_on_wall_onset_deg", "face_on_wall_onset_mode", "envelope_area",
+                        "envelope_equivalent_diameter", "settings"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  for (const char* k : {"shape", "model", "restitution", "friction", "wall_friction", "dt"})
+    EXPECT_TRUE(j["settings"].contains(k)) << k;
+  EXPECT_EQ(j["settings"]["shape"], "circle");
+  EXPECT_EQ(j["onset_mode"], "roll");
+  EXPECT_NEAR(j["face_restitution"].get<double>(), 0.5, 0.01);
+}
+
+TEST(ProbeCommand, BadInputExitsTwoWithNothingOnStdout) {
+  const Outcome o = run_probe_command("--set contact.friction=-1");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_TRUE(o.out.empty()) << o.out;
+  EXPECT_NE(o.err.find("contact.friction"), std::string::npos) << o.err;
+}
+
+}  // namespace
+}  // namespace sipdem
