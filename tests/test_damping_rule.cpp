@@ -48,6 +48,7 @@ struct Drop {
   Model model = Model::rigid;
   Target target = Target::wall;
   Contact contact = Contact::face;
+  double mu = 0.5;
 };
 
 struct DropResult {
@@ -86,7 +87,7 @@ DropResult drop(const Drop& d) {
   Stepper s;
   s.model = d.model;
   const double zeta = damping_ratio_for_restitution(d.e);
-  s.contact = {grain::kK, grain::kK, zeta, zeta, 0.5, d.damping};
+  s.contact = {grain::kK, grain::kK, zeta, zeta, d.mu, d.damping};
   const double stiffest = contact_time(hs.decoration.per_side * grain::kK, 0.5 * hs.mass, 0.0);
   s.dt = stiffest / 400.0;
   s.neighbor.skin = 1e-4;
@@ -127,20 +128,27 @@ TEST(HostPairDamping, DropsOnAWallGiveTheSetRestitution) {
         const DropResult r = drop({sides, e, Damping::per_host_pair, Model::rigid, Target::wall, c});
         std::printf("  %d sides, %s-down on a wall, e = %.1f: %.4f (%lld pairs)\n", sides, name_of(c), e,
                     r.restitution, static_cast<long long>(r.max_pairs));
-        if (c == Contact::face) EXPECT_EQ(r.max_pairs, r.per_side) << "the whole face touches";
+        if (c == Contact::face) {
+          EXPECT_EQ(r.max_pairs, r.per_side) << "the whole face touches";
+        }
         EXPECT_NEAR(r.restitution, e, 0.05 * e) << sides << " sides, " << name_of(c) << "-down, e = " << e;
       }
 }
 
+// A hexagon's corner lands in the groove between two sub-spheres of the copy's face, whose
+// normals lean by asin(s / 2 d_s) = 26 deg, close to atan(0.5): with mu = 0.5 the pairs slip
+// and dissipate beyond the dashpots, so mu = 1 keeps friction out of this check.
 TEST(HostPairDamping, DropsOnAFreeCopyGiveTheSetRestitution) {
   const OneThread one;
   for (int sides : {4, 6})
     for (Contact c : {Contact::face, Contact::corner})
       for (double e : {0.1, 0.5, 0.9}) {
-        const DropResult r = drop({sides, e, Damping::per_host_pair, Model::rigid, Target::free_copy, c});
+        const DropResult r = drop({sides, e, Damping::per_host_pair, Model::rigid, Target::free_copy, c, 1.0});
         std::printf("  %d sides, %s-down on a copy, e = %.1f: %.4f (%lld pairs)\n", sides, name_of(c), e,
                     r.restitution, static_cast<long long>(r.max_pairs));
-        if (c == Contact::face) EXPECT_EQ(r.max_pairs, r.per_side) << "the faces touch sub-sphere to sub-sphere";
+        if (c == Contact::face) {
+          EXPECT_EQ(r.max_pairs, r.per_side) << "the faces touch sub-sphere to sub-sphere";
+        }
         EXPECT_NEAR(r.restitution, e, 0.05 * e) << sides << " sides, " << name_of(c) << "-down, e = " << e;
       }
 }
