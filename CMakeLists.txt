@@ -41,6 +41,7 @@ endif()
 add_library(sipdem_core
   src/sipdem/geometry/polygon.cpp
   src/sipdem/geometry/decoration.cpp
+  src/sipdem/geometry/cover.cpp
   src/sipdem/physics/restitution.cpp
   src/sipdem/physics/contact_forces.cpp
   src/sipdem/world/world.cpp

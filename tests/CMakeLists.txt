@@ -4,6 +4,7 @@ include(GoogleTest)
 # Unit and physics tests: one executable, explicit source list.
 add_executable(sipdem_tests
   test_geometry.cpp
+  test_cover.cpp
   test_contact_law.cpp
   test_friction.cpp
   test_measures.cpp

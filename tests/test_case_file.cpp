@@ -68,6 +68,11 @@ const std::vector<BadCase>& bad_cases() {
       {"bad_auto_word", "[simulation]\ndt = \"fast\"\n", "simulation.dt", 2, "or \"auto\""},
       {"bad_choice", "[particles]\nshape = \"square\"\n", "particles.shape", 2,
        "expected one of \"polygon\", \"circle\""},
+      {"bad_placement", "[subspheres]\nplacement = \"shrunk\"\n", "subspheres.placement", 2,
+       "expected one of \"on_border\", \"inset\", \"equal_area\""},
+      {"bad_circle_cover", "[subspheres]\n\ncircle = \"rings\"\n", "subspheres.circle", 3,
+       "expected one of \"disc\", \"ring\""},
+      {"number_for_circle_cover", "[subspheres]\ncircle = 1\n", "subspheres.circle", 2, "expected one of"},
       {"number_for_string", "[output]\ndir = 5\n", "output.dir", 2, "expected a non-empty string"},
       {"empty_string", "[output]\ndir = \"\"\n", "output.dir", 2, "expected a non-empty string"},
       // Out of range.
@@ -105,6 +110,8 @@ const std::vector<BadCase>& bad_cases() {
       {"subsphere_not_smaller", "[subspheres]\ndiameter = 3.0e-3\n", "subspheres.diameter", 2, "expected d_s <"},
       {"particle_smaller_than_subsphere", "[particles]\nsides = 3\narea = 1e-7\n", "subspheres.diameter", 3,
        "expected d_s <"},
+      {"ring_subsphere_not_smaller", "[particles]\nshape = \"circle\"\n[subspheres]\ncircle = \"ring\"\ndiameter = 3.0e-3\n",
+       "subspheres.diameter", 5, "expected d_s < 0.002877 m (the inscribed diameter of the circle"},
       {"subspheres_too_many", "[subspheres]\ndiameter = 1e-9\n", "subspheres.diameter", 2, "expected at most 10000"},
       {"hopper_too_large", "[hopper]\nwidth = 100.0\nheight = 500.0\n", "hopper.width", 2, "expected at most"},
       {"count_cannot_fit", "[particles]\ncount = 1000000\n", "particles.count", 2, "cannot fit"},
@@ -357,7 +364,7 @@ const std::vector<BadCase> cli_rows() {
   const std::vector<std::string> names = {
       "unknown_key",      "unknown_section",    "float_for_integer",     "string_for_number",
       "sides_below_3",    "restitution_zero",   "base_angle_90",         "orifice_wider_than_bin",
-      "count_cannot_fit", "dt_above_stability", "subsphere_not_smaller", "syntax_missing_equals",
+      "count_cannot_fit", "dt_above_stability", "subsphere_not_smaller", "syntax_missing_equals", "bad_placement", "bad_circle_cover",
       "empty_file",       "binary_elf"};
   std::vector<BadCase> rows;
   for (const auto& n : names)

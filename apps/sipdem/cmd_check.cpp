@@ -1,12 +1,14 @@
 // sipdem check (validate a case, print it resolved) and sipdem shape (a shape's
-// properties and its sub-sphere decoration).
+// properties, its sub-sphere decoration and the cover's geometry).
 #include <memory>
+#include <numbers>
 #include <string>
 #include <vector>
 
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "sipdem/geometry/cover.hpp"
 #include "sipdem/geometry/decoration.hpp"
 
 namespace sipdem::cli {
@@ -26,10 +28,20 @@ int check_case(const std::string& path, const std::vector<std::string>& sets) {
   return exit_ok;
 }
 
-int print_shape(int sides, bool circle, double area, double ds, const std::string& placement) {
+int print_shape(int sides, bool circle, double area, double ds, const std::string& placement,
+                const std::string& circle_cover) {
   const ShapeDef shape{circle ? 0 : sides, area};
   const ShapeProperties p = shape_properties(shape);
-  const Decoration d = decorate(shape, ds, placement == "inset" ? Placement::inset : Placement::on_border);
+  const Placement pl = placement == "inset" ? Placement::inset
+                       : placement == "equal_area" ? Placement::equal_area
+                                                   : Placement::on_border;
+  const bool disc = circle && circle_cover == "disc";
+  if (!disc && ds >= 2.0 * p.inradius) {
+    fmt::print(stderr, "error: --ds {} m is not smaller than the inscribed diameter {:.4g} m\n", ds, 2.0 * p.inradius);
+    return exit_bad_input;
+  }
+  const Decoration d = decorate(shape, ds, pl, disc ? CircleCover::disc : CircleCover::ring);
+  const CoverGeometry g = cover_geometry(d);
   fmt::print("shape                 {}\n", circle ? "circle" : fmt::format("regular {}-gon", sides));
   fmt::print("area                  {:.6g} m^2\n", p.area);
   fmt::print("circumradius          {:.6g} m\n", p.circumradius);
@@ -40,9 +52,26 @@ int print_shape(int sides, bool circle, double area, double ds, const std::strin
   fmt::print("hydraulic diameter    {:.6g} m  (4A/P)\n", p.hydraulic_diameter);
   fmt::print("roundness             {:.6f}  (4 pi A / P^2)\n", p.roundness);
   fmt::print("polar moment / area   {:.6g} m^2  (J/A about the centroid)\n", p.polar_moment_per_area);
-  fmt::print("sub-spheres           {} of diameter {:.6g} m, {} ({} per side)\n", d.subspheres.size(),
-             circle ? 2.0 * p.circumradius : ds, circle ? "one disc" : placement, d.per_side);
+  if (disc)
+    fmt::print("sub-spheres           1 of diameter {:.6g} m, one disc\n", 2.0 * p.circumradius);
+  else
+    fmt::print("sub-spheres           {} of diameter {:.6g} m, {}{} ({} per side)\n", d.subspheres.size(), ds,
+               placement, circle ? " ring" : "", d.per_side);
   fmt::print("bounding radius       {:.6g} m\n", d.max_reach);
+  fmt::print("envelope area         {:.6g} m^2  ({:+.2f} % of A; centre polygon dilated by d_s/2)\n", g.envelope_area,
+             100.0 * (g.envelope_area / p.area - 1.0));
+  fmt::print("envelope diameter     {:.6g} m  (sqrt(4 A_env/pi), {:.4f} d_eq)\n", g.envelope_equivalent_diameter,
+             g.envelope_equivalent_diameter / p.equivalent_diameter);
+  fmt::print("union of the discs    {:.6g} m^2  ({:+.2f} % of A; the envelope less the scallops)\n", g.union_area,
+             100.0 * (g.union_area / p.area - 1.0));
+  if (disc) {
+    fmt::print("spacing               none (one disc)\n");
+  } else {
+    fmt::print("spacing               {:.6f} d_s  (largest centre distance of neighbours)\n", g.spacing_over_ds);
+    fmt::print("groove angle          {:.4f} deg  (asin(s / 2 d_s): tilt of a resting same-size sub-sphere)\n",
+               g.groove_angle * 180.0 / std::numbers::pi);
+    fmt::print("groove depth          {:.6f} d_s  (1 - sqrt(1 - (s / 2 d_s)^2))\n", g.groove_depth_over_ds);
+  }
   return exit_ok;
 }
 
@@ -66,6 +95,7 @@ void add_shape_command(CLI::App& app, int& rc) {
     double area = 6.5e-6, ds = 3.6e-4;
     bool circle = false;
     std::string placement = "on_border";
+    std::string circle_cover = "disc";
   };
   auto o = std::make_shared<Options>();
   auto* shape = app.add_subcommand("shape", "print the properties of a particle shape");
@@ -73,8 +103,13 @@ void add_shape_command(CLI::App& app, int& rc) {
   shape->add_flag("--circle", o->circle, "a circle instead of a polygon");
   shape->add_option("--area", o->area, "area, m^2")->check(CLI::PositiveNumber);
   shape->add_option("--ds", o->ds, "sub-sphere diameter, m")->check(CLI::PositiveNumber);
-  shape->add_option("--placement", o->placement, "on_border or inset")->check(CLI::IsMember({"on_border", "inset"}));
-  shape->callback([o, &rc] { rc = print_shape(o->sides, o->circle, o->area, o->ds, o->placement); });
+  shape->add_option("--placement", o->placement, "on_border, inset or equal_area")
+      ->check(CLI::IsMember({"on_border", "inset", "equal_area"}));
+  shape->add_option("--circle-cover", o->circle_cover, "a circle's cover: disc or ring")
+      ->check(CLI::IsMember({"disc", "ring"}));
+  shape->callback([o, &rc] {
+    rc = print_shape(o->sides, o->circle, o->area, o->ds, o->placement, o->circle_cover);
+  });
 }
 
 }  // namespace sipdem::cli

@@ -6,23 +6,62 @@
 
 namespace sipdem {
 
-Decoration decorate(const ShapeDef& shape, double diameter, Placement placement) {
+namespace {
+constexpr double pi = std::numbers::pi;
+
+// Sides whose chord spacing 2 R_c sin(pi/n) exceeds d_s by more than this relative
+// rounding get one more sub-sphere (as the per-side gap count below).
+constexpr double spacing_slack = 1e-12;
+
+// The ring of a circle: a regular n-gon of centres with one sub-sphere per vertex.
+std::vector<Vec2> ring_centres(double area, double diameter, Placement placement) {
+  const double R = std::sqrt(area / pi), rs = 0.5 * diameter;
+  const auto radius = [&](int n) {
+    if (placement == Placement::equal_area) return circumradius_for_dilated_area(n, rs, area);
+    return placement == Placement::inset ? R - rs : R;
+  };
+  // Start from the fewest sides the smooth ring radius allows; equal_area's R_c shrinks
+  // as n grows, so stepping n up until the chord fits ends.
+  const double start = placement == Placement::equal_area ? R - rs : radius(3);
+  int n = std::max(3, static_cast<int>(std::floor(pi / std::asin(std::min(1.0, diameter / (2.0 * start))))));
+  while (2.0 * radius(n) * std::sin(pi / n) / diameter - spacing_slack > 1.0) ++n;
+  return regular_polygon_with_circumradius(n, radius(n));
+}
+}  // namespace
+
+double circumradius_for_dilated_area(int sides, double rounding, double area) {
+  const double a2 = 0.5 * sides * std::sin(2.0 * pi / sides);  // A_c = a2 R_c^2
+  const double p1 = 2.0 * sides * std::sin(pi / sides);        // P_c = p1 R_c
+  const double c = area - pi * rounding * rounding;
+  // The root 2c / (b + sqrt(b^2 + 4 a2 c)) of a2 x^2 + b x - c: no cancellation.
+  const double b = p1 * rounding;
+  return 2.0 * c / (b + std::sqrt(b * b + 4.0 * a2 * c));
+}
+
+Decoration decorate(const ShapeDef& shape, double diameter, Placement placement, CircleCover circle) {
   Decoration d;
-  if (shape.sides == 0) {
-    const double r = std::sqrt(shape.area / std::numbers::pi);
+  if (shape.sides == 0 && circle == CircleCover::disc) {
+    const double r = std::sqrt(shape.area / pi);
     d.subspheres.push_back({{0.0, 0.0}, r});
     d.max_reach = r;
     return d;
   }
-  std::vector<Vec2> v = regular_polygon_vertices(shape.sides, shape.area);
-  if (placement == Placement::inset) {
-    // Move every side inward by r_s: the vertex moves by r_s / cos(pi/N) along its radius.
-    const double scale_to = 0.5 * diameter / std::cos(std::numbers::pi / shape.sides);
-    for (Vec2& p : v) p = p * ((norm(p) - scale_to) / norm(p));
+  std::vector<Vec2> v;
+  if (shape.sides == 0) {
+    v = ring_centres(shape.area, diameter, placement);
+  } else if (placement == Placement::equal_area) {
+    v = regular_polygon_with_circumradius(shape.sides, circumradius_for_dilated_area(shape.sides, 0.5 * diameter, shape.area));
+  } else {
+    v = regular_polygon_vertices(shape.sides, shape.area);
+    if (placement == Placement::inset) {
+      // Move every side inward by r_s: the vertex moves by r_s / cos(pi/N) along its radius.
+      const double scale_to = 0.5 * diameter / std::cos(pi / shape.sides);
+      for (Vec2& p : v) p = p * ((norm(p) - scale_to) / norm(p));
+    }
   }
   const double side = norm(v[1] - v[0]);
   // ceil(L/d_s) equal gaps per side, so the spacing is <= d_s (never more).
-  const int gaps = std::max(1, static_cast<int>(std::ceil(side / diameter - 1e-12)));
+  const int gaps = std::max(1, static_cast<int>(std::ceil(side / diameter - spacing_slack)));
   d.per_side = gaps + 1;
   const size_t n = v.size();
   for (size_t k = 0; k < n; ++k) {
@@ -36,6 +75,14 @@ Decoration decorate(const ShapeDef& shape, double diameter, Placement placement)
   return d;
 }
 
-std::string to_string(Placement p) { return p == Placement::inset ? "inset" : "on_border"; }
+std::string to_string(Placement p) {
+  switch (p) {
+    case Placement::inset: return "inset";
+    case Placement::equal_area: return "equal_area";
+    default: return "on_border";
+  }
+}
+
+std::string to_string(CircleCover c) { return c == CircleCover::ring ? "ring" : "disc"; }
 
 }  // namespace sipdem

@@ -15,7 +15,10 @@ double circumradius_for_area(int sides, double area) {
 }  // namespace
 
 std::vector<Vec2> regular_polygon_vertices(int sides, double area) {
-  const double r = circumradius_for_area(sides, area);
+  return regular_polygon_with_circumradius(sides, circumradius_for_area(sides, area));
+}
+
+std::vector<Vec2> regular_polygon_with_circumradius(int sides, double r) {
   // Vertex k at angle -pi/2 - pi/N + 2 pi k / N puts vertices 0 and 1 symmetric about
   // the -y axis: side 0 is horizontal and at the bottom.
   std::vector<Vec2> v(static_cast<size_t>(sides));

@@ -29,6 +29,8 @@ struct ShapeProperties {
 // Vertices counter-clockwise about the centroid at the origin, one side lying flat at
 // the bottom (a flat face down at angle 0, so a pour with zero rotation rests on a side).
 std::vector<Vec2> regular_polygon_vertices(int sides, double area);
+// The same layout for a given circumradius, m.
+std::vector<Vec2> regular_polygon_with_circumradius(int sides, double circumradius);
 
 // Exact properties of the regular polygon (or circle) of the given area.
 ShapeProperties shape_properties(const ShapeDef& shape);

@@ -9,6 +9,7 @@
 #include <functional>
 #include <iterator>
 #include <map>
+#include <numbers>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -63,7 +64,7 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& schema() {
   static const std::vector<std::pair<std::string, std::vector<std::string>>> s = {
       {"simulation", {"seed", "dt", "end_time", "threads"}},
       {"particles", {"shape", "sides", "area", "count", "density", "thickness"}},
-      {"subspheres", {"model", "diameter", "placement", "mass_fraction", "restoring_stiffness", "restoring_damping",
+      {"subspheres", {"model", "diameter", "placement", "circle", "mass_fraction", "restoring_stiffness", "restoring_damping",
                       "restoring_reaction", "restoring_integrator"}},
       {"contact", {"stiffness", "restitution", "friction", "wall_friction"}},
       {"hopper", {"width", "height", "base_angle", "orifice", "clog_time"}},
@@ -284,8 +285,11 @@ HopperCase read_case(Reader& rd) {
   auto& b = c.subspheres;
   b.model = rd.choice("subspheres", "model", "rigid", {"rigid", "siphpm"}) == "siphpm" ? Model::siphpm : Model::rigid;
   b.diameter = rd.number_or("subspheres", "diameter", b.diameter, positive, "a sub-sphere diameter d_s in m > 0", "3.6e-4");
-  b.placement = rd.choice("subspheres", "placement", "on_border", {"on_border", "inset"}) == "inset" ? Placement::inset
-                                                                                                  : Placement::on_border;
+  const std::string placement = rd.choice("subspheres", "placement", "on_border", {"on_border", "inset", "equal_area"});
+  b.placement = placement == "inset" ? Placement::inset
+                : placement == "equal_area" ? Placement::equal_area
+                                            : Placement::on_border;
+  b.circle = rd.choice("subspheres", "circle", "disc", {"disc", "ring"}) == "ring" ? CircleCover::ring : CircleCover::disc;
   b.mass_fraction = rd.number_or("subspheres", "mass_fraction", b.mass_fraction, [](double v) { return v > 0.0 && v <= 1.0; },
                                  "a fraction in (0, 1] (m_p = mass_fraction M / N_s)", "0.05");
   b.restoring_stiffness = rd.number("subspheres", "restoring_stiffness", std::nullopt, positive,
@@ -350,23 +354,28 @@ void check_consistency(Reader& rd, const HopperCase& c, std::vector<CaseError>& 
   const double d_s = c.subspheres.diameter;
   const std::initializer_list<std::pair<const char*, const char*>> ds_at = {
       {"subspheres", "diameter"}, {"particles", "area"}, {"particles", "sides"}};
-  if (!c.particles.circle && d_s >= 2.0 * props.inradius)
+  // A ring circle is covered like a polygon: its inscribed diameter is d_eq.
+  const bool covered = !c.particles.circle || c.subspheres.circle == CircleCover::ring;
+  const std::string particle = c.particles.circle ? std::string("circle")
+                                                  : fmt::format("{}-gon", c.particles.sides);
+  if (covered && d_s >= 2.0 * props.inradius)
     rd.error_near(
         "subspheres.diameter", ds_at,
         fmt::format("d_s = {} m is not smaller than the particle: expected d_s < {:.4g} m (the inscribed "
-                    "diameter of the {}-gon of area {} m^2); use a smaller diameter, such as d_eq/8 = {:.3g} m",
-                    d_s, 2.0 * props.inradius, c.particles.sides, c.particles.area, props.equivalent_diameter / 8));
+                    "diameter of the {} of area {} m^2); use a smaller diameter, such as d_eq/8 = {:.3g} m",
+                    d_s, 2.0 * props.inradius, particle, c.particles.area, props.equivalent_diameter / 8));
   // The decoration and the pour lattice are built while resolving: bound their sizes
   // first, so that an absurd value is an error and not an exhausted memory.
   constexpr double max_subspheres = 10000, max_sites = 1e7;
-  if (!c.particles.circle && errors.empty()) {
-    const double per_particle = c.particles.sides * std::ceil(props.side / d_s);
+  if (covered && errors.empty()) {
+    const double per_particle = c.particles.circle ? std::ceil(props.perimeter / d_s) + 1.0
+                                                   : c.particles.sides * std::ceil(props.side / d_s);
     if (per_particle > max_subspheres)
       rd.error_near(
           "subspheres.diameter", ds_at,
-          fmt::format("d_s = {} m gives {:.3g} sub-spheres per particle of side {:.4g} m; expected at most {}: "
+          fmt::format("d_s = {} m gives {:.3g} sub-spheres per {} of perimeter {:.4g} m; expected at most {}: "
                       "use a larger diameter, such as d_eq/8 = {:.3g} m",
-                      d_s, per_particle, props.side, max_subspheres, props.equivalent_diameter / 8));
+                      d_s, per_particle, particle, props.perimeter, max_subspheres, props.equivalent_diameter / 8));
   }
   const double spacing = 2.2 * props.circumradius;  // at most the pour lattice's spacing
   const double sites = (h.width / spacing + 1.0) * (h.height / spacing + 1.0);
@@ -518,6 +527,18 @@ LoadedCase load_case(const std::string& path, const std::vector<std::string>& ov
   return parse_case(text, path, overrides);
 }
 
+namespace {
+std::string describe_cover(const CoverGeometry& g, double area) {
+  const std::string size = fmt::format("cover envelope {:.6g} m^2 ({:+.1f} % of A), its d_eq {:.6g} m; union of the discs "
+                                       "{:.6g} m^2 ({:+.1f} %)",
+                                       g.envelope_area, 100.0 * (g.envelope_area / area - 1.0),
+                                       g.envelope_equivalent_diameter, g.union_area, 100.0 * (g.union_area / area - 1.0));
+  if (g.per_side == 0) return size + "; one disc, no groove";
+  return size + fmt::format("; spacing {:.4f} d_s, groove angle {:.2f} deg", g.spacing_over_ds,
+                            g.groove_angle * 180.0 / std::numbers::pi);
+}
+}  // namespace
+
 std::string describe_resolved(const ResolvedCase& r) {
   const HopperCase& c = r.def;
   std::string s;
@@ -541,6 +562,7 @@ std::string describe_resolved(const ResolvedCase& r) {
   append_line(s, "model = \"{}\"", to_string(c.subspheres.model));
   append_line(s, "diameter = {:.6g}", c.subspheres.diameter);
   append_line(s, "placement = \"{}\"", to_string(c.subspheres.placement));
+  append_line(s, "circle = \"{}\"", to_string(c.subspheres.circle));
   if (c.subspheres.model == Model::siphpm) {
     append_line(s, "mass_fraction = {}      # sub-sphere mass m_p = {:.4g} kg", c.subspheres.mass_fraction, r.siphpm.m_p);
     append_line(s, "restoring_stiffness = {:.6g}     # {}", r.siphpm.k_r, r.k_r_reason);
@@ -551,6 +573,7 @@ std::string describe_resolved(const ResolvedCase& r) {
   }
   append_line(s, "# {} sub-spheres per particle ({} per side), bounding radius {:.6g} m", r.decoration.subspheres.size(),
        r.decoration.per_side, r.decoration.max_reach);
+  append_line(s, "# {}", describe_cover(r.cover, r.props.area));
   append_line(s, "\n[contact]");
   append_line(s, "stiffness = {:.6g}     # {}", r.k_c, r.k_c_reason);
   append_line(s, "restitution = {}      # damping ratio zeta = {:.6f} (no-tension law)", c.contact.restitution, r.zeta);

@@ -101,16 +101,19 @@ VtkImageData field_image(const Fields& f, double t) {
   img.cells[0] = f.grid.nx;
   img.cells[1] = f.grid.ny;
   const size_t n = f.grid.size();
-  std::vector<double> voidage(n), vel(3 * n), speed(n);
+  std::vector<double> voidage(n), envelope_voidage(n), vel(3 * n), speed(n);
   for (size_t c = 0; c < n; ++c) {
     voidage[c] = 1.0 - f.solid_fraction[c];
+    envelope_voidage[c] = 1.0 - f.envelope_solid_fraction[c];
     vel[3 * c] = f.vx[c];
     vel[3 * c + 1] = f.vy[c];
     speed[c] = std::hypot(f.vx[c], f.vy[c]);
   }
   img.cell_data = {vtk_array("solid_fraction", f.solid_fraction), vtk_array("voidage", voidage),
                    vtk_array("velocity", vel, 3), vtk_array("speed", speed),
-                   vtk_array("temperature", f.temperature)};
+                   vtk_array("temperature", f.temperature),
+                   vtk_array("envelope_solid_fraction", f.envelope_solid_fraction),
+                   vtk_array("envelope_voidage", envelope_voidage)};
   img.field_data = {vtk_array("TimeValue", std::vector<double>{t}),
                     vtk_array("cell_size_over_d_eq", std::vector<double>{field_cell_diameters})};
   return img;

@@ -1,5 +1,7 @@
 #include "sipdem/io/summary.hpp"
 
+#include <numbers>
+
 #include <fmt/format.h>
 
 #include "sipdem/measure/discharge.hpp"
@@ -8,6 +10,23 @@ namespace sipdem {
 
 namespace {
 nlohmann::json optional_number(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); }
+
+// The cover as a neighbour meets it (geometry/cover.hpp); the spacing and groove are null
+// for a circle of one disc.
+nlohmann::json envelope_json(const CoverGeometry& g, double area) {
+  const bool disc = g.per_side == 0;
+  const auto unless_disc = [&](double v) { return disc ? nlohmann::json() : nlohmann::json(v); };
+  return {{"basis", "sub-sphere centre polygon dilated by d_s/2, rounded corners"},
+          {"area", g.envelope_area},
+          {"area_over_nominal", g.envelope_area / area},
+          {"equivalent_diameter", g.envelope_equivalent_diameter},
+          {"union_area", g.union_area},
+          {"union_area_over_nominal", g.union_area / area},
+          {"subspheres_per_side", g.per_side},
+          {"spacing_over_ds", unless_disc(g.spacing_over_ds)},
+          {"groove_angle_deg", unless_disc(g.groove_angle * 180.0 / std::numbers::pi)},
+          {"groove_depth_over_ds", unless_disc(g.groove_depth_over_ds)}};
+}
 }  // namespace
 
 nlohmann::json resolved_inputs_json(const ResolvedCase& r) {
@@ -19,7 +38,7 @@ nlohmann::json resolved_inputs_json(const ResolvedCase& r) {
                     {"area", c.particles.area}, {"count", c.particles.count}, {"density", c.particles.density},
                     {"thickness", c.particles.thickness}};
   j["subspheres"] = {{"model", to_string(c.subspheres.model)}, {"diameter", c.subspheres.diameter},
-                     {"placement", to_string(c.subspheres.placement)}};
+                     {"placement", to_string(c.subspheres.placement)}, {"circle", to_string(c.subspheres.circle)}};
   if (c.subspheres.model == Model::siphpm) {
     j["subspheres"]["mass_fraction"] = c.subspheres.mass_fraction;
     j["subspheres"]["restoring_stiffness"] = r.siphpm.k_r;
@@ -58,6 +77,7 @@ nlohmann::json summary_json(const ResolvedCase& r, const HopperResult& res, cons
                 {"mass", r.mass},
                 {"moment_of_inertia", r.inertia},
                 {"subspheres_per_particle", r.decoration.subspheres.size()}};
+  j["particles"]["envelope"] = envelope_json(r.cover, r.props.area);
   j["steps"] = res.steps;
   j["simulated_time"] = res.t_end;
   j["opening_time"] = res.t_open >= 0.0 ? nlohmann::json(res.t_open) : nlohmann::json();
@@ -82,6 +102,10 @@ nlohmann::json summary_json(const ResolvedCase& r, const HopperResult& res, cons
   j["counts"] = {{"inserted", res.inserted}, {"discharged", res.discharged}, {"in_bed", res.in_bed}};
   j["discharged_fraction"] = total > 0 ? static_cast<double>(res.discharged) / total : 0.0;
   j["voidage_at_opening"] = res.voidage_at_opening;
+  // The same bed with A_env per particle in place of A: 1 - (1 - voidage) A_env / A.
+  j["envelope_voidage_at_opening"] =
+      res.t_open >= 0.0 ? nlohmann::json(1.0 - (1.0 - res.voidage_at_opening) * r.cover.envelope_area / r.props.area)
+                        : nlohmann::json();
   j["rms_speed_at_opening"] = res.settle_rms_speed;
   j["max_overlap_over_ds"] = res.max_overlap_ds;
   j["fingerprint"] = fmt::format("{:016x}", res.fingerprint);

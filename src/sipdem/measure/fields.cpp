@@ -91,17 +91,22 @@ double clipped_area(const std::vector<Vec2>& polygon, Vec2 lo, Vec2 hi) {
 Fields coarse_grain(const World& w, const std::vector<size_t>& hosts, const Grid& grid) {
   const Hosts& h = w.hosts;
   const auto body = shape_outlines(w);
+  const auto envelope_body = shape_outlines(w, AreaBasis::envelope);
   std::vector<Share> shares;
   std::vector<Vec2> outline, a, b;
+  Fields f;
+  f.grid = grid;
+  const size_t n = grid.size();
+  f.envelope_solid_fraction.assign(n, 0.0);
   for (size_t i : hosts) {
     outline.clear();
     host_outline(w, body, i, outline);
     const double per_area = h.mass[i] / w.shapes[static_cast<size_t>(h.shape[i])].shape.area;
     for_each_overlap(outline, grid, a, b, [&](size_t c, double area) { shares.push_back({c, i, per_area * area, area}); });
+    outline.clear();
+    host_outline(w, envelope_body, i, outline);
+    for_each_overlap(outline, grid, a, b, [&](size_t c, double area) { f.envelope_solid_fraction[c] += area; });
   }
-  Fields f;
-  f.grid = grid;
-  const size_t n = grid.size();
   f.solid_fraction.assign(n, 0.0);
   f.vx.assign(n, 0.0);
   f.vy.assign(n, 0.0);
@@ -116,6 +121,7 @@ Fields coarse_grain(const World& w, const std::vector<size_t>& hosts, const Grid
   const double cell_area = grid.cell * grid.cell;
   for (size_t c = 0; c < n; ++c) {
     f.solid_fraction[c] /= cell_area;
+    f.envelope_solid_fraction[c] /= cell_area;
     if (f.mass[c] > 0.0) f.vx[c] /= f.mass[c], f.vy[c] /= f.mass[c];
   }
   // Second pass about the cell's mean velocity: no cancellation of large squares.
@@ -128,12 +134,15 @@ Fields coarse_grain(const World& w, const std::vector<size_t>& hosts, const Grid
   return f;
 }
 
-double box_voidage(const World& w, Vec2 lo, Vec2 hi) {
-  const auto body = shape_outlines(w);
+double box_voidage(const World& w, Vec2 lo, Vec2 hi, AreaBasis basis) {
+  const auto body = shape_outlines(w, basis);
+  std::vector<double> extent(body.size(), 0.0);  // an envelope outline may stand beyond the reach
+  for (size_t k = 0; k < body.size(); ++k)
+    for (Vec2 v : body[k]) extent[k] = std::max(extent[k], norm(v));
   std::vector<Vec2> outline, a, b;
   double solid = 0.0;
   for (size_t i = 0; i < w.hosts.size(); ++i) {
-    const double r = w.hosts.reach[i];
+    const double r = std::max(w.hosts.reach[i], extent[static_cast<size_t>(w.hosts.shape[i])]);
     const double x = w.hosts.x[i], y = w.hosts.y[i];
     if (x + r < lo.x || x - r > hi.x || y + r < lo.y || y - r > hi.y) continue;
     outline.clear();
@@ -143,18 +152,19 @@ double box_voidage(const World& w, Vec2 lo, Vec2 hi) {
   return 1.0 - solid / ((hi.x - lo.x) * (hi.y - lo.y));
 }
 
-double orifice_voidage(const World& w, double orifice) {
-  return box_voidage(w, {-0.5 * orifice, 0.0}, {0.5 * orifice, orifice});
+double orifice_voidage(const World& w, double orifice, AreaBasis basis) {
+  return box_voidage(w, {-0.5 * orifice, 0.0}, {0.5 * orifice, orifice}, basis);
 }
 
 void FieldAverage::add(const Fields& f) {
   if (frames_ == 0) {
     grid_ = f.grid;
-    for (auto* v : {&solid_, &mass_, &px_, &py_, &mass_temperature_}) v->assign(f.grid.size(), 0.0);
+    for (auto* v : {&solid_, &envelope_solid_, &mass_, &px_, &py_, &mass_temperature_}) v->assign(f.grid.size(), 0.0);
   }
   ++frames_;
   for (size_t c = 0; c < f.grid.size(); ++c) {
     solid_[c] += f.solid_fraction[c];
+    envelope_solid_[c] += f.envelope_solid_fraction[c];
     mass_[c] += f.mass[c];
     px_[c] += f.mass[c] * f.vx[c];
     py_[c] += f.mass[c] * f.vy[c];
@@ -166,10 +176,12 @@ Fields FieldAverage::mean() const {
   Fields f;
   f.grid = grid_;
   const size_t n = grid_.size();
-  for (auto* v : {&f.solid_fraction, &f.vx, &f.vy, &f.temperature, &f.mass}) v->assign(n, 0.0);
+  for (auto* v : {&f.solid_fraction, &f.envelope_solid_fraction, &f.vx, &f.vy, &f.temperature, &f.mass})
+    v->assign(n, 0.0);
   if (frames_ == 0) return f;
   for (size_t c = 0; c < n; ++c) {
     f.solid_fraction[c] = solid_[c] / frames_;
+    f.envelope_solid_fraction[c] = envelope_solid_[c] / frames_;
     f.mass[c] = mass_[c] / frames_;
     if (mass_[c] > 0.0) {
       f.vx[c] = px_[c] / mass_[c];

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "sipdem/geometry/vec2.hpp"
+#include "sipdem/measure/outline.hpp"
 #include "sipdem/world/world.hpp"
 
 namespace sipdem {
@@ -36,7 +37,8 @@ Grid hopper_field_grid(double width, double height, double d_eq);
 
 struct Fields {
   Grid grid;
-  std::vector<double> solid_fraction;  // solid area / cell area
+  std::vector<double> solid_fraction;  // solid area / cell area, nominal area basis
+  std::vector<double> envelope_solid_fraction;  // the same on the envelope basis (outline.hpp)
   std::vector<double> vx, vy;          // mass-weighted velocity u_c, m/s
   std::vector<double> temperature;     // T_c, m^2/s^2
   std::vector<double> mass;            // sum of w_ic, kg (per thickness t)
@@ -49,12 +51,12 @@ double clipped_area(const std::vector<Vec2>& polygon, Vec2 lo, Vec2 hi);
 Fields coarse_grain(const World& w, const std::vector<size_t>& hosts, const Grid& grid);
 
 // 1 - (solid area inside [lo, hi]) / (box area), over all hosts of the world.
-double box_voidage(const World& w, Vec2 lo, Vec2 hi);
+double box_voidage(const World& w, Vec2 lo, Vec2 hi, AreaBasis basis = AreaBasis::nominal);
 
 // Voidage of the box just above the orifice: |x| < D_o / 2, 0 < y < D_o.
-double orifice_voidage(const World& w, double orifice);
+double orifice_voidage(const World& w, double orifice, AreaBasis basis = AreaBasis::nominal);
 
-// Time average of fields on one grid: the mean solid fraction per frame, the velocity
+// Time average of fields on one grid: the mean solid fractions per frame, the velocity
 // weighted by the mass over all frames, and the mass-weighted mean temperature.
 class FieldAverage {
  public:
@@ -65,7 +67,7 @@ class FieldAverage {
  private:
   Grid grid_;
   int frames_ = 0;
-  std::vector<double> solid_, mass_, px_, py_, mass_temperature_;
+  std::vector<double> solid_, envelope_solid_, mass_, px_, py_, mass_temperature_;
 };
 
 }  // namespace sipdem

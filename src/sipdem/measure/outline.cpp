@@ -1,15 +1,17 @@
 #include "sipdem/measure/outline.hpp"
 
+#include "sipdem/geometry/cover.hpp"
 #include "sipdem/geometry/polygon.hpp"
 
 namespace sipdem {
 
-std::vector<std::vector<Vec2>> shape_outlines(const World& w) {
+std::vector<std::vector<Vec2>> shape_outlines(const World& w, AreaBasis basis) {
   std::vector<std::vector<Vec2>> out;
   out.reserve(w.shapes.size());
   for (const HostShape& s : w.shapes) {
     const int sides = s.shape.sides == 0 ? circle_outline_sides : s.shape.sides;
-    out.push_back(regular_polygon_vertices(sides, s.shape.area));
+    const double area = basis == AreaBasis::envelope ? cover_geometry(s.decoration).envelope_area : s.shape.area;
+    out.push_back(regular_polygon_vertices(sides, area));
   }
   return out;
 }

@@ -11,8 +11,14 @@ namespace sipdem {
 
 inline constexpr int circle_outline_sides = 32;
 
+// The area a particle occupies in the solid-fraction and voidage measures: its nominal
+// area A, or its cover's envelope area A_env (geometry/cover.hpp). On the envelope basis
+// the outline is the nominal one scaled about the centroid to area A_env, which spreads
+// A_env over space like the particle's polygon (the rounded envelope itself is not clipped).
+enum class AreaBasis { nominal, envelope };
+
 // Body-frame vertices (counter-clockwise) of each entry of World::shapes.
-std::vector<std::vector<Vec2>> shape_outlines(const World& w);
+std::vector<std::vector<Vec2>> shape_outlines(const World& w, AreaBasis basis = AreaBasis::nominal);
 
 // Appends the world-frame vertices of host i (counter-clockwise) to `out`.
 void host_outline(const World& w, const std::vector<std::vector<Vec2>>& body, size_t i, std::vector<Vec2>& out);

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "sipdem/geometry/cover.hpp"
 #include "sipdem/geometry/decoration.hpp"
 #include "sipdem/geometry/polygon.hpp"
 #include "sipdem/integrate/stepper.hpp"
@@ -33,6 +34,7 @@ struct SubspheresDef {
   Model model = Model::rigid;
   double diameter = 3.6e-4;   // d_s, m (d_eq / 8)
   Placement placement = Placement::on_border;
+  CircleCover circle = CircleCover::disc;  // a circle's cover: one disc of d_eq, or a ring of d_s sub-spheres
   // siphpm only:
   double mass_fraction = 0.05;  // m_p = mass_fraction * M / N_s: the skin weighs this fraction of the host
   std::optional<double> restoring_stiffness;  // k_r, N/m; empty = "auto" (10 k_c)
@@ -83,6 +85,7 @@ struct ResolvedCase {
   ShapeDef shape;
   ShapeProperties props;
   Decoration decoration;
+  CoverGeometry cover;     // envelope, union area, spacing and groove of the decoration
   double mass = 0.0;       // M, kg
   double inertia = 0.0;    // I, kg m^2
   double bed_height = 0.0; // estimated settled bed height, m

@@ -116,6 +116,8 @@ void advance_hopper(HopperState& st, const ResolvedCase& c, const HopperCallback
                   area > 0.0 ? 1.0 - bed.hosts * d.particles.area / area : 1.0,
                   r.inserted - r.discharged, r.discharged, dz.max / f.d_s, dz.mean / f.d_s};
     row.orifice_voidage = orifice_voidage(w, d.hopper.orifice);
+    row.envelope_voidage = area > 0.0 ? 1.0 - bed.hosts * c.cover.envelope_area / area : 1.0;
+    row.envelope_orifice_voidage = orifice_voidage(w, d.hopper.orifice, AreaBasis::envelope);
     r.max_overlap_ds = std::max(r.max_overlap_ds, row.max_overlap_ds);
     r.max_dzeta_ds = std::max(r.max_dzeta_ds, row.max_dzeta_ds);
     if (!std::isfinite(bed.kinetic_energy))

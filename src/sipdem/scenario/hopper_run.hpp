@@ -45,6 +45,10 @@ struct SeriesRow {
   double max_dzeta_ds;   // largest |dzeta| / d_s of the sub-spheres (siphpm)
   double mean_dzeta_ds;  // mean |dzeta| / d_s
   double orifice_voidage = 1.0;  // voidage of the box |x| < D_o/2, 0 < y < D_o (measure/fields.hpp)
+  // The same two on the envelope basis: each particle occupies its cover's envelope area
+  // A_env (geometry/cover.hpp) instead of its nominal area A.
+  double envelope_voidage = 1.0;
+  double envelope_orifice_voidage = 1.0;
 };
 
 struct ExitEvent {
