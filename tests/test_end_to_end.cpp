@@ -3,6 +3,7 @@
 // The runs themselves are CTest fixtures (tests/CMakeLists.txt): each runs once, into
 // SIPDEM_E2E_DIR/<name>, and these tests read what it wrote.
 #include <gtest/gtest.h>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -112,6 +113,54 @@ TEST_P(EndToEnd, SummaryReportsAPositiveFlowRateAndConsistentCounts) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, EndToEnd, ::testing::Values("rigid", "siphpm"));
+
+// The small hopper's hexagons (A = 6.5 mm^2, d_s = 0.36 mm, on_border): side
+// L = sqrt(2A / (3 sqrt 3)) = 1.5817 mm in ceil(L/d_s) = 5 gaps of s = L/5. The envelope
+// is A + 6 L r + pi r^2 (r = d_s/2); the union of the discs is 30 scallops less.
+TEST(EndToEndCover, SummaryGivesTheHexagonsEnvelope) {
+  const nlohmann::json s = summary_of("rigid");
+  const nlohmann::json& e = s["particles"]["envelope"];
+  const double pi = 3.14159265358979323846, A = 6.5e-6, r = 1.8e-4, d = 2.0 * r;
+  const double L = std::sqrt(2.0 * A / (3.0 * std::sqrt(3.0))), gap = L / 5.0, h = gap / 2.0;
+  const double envelope = A + 6.0 * L * r + pi * r * r;
+  const double scallop = 2.0 * (r * h - 0.5 * h * std::sqrt(r * r - h * h) - 0.5 * r * r * std::asin(h / r));
+  EXPECT_NEAR(e["area"].get<double>() / envelope, 1.0, 1e-12);
+  EXPECT_NEAR(e["area_over_nominal"].get<double>(), 1.2785, 5e-5);  // +27.8 %
+  EXPECT_NEAR(e["equivalent_diameter"].get<double>() / std::sqrt(4.0 * envelope / pi), 1.0, 1e-12);
+  EXPECT_NEAR(e["union_area"].get<double>() / (envelope - 30.0 * scallop), 1.0, 1e-12);
+  EXPECT_EQ(e["subspheres_per_side"].get<int>(), 6);
+  EXPECT_NEAR(e["spacing_over_ds"].get<double>(), gap / d, 1e-12);
+  EXPECT_NEAR(e["groove_angle_deg"].get<double>(), std::asin(gap / (2.0 * d)) * 180.0 / pi, 1e-9);
+  EXPECT_EQ(s["inputs"]["subspheres"]["circle"], "disc");
+  // The same bed on the two bases: 1 - voidage scales by A_env / A.
+  const double ratio = e["area_over_nominal"].get<double>();
+  EXPECT_NEAR(1.0 - s["envelope_voidage_at_opening"].get<double>(),
+              (1.0 - s["voidage_at_opening"].get<double>()) * ratio, 1e-12);
+}
+
+// series.csv keeps its columns and appends the envelope basis: the global voidage is the
+// same bed with A_env per particle; the orifice box's envelope solid is the larger.
+TEST(EndToEndCover, SeriesGivesBothVoidageBases) {
+  std::vector<std::string> h;
+  const auto rows = read_csv(run_dir("rigid") / "series.csv", h);
+  ASSERT_GE(h.size(), 14u);
+  EXPECT_EQ(h[11], "orifice_voidage");
+  EXPECT_EQ(h[12], "envelope_voidage");
+  EXPECT_EQ(h[13], "envelope_orifice_voidage");
+  const double ratio = summary_of("rigid")["particles"]["envelope"]["area_over_nominal"].get<double>();
+  int filled_boxes = 0;
+  for (const auto& r : rows) {
+    const double v = std::stod(r[6]), ve = std::stod(r[12]), vo = std::stod(r[11]), voe = std::stod(r[13]);
+    if (v < 1.0) {
+      EXPECT_NEAR(1.0 - ve, (1.0 - v) * ratio, 2e-6) << r[0];  // six decimals written
+    }
+    if (vo < 1.0) {
+      EXPECT_LT(voe, vo) << r[0];
+      ++filled_boxes;
+    }
+  }
+  EXPECT_GT(filled_boxes, 10);
+}
 
 // Pseudo-rigidity with the auto restoring parameters: in the settled bed (the settle
 // phase before opening) no sub-sphere stands off its anchor by more than 2 % of d_s.
