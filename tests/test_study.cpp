@@ -156,6 +156,24 @@ TEST(StudyResults, AggregateGivesMeanAndSampleDeviationPerShapeAndAngle) {
   EXPECT_NE(summary_markdown(rows).find("| square | 4 | 0.785 | 70 | 3 | 113.3 ± 15.3 |"), std::string::npos);
 }
 
+TEST(StudyResults, EnvelopeColumnsAreAggregatedAndNamedByBasis) {
+  const std::string both =
+      "t,phase,voidage,in_bed,discharged,orifice_voidage,envelope_voidage,envelope_orifice_voidage\n"
+      "0.1,settle,0.20,100,0,0.30,0.05,0.10\n"
+      "0.3,discharge,0.24,70,30,0.50,0.08,0.35\n"
+      "0.4,discharge,0.28,50,50,0.70,0.12,0.60\n";
+  const auto rows = aggregate({case_result("square", summary(100.0, false), both)});
+  EXPECT_NEAR(*rows[0].envelope_voidage_at_opening.mean, 0.05, 1e-12);
+  EXPECT_NEAR(*rows[0].envelope_voidage_steady.mean, 0.10, 1e-12);
+  EXPECT_NEAR(*rows[0].envelope_orifice_voidage_at_opening.mean, 0.10, 1e-12);
+  EXPECT_NEAR(*rows[0].envelope_orifice_voidage_steady.mean, 0.475, 1e-12);
+  const std::string md = summary_markdown(rows);
+  EXPECT_NE(md.find("| voidage at opening (nominal A) |"), std::string::npos);
+  EXPECT_NE(md.find("| orifice voidage, steady (envelope) |"), std::string::npos);
+  EXPECT_NE(md.find("| 0.050 | 0.100 | 0.100 | 0.475 |"), std::string::npos) << md;
+  EXPECT_NE(summary_csv(rows).find(",0.05,0.1,0.1,0.475\n"), std::string::npos) << summary_csv(rows);
+}
+
 TEST(StudyResults, MissingOrificeColumnLeavesItsCellsEmpty) {
   const std::string plain = "t,phase,voidage,in_bed,discharged\n0.1,settle,0.2,100,0\n0.3,discharge,0.24,70,30\n";
   const auto rows = aggregate({case_result("square", summary(100.0, false), plain)});

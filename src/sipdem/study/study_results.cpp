@@ -112,6 +112,10 @@ CaseResult case_result(const std::string& shape, const nlohmann::json& s, const 
   r.voidage_steady = steady_mean(series_csv, "voidage");
   r.orifice_voidage_at_opening = value_at_opening(series_csv, "orifice_voidage");
   r.orifice_voidage_steady = steady_mean(series_csv, "orifice_voidage");
+  r.envelope_voidage_at_opening = value_at_opening(series_csv, "envelope_voidage");
+  r.envelope_voidage_steady = steady_mean(series_csv, "envelope_voidage");
+  r.envelope_orifice_voidage_at_opening = value_at_opening(series_csv, "envelope_orifice_voidage");
+  r.envelope_orifice_voidage_steady = steady_mean(series_csv, "envelope_orifice_voidage");
   return r;
 }
 
@@ -174,6 +178,11 @@ std::vector<StudyRow> aggregate(const std::vector<CaseResult>& cases) {
     r.voidage_steady = collect([](const CaseResult& c) { return c.voidage_steady; });
     r.orifice_voidage_at_opening = collect([](const CaseResult& c) { return c.orifice_voidage_at_opening; });
     r.orifice_voidage_steady = collect([](const CaseResult& c) { return c.orifice_voidage_steady; });
+    r.envelope_voidage_at_opening = collect([](const CaseResult& c) { return c.envelope_voidage_at_opening; });
+    r.envelope_voidage_steady = collect([](const CaseResult& c) { return c.envelope_voidage_steady; });
+    r.envelope_orifice_voidage_at_opening =
+        collect([](const CaseResult& c) { return c.envelope_orifice_voidage_at_opening; });
+    r.envelope_orifice_voidage_steady = collect([](const CaseResult& c) { return c.envelope_orifice_voidage_steady; });
   }
   return rows;
 }
@@ -197,30 +206,38 @@ std::string summary_csv(const std::vector<StudyRow>& rows) {
       "flow_rate_particles_per_second_mean,flow_rate_particles_per_second_sd,"
       "flow_rate_kg_per_second_per_metre_mean,flow_rate_kg_per_second_per_metre_sd,"
       "time_to_50_percent_mean,time_to_90_percent_mean,clogs,"
-      "voidage_at_opening_mean,voidage_steady_mean,orifice_voidage_at_opening_mean,orifice_voidage_steady_mean\n";
+      "voidage_at_opening_mean,voidage_steady_mean,orifice_voidage_at_opening_mean,orifice_voidage_steady_mean,"
+      "envelope_voidage_at_opening_mean,envelope_voidage_steady_mean,envelope_orifice_voidage_at_opening_mean,"
+      "envelope_orifice_voidage_steady_mean\n";
   for (const StudyRow& r : rows)
-    out += fmt::format("{},{},{:.6g},{:g},{:g},{:.6g},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.shape, r.sides,
+    out += fmt::format("{},{},{:.6g},{:g},{:g},{:.6g},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.shape, r.sides,
                        r.roundness, r.base_angle, r.orifice, r.equivalent_diameter, r.repeats,
                        cell(r.flow_particles.mean), cell(r.flow_particles.sd), cell(r.flow_kg.mean),
                        cell(r.flow_kg.sd), cell(r.t50.mean), cell(r.t90.mean), r.clogs,
                        cell(r.voidage_at_opening.mean), cell(r.voidage_steady.mean),
-                       cell(r.orifice_voidage_at_opening.mean), cell(r.orifice_voidage_steady.mean));
+                       cell(r.orifice_voidage_at_opening.mean), cell(r.orifice_voidage_steady.mean),
+                       cell(r.envelope_voidage_at_opening.mean), cell(r.envelope_voidage_steady.mean),
+                       cell(r.envelope_orifice_voidage_at_opening.mean), cell(r.envelope_orifice_voidage_steady.mean));
   return out;
 }
 
 std::string summary_markdown(const std::vector<StudyRow>& rows) {
-  bool orifice_voidage = false, several_orifices = false;
+  bool orifice_voidage = false, envelope = false, several_orifices = false;
   for (const StudyRow& r : rows) {
     orifice_voidage |= r.orifice_voidage_steady.mean.has_value() || r.orifice_voidage_at_opening.mean.has_value();
+    envelope |= r.envelope_voidage_steady.mean.has_value() || r.envelope_voidage_at_opening.mean.has_value();
     several_orifices |= r.orifice != rows.front().orifice;
   }
   std::string out = "| shape | sides | roundness | base angle (deg) |";
   if (several_orifices) out += " orifice (mm) |";
   out += " repeats | flow rate (particles/s) | flow rate (kg/s/m) | t 50 % (s) | t 90 % (s) | clogs |"
-         " voidage at opening | voidage, steady discharge |";
-  if (orifice_voidage) out += " orifice voidage at opening | orifice voidage, steady |";
+         " voidage at opening (nominal A) | voidage, steady discharge (nominal A) |";
+  if (orifice_voidage) out += " orifice voidage at opening (nominal A) | orifice voidage, steady (nominal A) |";
+  if (envelope) out += " voidage at opening (envelope) | voidage, steady discharge (envelope) |";
+  if (envelope && orifice_voidage) out += " orifice voidage at opening (envelope) | orifice voidage, steady (envelope) |";
   out += "\n|";
-  const int columns = 12 + (several_orifices ? 1 : 0) + (orifice_voidage ? 2 : 0);
+  const int columns = 12 + (several_orifices ? 1 : 0) + (orifice_voidage ? 2 : 0) + (envelope ? 2 : 0) +
+                      (envelope && orifice_voidage ? 2 : 0);
   for (int i = 0; i < columns; ++i) out += " --- |";
   out += "\n";
   for (const StudyRow& r : rows) {
@@ -232,6 +249,12 @@ std::string summary_markdown(const std::vector<StudyRow>& rows) {
     if (orifice_voidage)
       out += fmt::format(" {} | {} |", mean_sd(r.orifice_voidage_at_opening, "{:.3f}"),
                          mean_sd(r.orifice_voidage_steady, "{:.3f}"));
+    if (envelope)
+      out += fmt::format(" {} | {} |", mean_sd(r.envelope_voidage_at_opening, "{:.3f}"),
+                         mean_sd(r.envelope_voidage_steady, "{:.3f}"));
+    if (envelope && orifice_voidage)
+      out += fmt::format(" {} | {} |", mean_sd(r.envelope_orifice_voidage_at_opening, "{:.3f}"),
+                         mean_sd(r.envelope_orifice_voidage_steady, "{:.3f}"));
     out += "\n";
   }
   return out;

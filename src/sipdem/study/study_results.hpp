@@ -38,6 +38,9 @@ struct CaseResult {
   double voidage_at_opening = 0.0;
   std::optional<double> voidage_steady;
   std::optional<double> orifice_voidage_at_opening, orifice_voidage_steady;  // if series.csv has the column
+  // The same four on the envelope basis (series.csv envelope_voidage, envelope_orifice_voidage).
+  std::optional<double> envelope_voidage_at_opening, envelope_voidage_steady;
+  std::optional<double> envelope_orifice_voidage_at_opening, envelope_orifice_voidage_steady;
 };
 
 // One case from its summary.json and series.csv texts (`shape` is the study's name for it).
@@ -55,7 +58,8 @@ struct StudyRow {
   double roundness = 0.0, base_angle = 0.0, orifice = 0.0, equivalent_diameter = 0.0, density = 0.0;
   int repeats = 0, clogs = 0;
   Stat flow_particles, flow_kg, t50, t90, voidage_at_opening, voidage_steady, orifice_voidage_at_opening,
-      orifice_voidage_steady;
+      orifice_voidage_steady, envelope_voidage_at_opening, envelope_voidage_steady,
+      envelope_orifice_voidage_at_opening, envelope_orifice_voidage_steady;
 };
 
 // Groups cases by (shape, base angle, orifice), keeping the order of first appearance.
