@@ -112,23 +112,6 @@ TEST(ProbeOnset, SquareOnFixedSquareTipsBeforeItSlides) {
   EXPECT_LT(r.angle_deg, pivot_deg);
 }
 
-TEST(ProbeEnvelope, MatchesTheClosedFormOfTheCover) {
-  const ResolvedCase circle = case_of(0);
-  EXPECT_NEAR(cover_envelope_area(circle.decoration), circle.def.particles.area, 1e-6 * circle.def.particles.area);
-  // An on_border cover is the polygon grown by r (A + P r + pi r^2, the vertex discs
-  // filling the corner sectors) less a scallop under each of the N (n - 1) gaps of
-  // spacing l between neighbouring discs: l r - 2 int_0^{l/2} sqrt(r^2 - x^2) dx.
-  for (const int sides : {3, 4, 6, 10}) {
-    const ResolvedCase c = case_of(sides);
-    const double r = 0.5 * c.def.subspheres.diameter;
-    const int gaps = c.decoration.per_side - 1;
-    const double l = c.props.side / gaps, h = 0.5 * l;
-    const double under_arc = h * std::sqrt(r * r - h * h) + r * r * std::asin(h / r);  // 2 int_0^h
-    const double expected = c.def.particles.area + c.props.perimeter * r + pi * r * r - sides * gaps * (l * r - under_arc);
-    EXPECT_NEAR(cover_envelope_area(c.decoration), expected, 1e-6 * expected) << sides;
-  }
-}
-
 // The command, through the program: a circle probes fast (one disc rolls at once).
 struct Outcome {
   int status = -1;

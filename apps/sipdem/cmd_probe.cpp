@@ -61,8 +61,11 @@ nlohmann::json report_json(const ResolvedCase& c, const ProbeReport& p) {
           {"onset_mode", to_string(p.on_copy.mode)},
           {"face_on_wall_onset_deg", p.on_wall.angle_deg},
           {"face_on_wall_onset_mode", to_string(p.on_wall.mode)},
-          {"envelope_area", p.envelope_area},
-          {"envelope_equivalent_diameter", p.envelope_equivalent_diameter},
+          {"envelope_area", p.envelope.envelope_area},
+          {"envelope_equivalent_diameter", p.envelope.envelope_equivalent_diameter},
+          {"union_area", p.envelope.union_area},
+          {"spacing_over_ds", p.envelope.spacing_over_ds},
+          {"groove_angle_deg", p.envelope.groove_angle * 180.0 / std::numbers::pi},
           {"drops",
            {{"face_on_wall", drop_json(p.face_on_wall)},
             {"corner_on_wall", drop_json(p.corner_on_wall)},
@@ -91,8 +94,11 @@ void print_table(const ResolvedCase& c, const ProbeReport& p) {
   fmt::print("  onset (tilt {} deg/s)    angle (deg)  mode\n", probe_tilt_rate);
   fmt::print("  {:<22} {:>12.2f}  {}\n", "face on fixed copy", p.on_copy.angle_deg, to_string(p.on_copy.mode));
   fmt::print("  {:<22} {:>12.2f}  {}\n", "face on wall", p.on_wall.angle_deg, to_string(p.on_wall.mode));
-  fmt::print("  envelope area {:.6g} m^2 ({:+.1f} % of A), equivalent diameter {:.6g} m\n", p.envelope_area,
-             100.0 * (p.envelope_area / d.particles.area - 1.0), p.envelope_equivalent_diameter);
+  const CoverGeometry& g = p.envelope;
+  fmt::print("  envelope area {:.6g} m^2 ({:+.1f} % of A), equivalent diameter {:.6g} m; union of the discs {:+.1f} %\n",
+             g.envelope_area, 100.0 * (g.envelope_area / d.particles.area - 1.0), g.envelope_equivalent_diameter,
+             100.0 * (g.union_area / d.particles.area - 1.0));
+  fmt::print("  spacing {:.3f} d_s, groove angle {:.2f} deg\n", g.spacing_over_ds, g.groove_angle * 180.0 / std::numbers::pi);
 }
 
 int probe_case(const std::string& path, const std::vector<std::string>& sets, bool table) {

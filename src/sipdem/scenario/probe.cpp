@@ -200,49 +200,6 @@ OnsetResult tilt_onset(const ResolvedCase& c, ProbeTarget target, double rate_de
   }
 }
 
-double cover_envelope_area(const Decoration& d) {
-  const std::vector<SubSphere>& subs = d.subspheres;
-  const double x_lo = -d.max_reach, x_hi = d.max_reach;
-  constexpr int columns = 40000;
-  const double h = (x_hi - x_lo) / columns;
-  std::vector<std::pair<double, double>> spans;
-  double area = 0.0;
-  for (int k = 0; k < columns; ++k) {
-    const double x = x_lo + (k + 0.5) * h;
-    spans.clear();
-    // The polygon through the centres (convex, in border order) cut by this column.
-    double p_lo = INFINITY, p_hi = -INFINITY;
-    for (size_t m = 0; subs.size() >= 3 && m < subs.size(); ++m) {
-      const Vec2 a = subs[m].offset, b = subs[(m + 1) % subs.size()].offset;
-      if ((a.x - x) * (b.x - x) > 0.0 || a.x == b.x) continue;
-      const double y = a.y + (b.y - a.y) * (x - a.x) / (b.x - a.x);
-      p_lo = std::min(p_lo, y);
-      p_hi = std::max(p_hi, y);
-    }
-    if (p_lo < p_hi) spans.emplace_back(p_lo, p_hi);
-    for (const SubSphere& s : subs) {
-      const double dx = x - s.offset.x;
-      if (std::abs(dx) >= s.radius) continue;
-      const double half = std::sqrt(s.radius * s.radius - dx * dx);
-      spans.emplace_back(s.offset.y - half, s.offset.y + half);
-    }
-    std::sort(spans.begin(), spans.end());
-    double covered = 0.0, lo = -INFINITY, hi = -INFINITY;
-    for (const auto& [a, b] : spans) {
-      if (a > hi) {
-        if (hi > lo) covered += hi - lo;
-        lo = a;
-        hi = b;
-      } else {
-        hi = std::max(hi, b);
-      }
-    }
-    if (hi > lo) covered += hi - lo;
-    area += covered * h;
-  }
-  return area;
-}
-
 ProbeReport run_probe(const ResolvedCase& c) {
   ProbeReport r;
   const bool circle = c.shape.sides == 0;
@@ -253,8 +210,7 @@ ProbeReport run_probe(const ResolvedCase& c) {
   r.corner_on_copy = circle ? r.face_on_copy : drop_test(c, corner, ProbeTarget::copy);
   r.on_copy = tilt_onset(c, ProbeTarget::copy);
   r.on_wall = tilt_onset(c, ProbeTarget::wall);
-  r.envelope_area = cover_envelope_area(c.decoration);
-  r.envelope_equivalent_diameter = std::sqrt(4.0 * r.envelope_area / pi);
+  r.envelope = cover_geometry(c.decoration);
   return r;
 }
 

@@ -6,6 +6,7 @@
 // on a fixed copy (or a wall) slides or tips. docs/probe.md gives the methods.
 #include <string>
 
+#include "sipdem/geometry/cover.hpp"
 #include "sipdem/geometry/decoration.hpp"
 #include "sipdem/scenario/hopper_case.hpp"
 
@@ -55,16 +56,10 @@ struct OnsetResult {
 // spacing downhill, where it would settle from a face-to-face start.
 OnsetResult tilt_onset(const ResolvedCase& c, ProbeTarget target, double rate_deg_s = probe_tilt_rate);
 
-// The area enclosed by the cover's outer envelope: the polygon through the sub-sphere
-// centres together with every sub-sphere disc, integrated column by column (exact
-// interval union per column, midpoint rule across columns; 1e-6 relative).
-double cover_envelope_area(const Decoration& d);
-
 struct ProbeReport {
   DropResult face_on_wall, corner_on_wall, face_on_copy, corner_on_copy;  // corner == face for a circle
   OnsetResult on_copy, on_wall;
-  double envelope_area = 0.0;                  // m^2
-  double envelope_equivalent_diameter = 0.0;   // sqrt(4 A_env / pi), m
+  CoverGeometry envelope;  // the cover's envelope, union of discs, spacing and groove (cover.hpp)
 };
 
 // Every experiment above on the case's settings.
