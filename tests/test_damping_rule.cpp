@@ -55,6 +55,7 @@ struct DropResult {
   double restitution = 0.0;  // relative normal speed after / before
   int64_t max_pairs = 0;     // most sub-sphere pairs touching at once
   int per_side = 0;          // sub-spheres of one face
+  double kinetic_energy_before = 0.0, kinetic_energy_after = 0.0;  // J
 };
 
 // The bottom of a host at angle 0 (a flat face down) or pi/sides (a vertex down): the
@@ -104,6 +105,14 @@ DropResult drop(const Drop& d) {
   r.per_side = hs.decoration.per_side;
   const auto relative_vy = [&] { return d.target == Target::wall ? w.hosts.vy[0] : w.hosts.vy[0] - w.hosts.vy[1]; };
   const double v_before = relative_vy();
+  const auto kinetic_energy = [&] {
+    double ke = 0.0;
+    for (size_t i = 0; i < w.hosts.size(); ++i)
+      ke += 0.5 * w.hosts.mass[i] * (w.hosts.vx[i] * w.hosts.vx[i] + w.hosts.vy[i] * w.hosts.vy[i]) +
+            0.5 / w.hosts.inv_inertia[i] * w.hosts.omega[i] * w.hosts.omega[i];
+    return ke;
+  };
+  r.kinetic_energy_before = kinetic_energy();
   bool touched = false;
   for (int k = 0; k < 2000000; ++k) {
     step(w, s);
@@ -114,6 +123,7 @@ DropResult drop(const Drop& d) {
   }
   EXPECT_TRUE(touched);
   r.restitution = -relative_vy() / v_before;
+  r.kinetic_energy_after = kinetic_energy();
   return r;
 }
 
@@ -168,6 +178,17 @@ TEST(HostPairDamping, SiphpmFaceDropsAsItsCorner) {
     EXPECT_NEAR(face.restitution, corner.restitution, 0.05 * corner.restitution) << "e = " << e;
     EXPECT_LT(paper.restitution, 0.9 * face.restitution) << "e = " << e;
   }
+}
+
+// e = 1: no dashpot, so the face and the corner keep the kinetic energy (to 0.1 %).
+TEST(HostPairDamping, ElasticDropsKeepTheKineticEnergy) {
+  const OneThread one;
+  for (int sides : {3, 6})
+    for (Contact c : {Contact::face, Contact::corner}) {
+      const DropResult r = drop({sides, 1.0, Damping::per_host_pair, Model::rigid, Target::free_copy, c, 1.0});
+      EXPECT_NEAR(r.kinetic_energy_after, r.kinetic_energy_before, 1e-3 * r.kinetic_energy_before)
+          << sides << " sides, " << name_of(c);
+    }
 }
 
 // per_subsphere_pair (the paper's model): the face is damped with sqrt(n) zeta, so its
