@@ -21,7 +21,6 @@
 #include <utility>
 #include <vector>
 
-#include <omp.h>
 
 #include "sipdem/geometry/decoration.hpp"
 #include "sipdem/geometry/polygon.hpp"
@@ -32,6 +31,7 @@
 #include "sipdem/world/world.hpp"
 
 #include "paper_grain.hpp"
+#include "single_thread.hpp"
 
 namespace sipdem {
 namespace {
@@ -43,17 +43,6 @@ using grain::kThickness;
 using grain::kK;
 using grain::host_shape;
 
-// The systems here hold one to a few sub-spheres: an OpenMP fork/join per stage costs far
-// more than the work (and on a loaded machine the spin-waits make it orders of magnitude
-// slower), so the runs use one thread. Results do not depend on the thread count (DESIGN.md:
-// determinism), so this changes only the run time.
-struct SingleThread {
-  int saved = omp_get_max_threads();
-  SingleThread() { omp_set_num_threads(1); }
-  ~SingleThread() { omp_set_num_threads(saved); }
-  SingleThread(const SingleThread&) = delete;
-  SingleThread& operator=(const SingleThread&) = delete;
-};
 
 // --- 1. the pure contact function --------------------------------------------------------
 

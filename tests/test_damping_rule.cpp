@@ -11,9 +11,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <numbers>
-
-#include <omp.h>
 
 #include "sipdem/geometry/polygon.hpp"
 #include "sipdem/integrate/stepper.hpp"
@@ -22,6 +21,7 @@
 #include "sipdem/world/world.hpp"
 
 #include "paper_grain.hpp"
+#include "single_thread.hpp"
 
 namespace sipdem {
 namespace {
@@ -29,14 +29,6 @@ namespace {
 constexpr double pi = std::numbers::pi;
 constexpr double kSpeed = 0.1;  // m/s, the approach speed
 constexpr double kGap = 2e-5;   // m, the approach starts this far from contact
-
-struct OneThread {
-  int saved = omp_get_max_threads();
-  OneThread() { omp_set_num_threads(1); }
-  ~OneThread() { omp_set_num_threads(saved); }
-  OneThread(const OneThread&) = delete;
-  OneThread& operator=(const OneThread&) = delete;
-};
 
 enum class Target { wall, free_copy };
 enum class Contact { face, corner };
@@ -129,38 +121,34 @@ DropResult drop(const Drop& d) {
 
 const char* name_of(Contact c) { return c == Contact::face ? "face" : "corner"; }
 
-// per_host_pair: the configured restitution whatever the number of pairs, within 5 %.
-TEST(HostPairDamping, DropsOnAWallGiveTheSetRestitution) {
-  const OneThread one;
-  for (int sides : {3, 4, 6})
+// per_host_pair: the configured restitution whatever the number of pairs, within 5 %, for
+// face- and corner-down drops of each shape on the target, at e = 0.1, 0.5 and 0.9.
+void expect_set_restitution(Target target, std::initializer_list<int> shapes, double mu) {
+  const char* on = target == Target::wall ? "a wall" : "a copy";
+  for (int sides : shapes)
     for (Contact c : {Contact::face, Contact::corner})
       for (double e : {0.1, 0.5, 0.9}) {
-        const DropResult r = drop({sides, e, Damping::per_host_pair, Model::rigid, Target::wall, c});
-        std::printf("  %d sides, %s-down on a wall, e = %.1f: %.4f (%lld pairs)\n", sides, name_of(c), e,
+        const DropResult r = drop({sides, e, Damping::per_host_pair, Model::rigid, target, c, mu});
+        std::printf("  %d sides, %s-down on %s, e = %.1f: %.4f (%lld pairs)\n", sides, name_of(c), on, e,
                     r.restitution, static_cast<long long>(r.max_pairs));
         if (c == Contact::face) {
-          EXPECT_EQ(r.max_pairs, r.per_side) << "the whole face touches";
+          EXPECT_EQ(r.max_pairs, r.per_side) << "the whole face touches, sub-sphere to sub-sphere on a copy";
         }
-        EXPECT_NEAR(r.restitution, e, 0.05 * e) << sides << " sides, " << name_of(c) << "-down, e = " << e;
+        EXPECT_NEAR(r.restitution, e, 0.05 * e) << sides << " sides, " << name_of(c) << "-down on " << on;
       }
+}
+
+TEST(HostPairDamping, DropsOnAWallGiveTheSetRestitution) {
+  const SingleThread one;
+  expect_set_restitution(Target::wall, {3, 4, 6}, 0.5);
 }
 
 // A hexagon's corner lands in the groove between two sub-spheres of the copy's face, whose
 // normals lean by asin(s / 2 d_s) = 26 deg, close to atan(0.5): with mu = 0.5 the pairs slip
 // and dissipate beyond the dashpots, so mu = 1 keeps friction out of this check.
 TEST(HostPairDamping, DropsOnAFreeCopyGiveTheSetRestitution) {
-  const OneThread one;
-  for (int sides : {4, 6})
-    for (Contact c : {Contact::face, Contact::corner})
-      for (double e : {0.1, 0.5, 0.9}) {
-        const DropResult r = drop({sides, e, Damping::per_host_pair, Model::rigid, Target::free_copy, c, 1.0});
-        std::printf("  %d sides, %s-down on a copy, e = %.1f: %.4f (%lld pairs)\n", sides, name_of(c), e,
-                    r.restitution, static_cast<long long>(r.max_pairs));
-        if (c == Contact::face) {
-          EXPECT_EQ(r.max_pairs, r.per_side) << "the faces touch sub-sphere to sub-sphere";
-        }
-        EXPECT_NEAR(r.restitution, e, 0.05 * e) << sides << " sides, " << name_of(c) << "-down, e = " << e;
-      }
+  const SingleThread one;
+  expect_set_restitution(Target::free_copy, {4, 6}, 1.0);
 }
 
 // siphpm: per_host_pair removes the sqrt(n) effect of the face, which then rebounds as a
@@ -168,7 +156,7 @@ TEST(HostPairDamping, DropsOnAFreeCopyGiveTheSetRestitution) {
 // skin's restoring spring and dashpot act in series with eq. 1 (corner 0.549 at e = 0.5),
 // and at e = 0.1 they dominate the rebound (face 0.20, corner 0.03), so e >= 0.5 here.
 TEST(HostPairDamping, SiphpmFaceDropsAsItsCorner) {
-  const OneThread one;
+  const SingleThread one;
   for (double e : {0.5, 0.9}) {
     const DropResult face = drop({6, e, Damping::per_host_pair, Model::siphpm, Target::wall, Contact::face});
     const DropResult corner = drop({6, e, Damping::per_host_pair, Model::siphpm, Target::wall, Contact::corner});
@@ -182,7 +170,7 @@ TEST(HostPairDamping, SiphpmFaceDropsAsItsCorner) {
 
 // e = 1: no dashpot, so the face and the corner keep the kinetic energy (to 0.1 %).
 TEST(HostPairDamping, ElasticDropsKeepTheKineticEnergy) {
-  const OneThread one;
+  const SingleThread one;
   for (int sides : {3, 6})
     for (Contact c : {Contact::face, Contact::corner}) {
       const DropResult r = drop({sides, 1.0, Damping::per_host_pair, Model::rigid, Target::free_copy, c, 1.0});
@@ -194,7 +182,7 @@ TEST(HostPairDamping, ElasticDropsKeepTheKineticEnergy) {
 // per_subsphere_pair (the paper's model): the face is damped with sqrt(n) zeta, so its
 // restitution is the no-tension law's e at that damping ratio, within 5 %; the corner keeps e.
 TEST(SubspherePairDamping, FaceDropIsDampedBySqrtNZeta) {
-  const OneThread one;
+  const SingleThread one;
   for (int sides : {3, 4, 6, 10}) {
     const double e = 0.5;
     const DropResult face = drop({sides, e, Damping::per_subsphere_pair, Model::rigid, Target::wall, Contact::face});
@@ -216,7 +204,7 @@ TEST(SubspherePairDamping, FaceDropIsDampedBySqrtNZeta) {
 // a free copy keeps its energy below the start, just outside the velocity-Verlet
 // iteration grows.
 TEST(DampedTimeStep, FaceBoundIsTheStabilityEdge) {
-  const OneThread one;
+  const SingleThread one;
   const HostShape hs = grain::host_shape(ShapeDef{3, grain::kArea});
   const double zeta = damping_ratio_for_restitution(0.05);
   const TimeStepLimits l =
@@ -258,7 +246,7 @@ TEST(DampedTimeStep, HostPairDampingWidensTheFaceBound) {
 // The e = 0.05 face contact at the auto dt: a triangle dropped face-down on a copy
 // rebounds with a finite restitution below the set one (sqrt(n) zeta damps it more).
 TEST(DampedTimeStep, LowRestitutionFaceContactAtAutoDtStaysBounded) {
-  const OneThread one;
+  const SingleThread one;
   World w;
   w.gravity = {0.0, 0.0};
   const ShapeDef shape{3, grain::kArea};
