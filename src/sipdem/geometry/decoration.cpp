@@ -14,7 +14,7 @@ constexpr double pi = std::numbers::pi;
 constexpr double spacing_slack = 1e-12;
 
 // The ring of a circle: a regular n-gon of centres with one sub-sphere per vertex.
-std::vector<Vec2> ring_centres(double area, double diameter, Placement placement) {
+std::vector<Vec2> ring_centres(double area, double diameter, Placement placement, double max_spacing) {
   const double R = std::sqrt(area / pi), rs = 0.5 * diameter;
   const auto radius = [&](int n) {
     if (placement == Placement::equal_area) return circumradius_for_dilated_area(n, rs, area);
@@ -23,8 +23,8 @@ std::vector<Vec2> ring_centres(double area, double diameter, Placement placement
   // Start from the fewest sides the smooth ring radius allows; equal_area's R_c shrinks
   // as n grows, so stepping n up until the chord fits ends.
   const double start = placement == Placement::equal_area ? R - rs : radius(3);
-  int n = std::max(3, static_cast<int>(std::floor(pi / std::asin(std::min(1.0, diameter / (2.0 * start))))));
-  while (2.0 * radius(n) * std::sin(pi / n) / diameter - spacing_slack > 1.0) ++n;
+  int n = std::max(3, static_cast<int>(std::floor(pi / std::asin(std::min(1.0, max_spacing / (2.0 * start))))));
+  while (2.0 * radius(n) * std::sin(pi / n) / max_spacing - spacing_slack > 1.0) ++n;
   return regular_polygon_with_circumradius(n, radius(n));
 }
 }  // namespace
@@ -38,7 +38,8 @@ double circumradius_for_dilated_area(int sides, double rounding, double area) {
   return 2.0 * c / (b + std::sqrt(b * b + 4.0 * a2 * c));
 }
 
-Decoration decorate(const ShapeDef& shape, double diameter, Placement placement, CircleCover circle) {
+Decoration decorate(const ShapeDef& shape, double diameter, Placement placement, CircleCover circle, double spacing) {
+  const double max_spacing = spacing * diameter;
   Decoration d;
   if (shape.sides == 0 && circle == CircleCover::disc) {
     const double r = std::sqrt(shape.area / pi);
@@ -48,7 +49,7 @@ Decoration decorate(const ShapeDef& shape, double diameter, Placement placement,
   }
   std::vector<Vec2> v;
   if (shape.sides == 0) {
-    v = ring_centres(shape.area, diameter, placement);
+    v = ring_centres(shape.area, diameter, placement, max_spacing);
   } else if (placement == Placement::equal_area) {
     v = regular_polygon_with_circumradius(shape.sides, circumradius_for_dilated_area(shape.sides, 0.5 * diameter, shape.area));
   } else {
@@ -60,8 +61,8 @@ Decoration decorate(const ShapeDef& shape, double diameter, Placement placement,
     }
   }
   const double side = norm(v[1] - v[0]);
-  // ceil(L/d_s) equal gaps per side, so the spacing is <= d_s (never more).
-  const int gaps = std::max(1, static_cast<int>(std::ceil(side / diameter - spacing_slack)));
+  // ceil(L / (spacing d_s)) equal gaps per side, so the spacing is <= spacing d_s (never more).
+  const int gaps = std::max(1, static_cast<int>(std::ceil(side / max_spacing - spacing_slack)));
   d.per_side = gaps + 1;
   const size_t n = v.size();
   for (size_t k = 0; k < n; ++k) {

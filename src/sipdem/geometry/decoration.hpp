@@ -38,8 +38,10 @@ struct Decoration {
 // circle's centres are the vertices of a regular n-gon of circumradius R_c, n the fewest
 // with spacing 2 R_c sin(pi/n) <= d_s: R_c = R (on_border), R - r_s (inset), or the R_c
 // whose n-gon dilated by r_s has area A (equal_area).
+// Neighbouring centres are at most `spacing` d_s apart (spacing in (0, 1]; 1 is the
+// paper's cover, smaller values give finer, smoother covers).
 Decoration decorate(const ShapeDef& shape, double diameter, Placement placement,
-                    CircleCover circle = CircleCover::disc);
+                    CircleCover circle = CircleCover::disc, double spacing = 1.0);
 
 // Circumradius R_c of the regular n-gon whose dilation by r (rounded corners) has area A:
 // the positive root of (n/2) sin(2 pi/n) R_c^2 + 2 n sin(pi/n) r R_c + pi r^2 = A.

@@ -64,7 +64,7 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& schema() {
   static const std::vector<std::pair<std::string, std::vector<std::string>>> s = {
       {"simulation", {"seed", "dt", "end_time", "threads"}},
       {"particles", {"shape", "sides", "area", "count", "density", "thickness"}},
-      {"subspheres", {"model", "diameter", "placement", "circle", "mass_fraction", "restoring_stiffness", "restoring_damping",
+      {"subspheres", {"model", "diameter", "placement", "circle", "spacing", "mass_fraction", "restoring_stiffness", "restoring_damping",
                       "restoring_reaction", "restoring_integrator"}},
       {"contact", {"stiffness", "restitution", "friction", "wall_friction", "damping"}},
       {"hopper", {"width", "height", "base_angle", "orifice", "clog_time"}},
@@ -290,6 +290,8 @@ HopperCase read_case(Reader& rd) {
                 : placement == "equal_area" ? Placement::equal_area
                                             : Placement::on_border;
   b.circle = rd.choice("subspheres", "circle", "disc", {"disc", "ring"}) == "ring" ? CircleCover::ring : CircleCover::disc;
+  b.spacing = rd.number_or("subspheres", "spacing", b.spacing, [](double v) { return v > 0.0 && v <= 1.0; },
+                           "a largest centre spacing in units of d_s, in (0, 1]", "1.0");
   b.mass_fraction = rd.number_or("subspheres", "mass_fraction", b.mass_fraction, [](double v) { return v > 0.0 && v <= 1.0; },
                                  "a fraction in (0, 1] (m_p = mass_fraction M / N_s)", "0.05");
   b.restoring_stiffness = rd.number("subspheres", "restoring_stiffness", std::nullopt, positive,
@@ -372,8 +374,9 @@ void check_consistency(Reader& rd, const HopperCase& c, std::vector<CaseError>& 
   // first, so that an absurd value is an error and not an exhausted memory.
   constexpr double max_subspheres = 10000, max_sites = 1e7;
   if (covered && errors.empty()) {
-    const double per_particle = c.particles.circle ? std::ceil(props.perimeter / d_s) + 1.0
-                                                   : c.particles.sides * std::ceil(props.side / d_s);
+    const double max_spacing = c.subspheres.spacing * d_s;
+    const double per_particle = c.particles.circle ? std::ceil(props.perimeter / max_spacing) + 1.0
+                                                   : c.particles.sides * std::ceil(props.side / max_spacing);
     if (per_particle > max_subspheres)
       rd.error_near(
           "subspheres.diameter", ds_at,
@@ -566,6 +569,7 @@ std::string describe_resolved(const ResolvedCase& r) {
   append_line(s, "model = \"{}\"", to_string(c.subspheres.model));
   append_line(s, "diameter = {:.6g}", c.subspheres.diameter);
   append_line(s, "placement = \"{}\"", to_string(c.subspheres.placement));
+  append_line(s, "spacing = {}", c.subspheres.spacing);
   append_line(s, "circle = \"{}\"", to_string(c.subspheres.circle));
   if (c.subspheres.model == Model::siphpm) {
     append_line(s, "mass_fraction = {}      # sub-sphere mass m_p = {:.4g} kg", c.subspheres.mass_fraction, r.siphpm.m_p);

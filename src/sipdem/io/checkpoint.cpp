@@ -397,6 +397,7 @@ uint64_t case_fingerprint(const ResolvedCase& c) {
   w.f64(d.subspheres.diameter);
   w.u8(static_cast<uint8_t>(d.subspheres.placement));
   if (d.particles.circle) w.u8(static_cast<uint8_t>(d.subspheres.circle));  // a polygon's cover ignores it
+  w.f64(d.subspheres.spacing);
   w.f64(d.subspheres.mass_fraction);
   w.f64(c.siphpm.m_p);
   w.f64(c.siphpm.k_r);

@@ -38,7 +38,8 @@ nlohmann::json resolved_inputs_json(const ResolvedCase& r) {
                     {"area", c.particles.area}, {"count", c.particles.count}, {"density", c.particles.density},
                     {"thickness", c.particles.thickness}};
   j["subspheres"] = {{"model", to_string(c.subspheres.model)}, {"diameter", c.subspheres.diameter},
-                     {"placement", to_string(c.subspheres.placement)}, {"circle", to_string(c.subspheres.circle)}};
+                     {"placement", to_string(c.subspheres.placement)}, {"circle", to_string(c.subspheres.circle)},
+                     {"spacing", c.subspheres.spacing}};
   if (c.subspheres.model == Model::siphpm) {
     j["subspheres"]["mass_fraction"] = c.subspheres.mass_fraction;
     j["subspheres"]["restoring_stiffness"] = r.siphpm.k_r;

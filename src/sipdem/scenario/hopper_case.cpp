@@ -20,7 +20,8 @@ ResolvedCase resolve(const HopperCase& c) {
   r.shape = {c.particles.circle ? 0 : c.particles.sides, c.particles.area};
   r.props = shape_properties(r.shape);
   const HostShape host = make_host_shape(r.shape, c.subspheres.diameter, c.subspheres.placement,
-                                         c.particles.density, c.particles.thickness, c.subspheres.circle);
+                                         c.particles.density, c.particles.thickness, c.subspheres.circle,
+                                         c.subspheres.spacing);
   r.decoration = host.decoration;
   r.cover = cover_geometry(r.decoration);
   r.mass = host.mass;

@@ -35,6 +35,7 @@ struct SubspheresDef {
   double diameter = 3.6e-4;   // d_s, m (d_eq / 8)
   Placement placement = Placement::on_border;
   CircleCover circle = CircleCover::disc;  // a circle's cover: one disc of d_eq, or a ring of d_s sub-spheres
+  double spacing = 1.0;       // largest centre spacing of neighbouring sub-spheres, in d_s, (0, 1]
   // siphpm only:
   double mass_fraction = 0.05;  // m_p = mass_fraction * M / N_s: the skin weighs this fraction of the host
   std::optional<double> restoring_stiffness;  // k_r, N/m; empty = "auto" (10 k_c)

@@ -6,10 +6,10 @@
 namespace sipdem {
 
 HostShape make_host_shape(const ShapeDef& shape, double subsphere_diameter, Placement placement, double density,
-                          double thickness, CircleCover circle) {
+                          double thickness, CircleCover circle, double spacing) {
   HostShape s;
   s.shape = shape;
-  s.decoration = decorate(shape, subsphere_diameter, placement, circle);
+  s.decoration = decorate(shape, subsphere_diameter, placement, circle, spacing);
   s.mass = density * shape.area * thickness;
   s.inertia = density * thickness * shape.area * shape_properties(shape).polar_moment_per_area;
   return s;

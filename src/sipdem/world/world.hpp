@@ -117,7 +117,7 @@ struct HostShape {
 // A host shape of the given material: decoration, M = rho A t, I = rho t J (J the polar
 // second moment of the area about the centroid).
 HostShape make_host_shape(const ShapeDef& shape, double subsphere_diameter, Placement placement, double density,
-                          double thickness, CircleCover circle = CircleCover::disc);
+                          double thickness, CircleCover circle = CircleCover::disc, double spacing = 1.0);
 
 struct World {
   Hosts hosts;
