@@ -44,6 +44,7 @@ add_library(sipdem_core
   src/sipdem/geometry/spheropolygon.cpp
   src/sipdem/physics/restitution.cpp
   src/sipdem/physics/contact_forces.cpp
+  src/sipdem/physics/spheropolygon_forces.cpp
   src/sipdem/world/world.cpp
   src/sipdem/neighbor/neighbor_list.cpp
   src/sipdem/neighbor/spatial_order.cpp

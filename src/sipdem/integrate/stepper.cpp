@@ -8,6 +8,11 @@ namespace sipdem {
 
 namespace {
 void compute_forces(World& w, Stepper& s) {
+  if (s.representation == Representation::spheropolygon) {
+    place_cores(w, s.rotations, s.cores);
+    s.contacts = compute_spheropolygon_forces(w, s.list, s.cores, s.contact, s.dt, s.drag, s.pair_forces);
+    return;
+  }
   const bool siphpm = s.model == Model::siphpm;
   s.contacts = compute_contact_forces(w, s.list, s.rotations, s.contact, s.dt, s.drag, siphpm ? &s.free : nullptr,
                                       siphpm && s.siphpm.reaction ? &s.reaction : nullptr, s.pair_forces);
@@ -36,6 +41,7 @@ void rebuild_neighbors(World& w, Stepper& s, const std::vector<int32_t>* sub_map
 }
 
 void prepare(World& w, Stepper& s) {
+  s.neighbor.manifold_history = s.representation == Representation::spheropolygon;
   if (s.model == Model::siphpm) allocate_free_state(w);
   rebuild_neighbors(w, s);
   compute_host_rotations(w.hosts, s.rotations);

@@ -4,7 +4,9 @@
 //   their anchors; rigid: nothing, see below) -> broad phase (rebuild if needed) ->
 //   contact forces (eq. 1-3) -> gather onto sub-spheres and hosts (eq. 2, 5-6) ->
 //   kick hosts (dt/2).
-// The model is chosen once per step, never per contact.
+// The model is chosen once per step, never per contact. Under the spheropolygon
+// representation the contact stage is spheropolygon_forces.hpp over host pairs (each host
+// one proxy sub-sphere, slaved as under `rigid`), with the cores placed once per step.
 //
 // A step writes no sub-sphere positions or velocities (w.subs.x, y, vx, vy): the contact
 // stage computes the ones it needs, under `rigid` from their host's pose, under siphpm
@@ -15,14 +17,20 @@
 #include "sipdem/integrate/siphpm.hpp"
 #include "sipdem/neighbor/neighbor_list.hpp"
 #include "sipdem/physics/contact_forces.hpp"
+#include "sipdem/physics/spheropolygon_forces.hpp"
 #include "sipdem/world/world.hpp"
 
 namespace sipdem {
 
 enum class Model { rigid, siphpm };
 
+// How a host's border meets others: its sub-sphere cover (the paper's model, `model` says
+// how the sub-spheres move) or its spheropolygon (the reference; `model` is rigid).
+enum class Representation { subspheres, spheropolygon };
+
 struct Stepper {
   Model model = Model::rigid;
+  Representation representation = Representation::subspheres;
   double dt = 1e-5;          // s
   double drag = 0.0;         // N s/m on every host, used while filling
   ContactModel contact;
@@ -32,6 +40,7 @@ struct Stepper {
   NeighborList spare;        // the previous list, whose storage the next build reuses
   HostRotations rotations;   // of the host angles after the step's drift
   PairForces pair_forces;
+  WorldCores cores;          // spheropolygon: the cores at the step's poses (derived, not saved)
   RestoringReaction reaction;  // siphpm with restoring_reaction: R of the step per host
   FreeMotion free;           // siphpm: the free frames and the stepped sub-spheres (derived, not saved)
   ContactStats contacts;     // touching pairs and largest overlap at the last contact stage

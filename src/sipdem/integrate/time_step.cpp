@@ -26,18 +26,21 @@ TimeStepLimits time_step_limits(const TimeStepInputs& in) {
   const double b_face = damped_stability_bound(std::sqrt(in.k_c * face), z_face);
   const double b_lever = damped_stability_bound(std::sqrt(in.k_c * lever), z_lever);
   l.stability_limit = std::min(b_face, b_lever);
-  l.stability_mode = b_face <= b_lever ? fmt::format("{} sub-sphere pairs of a face, damping ratio {:.3g}", per_side,
-                                                     z_face)
+  const std::string face_pairs = in.spheropolygon ? fmt::format("the {} contacts of a spheropolygon face", per_side)
+                                                   : fmt::format("{} sub-sphere pairs of a face", per_side);
+  const std::string one_contact = in.spheropolygon ? "one spheropolygon contact" : "one sub-sphere pair";
+  l.stability_mode = b_face <= b_lever ? fmt::format("{}, damping ratio {:.3g}", face_pairs, z_face)
                                        : fmt::format("a vertex contact at full lever arm, damping ratio {:.3g}", z_lever);
   l.damped_limit = 0.5 * l.stability_limit;
 
   l.dt = std::min({l.contact_limit, l.stiffest_limit, l.damped_limit});
   if (l.dt == l.contact_limit) {
-    l.reason = fmt::format("contact time t_c = {:.3g} s of one sub-sphere pair, resolved by 25 steps", l.contact_time);
+    l.reason = fmt::format("contact time t_c = {:.3g} s of {}, resolved by 25 steps", l.contact_time, one_contact);
   } else if (l.dt == l.stiffest_limit) {
     l.reason = fmt::format("stiffest contact mode w_max = {:.3g} rad/s ({}), dt = 0.3 / w_max", l.w_max,
-                           face >= lever ? fmt::format("{} sub-spheres of a face in parallel", in.per_side)
-                                         : std::string("a vertex contact at full lever arm"));
+                           face < lever ? std::string("a vertex contact at full lever arm")
+                           : in.spheropolygon ? face_pairs + " in parallel"
+                                              : fmt::format("{} sub-spheres of a face in parallel", in.per_side));
   } else {
     l.reason = fmt::format("damped stability bound {:.3g} s of {}, dt = half of it", l.stability_limit,
                            l.stability_mode);

@@ -15,7 +15,9 @@
 //     under per-sub-sphere-pair damping (zeta under per_host_pair); the vertex mode, whose
 //     dashpot is sized for m_eff = M/2, has z = zeta sqrt(1 + M R^2 / I). We take dt <= half
 //     the smaller bound. Wall contacts have the same z at a lower w and never bind.
-// A fixed dt is accepted up to the smaller damped bound (stability_limit).
+// A fixed dt is accepted up to the smaller damped bound (stability_limit). For a
+// spheropolygon the same bounds hold with per_side = 2 (a face's two contacts, damped
+// per host pair) and the reach as lever arm.
 // For siphpm the sub-sphere on its restoring spring adds the mode
 // w_p = sqrt((k_r + per_side k_c) / m_p) (PHYSICS: a sub-sphere pressed by up to a face's
 // worth of contacts) with period 2 pi / w_p. Integrated explicitly it is a further limit,
@@ -33,6 +35,7 @@ struct TimeStepInputs {
   double k_c;            // N/m
   double zeta;           // damping ratio of particle-particle contacts
   bool per_host_pair_damping = false;  // contact.damping = "per_host_pair"
+  bool spheropolygon = false;  // per_side counts a spheropolygon face's contacts (2), not sub-spheres
   // siphpm (m_p = 0: rigid)
   double m_p = 0.0;      // kg
   double k_r = 0.0;      // N/m

@@ -62,7 +62,7 @@ std::string node_text(const toml::node& n) {
 const std::vector<std::pair<std::string, std::vector<std::string>>>& schema() {
   static const std::vector<std::pair<std::string, std::vector<std::string>>> s = {
       {"simulation", {"seed", "dt", "end_time", "threads"}},
-      {"particles", {"shape", "sides", "area", "count", "density", "thickness"}},
+      {"particles", {"shape", "sides", "area", "count", "density", "thickness", "representation", "rounding"}},
       {"subspheres", {"model", "diameter", "placement", "mass_fraction", "restoring_stiffness", "restoring_damping",
                       "restoring_reaction", "restoring_integrator"}},
       {"contact", {"stiffness", "restitution", "friction", "wall_friction", "damping"}},
@@ -280,6 +280,12 @@ HopperCase read_case(Reader& rd) {
   p.count = static_cast<int>(rd.integer("particles", "count", p.count, 1, 10000000, "2000"));
   p.density = rd.number_or("particles", "density", p.density, positive, "a density in kg/m^3 > 0", "2500.0");
   p.thickness = rd.number_or("particles", "thickness", p.thickness, positive, "a thickness in m > 0", "2.877e-3");
+  p.representation = rd.choice("particles", "representation", "subspheres", {"subspheres", "spheropolygon"}) ==
+                             "spheropolygon"
+                         ? Representation::spheropolygon
+                         : Representation::subspheres;
+  p.rounding = rd.number("particles", "rounding", std::nullopt, positive, "a spheropolygon rounding in m > 0",
+                         "1.8e-4");
 
   auto& b = c.subspheres;
   b.model = rd.choice("subspheres", "model", "rigid", {"rigid", "siphpm"}) == "siphpm" ? Model::siphpm : Model::rigid;
@@ -351,10 +357,22 @@ void check_consistency(Reader& rd, const HopperCase& c, std::vector<CaseError>& 
                               "expected height > {:.4f} m: raise height or lower base_angle",
                               g.y_shoulder, h.height, h.base_angle, g.y_shoulder));
   const ShapeProperties props = shape_properties({c.particles.circle ? 0 : c.particles.sides, c.particles.area});
+  if (c.particles.representation == Representation::spheropolygon) {
+    // The [subspheres] table is ignored but for d_s, the rounding's default: the core
+    // must exist, pi r^2 < A (a circle is a point core of radius d_eq / 2 whatever r).
+    const double r = case_rounding(c);
+    if (!c.particles.circle && !(M_PI * r * r < c.particles.area))
+      rd.error_near(
+          "particles.rounding", {{"particles", "rounding"}, {"subspheres", "diameter"}, {"particles", "area"}},
+          fmt::format("rounding {} m leaves no core: expected pi r^2 < A = {} m^2, so r < {:.4g} m; use a smaller "
+                      "rounding, such as d_eq/16 = {:.3g} m",
+                      r, c.particles.area, std::sqrt(c.particles.area / M_PI), props.equivalent_diameter / 16));
+  }
   const double d_s = c.subspheres.diameter;
+  const bool covered = c.particles.representation == Representation::subspheres;
   const std::initializer_list<std::pair<const char*, const char*>> ds_at = {
       {"subspheres", "diameter"}, {"particles", "area"}, {"particles", "sides"}};
-  if (!c.particles.circle && d_s >= 2.0 * props.inradius)
+  if (covered && !c.particles.circle && d_s >= 2.0 * props.inradius)
     rd.error_near(
         "subspheres.diameter", ds_at,
         fmt::format("d_s = {} m is not smaller than the particle: expected d_s < {:.4g} m (the inscribed "
@@ -363,7 +381,7 @@ void check_consistency(Reader& rd, const HopperCase& c, std::vector<CaseError>& 
   // The decoration and the pour lattice are built while resolving: bound their sizes
   // first, so that an absurd value is an error and not an exhausted memory.
   constexpr double max_subspheres = 10000, max_sites = 1e7;
-  if (!c.particles.circle && errors.empty()) {
+  if (covered && !c.particles.circle && errors.empty()) {
     const double per_particle = c.particles.sides * std::ceil(props.side / d_s);
     if (per_particle > max_subspheres)
       rd.error_near(
@@ -541,26 +559,41 @@ std::string describe_resolved(const ResolvedCase& r) {
   append_line(s, "# circumradius {:.6g} m, side {:.6g} m, perimeter {:.6g} m, d_eq {:.6g} m, D_h {:.6g} m, roundness {:.6f}",
        r.props.circumradius, r.props.side, r.props.perimeter, r.props.equivalent_diameter,
        r.props.hydraulic_diameter, r.props.roundness);
-  append_line(s, "\n[subspheres]");
-  append_line(s, "model = \"{}\"", to_string(c.subspheres.model));
-  append_line(s, "diameter = {:.6g}", c.subspheres.diameter);
-  append_line(s, "placement = \"{}\"", to_string(c.subspheres.placement));
-  if (c.subspheres.model == Model::siphpm) {
-    append_line(s, "mass_fraction = {}      # sub-sphere mass m_p = {:.4g} kg", c.subspheres.mass_fraction, r.siphpm.m_p);
-    append_line(s, "restoring_stiffness = {:.6g}     # {}", r.siphpm.k_r, r.k_r_reason);
-    append_line(s, "restoring_damping = {:.6g}     # {}", r.siphpm.eta_r, r.eta_r_reason);
-    append_line(s, "restoring_reaction = {}", r.siphpm.reaction);
-    append_line(s, "restoring_integrator = \"{}\"   # restoring period {:.3g} s", to_string(r.siphpm.integrator),
-                r.limits.restoring_period);
+  const bool spheropolygon = c.particles.representation == Representation::spheropolygon;
+  append_line(s, "representation = \"{}\"", to_string(c.particles.representation));
+  if (spheropolygon) {
+    append_line(s, "rounding = {:.6g}       # {}", r.spheropolygon.rounding,
+                c.particles.circle ? "a circle: a point core of radius d_eq / 2"
+                : c.particles.rounding ? "set in the case file"
+                                       : "default: d_s / 2");
+    append_line(s, "# core of {} vertices, reach {:.6g} m; dilated area = A", r.spheropolygon.core.size(),
+                r.decoration.max_reach);
+    append_line(s, "\n# [subspheres] is ignored under representation = \"spheropolygon\" (d_s = {:.6g} m sets only "
+                   "the default rounding and the stiffness's overlap budget)",
+                c.subspheres.diameter);
+  } else {
+    append_line(s, "\n[subspheres]");
+    append_line(s, "model = \"{}\"", to_string(c.subspheres.model));
+    append_line(s, "diameter = {:.6g}", c.subspheres.diameter);
+    append_line(s, "placement = \"{}\"", to_string(c.subspheres.placement));
+    if (c.subspheres.model == Model::siphpm) {
+      append_line(s, "mass_fraction = {}      # sub-sphere mass m_p = {:.4g} kg", c.subspheres.mass_fraction, r.siphpm.m_p);
+      append_line(s, "restoring_stiffness = {:.6g}     # {}", r.siphpm.k_r, r.k_r_reason);
+      append_line(s, "restoring_damping = {:.6g}     # {}", r.siphpm.eta_r, r.eta_r_reason);
+      append_line(s, "restoring_reaction = {}", r.siphpm.reaction);
+      append_line(s, "restoring_integrator = \"{}\"   # restoring period {:.3g} s", to_string(r.siphpm.integrator),
+                  r.limits.restoring_period);
+    }
+    append_line(s, "# {} sub-spheres per particle ({} per side), bounding radius {:.6g} m", r.decoration.subspheres.size(),
+         r.decoration.per_side, r.decoration.max_reach);
   }
-  append_line(s, "# {} sub-spheres per particle ({} per side), bounding radius {:.6g} m", r.decoration.subspheres.size(),
-       r.decoration.per_side, r.decoration.max_reach);
   append_line(s, "\n[contact]");
   append_line(s, "stiffness = {:.6g}     # {}", r.k_c, r.k_c_reason);
   append_line(s, "restitution = {}      # damping ratio zeta = {:.6f} (no-tension law)", c.contact.restitution, r.zeta);
   append_line(s, "friction = {}", c.contact.friction);
   append_line(s, "wall_friction = {}", c.contact.wall_friction);
-  append_line(s, "damping = \"{}\"", to_string(c.contact.damping));
+  append_line(s, "damping = \"{}\"{}", to_string(c.contact.damping),
+              spheropolygon ? "   # ignored: a spheropolygon contact is always damped per host pair" : "");
   append_line(s, "\n[hopper]");
   append_line(s, "width = {}", c.hopper.width);
   append_line(s, "height = {}", c.hopper.height);

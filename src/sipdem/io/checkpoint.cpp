@@ -57,6 +57,8 @@ void put_world(ByteWriter& w, const World& world) {
     w.i32(s.decoration.per_side);
     w.f64(s.mass);
     w.f64(s.inertia);
+    w.vec(s.spheropolygon.core, [&](Vec2 v) { put_vec2(w, v); });
+    w.f64(s.spheropolygon.rounding);
   });
   put_vec2(w, world.gravity);
   w.f64(world.time);
@@ -71,6 +73,13 @@ void put_list(ByteWriter& w, const NeighborList& l) {
   w.i32s(l.wall_begin);
   w.i32s(l.wall);
   w.f64s(l.wall_history);
+  for (const auto* v : {&l.manifold_history, &l.wall_manifold_history})
+    w.vec(*v, [&](const ManifoldHistory& m) {
+      for (int q = 0; q < 2; ++q) {
+        w.i32(m.feature[q]);
+        w.f64(m.xi[q]);
+      }
+    });
   w.f64s(l.x_ref);
   w.f64s(l.y_ref);
   w.f64s(l.angle_ref);
@@ -84,6 +93,7 @@ void put_list(ByteWriter& w, const NeighborList& l) {
 // stage overwrites every pair force before the gather reads it.
 void put_stepper(ByteWriter& w, const Stepper& s) {
   w.u8(static_cast<uint8_t>(s.model));
+  w.u8(static_cast<uint8_t>(s.representation));
   w.f64(s.dt);
   w.f64(s.drag);
   w.f64(s.contact.k_n);
@@ -195,7 +205,7 @@ void get_world(ByteReader& r, World& world) {
     wl.active = r.boolean();
     return wl;
   });
-  world.shapes = r.vec<HostShape>(4 + 8 + 8 + 8 + 4 + 8 + 8, [&] {
+  world.shapes = r.vec<HostShape>(4 + 8 + 8 + 8 + 4 + 8 + 8 + 8 + 8, [&] {
     HostShape s;
     s.shape.sides = r.i32();
     s.shape.area = r.f64();
@@ -209,6 +219,10 @@ void get_world(ByteReader& r, World& world) {
     s.decoration.per_side = r.i32();
     s.mass = r.f64();
     s.inertia = r.f64();
+    s.spheropolygon.core = r.vec<Vec2>(16, [&] { return get_vec2(r); });
+    s.spheropolygon.rounding = r.f64();
+    if (s.spheropolygon.core.size() > static_cast<size_t>(kMaxCoreVertices))
+      throw DecodeError(fmt::format("a spheropolygon core of {} vertices: corrupt", s.spheropolygon.core.size()));
     return s;
   });
   world.gravity = get_vec2(r);
@@ -224,6 +238,15 @@ void get_list(ByteReader& r, NeighborList& l) {
   l.wall_begin = r.i32s();
   l.wall = r.i32s();
   l.wall_history = r.f64s();
+  for (auto* v : {&l.manifold_history, &l.wall_manifold_history})
+    *v = r.vec<ManifoldHistory>(24, [&] {
+      ManifoldHistory m;
+      for (int q = 0; q < 2; ++q) {
+        m.feature[q] = r.i32();
+        m.xi[q] = r.f64();
+      }
+      return m;
+    });
   l.x_ref = r.f64s();
   l.y_ref = r.f64s();
   l.angle_ref = r.f64s();
@@ -234,6 +257,8 @@ void get_list(ByteReader& r, NeighborList& l) {
 
 void get_stepper(ByteReader& r, Stepper& s) {
   s.model = get_enum<Model>(r, static_cast<uint8_t>(Model::siphpm), "the model");
+  s.representation =
+      get_enum<Representation>(r, static_cast<uint8_t>(Representation::spheropolygon), "the representation");
   s.dt = r.f64();
   s.drag = r.f64();
   s.contact.k_n = r.f64();
@@ -252,6 +277,7 @@ void get_stepper(ByteReader& r, Stepper& s) {
   s.neighbor.skin = r.f64();
   s.neighbor.lo = get_vec2(r);
   s.neighbor.hi = get_vec2(r);
+  s.neighbor.manifold_history = s.representation == Representation::spheropolygon;
   get_list(r, s.list);
   s.max_deviation = r.f64();
 }
@@ -371,6 +397,15 @@ void validate(const HopperState& st) {
               l.wall_history.size() == l.wall.size(),
           "the wall list does not match the walls");
   require(same_size(l.x_ref.size(), {l.y_ref.size(), l.angle_ref.size()}), "the list's reference poses differ");
+  // spheropolygon: one proxy sub-sphere per host, a core per shape, a record per pair
+  const bool spheropolygon = st.stepper.representation == Representation::spheropolygon;
+  bool cores = true;
+  for (const HostShape& s : w.shapes) cores = cores && (s.spheropolygon.core.empty() != spheropolygon);
+  require(cores && (!spheropolygon || (ns == nh && st.stepper.model == Model::rigid)),
+          "the shapes or sub-spheres do not match the representation");
+  require(l.manifold_history.size() == (spheropolygon ? np : 0) &&
+              l.wall_manifold_history.size() == (spheropolygon ? l.wall.size() : 0),
+          "the spheropolygon contact histories do not match the list");
   require(st.counted.size() <= nh, "more exit flags than hosts");
   require(st.result.inserted >= 0 && st.result.discharged >= 0 && st.result.discharged <= st.result.inserted &&
               static_cast<size_t>(st.result.inserted - st.result.discharged) <= nh &&
@@ -393,6 +428,8 @@ uint64_t case_fingerprint(const ResolvedCase& c) {
   w.i32(d.particles.count);
   w.f64(d.particles.density);
   w.f64(d.particles.thickness);
+  w.u8(static_cast<uint8_t>(d.particles.representation));
+  w.f64(c.spheropolygon.rounding);
   w.u8(static_cast<uint8_t>(d.subspheres.model));
   w.f64(d.subspheres.diameter);
   w.u8(static_cast<uint8_t>(d.subspheres.placement));

@@ -138,6 +138,7 @@ std::vector<Segment> wall_segments(const VtkPolyData& walls) {
 FrameOutput::FrameOutput(std::string dir, const ResolvedCase& c)
     : dir_(std::move(dir)),
       colour_(c.def.output.colour),
+      subspheres_(c.def.particles.representation == Representation::subspheres),
       y_exit_(-exit_depth_diameters * c.props.equivalent_diameter),
       // Twice the free-fall speed over one orifice width: the jet's speeds stay on scale.
       speed_scale_(2.0 * std::sqrt(9.81 * c.def.hopper.orifice)),
@@ -161,13 +162,14 @@ void FrameOutput::write(const World& w, const FrameInfo& f) {
       return steps;
     };
     particles_pvd_ = earlier("particles.pvd");
-    subspheres_pvd_ = earlier("subspheres.pvd");
+    if (subspheres_) subspheres_pvd_ = earlier("subspheres.pvd");
     fields_pvd_ = earlier("fields.pvd");
   }
   if (walls_vtp_.points.empty()) {
     // The first frame of the run: nothing is created before it, so a run without frames
     // leaves no empty folders.
-    for (const std::string sub : {"frames", "subspheres", "fields", "snapshots"}) make_output_dir(dir_ + "/" + sub);
+    for (const std::string sub : {"frames", "fields", "snapshots"}) make_output_dir(dir_ + "/" + sub);
+    if (subspheres_) make_output_dir(dir_ + "/subspheres");
     // The view: the bin's width, from the exit line to the top of the charge as poured
     // (grains only fall from there), at most the bin's height.
     double top = 0.0;
@@ -190,7 +192,8 @@ void FrameOutput::write(const World& w, const FrameInfo& f) {
   const std::string name = frame_name(f.index);
   const VtkPolyData frame = host_frame(w, bed, f, speed_scale_);
   write_file_atomically(dir_ + "/frames/" + name + ".vtp", vtp_text(frame, compress_frames));
-  write_file_atomically(dir_ + "/subspheres/" + name + ".vtp", vtp_text(subsphere_frame(w, bed, f.t), compress_frames));
+  if (subspheres_)
+    write_file_atomically(dir_ + "/subspheres/" + name + ".vtp", vtp_text(subsphere_frame(w, bed, f.t), compress_frames));
   const Fields fields = coarse_grain(w, bed, grid_);
   write_file_atomically(dir_ + "/fields/" + name + ".vti", vti_text(field_image(fields, f.t), compress_frames));
   const double fraction = f.inserted > 0 ? static_cast<double>(f.discharged) / f.inserted : 0.0;
@@ -198,10 +201,10 @@ void FrameOutput::write(const World& w, const FrameInfo& f) {
   render_snapshot_png(dir_ + "/snapshots/" + name + ".png", scene_from_frame(frame, walls_vtp_), colour_);
 
   particles_pvd_.emplace_back(f.t, "frames/" + name + ".vtp");
-  subspheres_pvd_.emplace_back(f.t, "subspheres/" + name + ".vtp");
+  if (subspheres_) subspheres_pvd_.emplace_back(f.t, "subspheres/" + name + ".vtp");
   fields_pvd_.emplace_back(f.t, "fields/" + name + ".vti");
   write_file_atomically(dir_ + "/particles.pvd", pvd_text(particles_pvd_));
-  write_file_atomically(dir_ + "/subspheres.pvd", pvd_text(subspheres_pvd_));
+  if (subspheres_) write_file_atomically(dir_ + "/subspheres.pvd", pvd_text(subspheres_pvd_));
   write_file_atomically(dir_ + "/fields.pvd", pvd_text(fields_pvd_));
 }
 

@@ -2,6 +2,7 @@
 // The frame outputs of a hopper run, written every output.frame_interval into DIR:
 //   particles.pvd + frames/NNNNN.vtp        hosts as polygon cells (true outlines)
 //   subspheres.pvd + subspheres/NNNNN.vtp   sub-sphere centres with radius and host id
+//                                           (not under the spheropolygon representation)
 //   walls.vtp                               the hopper walls (without the plug)
 //   fields.pvd + fields/NNNNN.vti           coarse-grained fields (measure/fields.hpp)
 //   snapshots/NNNNN.png                     the picture of the frame
@@ -34,6 +35,7 @@ class FrameOutput {
  private:
   std::string dir_;
   Colouring colour_;
+  bool subspheres_;  // the hosts are sub-sphere covers (else spheropolygons: no sub-sphere frames)
   double y_exit_, speed_scale_;
   Grid grid_;
   std::vector<Segment> walls_;

@@ -7,9 +7,24 @@ namespace sipdem {
 
 namespace {
 
+// Host i's spheropolygon core in the world frame, into `out` (kMaxCoreVertices long).
+int world_core(const World& w, size_t i, Vec2* out) {
+  const Hosts& h = w.hosts;
+  const std::vector<Vec2>& core = w.shapes[static_cast<size_t>(h.shape[i])].spheropolygon.core;
+  for (size_t k = 0; k < core.size(); ++k) out[k] = Vec2{h.x[i], h.y[i]} + rotate(core[k], h.angle[i]);
+  return static_cast<int>(core.size());
+}
+
 bool hosts_touch(const World& w, size_t i, size_t j) {
   const Hosts& h = w.hosts;
   const SubSpheres& b = w.subs;
+  const Spheropolygon& si = w.shapes[static_cast<size_t>(h.shape[i])].spheropolygon;
+  if (!si.core.empty()) {  // spheropolygons: their cores, not the proxy discs
+    Vec2 ci[kMaxCoreVertices], cj[kMaxCoreVertices];
+    const int ni = world_core(w, i, ci), nj = world_core(w, j, cj);
+    const double rj = w.shapes[static_cast<size_t>(h.shape[j])].spheropolygon.rounding;
+    return collide_spheropolygons(ci, ni, si.rounding, cj, nj, rj).count > 0;
+  }
   const size_t bi = static_cast<size_t>(h.sub_begin[i]), ei = bi + static_cast<size_t>(h.sub_count[i]);
   const size_t bj = static_cast<size_t>(h.sub_begin[j]), ej = bj + static_cast<size_t>(h.sub_count[j]);
   for (size_t m = bi; m < ei; ++m)

@@ -194,6 +194,7 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
       prefix_sum(list.row_begin);
       list.partner.resize(static_cast<size_t>(list.row_begin.back()));
       list.history.resize(list.partner.size());
+      list.manifold_history.assign(s.manifold_history ? list.partner.size() : 0, ManifoldHistory{});
     }
     if (lo < hi) {
       const long r0 = h.sub_begin[static_cast<size_t>(lo)];
@@ -218,8 +219,12 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
           const auto first = old.partner.begin() + old.row_begin[row];
           const auto last = old.partner.begin() + old.row_begin[row + 1];
           const auto at = std::lower_bound(first, last, std::max(oi, oj));
-          if (at != last && *at == std::max(oi, oj))
-            list.history[static_cast<size_t>(k)] = old.history[static_cast<size_t>(at - old.partner.begin())];
+          if (at == last || *at != std::max(oi, oj)) continue;
+          const size_t from = static_cast<size_t>(at - old.partner.begin());
+          list.history[static_cast<size_t>(k)] = old.history[from];
+          // keyed by the hosts' ids, not their order (spheropolygon_forces.hpp): copied as is
+          if (s.manifold_history && from < old.manifold_history.size())
+            list.manifold_history[static_cast<size_t>(k)] = old.manifold_history[from];
         }
       }
     }
@@ -265,14 +270,20 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
   prefix_sum(list.wall_begin);
   list.wall.resize(static_cast<size_t>(list.wall_begin.back()));
   list.wall_history.assign(list.wall.size(), 0.0);
+  list.wall_manifold_history.assign(s.manifold_history ? list.wall.size() : 0, ManifoldHistory{});
   std::vector<int32_t> fill(list.wall_begin.begin(), list.wall_begin.end() - 1);
   for_each_near_wall([&](size_t m, int32_t wi) {
     const size_t out = static_cast<size_t>(fill[m]++);
     list.wall[out] = wi;
     const int32_t o = old_of_new[m];
     if (o < 0) return;
-    for (int32_t k = old.wall_begin[static_cast<size_t>(o)]; k < old.wall_begin[static_cast<size_t>(o) + 1]; ++k)
-      if (old.wall[static_cast<size_t>(k)] == wi) list.wall_history[out] = old.wall_history[static_cast<size_t>(k)];
+    for (int32_t k = old.wall_begin[static_cast<size_t>(o)]; k < old.wall_begin[static_cast<size_t>(o) + 1]; ++k) {
+      const size_t from = static_cast<size_t>(k);
+      if (old.wall[from] != wi) continue;
+      list.wall_history[out] = old.wall_history[from];
+      if (s.manifold_history && from < old.wall_manifold_history.size())
+        list.wall_manifold_history[out] = old.wall_manifold_history[from];
+    }
   });
 
   index_near_subspheres(h, list);

@@ -12,6 +12,10 @@
 // the same result for any thread count. When hosts are removed or re-sorted, `sub_map`
 // (old -> new sub-sphere index, any permutation) lets the search follow the renumbering.
 //
+// Spheropolygon hosts (one proxy sub-sphere each, so a pair is a host pair) keep, with
+// `manifold_history` set, up to two springs per pair instead, one per contact of the
+// pair's manifold keyed by its feature pair, carried over by the same search.
+//
 // The transpose (for each sub-sphere, the pairs in which it is the j side) is built with
 // the list, so forces can be gathered per sub-sphere in a fixed order: the sum, and so
 // the trajectory, is bitwise the same for any number of threads.
@@ -25,6 +29,14 @@ namespace sipdem {
 struct NeighborSettings {
   double skin = 1e-4;  // m, added to the contact distance
   Vec2 lo, hi;         // box of the cell grid; sub-spheres outside are clamped to its rim
+  bool manifold_history = false;  // pairs keep ManifoldHistory records (spheropolygons)
+};
+
+// The tangential springs of one spheropolygon host pair or host-wall pair: one per
+// contact of its manifold (at most two), keyed by the contact's feature pair (-1: none).
+struct ManifoldHistory {
+  int32_t feature[2] = {-1, -1};
+  double xi[2] = {0.0, 0.0};  // m
 };
 
 struct NeighborList {
@@ -36,6 +48,8 @@ struct NeighborList {
   std::vector<int32_t> wall_begin;  // size n_sub + 1: walls near each sub-sphere
   std::vector<int32_t> wall;        // wall index
   std::vector<double> wall_history; // tangential spring of each sub-sphere-wall pair, m
+  // with manifold_history: one record per pair and per wall pair (else empty)
+  std::vector<ManifoldHistory> manifold_history, wall_manifold_history;
   std::vector<int32_t> near_begin;  // size n_host + 1: each host's range of near_sub
   std::vector<int32_t> near_sub;    // sub-spheres with a listed pair or wall, by host, ascending
   std::vector<double> x_ref, y_ref, angle_ref;  // host poses at the build

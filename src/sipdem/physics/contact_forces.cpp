@@ -375,6 +375,10 @@ void gather(World& w, const NeighborList& list, const PairForces& pf, double dra
 
 }  // namespace
 
+void gather_slaved_reactions(World& w, const NeighborList& list, const PairForces& pf, double drag) {
+  gather<SubSphereMotion::slaved>(w, list, pf, drag, nullptr, nullptr);
+}
+
 ContactStats compute_contact_forces(World& w, NeighborList& list, const HostRotations& rot, const ContactModel& model,
                                     double dt, double drag, FreeMotion* free, const RestoringReaction* reaction,
                                     PairForces& out) {
@@ -396,7 +400,7 @@ ContactStats compute_contact_forces(World& w, NeighborList& list, const HostRota
       per_host_pair ? contact_stage<SubSphereMotion::slaved, Damping::per_host_pair>(w, list, rot, model, dt, nullptr, out)
                     : contact_stage<SubSphereMotion::slaved, Damping::per_subsphere_pair>(w, list, rot, model, dt,
                                                                                           nullptr, out);
-  gather<SubSphereMotion::slaved>(w, list, out, drag, nullptr, nullptr);
+  gather_slaved_reactions(w, list, out, drag);
   return stats;
 }
 

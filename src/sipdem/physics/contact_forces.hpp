@@ -66,4 +66,9 @@ ContactStats compute_contact_forces(World& w, NeighborList& list, const HostRota
                                     double dt, double drag, FreeMotion* free, const RestoringReaction* reaction,
                                     PairForces& out);
 
+// The gather of a stage whose sub-spheres are slaved: adds to each host the reactions of
+// the active pairs where one of its sub-spheres is the j side, in list order, plus M g and
+// `drag`, onto the host sums the stage wrote.
+void gather_slaved_reactions(World& w, const NeighborList& list, const PairForces& pf, double drag);
+
 }  // namespace sipdem

@@ -12,6 +12,16 @@
 namespace sipdem {
 
 std::string to_string(Model m) { return m == Model::siphpm ? "siphpm" : "rigid"; }
+std::string to_string(Representation r) {
+  return r == Representation::spheropolygon ? "spheropolygon" : "subspheres";
+}
+
+double case_rounding(const HopperCase& c) { return c.particles.rounding.value_or(0.5 * c.subspheres.diameter); }
+
+Model case_model(const HopperCase& c) {
+  return c.particles.representation == Representation::spheropolygon ? Model::rigid : c.subspheres.model;
+}
+
 std::string to_string(RestoringIntegrator i) { return i == RestoringIntegrator::exact ? "exact" : "explicit"; }
 
 ResolvedCase resolve(const HopperCase& c) {
@@ -19,9 +29,13 @@ ResolvedCase resolve(const HopperCase& c) {
   r.def = c;
   r.shape = {c.particles.circle ? 0 : c.particles.sides, c.particles.area};
   r.props = shape_properties(r.shape);
-  const HostShape host = make_host_shape(r.shape, c.subspheres.diameter, c.subspheres.placement,
-                                         c.particles.density, c.particles.thickness);
+  const bool spheropolygon = c.particles.representation == Representation::spheropolygon;
+  const HostShape host =
+      spheropolygon ? make_spheropolygon_host_shape(r.shape, case_rounding(c), c.particles.density, c.particles.thickness)
+                    : make_host_shape(r.shape, c.subspheres.diameter, c.subspheres.placement, c.particles.density,
+                                      c.particles.thickness);
   r.decoration = host.decoration;
+  r.spheropolygon = host.spheropolygon;
   r.mass = host.mass;
   r.inertia = host.inertia;
 
@@ -55,7 +69,7 @@ ResolvedCase resolve(const HopperCase& c) {
   r.zeta_wall = r.zeta;
 
   const SubspheresDef& sd = c.subspheres;
-  const bool siphpm = sd.model == Model::siphpm;
+  const bool siphpm = case_model(c) == Model::siphpm;
   if (siphpm) {
     SiphpmParams& p = r.siphpm;
     p.m_p = sd.mass_fraction * r.mass / static_cast<double>(r.decoration.subspheres.size());
@@ -69,8 +83,16 @@ ResolvedCase resolve(const HopperCase& c) {
     r.eta_r_reason = sd.restoring_damping ? "set in the case file"
                                           : "auto: critical damping of the sub-sphere oscillator, 2 sqrt(k_r m_p)";
   }
-  TimeStepInputs ts{r.mass, r.inertia, r.decoration.max_reach, r.decoration.per_side > 0 ? r.decoration.per_side : 1,
-                    r.k_c, r.zeta, c.contact.damping == Damping::per_host_pair};
+  // A spheropolygon face meets another with two contacts, damped per host pair, and a
+  // corner at lever arm `reach`.
+  TimeStepInputs ts{r.mass,
+                    r.inertia,
+                    r.decoration.max_reach,
+                    spheropolygon ? (c.particles.circle ? 1 : 2) : std::max(1, r.decoration.per_side),
+                    r.k_c,
+                    r.zeta,
+                    spheropolygon || c.contact.damping == Damping::per_host_pair};
+  ts.spheropolygon = spheropolygon;
   if (siphpm) {
     ts.m_p = r.siphpm.m_p;
     ts.k_r = r.siphpm.k_r;

@@ -27,6 +27,8 @@ struct ParticlesDef {
   int count = 2000;
   double density = 2500.0;    // kg/m^3
   double thickness = 2.877e-3;  // m, out of plane: M = rho A t
+  Representation representation = Representation::subspheres;
+  std::optional<double> rounding;  // spheropolygon rounding, m; empty = d_s / 2 (ignored for circles)
 };
 
 struct SubspheresDef {
@@ -83,7 +85,8 @@ struct ResolvedCase {
   HopperCase def;
   ShapeDef shape;
   ShapeProperties props;
-  Decoration decoration;
+  Decoration decoration;   // under spheropolygon: the one proxy sub-sphere (world.hpp)
+  Spheropolygon spheropolygon;  // core and rounding (spheropolygon only; empty otherwise)
   double mass = 0.0;       // M, kg
   double inertia = 0.0;    // I, kg m^2
   double bed_height = 0.0; // estimated settled bed height, m
@@ -110,6 +113,12 @@ inline constexpr double assumed_solid_fraction = 0.8;
 // Computes every derived quantity; assumes the definition passed validation.
 ResolvedCase resolve(const HopperCase& c);
 
+// The spheropolygon rounding of the case: particles.rounding, or d_s / 2.
+double case_rounding(const HopperCase& c);
+
+// The model the sub-spheres follow: the case's, and `rigid` for the spheropolygon's proxies.
+Model case_model(const HopperCase& c);
+
 // The overlap budget of "auto" stiffness: the weight of the full bed column above one
 // particle (hydrostatic, phi rho g h over the particle's width d_eq and thickness t),
 // shared by the two contacts it rests on, compresses each by at most this fraction of d_s.
@@ -120,6 +129,7 @@ inline constexpr double auto_stiffness_overlap = 0.01;
 inline constexpr double auto_stiffness_impact_overlap = 0.05;
 
 std::string to_string(Model m);
+std::string to_string(Representation r);
 std::string to_string(RestoringIntegrator i);
 
 }  // namespace sipdem

@@ -75,23 +75,25 @@ HopperState start_hopper(const ResolvedCase& c) {
   const HopperFrame f(c);
   HopperState st;
   World& w = st.world;
-  w.shapes.push_back({c.shape, c.decoration, c.mass, c.inertia});
+  w.shapes.push_back({c.shape, c.decoration, c.mass, c.inertia, c.spheropolygon});
   w.walls = f.geometry.walls(d.contact.wall_friction);
   for (const PourSite& site : pour_sites(f.geometry, c.decoration.max_reach, d.simulation.seed, d.particles.count))
     add_host(w, 0, site.position, site.angle, 0);
 
   Stepper& s = st.stepper;
-  s.model = d.subspheres.model;
+  s.model = case_model(d);
+  s.representation = d.particles.representation;
   s.dt = c.dt;
   s.contact = {c.k_c, c.k_c, c.zeta, c.zeta_wall, d.contact.friction, d.contact.damping};
   s.siphpm = c.siphpm;
   s.drag = c.mass * 9.81 / fill_terminal_speed;
-  const double r_min = c.decoration.subspheres.front().radius;
   // Half a sub-sphere diameter: the fastest whole discharge of the default case (frames
   // off, 2 threads: 91 s, against 110 s at a whole diameter with half the rebuilds and
   // 116 s at a quarter with twice as many). Fewer listed pairs per step outweigh the
-  // cheap host-by-host rebuilds.
-  s.neighbor.skin = r_min;
+  // cheap host-by-host rebuilds. A spheropolygon takes its rounding, the same by default.
+  s.neighbor.skin = d.particles.representation == Representation::spheropolygon
+                        ? c.spheropolygon.rounding
+                        : c.decoration.subspheres.front().radius;
   const double margin = 4.0 * c.decoration.max_reach;
   s.neighbor.lo = {-0.5 * f.geometry.width - margin, f.y_exit - margin};
   s.neighbor.hi = {0.5 * f.geometry.width + margin, f.geometry.height + margin};

@@ -15,6 +15,18 @@ HostShape make_host_shape(const ShapeDef& shape, double subsphere_diameter, Plac
   return s;
 }
 
+HostShape make_spheropolygon_host_shape(const ShapeDef& shape, double rounding, double density, double thickness) {
+  HostShape s;
+  s.shape = shape;
+  s.spheropolygon = spheropolygon_of(shape, rounding);
+  const double reach = spheropolygon_reach(s.spheropolygon);
+  s.decoration.subspheres = {SubSphere{{0.0, 0.0}, reach}};
+  s.decoration.max_reach = reach;
+  s.mass = density * shape.area * thickness;
+  s.inertia = density * thickness * shape.area * shape_properties(shape).polar_moment_per_area;
+  return s;
+}
+
 void add_host(World& w, int32_t shape, Vec2 position, double angle, int32_t layer) {
   const HostShape& s = w.shapes[static_cast<size_t>(shape)];
   Hosts& h = w.hosts;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sipdem/geometry/decoration.hpp"
+#include "sipdem/geometry/spheropolygon.hpp"
 #include "sipdem/geometry/vec2.hpp"
 
 namespace sipdem {
@@ -112,12 +113,21 @@ struct HostShape {
   Decoration decoration;
   double mass = 0.0;      // kg
   double inertia = 0.0;   // kg m^2
+  // The spheropolygon representation: the core and rounding the contacts use; the
+  // decoration is then one proxy sub-sphere at the centroid whose radius is the reach,
+  // so the broad phase lists host pairs. Empty core under the sub-sphere representation.
+  Spheropolygon spheropolygon;
 };
 
 // A host shape of the given material: decoration, M = rho A t, I = rho t J (J the polar
 // second moment of the area about the centroid).
 HostShape make_host_shape(const ShapeDef& shape, double subsphere_diameter, Placement placement, double density,
                           double thickness);
+
+// The same material as a spheropolygon of dilated area A (spheropolygon_of) with its
+// proxy sub-sphere. M and I are the polygon's, as for a cover, so only the contact
+// geometry differs between the representations.
+HostShape make_spheropolygon_host_shape(const ShapeDef& shape, double rounding, double density, double thickness);
 
 struct World {
   Hosts hosts;
