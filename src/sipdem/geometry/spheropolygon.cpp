@@ -35,11 +35,17 @@ struct FaceSeparation {
 };
 
 // Separating-axis search: the edge of `core` whose line the other core's vertices clear by the
-// most (the least vertex separation per edge, maximised over the edges).
+// most (the least vertex separation per edge, maximised over the edges). An edge's least
+// separation is at most that of the other's vertex mean, so an edge whose line the mean does
+// not clear by more than the best so far is skipped unread: most edges face away.
 FaceSeparation max_separation(const Vec2* core, const Vec2* normal, int edges, const Vec2* other,
                               int m) {
+  Vec2 mean;
+  for (int j = 0; j < m; ++j) mean += other[j];
+  mean = mean * (1.0 / m);
   FaceSeparation best;
   for (int k = 0; k < edges; ++k) {
+    if (!(dot(normal[k], mean - core[k]) > best.separation)) continue;
     double s = std::numeric_limits<double>::infinity();
     for (int j = 0; j < m && s > best.separation; ++j) s = std::min(s, dot(normal[k], other[j] - core[k]));
     if (s > best.separation) best = {s, k};

@@ -346,9 +346,11 @@ void gather(World& w, const NeighborList& list, const PairForces& pf, double dra
 #pragma omp for schedule(static, 16)
     for (long il = 0; il < n; ++il) {
       const size_t i = static_cast<size_t>(il);
-      // Rotational drag with the same time constant as the translational one: c I / M.
+      // Rotational drag with the same time constant as the translational one: c I / M
+      // (none without drag, so a host held fixed by inv_inertia = 0 reads no 0/0).
       Vec2 f = Vec2{a.fx[i], a.fy[i]} + gravity * a.mass[i] - Vec2{a.vx[i], a.vy[i]} * drag;
-      double t = a.torque[i] - drag * a.omega[i] / (a.mass[i] * a.inv_inertia[i]);
+      double t = a.torque[i];
+      if (drag != 0.0) t -= drag * a.omega[i] / (a.mass[i] * a.inv_inertia[i]);
       const size_t m0 = static_cast<size_t>(a.sub_begin[i]), m1 = m0 + static_cast<size_t>(a.sub_count[i]);
       for (int32_t c = a.col_begin[m0]; c < a.col_begin[m1]; ++c) {
         const size_t k = static_cast<size_t>(a.col_pair[static_cast<size_t>(c)]);

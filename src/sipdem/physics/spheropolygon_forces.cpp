@@ -102,7 +102,6 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
     const size_t hi = static_cast<size_t>(il);
     const size_t si = static_cast<size_t>(h.sub_begin[hi]);  // the proxy
     const Vec2 Xi{h.x[hi], h.y[hi]};
-    const double mi = h.mass[hi];
     const Vec2* core_i = vertex + begin[hi];
     const int ni = begin[hi + 1] - begin[hi];
     const double ri = cores.rounding[hi];
@@ -130,8 +129,8 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
       }
       contacts += m.count;
       for (int q = 0; q < m.count; ++q) max_overlap = std::max(max_overlap, m.points[q].overlap);
-      const double mj = h.mass[hj];
-      const double eta = two_zeta_sqrt_k * std::sqrt(mi * mj / (mi + mj));
+      // m_eff from the inverse masses, so a fixed host (inv_mass 0) acts as a wall
+      const double eta = two_zeta_sqrt_k / std::sqrt(h.inv_mass[hi] + h.inv_mass[hj]);
       const size_t a = i_is_a ? hi : hj, b = i_is_a ? hj : hi;
       const PairResult r =
           manifold_forces(h, m, a, static_cast<long>(b), model.k_n, model.k_t, eta, model.mu, dt, rec);
@@ -160,7 +159,8 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
       wall_contacts += m.count;
       for (int q = 0; q < m.count; ++q) max_overlap = std::max(max_overlap, m.points[q].overlap);
       const PairResult r =
-          manifold_forces(h, m, hi, -1, model.k_n, model.k_t, two_zeta_wall_sqrt_k * std::sqrt(mi), wl.friction, dt, rec);
+          manifold_forces(h, m, hi, -1, model.k_n, model.k_t, two_zeta_wall_sqrt_k / std::sqrt(h.inv_mass[hi]),
+                          wl.friction, dt, rec);
       rec = r.rec;
       f_host += r.force;
       t_host += r.torque_a;
