@@ -59,6 +59,9 @@ endforeach()
 # The same runs on two threads: results must be bitwise identical (test_end_to_end.cpp).
 sipdem_e2e_run(rigid_2threads --threads 2)
 sipdem_e2e_run(siphpm_2threads --threads 2 --set subspheres.model=siphpm)
+# The spheropolygon representation, on one and two threads.
+sipdem_e2e_run(spheropolygon --set particles.representation=spheropolygon)
+sipdem_e2e_run(spheropolygon_2threads --threads 2 --set particles.representation=spheropolygon)
 
 add_executable(sipdem_e2e_tests test_end_to_end.cpp)
 target_compile_options(sipdem_e2e_tests PRIVATE ${SIPDEM_FLAGS})

@@ -111,7 +111,7 @@ TEST_P(EndToEnd, SummaryReportsAPositiveFlowRateAndConsistentCounts) {
   EXPECT_EQ(s["inputs"]["particles"]["sides"].get<int>(), 6);
 }
 
-INSTANTIATE_TEST_SUITE_P(Models, EndToEnd, ::testing::Values("rigid", "siphpm"));
+INSTANTIATE_TEST_SUITE_P(Models, EndToEnd, ::testing::Values("rigid", "siphpm", "spheropolygon"));
 
 // Pseudo-rigidity with the auto restoring parameters: in the settled bed (the settle
 // phase before opening) no sub-sphere stands off its anchor by more than 2 % of d_s.
@@ -171,6 +171,6 @@ TEST_P(Determinism, TwoThreadsGiveTheResultOfOne) {
     EXPECT_EQ(file_text(run_dir(one) / f), file_text(run_dir(two) / f)) << f;
 }
 
-INSTANTIATE_TEST_SUITE_P(Models, Determinism, ::testing::Values("rigid", "siphpm"));
+INSTANTIATE_TEST_SUITE_P(Models, Determinism, ::testing::Values("rigid", "siphpm", "spheropolygon"));
 
 }  // namespace

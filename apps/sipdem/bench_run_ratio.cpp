@@ -17,7 +17,11 @@ namespace sipdem::cli {
 
 namespace {
 
-constexpr std::array<Model, 2> models = {Model::rigid, Model::siphpm};
+// The two sides compared: a name and the --set keys that make it.
+struct Side {
+  std::string name;
+  std::vector<std::string> sets;
+};
 constexpr std::array<Phase, 3> phases = {Phase::fill, Phase::settle, Phase::discharge};
 
 // Wall and simulated seconds spent in one phase by one model.
@@ -51,26 +55,34 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-int run_ratio_case(const std::string& path, const std::vector<std::string>& sets, int slice_steps) {
+int run_ratio_case(const std::string& path, const std::vector<std::string>& sets, int slice_steps,
+                   bool representations) {
+  const std::array<Side, 2> models =
+      representations
+          ? std::array<Side, 2>{Side{"rigid", {"particles.representation=subspheres", "subspheres.model=rigid"}},
+                                Side{"spheropolygon", {"particles.representation=spheropolygon"}}}
+          : std::array<Side, 2>{Side{"rigid", {"subspheres.model=rigid"}}, Side{"siphpm", {"subspheres.model=siphpm"}}};
   for (const std::string& s : sets)
-    if (s.rfind("subspheres.model", 0) == 0) {
-      fmt::print(stderr, "error: --set {}: --ratio-case runs the case under both models, rigid and siphpm; drop "
-                         "the --set of subspheres.model\nnothing was written.\n", s);
-      return exit_bad_input;
-    }
+    for (const std::string& own : models[0].sets)
+      if (s.rfind(own.substr(0, own.find('=')), 0) == 0) {
+        fmt::print(stderr, "error: --set {}: --ratio-case sets {} on each side itself; drop that --set\nnothing "
+                           "was written.\n", s, own.substr(0, own.find('=')));
+        return exit_bad_input;
+      }
   std::array<ResolvedCase, 2> c;
   for (size_t m = 0; m < models.size(); ++m) {
     std::vector<std::string> with_model = sets;
-    with_model.push_back("subspheres.model=" + to_string(models[m]));
+    with_model.insert(with_model.end(), models[m].sets.begin(), models[m].sets.end());
     LoadedCase lc = load_case(path, with_model);
     if (!lc.ok()) return report_errors(lc);
     c[m] = std::move(lc.resolved);
   }
   const int threads = c[0].def.simulation.threads > 0 ? c[0].def.simulation.threads : omp_get_num_procs();
   omp_set_num_threads(threads);
-  fmt::print("sipdem bench --ratio-case {}: {} particles, {} thread(s); rigid and siphpm run to their ends in one "
+  const std::string &a = models[0].name, &b = models[1].name;
+  fmt::print("sipdem bench --ratio-case {}: {} particles, {} thread(s); {} and {} run to their ends in one "
              "process, slices of {} steps in turn (dt {:.4g} s and {:.4g} s)\n",
-             path, c[0].def.particles.count, threads, slice_steps, c[0].dt, c[1].dt);
+             path, c[0].def.particles.count, threads, a, b, slice_steps, c[0].dt, c[1].dt);
   std::fflush(stdout);  // before the progress lines on stderr
 
   std::array<std::optional<HopperState>, 2> st;
@@ -95,8 +107,8 @@ int run_ratio_case(const std::string& path, const std::vector<std::string>& sets
         pair_ratios.push_back((slice[1]->wall / slice[1]->simulated) / (slice[0]->wall / slice[0]->simulated));
       if (std::chrono::steady_clock::now() - last_note > std::chrono::seconds(10)) {
         last_note = std::chrono::steady_clock::now();
-        fmt::print(stderr, "  t = {:.3f} s rigid ({}), {:.3f} s siphpm ({}): siphpm / rigid {:.2f} so far\n",
-                   st[0]->world.time, to_string(st[0]->phase), st[1]->world.time, to_string(st[1]->phase),
+        fmt::print(stderr, "  t = {:.3f} s {} ({}), {:.3f} s {} ({}): {} / {} {:.2f} so far\n", st[0]->world.time, a,
+                   to_string(st[0]->phase), st[1]->world.time, b, to_string(st[1]->phase), b, a,
                    pair_ratios.empty() ? 0.0 : median(pair_ratios));
       }
     }
@@ -111,8 +123,8 @@ int run_ratio_case(const std::string& path, const std::vector<std::string>& sets
       total[m].wall += p.wall;
       total[m].simulated += p.simulated;
     }
-  fmt::print("{:<10} {:>14} {:>12} {:>14} {:>12} {:>14}\n", "phase", "rigid sim (s)", "wall (s)", "siphpm sim (s)",
-             "wall (s)", "siphpm/rigid");
+  fmt::print("{:<10} {:>14} {:>12} {:>14} {:>12} {:>14}\n", "phase", a + " sim (s)", "wall (s)", b + " sim (s)",
+             "wall (s)", b + "/" + a);
   for (size_t p = 0; p < phases.size(); ++p) {
     const PhaseCost &r = cost[0][p], &s = cost[1][p];
     if (r.simulated <= 0.0 || s.simulated <= 0.0) continue;  // a phase one run never reached
@@ -122,12 +134,12 @@ int run_ratio_case(const std::string& path, const std::vector<std::string>& sets
   for (size_t m = 0; m < models.size(); ++m) {
     const HopperResult& res = st[m]->result;
     fmt::print("{}: {} at t = {:.4f} s, {} of {} particles discharged, {} steps, {:.1f} s wall\n",
-               to_string(models[m]), res.stop_reason, res.t_end, res.discharged, res.inserted, res.steps,
+               models[m].name, res.stop_reason, res.t_end, res.discharged, res.inserted, res.steps,
                total[m].wall);
   }
-  fmt::print("wall time per simulated second, siphpm / rigid, whole runs, {} thread(s), slices in turn: {:.2f} "
+  fmt::print("wall time per simulated second, {} / {}, whole runs, {} thread(s), slices in turn: {:.2f} "
              "(median of {} slice pairs {:.2f}, slices {:.2f}-{:.2f})\n",
-             threads, total[1].per_simulated_second() / total[0].per_simulated_second(), pair_ratios.size(),
+             b, a, threads, total[1].per_simulated_second() / total[0].per_simulated_second(), pair_ratios.size(),
              pair_ratios.empty() ? 0.0 : median(pair_ratios),
              pair_ratios.empty() ? 0.0 : *std::min_element(pair_ratios.begin(), pair_ratios.end()),
              pair_ratios.empty() ? 0.0 : *std::max_element(pair_ratios.begin(), pair_ratios.end()));

@@ -1,6 +1,6 @@
 #pragma once
-// `sipdem bench --ratio-case CASE`: the siphpm / rigid cost over a whole run of a case,
-// both models in one process with their slices of steps taken in turn, so that the
+// `sipdem bench --ratio-case CASE`: the siphpm / rigid cost over a whole run of a case
+// (with `--compare representation`: spheropolygon / rigid sub-spheres), both in one process with their slices of steps taken in turn, so that the
 // drifts of a shared machine's speed fall on both alike (runs timed one after the other
 // differ by more than the effect). Writes no files.
 #include <string>
@@ -8,11 +8,13 @@
 
 namespace sipdem::cli {
 
-// Runs the case (with the --set overrides) to its end under rigid and under siphpm, in
-// slices of `slice_steps` steps, and prints the wall time per simulated second of siphpm
-// over rigid for the whole runs and for each phase (fill, settle, discharge). Returns an
+// Runs the case (with the --set overrides) to its end under rigid and under siphpm (or,
+// `representations`, under rigid sub-spheres and as spheropolygons), in slices of
+// `slice_steps` steps, and prints the wall time per simulated second of the second over
+// the first for the whole runs and for each phase (fill, settle, discharge). Returns an
 // exit code.
-int run_ratio_case(const std::string& path, const std::vector<std::string>& sets, int slice_steps);
+int run_ratio_case(const std::string& path, const std::vector<std::string>& sets, int slice_steps,
+                   bool representations = false);
 
 // The median of a sample (of slice ratios; --ratio takes it too). Not empty.
 double median(std::vector<double> v);

@@ -250,6 +250,7 @@ int run_ratio(const std::string& spec, int warmup, int steps) {
 void add_bench_command(CLI::App& app, int& rc) {
   struct Options {
     std::string counts = "2000,8000,32000", threads = "1,2", one_case, ratio, ratio_case, lammps_data;
+    std::string compare = "model";
     std::vector<std::string> models = {"rigid", "siphpm"}, sets;
     int warmup = 16000, steps = 1000, slice = 2000;
   };
@@ -276,6 +277,12 @@ void add_bench_command(CLI::App& app, int& rc) {
           ->excludes("--ratio");
   bench->add_option("--set", o->sets, "with --ratio-case: override a case key, e.g. --set particles.count=500")
       ->needs(ratio_case);
+  bench->add_option("--compare", o->compare,
+                    "with --ratio-case: what the two runs differ in: model (rigid, siphpm) or representation (rigid "
+                    "sub-spheres, spheropolygon)")
+      ->check(CLI::IsMember({"model", "representation"}))
+      ->needs(ratio_case)
+      ->capture_default_str();
   bench->add_option("--slice", o->slice, "with --ratio-case: steps per timed slice")
       ->check(CLI::Range(1, 1000000000))
       ->needs(ratio_case)
@@ -287,7 +294,7 @@ void add_bench_command(CLI::App& app, int& rc) {
     if (!o->lammps_data.empty()) rc = lammps_bench_export(o->lammps_data, o->warmup, o->steps);
     else if (!o->one_case.empty()) rc = run_one(o->one_case, o->warmup, o->steps);
     else if (!o->ratio.empty()) rc = run_ratio(o->ratio, o->warmup, o->steps);
-    else if (!o->ratio_case.empty()) rc = run_ratio_case(o->ratio_case, o->sets, o->slice);
+    else if (!o->ratio_case.empty()) rc = run_ratio_case(o->ratio_case, o->sets, o->slice, o->compare == "representation");
     else rc = run_table(o->counts, o->threads, o->models, o->warmup, o->steps);
   });
 }
