@@ -94,7 +94,8 @@ TEST_P(EndToEnd, CountIsConservedAndOverlapBoundedAtEveryRow) {
 
 TEST_P(EndToEnd, SummaryReportsAPositiveFlowRateAndConsistentCounts) {
   const nlohmann::json s = summary_of(GetParam());
-  EXPECT_EQ(s["model"], GetParam() == "rigid" ? "rigid" : "siphpm");
+  EXPECT_EQ(s["model"], GetParam() == "siphpm" ? "siphpm" : "rigid");
+  EXPECT_EQ(s["representation"], GetParam() == "spheropolygon" ? "spheropolygon" : "subspheres");
   EXPECT_GT(s["dt"].get<double>(), 0.0);
   EXPECT_FALSE(s["dt_reason"].get<std::string>().empty());
   EXPECT_GT(s["steps"].get<int64_t>(), 0);

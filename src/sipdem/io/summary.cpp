@@ -39,7 +39,8 @@ nlohmann::json resolved_inputs_json(const ResolvedCase& r) {
 nlohmann::json summary_json(const ResolvedCase& r, const HopperResult& res, const RunInfo& info) {
   nlohmann::json j;
   j["inputs"] = resolved_inputs_json(r);
-  j["model"] = to_string(r.def.subspheres.model);
+  j["model"] = to_string(case_model(r.def));
+  j["representation"] = to_string(r.def.particles.representation);
   j["dt"] = r.dt;
   j["dt_reason"] = r.dt_reason;
   j["dt_limits"] = {{"contact_time", r.limits.contact_time}, {"contact_limit", r.limits.contact_limit},
