@@ -95,7 +95,8 @@ TEST_P(EndToEnd, CountIsConservedAndOverlapBoundedAtEveryRow) {
 
 TEST_P(EndToEnd, SummaryReportsAPositiveFlowRateAndConsistentCounts) {
   const nlohmann::json s = summary_of(GetParam());
-  EXPECT_EQ(s["model"], GetParam() == "rigid" ? "rigid" : "siphpm");
+  EXPECT_EQ(s["model"], GetParam() == "siphpm" ? "siphpm" : "rigid");
+  EXPECT_EQ(s["representation"], GetParam() == "spheropolygon" ? "spheropolygon" : "subspheres");
   EXPECT_GT(s["dt"].get<double>(), 0.0);
   EXPECT_FALSE(s["dt_reason"].get<std::string>().empty());
   EXPECT_GT(s["steps"].get<int64_t>(), 0);
@@ -112,7 +113,7 @@ TEST_P(EndToEnd, SummaryReportsAPositiveFlowRateAndConsistentCounts) {
   EXPECT_EQ(s["inputs"]["particles"]["sides"].get<int>(), 6);
 }
 
-INSTANTIATE_TEST_SUITE_P(Models, EndToEnd, ::testing::Values("rigid", "siphpm"));
+INSTANTIATE_TEST_SUITE_P(Models, EndToEnd, ::testing::Values("rigid", "siphpm", "spheropolygon"));
 
 // The small hopper's hexagons (A = 6.5 mm^2, d_s = 0.36 mm, on_border): side
 // L = sqrt(2A / (3 sqrt 3)) = 1.5817 mm in ceil(L/d_s) = 5 gaps of s = L/5. The envelope
@@ -220,6 +221,6 @@ TEST_P(Determinism, TwoThreadsGiveTheResultOfOne) {
     EXPECT_EQ(file_text(run_dir(one) / f), file_text(run_dir(two) / f)) << f;
 }
 
-INSTANTIATE_TEST_SUITE_P(Models, Determinism, ::testing::Values("rigid", "siphpm"));
+INSTANTIATE_TEST_SUITE_P(Models, Determinism, ::testing::Values("rigid", "siphpm", "spheropolygon"));
 
 }  // namespace

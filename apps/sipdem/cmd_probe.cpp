@@ -24,6 +24,9 @@ nlohmann::json settings_json(const ResolvedCase& r) {
   const HopperCase& d = r.def;
   nlohmann::json j = {{"shape", d.particles.circle ? "circle" : "polygon"},
                       {"area", d.particles.area},
+                      {"representation", to_string(d.particles.representation)},
+                      {"rounding", r.spheropolygon.rounding},
+                      {"damping", to_string(d.contact.damping)},
                       {"model", to_string(d.subspheres.model)},
                       {"subsphere_diameter", d.subspheres.diameter},
                       {"placement", to_string(d.subspheres.placement)},

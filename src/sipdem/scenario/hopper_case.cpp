@@ -12,6 +12,16 @@
 namespace sipdem {
 
 std::string to_string(Model m) { return m == Model::siphpm ? "siphpm" : "rigid"; }
+std::string to_string(Representation r) {
+  return r == Representation::spheropolygon ? "spheropolygon" : "subspheres";
+}
+
+double case_rounding(const HopperCase& c) { return c.particles.rounding.value_or(0.5 * c.subspheres.diameter); }
+
+Model case_model(const HopperCase& c) {
+  return c.particles.representation == Representation::spheropolygon ? Model::rigid : c.subspheres.model;
+}
+
 std::string to_string(RestoringIntegrator i) { return i == RestoringIntegrator::exact ? "exact" : "explicit"; }
 
 ResolvedCase resolve(const HopperCase& c) {
@@ -19,11 +29,14 @@ ResolvedCase resolve(const HopperCase& c) {
   r.def = c;
   r.shape = {c.particles.circle ? 0 : c.particles.sides, c.particles.area};
   r.props = shape_properties(r.shape);
-  const HostShape host = make_host_shape(r.shape, c.subspheres.diameter, c.subspheres.placement,
-                                         c.particles.density, c.particles.thickness, c.subspheres.circle,
-                                         c.subspheres.spacing);
+  const bool spheropolygon = c.particles.representation == Representation::spheropolygon;
+  const HostShape host =
+      spheropolygon ? make_spheropolygon_host_shape(r.shape, case_rounding(c), c.particles.density, c.particles.thickness)
+                    : make_host_shape(r.shape, c.subspheres.diameter, c.subspheres.placement, c.particles.density,
+                                      c.particles.thickness, c.subspheres.circle, c.subspheres.spacing);
   r.decoration = host.decoration;
-  r.cover = cover_geometry(r.decoration);
+  if (!spheropolygon) r.cover = cover_geometry(r.decoration);
+  r.spheropolygon = host.spheropolygon;
   r.mass = host.mass;
   r.inertia = host.inertia;
 
@@ -57,7 +70,7 @@ ResolvedCase resolve(const HopperCase& c) {
   r.zeta_wall = r.zeta;
 
   const SubspheresDef& sd = c.subspheres;
-  const bool siphpm = sd.model == Model::siphpm;
+  const bool siphpm = case_model(c) == Model::siphpm;
   if (siphpm) {
     SiphpmParams& p = r.siphpm;
     p.m_p = sd.mass_fraction * r.mass / static_cast<double>(r.decoration.subspheres.size());
@@ -71,8 +84,16 @@ ResolvedCase resolve(const HopperCase& c) {
     r.eta_r_reason = sd.restoring_damping ? "set in the case file"
                                           : "auto: critical damping of the sub-sphere oscillator, 2 sqrt(k_r m_p)";
   }
-  TimeStepInputs ts{r.mass, r.inertia, r.decoration.max_reach, r.decoration.per_side > 0 ? r.decoration.per_side : 1,
-                    r.k_c, r.zeta, c.contact.damping == Damping::per_host_pair};
+  // A spheropolygon face meets another with two contacts, damped per host pair, and a
+  // corner at lever arm `reach`.
+  TimeStepInputs ts{r.mass,
+                    r.inertia,
+                    r.decoration.max_reach,
+                    spheropolygon ? (c.particles.circle ? 1 : 2) : std::max(1, r.decoration.per_side),
+                    r.k_c,
+                    r.zeta,
+                    spheropolygon || c.contact.damping == Damping::per_host_pair};
+  ts.spheropolygon = spheropolygon;
   if (siphpm) {
     ts.m_p = r.siphpm.m_p;
     ts.k_r = r.siphpm.k_r;
@@ -92,15 +113,18 @@ ResolvedCase resolve(const HopperCase& c) {
 
 Stepper case_stepper(const ResolvedCase& c) {
   Stepper s;
-  s.model = c.def.subspheres.model;
+  s.model = case_model(c.def);
+  s.representation = c.def.particles.representation;
   s.dt = c.dt;
   s.contact = {c.k_c, c.k_c, c.zeta, c.zeta_wall, c.def.contact.friction, c.def.contact.damping};
   s.siphpm = c.siphpm;
   // Half a sub-sphere diameter: the fastest whole discharge of the default case (frames
   // off, 2 threads: 91 s, against 110 s at a whole diameter with half the rebuilds and
   // 116 s at a quarter with twice as many). Fewer listed pairs per step outweigh the
-  // cheap host-by-host rebuilds.
-  s.neighbor.skin = c.decoration.subspheres.front().radius;
+  // cheap host-by-host rebuilds. A spheropolygon takes its rounding, the same by default.
+  s.neighbor.skin = c.def.particles.representation == Representation::spheropolygon
+                        ? c.spheropolygon.rounding
+                        : c.decoration.subspheres.front().radius;
   return s;
 }
 

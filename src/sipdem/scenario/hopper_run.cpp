@@ -75,7 +75,7 @@ HopperState start_hopper(const ResolvedCase& c) {
   const HopperFrame f(c);
   HopperState st;
   World& w = st.world;
-  w.shapes.push_back({c.shape, c.decoration, c.mass, c.inertia});
+  w.shapes.push_back({c.shape, c.decoration, c.mass, c.inertia, c.spheropolygon});
   w.walls = f.geometry.walls(d.contact.wall_friction);
   for (const PourSite& site : pour_sites(f.geometry, c.decoration.max_reach, d.simulation.seed, d.particles.count))
     add_host(w, 0, site.position, site.angle, 0);

@@ -29,7 +29,7 @@ struct Scene {
 
 Scene make_scene(const ResolvedCase& c) {
   Scene sc;
-  sc.w.shapes.push_back({c.shape, c.decoration, c.mass, c.inertia});
+  sc.w.shapes.push_back({c.shape, c.decoration, c.mass, c.inertia, c.spheropolygon});
   sc.w.gravity = {0.0, 0.0};
   sc.s = case_stepper(c);
   sc.span = 20.0 * c.decoration.max_reach;
@@ -50,13 +50,19 @@ void fix_host(Hosts& h, size_t i) {
   h.inv_inertia[i] = 0.0;
 }
 
-// Lowest and highest point of the cover at a given host angle, relative to the centroid.
-std::pair<double, double> vertical_extent(const Decoration& d, double angle) {
+// Lowest and highest point of the host's outline at a given angle, relative to the
+// centroid: its cover's discs, or its spheropolygon core dilated by the rounding.
+std::pair<double, double> vertical_extent(const HostShape& hs, double angle) {
   double lo = INFINITY, hi = -INFINITY;
-  for (const SubSphere& s : d.subspheres) {
-    const double y = rotate(s.offset, angle).y;
-    lo = std::min(lo, y - s.radius);
-    hi = std::max(hi, y + s.radius);
+  const auto extend = [&](Vec2 offset, double radius) {
+    const double y = rotate(offset, angle).y;
+    lo = std::min(lo, y - radius);
+    hi = std::max(hi, y + radius);
+  };
+  if (!hs.spheropolygon.core.empty()) {
+    for (const Vec2& v : hs.spheropolygon.core) extend(v, hs.spheropolygon.rounding);
+  } else {
+    for (const SubSphere& s : hs.decoration.subspheres) extend(s.offset, s.radius);
   }
   return {lo, hi};
 }
@@ -73,9 +79,12 @@ double face_spacing(const Decoration& d) {
   return xs[1] - xs[0];
 }
 
-// Height at which the cover at angle 0, shifted by dx, just touches the cover of a copy
-// at the origin turned by pi: the largest height any sub-sphere pair needs.
-double resting_height_on_copy(const Decoration& d, double dx) {
+// Height at which the host at angle 0, shifted by dx, just touches a copy at the origin
+// turned by pi: for a cover the largest height any sub-sphere pair needs; flat faces of
+// spheropolygons meet at their extents.
+double resting_height_on_copy(const HostShape& hs, double dx) {
+  if (!hs.spheropolygon.core.empty()) return vertical_extent(hs, pi).second - vertical_extent(hs, 0.0).first;
+  const Decoration& d = hs.decoration;
   double y = -INFINITY;
   for (const SubSphere& u : d.subspheres)
     for (const SubSphere& l : d.subspheres) {
@@ -112,10 +121,10 @@ DropResult drop_once(const ResolvedCase& c, double angle, ProbeTarget target, do
     add_floor(sc, c.def.contact.wall_friction);
   } else {
     add_host(w, 0, {0.0, 0.0}, pi, 0);
-    surface = vertical_extent(c.decoration, pi).second;
+    surface = vertical_extent(w.shapes[0], pi).second;
   }
   const double gap = probe_gap_fraction * c.def.subspheres.diameter + phase * probe_approach_speed * sc.s.dt;
-  add_host(w, 0, {0.0, surface - vertical_extent(c.decoration, angle).first + gap}, angle, 0);
+  add_host(w, 0, {0.0, surface - vertical_extent(w.shapes[0], angle).first + gap}, angle, 0);
   const size_t i = w.hosts.size() - 1;
   w.hosts.vy[i] = -probe_approach_speed;
   prepare(w, sc.s);
@@ -169,14 +178,14 @@ OnsetResult tilt_onset(const ResolvedCase& c, ProbeTarget target, double rate_de
   Vec2 start;
   if (target == ProbeTarget::wall) {
     add_floor(sc, c.def.contact.wall_friction);
-    start = {0.0, -vertical_extent(c.decoration, 0.0).first};
+    start = {0.0, -vertical_extent(w.shapes[0], 0.0).first};
   } else {
     add_host(w, 0, {0.0, 0.0}, pi, 0);
     fix_host(w.hosts, 0);
     // Sub-spheres face to face sit tip on tip, an equilibrium a tilt tips into the
-    // groove downhill: start there, half a spacing on.
-    const double dx = 0.5 * face_spacing(c.decoration);
-    start = {dx, resting_height_on_copy(c.decoration, dx)};
+    // groove downhill: start there, half a spacing on (no groove on a spheropolygon).
+    const double dx = w.shapes[0].spheropolygon.core.empty() ? 0.5 * face_spacing(c.decoration) : 0.0;
+    start = {dx, resting_height_on_copy(w.shapes[0], dx)};
   }
   add_host(w, 0, start, 0.0, 0);
   const size_t i = w.hosts.size() - 1;
@@ -210,7 +219,12 @@ ProbeReport run_probe(const ResolvedCase& c) {
   r.corner_on_copy = circle ? r.face_on_copy : drop_test(c, corner, ProbeTarget::copy);
   r.on_copy = tilt_onset(c, ProbeTarget::copy);
   r.on_wall = tilt_onset(c, ProbeTarget::wall);
-  r.envelope = cover_geometry(c.decoration);
+  if (c.spheropolygon.core.empty()) {
+    r.envelope = cover_geometry(c.decoration);
+  } else {  // the dilated core has area A exactly (spheropolygon.hpp), with no grooves
+    r.envelope.envelope_area = r.envelope.union_area = c.props.area;
+    r.envelope.envelope_equivalent_diameter = c.props.equivalent_diameter;
+  }
   return r;
 }
 
