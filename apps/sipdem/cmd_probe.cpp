@@ -78,10 +78,14 @@ nlohmann::json report_json(const ResolvedCase& c, const ProbeReport& p) {
 
 void print_table(const ResolvedCase& c, const ProbeReport& p) {
   const HopperCase& d = c.def;
-  fmt::print("probe: {}, A = {:.4g} m^2, model {}, d_s = {:.4g} m ({}), {} sub-spheres\n",
-             d.particles.circle ? "circle" : fmt::format("{}-gon", d.particles.sides), d.particles.area,
-             to_string(d.subspheres.model), d.subspheres.diameter, to_string(d.subspheres.placement),
-             c.decoration.subspheres.size());
+  const std::string shape = d.particles.circle ? "circle" : fmt::format("{}-gon", d.particles.sides);
+  if (c.spheropolygon.core.empty())
+    fmt::print("probe: {}, A = {:.4g} m^2, model {}, d_s = {:.4g} m ({}), {} sub-spheres, {} damping\n", shape,
+               d.particles.area, to_string(d.subspheres.model), d.subspheres.diameter, to_string(d.subspheres.placement),
+               c.decoration.subspheres.size(), to_string(d.contact.damping));
+  else
+    fmt::print("probe: {}, A = {:.4g} m^2, spheropolygon of rounding {:.4g} m\n", shape, d.particles.area,
+               c.spheropolygon.rounding);
   fmt::print("  e = {}, mu = {}, wall mu = {}, k_c = {:.4g} N/m, dt = {:.4g} s\n", d.contact.restitution,
              d.contact.friction, d.contact.wall_friction, c.k_c, c.dt);
   fmt::print("  {:<22} {:>12} {:>17} {:>14} {:>6}\n", "drop", "restitution", fmt::format("({} phases)", probe_drop_phases),
