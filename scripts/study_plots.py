@@ -1,10 +1,11 @@
 #!/usr/bin/env python3
 """Plots and report of a sipdem study; run by `sipdem study` after it aggregates.
 
-    study_plots.py roundness|beverloo STUDY_DIR
+    study_plots.py roundness|beverloo|fidelity STUDY_DIR
 
 Reads what the study wrote (study.toml, study_run.json, cases.csv, summary.csv,
-summary.md, beverloo.json and each case's discharge.csv and snapshots/*.png) and writes
+summary.md, beverloo.json or fidelity.json, and each case's discharge.csv and
+snapshots/*.png) and writes
 STUDY_DIR/plots/*.png and *.svg, report.md, and report.html with the images embedded
 (base64) so that it opens without a server. Needs matplotlib and numpy (Debian:
 python3-matplotlib, python3-numpy).
@@ -209,6 +210,58 @@ def beverloo_plot(bev, plots):
     return save(fig, plots, "beverloo")
 
 
+# --- figures of the fidelity study ----------------------------------------------------
+
+
+def by_configuration(rows, configurations):
+    return [(c, [r for r in rows if r["configuration"] == c]) for c in configurations]
+
+
+def flow_rate_by_configuration(rows, configurations, plots):
+    """Flow rate against the number of sides, one panel per base angle, one line per
+    configuration, error bars: sd over the seeds."""
+    angles = by_angle(rows)
+    fig, axes = plt.subplots(1, len(angles), figsize=(4.6 * len(angles), 3.8), squeeze=False, sharey=True)
+    for ax, (angle, group) in zip(axes[0], angles):
+        max_sides = side_axis(ax, rows)
+        for conf, mine in by_configuration(group, configurations):
+            mine = sorted(mine, key=lambda r: side_position(int(r["sides"]), max_sides))
+            if not mine:
+                continue
+            err = [0.0 if math.isnan(num(r["flow_rate_particles_per_second_sd"])) else
+                   num(r["flow_rate_particles_per_second_sd"]) for r in mine]
+            ax.errorbar([side_position(int(r["sides"]), max_sides) for r in mine],
+                        [num(r["flow_rate_particles_per_second_mean"]) for r in mine], yerr=err, marker="o",
+                        capsize=3, label=conf)
+        ax.set_title(f"base angle {angle:g}°")
+        ax.grid(alpha=0.3)
+    axes[0][0].set_ylabel("flow rate (particles/s)")
+    axes[0][-1].legend(title="configuration", fontsize=8)
+    return save(fig, plots, "flow_rate_vs_sides_by_configuration")
+
+
+def probe_by_configuration(rows, configurations, plots):
+    """The probe's face restitution and face-on-face onset angle against the number of
+    sides, one line per configuration. None if no probe finished."""
+    first = [r for r in rows if num(r["base_angle"]) == num(rows[0]["base_angle"])]
+    columns = [("face_restitution", "face restitution (wall)"), ("corner_restitution", "corner restitution (wall)"),
+               ("face_on_face_onset_deg", "face-on-face onset (deg)")]
+    if all(math.isnan(num(r[c])) for r in first for c, _ in columns):
+        return None
+    fig, axes = plt.subplots(1, len(columns), figsize=(4.2 * len(columns), 3.6), squeeze=False)
+    for ax, (col, title) in zip(axes[0], columns):
+        max_sides = side_axis(ax, first)
+        for conf, mine in by_configuration(first, configurations):
+            mine = sorted(mine, key=lambda r: side_position(int(r["sides"]), max_sides))
+            if mine:
+                ax.plot([side_position(int(r["sides"]), max_sides) for r in mine], [num(r[col]) for r in mine],
+                        marker="o", label=conf)
+        ax.set_title(title)
+        ax.grid(alpha=0.3)
+    axes[0][-1].legend(title="configuration", fontsize=8)
+    return save(fig, plots, "probe_vs_sides_by_configuration")
+
+
 # --- the report: one list of blocks, rendered as Markdown and as HTML ---------------
 
 
@@ -268,14 +321,18 @@ def what_was_run(study, run, cases):
         if c["status"] == "finished":
             cpu += json.loads((Path(c["dir"]) / "summary.json").read_text())["wall_seconds"]
     sets = ", ".join(study["set"]) or "none"
-    return ("p", f"Preset {study['preset']}: {study['count']} particles per case, model {study['model']}; "
+    model = (f"model {study['model']}" if "model" in study else
+             f"configurations {', '.join(study['configurations'])}")
+    probes = (f" {run['probes']} probes ({run['probes_run']} run now, {run['probes_failed']} failed)."
+              if run.get("probes") else "")
+    return ("p", f"Preset {study['preset']}: {study['count']} particles per case, {model}; "
                  f"shapes {', '.join(study['shapes'])}; base angles {', '.join(f'{a:g}' for a in study['base_angles'])}"
                  f" degrees; orifice {', '.join(f'{d * 1e3:g}' for d in study['orifices'])} mm; {study['repeats']} "
                  f"seed(s) each; further case keys: {sets}. {len(cases)} cases, {finished} finished, "
                  f"{run['cases_failed']} failed; this invocation ran {run['cases_run']} and kept "
                  f"{run['cases_skipped']} finished before, in {run['wall_seconds']:.0f} s wall with {run['jobs']} "
                  f"at a time on {run['ranks']} rank(s); the finished cases took {cpu:.0f} s of run time in all. "
-                 f"Settings: study.toml; every case's inputs: cases/<name>/summary.json.")
+                 f"{probes} Settings: study.toml; every case's inputs: cases/<name>/summary.json.")
 
 
 def roundness_trend(rows):
@@ -370,16 +427,108 @@ def beverloo_report(study_dir, study, run, cases):
     return blocks
 
 
+def fmt(v, spec):
+    return "-" if v is None or (isinstance(v, float) and math.isnan(v)) else format(v, spec)
+
+
+def effect_sentence(e, confs):
+    """One shape effect in words, from its values (fidelity.json)."""
+    values = e["values"]
+    first = next((v for v in values if v), None)
+    if first is None:
+        return "not measured"
+    if e["holds_in_every_configuration"]:
+        words = "holds in every configuration"
+    else:
+        parts = []
+        if e["differing"]:
+            parts.append("reverses in " + ", ".join(e["differing"]))
+        if e["missing"]:
+            parts.append("not measured in " + ", ".join(e["missing"]))
+        words = "; ".join(parts)
+    if e["within_spread"]:
+        words += " (within two standard errors of zero in " + ", ".join(e["within_spread"]) + ")"
+    return words
+
+
+def effect_name(e, sign):
+    if e["effect"].startswith("rank"):
+        return "flow rate rises with the number of sides" if sign > 0 else "flow rate falls with the number of sides"
+    a, b = e["effect"][5:].split(") - flow(")
+    b = b.rstrip(")")
+    return f"{a}s flow faster than {b}s" if sign > 0 else f"{b}s flow faster than {a}s"
+
+
+def fidelity_report(study_dir, study, run, cases):
+    plots = study_dir / "plots"
+    rows = read_csv(study_dir / "summary.csv")
+    found = json.loads((study_dir / "fidelity.json").read_text())
+    confs = [c["name"] for c in found["configurations"]]
+    conf_table = [[c["name"], ", ".join(c["keys"]), c["removes"]] for c in found["configurations"]]
+    blocks = [("h1", "sipdem fidelity study"), ("h2", "What was run"), what_was_run(study, run, cases),
+              ("p", "The roundness study under each configuration; each removes one more artefact of the paper's "
+                    "sub-sphere cover than the one before it. The probe (`sipdem probe`) measures per shape and "
+                    "configuration what the cover makes of the contact law."),
+              ("table", ["configuration", "case keys", "removes"], conf_table),
+              ("h2", "Results"),
+              ("p", "Flow rate: mean ± sample standard deviation over the seeds (fit of 20–80 % discharged). Probe: "
+                    "restitution of a face-down and a corner-down drop on a wall, tilt at which a particle resting "
+                    "face-on on a fixed copy slides or tips, envelope area over the nominal area A.")]
+    table = []
+    for r in rows:
+        sd = num(r["flow_rate_particles_per_second_sd"])
+        flow = fmt(num(r["flow_rate_particles_per_second_mean"]), ".1f") + ("" if math.isnan(sd) else f" ± {sd:.1f}")
+        table.append([r["configuration"], r["shape"], f"{num(r['base_angle']):g}", r["repeats"], flow, r["clogs"],
+                      fmt(num(r["face_restitution"]), ".3f"), fmt(num(r["corner_restitution"]), ".3f"),
+                      fmt(num(r["face_on_face_onset_deg"]), ".1f"), r["onset_mode"] or "-",
+                      fmt(num(r["envelope_area_over_A"]), ".3f")])
+    blocks.append(("table", ["configuration", "shape", "base angle (deg)", "repeats", "flow rate (particles/s)",
+                             "clogs", "face e", "corner e", "onset (deg)", "onset mode", "envelope area / A"], table))
+    blocks += [("h2", "Figures"),
+               ("img", flow_rate_by_configuration(rows, confs, plots),
+                "Flow rate against the number of sides, per configuration (error bars: sd over seeds)")]
+    probe_fig = probe_by_configuration(rows, confs, plots)
+    if probe_fig:
+        blocks.append(("img", probe_fig, "Probe figures against the number of sides, per configuration"))
+    effects = []
+    for e in found["effects"]:
+        first = next((v for v in e["values"] if v), None)
+        unit = ".2f" if e["effect"].startswith("rank") else "+.1f"
+        effects.append([effect_name(e, first) if first else e["effect"], f"{e['base_angle']:g}"] +
+                       [fmt(v, unit) for v in e["values"]] + [effect_sentence(e, confs)])
+    blocks += [("h2", "Shape effects in every configuration"),
+               ("p", "Each effect as the first configuration shows it, and whether every other configuration shows "
+                     "it with the same sign. Values: the flow-rate difference (particles/s) or the rank correlation "
+                     "of flow rate with the number of sides (circle roundest)."),
+               ("table", ["effect", "base angle (deg)"] + confs + ["verdict"], effects)]
+    ratios, steps = [], []
+    for s in found["shares"]:
+        ratios.append([s["ratio"], f"{s['base_angle']:g}"] + [fmt(v, ".3f") for v in s["ratios"]] +
+                      [fmt(s["remaining_share"], ".0%")])
+        for st in s["steps"]:
+            steps.append([s["ratio"], f"{s['base_angle']:g}", f"{st['from']} → {st['to']}", st["removes"],
+                          fmt(st["change"], "+.3f"), fmt(st["share_of_paper_effect"], ".0%")])
+    blocks += [("h2", "How much of the paper model's roundness effect each artefact accounts for"),
+               ("p", "Roundness effect E = flow-rate ratio − 1 per configuration. A step's change is E(from) − E(to); "
+                     "its share is that change over E(paper). The shares of the steps and what remains in the last "
+                     "configuration add up to 100 %. Shares need the paper configuration."),
+               ("table", ["ratio", "base angle (deg)"] + confs + ["remains in " + (confs[-1] if confs else "-")],
+                ratios),
+               ("table", ["ratio", "base angle (deg)", "step", "removes", "change of E", "share of E(paper)"], steps)]
+    return blocks
+
+
 def main(argv):
-    if len(argv) != 3 or argv[1] not in ("roundness", "beverloo"):
-        print("usage: study_plots.py roundness|beverloo STUDY_DIR", file=sys.stderr)
+    kinds = {"roundness": roundness_report, "beverloo": beverloo_report, "fidelity": fidelity_report}
+    if len(argv) != 3 or argv[1] not in kinds:
+        print("usage: study_plots.py roundness|beverloo|fidelity STUDY_DIR", file=sys.stderr)
         return 2
     study_dir = Path(argv[2])
     study = tomllib.loads((study_dir / "study.toml").read_text())["study"]
     run = json.loads((study_dir / "study_run.json").read_text())
     cases = read_csv(study_dir / "cases.csv")
     (study_dir / "plots").mkdir(exist_ok=True)
-    blocks = (roundness_report if argv[1] == "roundness" else beverloo_report)(study_dir, study, run, cases)
+    blocks = kinds[argv[1]](study_dir, study, run, cases)
     (study_dir / "report.md").write_text(render_markdown(blocks))
     (study_dir / "report.html").write_text(render_html(blocks, blocks[0][1]))
     print(f"plots in {study_dir / 'plots'}; report: {study_dir / 'report.md'}, {study_dir / 'report.html'}")

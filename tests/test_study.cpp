@@ -135,9 +135,9 @@ TEST(StudyResults, CompleteSummaryIsRecognised) {
 }
 
 TEST(StudyResults, AggregateGivesMeanAndSampleDeviationPerShapeAndAngle) {
-  const std::vector<CaseResult> cases{case_result("square", summary(100.0, false), series),
-                                      case_result("square", summary(110.0, true), series),
-                                      case_result("square", summary(130.0, false), series)};
+  const std::vector<CaseResult> cases{case_result("", "square", summary(100.0, false), series),
+                                      case_result("", "square", summary(110.0, true), series),
+                                      case_result("", "square", summary(130.0, false), series)};
   const auto rows = aggregate(cases);
   ASSERT_EQ(rows.size(), 1u);
   const StudyRow& r = rows[0];
@@ -162,7 +162,7 @@ TEST(StudyResults, EnvelopeColumnsAreAggregatedAndNamedByBasis) {
       "0.1,settle,0.20,100,0,0.30,0.05,0.10\n"
       "0.3,discharge,0.24,70,30,0.50,0.08,0.35\n"
       "0.4,discharge,0.28,50,50,0.70,0.12,0.60\n";
-  const auto rows = aggregate({case_result("square", summary(100.0, false), both)});
+  const auto rows = aggregate({case_result("", "square", summary(100.0, false), both)});
   EXPECT_NEAR(*rows[0].envelope_voidage_at_opening.mean, 0.05, 1e-12);
   EXPECT_NEAR(*rows[0].envelope_voidage_steady.mean, 0.10, 1e-12);
   EXPECT_NEAR(*rows[0].envelope_orifice_voidage_at_opening.mean, 0.10, 1e-12);
@@ -176,7 +176,7 @@ TEST(StudyResults, EnvelopeColumnsAreAggregatedAndNamedByBasis) {
 
 TEST(StudyResults, MissingOrificeColumnLeavesItsCellsEmpty) {
   const std::string plain = "t,phase,voidage,in_bed,discharged\n0.1,settle,0.2,100,0\n0.3,discharge,0.24,70,30\n";
-  const auto rows = aggregate({case_result("square", summary(100.0, false), plain)});
+  const auto rows = aggregate({case_result("", "square", summary(100.0, false), plain)});
   EXPECT_FALSE(rows[0].orifice_voidage_steady.mean);
   EXPECT_EQ(summary_markdown(rows).find("orifice voidage"), std::string::npos);
   const std::string csv = summary_csv(rows);

@@ -1,4 +1,4 @@
-// sipdem study roundness|beverloo: a whole study as ordinary runs, resumable, spread over
+// sipdem study roundness|beverloo|fidelity: a whole study as ordinary runs, resumable, spread over
 // --jobs processes and MPI ranks, aggregated into tables, plots and a report.
 #include <fstream>
 #include <memory>
@@ -20,12 +20,12 @@ using study::StudySettings;
 struct StudyOptions {
   std::string preset, study_file, model;
   StudyRunOptions run;
-  std::vector<std::string> shapes, sets;
+  std::vector<std::string> shapes, sets, configurations;
   std::vector<double> angles, orifices;
   int repeats = 0, count = 0;
   bool no_plots = false;
   CLI::Option *o_shapes = nullptr, *o_angles = nullptr, *o_orifices = nullptr, *o_repeats = nullptr,
-              *o_count = nullptr, *o_model = nullptr, *o_set = nullptr;
+              *o_count = nullptr, *o_model = nullptr, *o_set = nullptr, *o_configurations = nullptr;
 };
 
 // The settings: a preset's, or those of a study.toml, with the options given on top.
@@ -64,6 +64,7 @@ std::optional<StudySettings> resolve(StudyKind kind, StudyOptions& o) {
   }
   // Lists: empty items are dropped, so `--shapes ""` is an empty list (refused below).
   std::erase(o.shapes, std::string());
+  std::erase(o.configurations, std::string());
   if (o.o_shapes->count()) s->shapes = o.shapes;
   if (o.o_angles->count()) s->base_angles = o.angles;
   if (o.o_orifices->count()) s->orifices = o.orifices;
@@ -71,6 +72,7 @@ std::optional<StudySettings> resolve(StudyKind kind, StudyOptions& o) {
   if (o.o_count->count()) s->count = o.count;
   if (o.o_model->count()) s->model = o.model;
   if (o.o_set->count()) s->sets = o.sets;
+  if (o.o_configurations && o.o_configurations->count()) s->configurations = o.configurations;
   const auto errors = study::validate(*s);
   for (const std::string& e : errors) fmt::print(stderr, "error: {}\n", e);
   if (!errors.empty()) return std::nullopt;
@@ -87,7 +89,12 @@ void add_study_kind(CLI::App& parent, StudyKind kind, const char* description, i
       ->check(CLI::PositiveNumber);
   o->o_repeats = app->add_option("--repeats", o->repeats, "seeds per (shape, angle, orifice)");
   o->o_count = app->add_option("--count", o->count, "particles per case");
-  o->o_model = app->add_option("--model", o->model, "rigid or siphpm");
+  o->o_model = app->add_option("--model", o->model,
+                                kind == StudyKind::fidelity ? "refused: each configuration sets the model" : "rigid or siphpm");
+  if (kind == StudyKind::fidelity)
+    o->o_configurations = app->add_option("--configurations", o->configurations,
+                                          "comma-separated: paper,paper-rigid,fair,spheropolygon (default all)")
+                              ->delimiter(',');
   o->o_shapes = app->add_option("--shapes", o->shapes, "comma-separated: triangle,square,...,decagon,circle")
                     ->delimiter(',');
   o->o_angles = app->add_option("--angles", o->angles, "comma-separated base angles, degrees")->delimiter(',');
@@ -119,6 +126,9 @@ void add_study_command(CLI::App& app, int& rc) {
   add_study_kind(*study, StudyKind::roundness,
                  "flow rate against roundness: triangle ... decagon and circle at base angles 65, 70, 75 deg", rc);
   add_study_kind(*study, StudyKind::beverloo, "circles through five orifice widths: fit of the 2D Beverloo law", rc);
+  add_study_kind(*study, StudyKind::fidelity,
+                 "the roundness study under the paper's model and models without its cover's artefacts, side by side",
+                 rc);
 }
 
 }  // namespace sipdem::cli

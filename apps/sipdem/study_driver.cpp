@@ -14,6 +14,7 @@
 #include "commands.hpp"
 #include "sipdem/io/output_files.hpp"
 #include "sipdem/study/beverloo_summary.hpp"
+#include "sipdem/study/fidelity.hpp"
 #include "sipdem/study/study_results.hpp"
 #include "stop_signals.hpp"
 #include "study_processes.hpp"
@@ -40,17 +41,30 @@ bool case_finished(const fs::path& case_dir) {
   return !j.is_discarded() && summary_is_complete(j);
 }
 
-std::vector<std::string> run_argv(const fs::path& dir, const StudyCase& c) {
-  // /proc/self/exe, resolved by the child as it starts, is this very program even if the
-  // file was rebuilt meanwhile: every case of a study runs the same code. One thread per
-  // case: cases run side by side, and results do not depend on the count.
-  std::vector<std::string> argv{"/proc/self/exe", "run", (dir / "base_case.toml").string(), "--out",
-                                (dir / "cases" / c.name).string(), "--threads", "1"};
-  for (const std::string& s : c.sets) {
+// A probe is finished when its JSON parses: the driver moves it into place once the probe
+// has exited 0.
+std::optional<nlohmann::json> probe_result(const fs::path& json) {
+  if (!fs::exists(json)) return std::nullopt;
+  auto j = nlohmann::json::parse(read_text(json), nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("face_restitution")) return std::nullopt;
+  return j;
+}
+
+std::vector<std::string> with_sets(std::vector<std::string> argv, const std::vector<std::string>& sets) {
+  for (const std::string& s : sets) {
     argv.push_back("--set");
     argv.push_back(s);
   }
   return argv;
+}
+
+std::vector<std::string> run_argv(const fs::path& dir, const StudyCase& c) {
+  // /proc/self/exe, resolved by the child as it starts, is this very program even if the
+  // file was rebuilt meanwhile: every case of a study runs the same code. One thread per
+  // case: cases run side by side, and results do not depend on the count.
+  return with_sets({"/proc/self/exe", "run", (dir / "base_case.toml").string(), "--out", (dir / "cases" / c.name).string(),
+                    "--threads", "1"},
+                   c.sets);
 }
 
 // The plot script: $SIPDEM_STUDY_PLOTS, else installed beside the program
@@ -72,25 +86,47 @@ std::string python() {
 }
 
 std::string cases_csv(const std::vector<StudyCase>& cases, const std::vector<bool>& finished, const fs::path& dir) {
-  std::string out = "name,shape,sides,base_angle,orifice,seed,status,dir\n";
+  std::string out = "name,configuration,shape,sides,base_angle,orifice,seed,status,dir\n";
   for (size_t i = 0; i < cases.size(); ++i) {
     const StudyCase& c = cases[i];
-    out += fmt::format("{},{},{},{:g},{:g},{},{},{}\n", c.name, c.shape, c.sides, c.base_angle, c.orifice, c.seed,
+    out += fmt::format("{},{},{},{},{:g},{:g},{},{},{}\n", c.name, c.configuration, c.shape, c.sides, c.base_angle,
+                       c.orifice, c.seed,
                        finished[i] ? "finished" : "failed", (dir / "cases" / c.name).string());
   }
   return out;
 }
 
-// Every case must load as a case file before anything runs: a bad --set is bad input.
-bool cases_load(const std::vector<StudyCase>& cases, bool print) {
-  for (const StudyCase& c : cases) {
-    const LoadedCase lc = parse_case(base_case_text(), "study case " + c.name, c.sets);
-    if (!lc.ok()) {
-      if (print) report_errors(lc);
-      return false;
-    }
+// Every case and probe must load as a case file before anything runs: a bad --set is bad
+// input. One of a fidelity configuration that does not load names its configuration.
+bool case_loads(const std::string& name, const std::string& configuration, const std::vector<std::string>& sets,
+                bool print) {
+  const LoadedCase lc = parse_case(base_case_text(), "study case " + name, sets);
+  if (lc.ok()) return true;
+  if (print) {
+    report_errors(lc);
+    if (!configuration.empty())
+      fmt::print(stderr,
+                 "error: --configurations: the cases of configuration {} do not load with this sipdem (its keys: "
+                 "{}); leave it out of --configurations\n",
+                 configuration, fmt::join(find_configuration(configuration)->sets, ", "));
   }
+  return false;
+}
+
+bool study_loads(const std::vector<StudyCase>& cases, const std::vector<StudyProbe>& probes, bool print) {
+  for (const StudyCase& c : cases)
+    if (!case_loads(c.name, c.configuration, c.sets, print)) return false;
+  for (const StudyProbe& p : probes)
+    if (!case_loads("probe " + p.name, p.configuration, p.sets, print)) return false;
   return true;
+}
+
+// The probes' figures, of those that finished.
+ProbeTable read_probes(const std::vector<StudyProbe>& probes, const fs::path& dir) {
+  ProbeTable out;
+  for (const StudyProbe& p : probes)
+    if (const auto j = probe_result(dir / "probe" / (p.name + ".json"))) out[p.name] = probe_figures(*j);
+  return out;
 }
 
 // Writes the aggregates of the finished cases; returns how many there were.
@@ -101,16 +137,26 @@ int aggregate_study(const StudySettings& s, const std::vector<StudyCase>& cases,
     const fs::path cd = dir / "cases" / cases[i].name;
     if (!case_finished(cd)) continue;
     finished[i] = true;
-    results.push_back(
-        case_result(cases[i].shape, nlohmann::json::parse(read_text(cd / "summary.json")), read_text(cd / "series.csv")));
+    results.push_back(case_result(cases[i].configuration, cases[i].shape,
+                                  nlohmann::json::parse(read_text(cd / "summary.json")), read_text(cd / "series.csv")));
   }
   const auto rows = aggregate(results);
   write_file_atomically((dir / "cases.csv").string(), cases_csv(cases, finished, dir));
-  write_file_atomically((dir / "summary.csv").string(), summary_csv(rows));
-  const std::string md = fmt::format("# sipdem study {}: preset {}, {} particles, model {}\n\n{}", to_string(s.kind),
-                                     s.preset, s.count, s.model, summary_markdown(rows));
+  std::string md;
+  if (s.kind == StudyKind::fidelity) {
+    const ProbeTable probes = read_probes(study_probes(s), dir);
+    write_file_atomically((dir / "summary.csv").string(), fidelity_summary_csv(rows, probes));
+    md = fmt::format("# sipdem study fidelity: preset {}, {} particles, configurations {}\n\n{}", s.preset, s.count,
+                     fmt::join(s.configurations, ", "), fidelity_summary_markdown(rows, probes, s.configurations));
+    write_file_atomically((dir / "fidelity.json").string(),
+                          to_json(fidelity_findings(rows, s.configurations)).dump(2) + "\n");
+  } else {
+    write_file_atomically((dir / "summary.csv").string(), summary_csv(rows));
+    md = fmt::format("# sipdem study {}: preset {}, {} particles, model {}\n\n{}", to_string(s.kind), s.preset,
+                     s.count, s.model, summary_markdown(rows));
+    write_file_atomically((dir / "beverloo.json").string(), beverloo_summary(rows).dump(2) + "\n");
+  }
   write_file_atomically((dir / "summary.md").string(), md);
-  write_file_atomically((dir / "beverloo.json").string(), beverloo_summary(rows).dump(2) + "\n");
   fmt::print("\n{}\n", md);
   return static_cast<int>(results.size());
 }
@@ -128,7 +174,8 @@ int run_study(const StudySettings& s, const StudyRunOptions& o) {
   }
   const fs::path dir = o.out_dir;
   const std::vector<StudyCase> cases = study_cases(s);
-  if (!cases_load(cases, root)) return exit_bad_input;
+  const std::vector<StudyProbe> probes = study_probes(s);
+  if (!study_loads(cases, probes, root)) return exit_bad_input;
   const std::string settings = study_file_text(s);
   if (fs::exists(dir / "study.toml") && read_text(dir / "study.toml") != settings) {
     if (root)
@@ -156,25 +203,49 @@ int run_study(const StudySettings& s, const StudyRunOptions& o) {
   // Ranks may share a machine: without --jobs, each runs one case at a time.
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int parallel = o.jobs > 0 ? o.jobs : ranks.size() > 1 ? 1 : cores;
-  // Cases are dealt out round robin: rank r runs cases r, r + K, r + 2K, ...
-  std::vector<const StudyCase*> mine;
+  // The probes (the longest jobs, so first) and the cases, dealt out round robin: rank r
+  // runs jobs r, r + K, r + 2K, ...
+  struct Unit {
+    std::string name;  // as printed: a case's name, or probe/<configuration>/<shape>
+    ChildJob job;
+    fs::path part, result;  // a probe's JSON as it is written and once it is complete
+  };
+  std::vector<Unit> units;
+  for (const StudyProbe& p : probes) {
+    const fs::path json = dir / "probe" / (p.name + ".json");
+    units.push_back({"probe/" + p.name,
+                     {with_sets({"/proc/self/exe", "probe", (dir / "base_case.toml").string()}, p.sets),
+                      (dir / "logs" / "probe" / (p.name + ".log")).string(), json.string() + ".part"},
+                     json.string() + ".part",
+                     json});
+  }
+  for (const StudyCase& c : cases)
+    units.push_back({c.name, {run_argv(dir, c), (dir / "logs" / (c.name + ".log")).string(), ""}, {}, {}});
+  const auto finished = [&](const Unit& u) {
+    return u.result.empty() ? case_finished(dir / "cases" / u.name) : probe_result(u.result).has_value();
+  };
+  std::vector<const Unit*> mine;
   std::vector<ChildJob> jobs;
-  int skipped = 0;
-  for (size_t i = static_cast<size_t>(ranks.rank()); i < cases.size(); i += static_cast<size_t>(ranks.size())) {
-    const fs::path cd = dir / "cases" / cases[i].name;
-    if (case_finished(cd)) {
-      ++skipped;
+  int skipped = 0, skipped_probes = 0;
+  for (size_t i = static_cast<size_t>(ranks.rank()); i < units.size(); i += static_cast<size_t>(ranks.size())) {
+    const Unit& u = units[i];
+    if (finished(u)) {
+      ++(u.result.empty() ? skipped : skipped_probes);
       continue;
     }
-    fs::remove_all(cd);  // a killed case starts again from a fresh directory
-    mine.push_back(&cases[i]);
-    jobs.push_back({run_argv(dir, cases[i]), (dir / "logs" / (cases[i].name + ".log")).string()});
+    if (u.result.empty()) fs::remove_all(dir / "cases" / u.name);  // a killed case starts again from a fresh directory
+    fs::create_directories(fs::path(u.job.log).parent_path());
+    if (!u.part.empty()) fs::create_directories(u.part.parent_path());
+    mine.push_back(&u);
+    jobs.push_back(u.job);
   }
-  const int total_skipped = ranks.sum(skipped);
+  const int total_skipped = ranks.sum(skipped), total_skipped_probes = ranks.sum(skipped_probes);
   if (root)
-    fmt::print("sipdem study {} (preset {}): {} cases into {}, {} already finished, {} to run, {} at a time{}\n",
-               to_string(s.kind), s.preset, cases.size(), dir.string(), total_skipped,
-               static_cast<int>(cases.size()) - total_skipped, parallel * ranks.size(),
+    fmt::print("sipdem study {} (preset {}): {} cases{} into {}, {} already finished, {} to run, {} at a time{}\n",
+               to_string(s.kind), s.preset, cases.size(),
+               probes.empty() ? "" : fmt::format(" and {} probes", probes.size()), dir.string(),
+               total_skipped + total_skipped_probes, static_cast<int>(units.size()) - total_skipped - total_skipped_probes,
+               parallel * ranks.size(),
                ranks.size() > 1 ? fmt::format(" ({} MPI ranks x --jobs {})", ranks.size(), parallel) : "");
   const std::string who = ranks.size() > 1 ? fmt::format("rank {}: ", ranks.rank()) : "";
   int done = 0;
@@ -183,6 +254,7 @@ int run_study(const StudySettings& s, const StudyRunOptions& o) {
       jobs, parallel,
       [&](size_t i, int code) {
         ++done;
+        if (code == 0 && !mine[i]->part.empty()) fs::rename(mine[i]->part, mine[i]->result);
         if (code == 0)
           fmt::print("  {}[{}/{}] {} finished\n", who, done, jobs.size(), mine[i]->name);
         else
@@ -190,18 +262,20 @@ int run_study(const StudySettings& s, const StudyRunOptions& o) {
                      jobs[i].log);
       },
       stop_signal);
-  int my_failed = 0;
-  for (int c : codes) my_failed += c != 0 ? 1 : 0;
-  const int failed = ranks.sum(my_failed);  // also waits for every rank's cases
+  int my_failed = 0, my_failed_probes = 0;
+  for (size_t i = 0; i < codes.size(); ++i)
+    if (codes[i] != 0) ++(mine[i]->result.empty() ? my_failed : my_failed_probes);
+  const int failed = ranks.sum(my_failed);  // also waits for every rank's jobs
+  const int failed_probes = ranks.sum(my_failed_probes);
   if (const int sig = ranks.max(stop_signal())) {
     if (root)
       fmt::print(stderr, "stopped by signal {}: the finished cases are kept; run the same command again to run "
                          "the rest\n", sig);
     return exit_code_for_signal(sig);
   }
-  if (!root) return failed ? exit_runtime : exit_ok;
+  if (!root) return failed || failed_probes ? exit_runtime : exit_ok;
 
-  int rc = failed ? exit_runtime : exit_ok;
+  int rc = failed || failed_probes ? exit_runtime : exit_ok;
   try {
     if (aggregate_study(s, cases, dir) == 0) {
       fmt::print(stderr, "error: no case finished; see the logs in {}\n", (dir / "logs").string());
@@ -213,6 +287,9 @@ int run_study(const StudySettings& s, const StudyRunOptions& o) {
                              {"cases_run", static_cast<int>(cases.size()) - total_skipped},
                              {"cases_skipped", total_skipped},
                              {"cases_failed", failed},
+                             {"probes", probes.size()},
+                             {"probes_run", static_cast<int>(probes.size()) - total_skipped_probes},
+                             {"probes_failed", failed_probes},
                              {"jobs", parallel},
                              {"ranks", ranks.size()}};
     write_file_atomically((dir / "study_run.json").string(), run.dump(2) + "\n");
@@ -227,9 +304,10 @@ int run_study(const StudySettings& s, const StudyRunOptions& o) {
         rc = exit_runtime;
       }
     }
-    fmt::print("study done in {:.1f} s: {} cases, {} run now, {} failed; results in {}\n",
+    fmt::print("study done in {:.1f} s: {} cases, {} run now, {} failed{}; results in {}\n",
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), cases.size(),
-               static_cast<int>(cases.size()) - total_skipped, failed, dir.string());
+               static_cast<int>(cases.size()) - total_skipped, failed,
+               probes.empty() ? "" : fmt::format("; {} probes, {} failed", probes.size(), failed_probes), dir.string());
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return exit_runtime;

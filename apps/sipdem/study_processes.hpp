@@ -11,6 +11,7 @@ namespace sipdem::cli {
 struct ChildJob {
   std::vector<std::string> argv;  // argv[0] is looked up in PATH unless it holds a '/'
   std::string log;                // stdout and stderr go here; empty = the study's own
+  std::string out;                // if set, stdout goes here instead (stderr still to log)
 };
 
 // Runs one job to its end; returns its exit code (128 + signal if it was killed).

@@ -10,7 +10,35 @@
 
 namespace sipdem::study {
 
-std::string to_string(StudyKind k) { return k == StudyKind::roundness ? "roundness" : "beverloo"; }
+std::string to_string(StudyKind k) {
+  return k == StudyKind::roundness ? "roundness" : k == StudyKind::beverloo ? "beverloo" : "fidelity";
+}
+
+// The configurations of the fidelity study. paper and paper-rigid are the paper's cover
+// (on the border, so the envelope exceeds A; a dashpot per sub-sphere pair, so a face
+// dissipates more than a corner); fair sizes the envelope to A, covers circles like
+// polygons and damps per host pair; spheropolygon drops the bumps of the cover.
+const std::vector<StudyConfiguration>& fidelity_configurations() {
+  static const std::vector<StudyConfiguration> configurations{
+      {"paper", "nothing: the paper's model",
+       {"subspheres.model=\"siphpm\"", "subspheres.placement=\"on_border\"", "contact.damping=\"per_subsphere_pair\""}},
+      {"paper-rigid", "the siphpm skin (restoring springs): rigid covers",
+       {"subspheres.model=\"rigid\"", "subspheres.placement=\"on_border\"", "contact.damping=\"per_subsphere_pair\""}},
+      {"fair",
+       "the size and damping artefacts: envelope area = A (equal_area), circles covered by a ring, one restitution "
+       "per host pair",
+       {"subspheres.model=\"rigid\"", "subspheres.placement=\"equal_area\"", "subspheres.circle=\"ring\"",
+        "contact.damping=\"per_host_pair\""}},
+      {"spheropolygon", "the bumps of the cover (interlocking of faces): smooth rounded polygons of area A",
+       {"particles.representation=\"spheropolygon\"", "contact.damping=\"per_host_pair\""}}};
+  return configurations;
+}
+
+std::optional<StudyConfiguration> find_configuration(std::string_view name) {
+  for (const StudyConfiguration& c : fidelity_configurations())
+    if (c.name == name) return c;
+  return std::nullopt;
+}
 
 const std::vector<StudyShape>& roundness_shapes() {
   static const std::vector<StudyShape> shapes{{"triangle", 3}, {"square", 4},  {"pentagon", 5}, {"hexagon", 6},
@@ -37,14 +65,43 @@ std::vector<std::string> all_shape_names() {
   return out;
 }
 
-// The keys a study sets itself for every case; a --set of one of them would make the
-// case disagree with its name and its row in summary.csv.
-const std::vector<std::pair<std::string, std::string>>& study_keys() {
-  static const std::vector<std::pair<std::string, std::string>> keys{
-      {"particles.shape", "--shapes"},    {"particles.sides", "--shapes"}, {"particles.count", "--count"},
-      {"hopper.base_angle", "--angles"},  {"hopper.orifice", "--orifices"}, {"simulation.seed", "--repeats"},
-      {"subspheres.model", "--model"}};
+std::vector<std::string> all_configuration_names() {
+  std::vector<std::string> out;
+  for (const StudyConfiguration& c : fidelity_configurations()) out.push_back(c.name);
+  return out;
+}
+
+// The keys a study sets itself for every case, with the option that sets them; a --set of
+// one of them would make the case disagree with its name and its row in summary.csv.
+std::vector<std::pair<std::string, std::string>> study_keys(StudyKind kind) {
+  std::vector<std::pair<std::string, std::string>> keys{
+      {"particles.shape", "--shapes"},   {"particles.sides", "--shapes"},  {"particles.count", "--count"},
+      {"hopper.base_angle", "--angles"}, {"hopper.orifice", "--orifices"}, {"simulation.seed", "--repeats"}};
+  if (kind != StudyKind::fidelity) {
+    keys.emplace_back("subspheres.model", "--model");
+    return keys;
+  }
+  std::set<std::string> configured;
+  for (const StudyConfiguration& c : fidelity_configurations())
+    for (const std::string& set : c.sets) configured.insert(set.substr(0, set.find('=')));
+  for (const std::string& key : configured) keys.emplace_back(key, "--configurations");
   return keys;
+}
+
+// The keys that make a case's particle: its shape's.
+std::vector<std::string> shape_sets(const StudyShape& shape) {
+  std::vector<std::string> sets{shape.sides == 0 ? std::string("particles.shape=\"circle\"")
+                                                 : "particles.shape=\"polygon\""};
+  if (shape.sides > 0) sets.push_back(fmt::format("particles.sides={}", shape.sides));
+  return sets;
+}
+
+// The study's model keys: --model's, or each configuration's.
+std::vector<std::vector<std::string>> model_sets(const StudySettings& s) {
+  if (s.kind != StudyKind::fidelity) return {{fmt::format("subspheres.model=\"{}\"", s.model)}};
+  std::vector<std::vector<std::string>> out;
+  for (const std::string& name : s.configurations) out.push_back(find_configuration(name)->sets);
+  return out;
 }
 
 // A double as a TOML float (with a decimal point or an exponent), so that the case reader
@@ -76,7 +133,7 @@ std::optional<StudySettings> preset_settings(StudyKind kind, std::string_view pr
   } else {
     return std::nullopt;
   }
-  if (kind == StudyKind::roundness) {
+  if (kind != StudyKind::beverloo) {
     s.shapes = all_shape_names();
     s.base_angles = {65.0, 70.0, 75.0};
     // 40 mm (13.9 d_eq), as PHYSICS.md advises where polygons clog: through the 25 mm of
@@ -84,6 +141,10 @@ std::optional<StudySettings> preset_settings(StudyKind kind, std::string_view pr
     // (default preset, 2026-12-12), which leaves no flow rate to compare by roundness.
     // `--orifices` sets others.
     s.orifices = {0.040};
+    if (kind == StudyKind::fidelity) {
+      s.model.clear();
+      s.configurations = all_configuration_names();
+    }
   } else {
     // Beverloo: discs through D/d_eq = 7 to 14 (d_eq = 2.877 mm), wide enough not to clog.
     s.shapes = {"circle"};
@@ -117,11 +178,31 @@ std::vector<std::string> validate(const StudySettings& s) {
     e.push_back("--orifices: a width is listed twice; list each once");
   if (s.repeats < 1) e.push_back(fmt::format("--repeats: {}; expected at least 1 seed per case", s.repeats));
   if (s.count < 1) e.push_back(fmt::format("--count: {}; expected at least 1 particle per case", s.count));
-  if (s.model != "rigid" && s.model != "siphpm")
-    e.push_back(fmt::format("--model: \"{}\"; expected rigid or siphpm", s.model));
+  if (s.kind == StudyKind::fidelity) {
+    const std::string allowed = fmt::format("{}", fmt::join(all_configuration_names(), ","));
+    if (!s.model.empty())
+      e.push_back(fmt::format("--model: the fidelity study sets subspheres.model in each configuration; choose "
+                              "configurations with --configurations (one or more of {})",
+                              allowed));
+    if (s.configurations.empty())
+      e.push_back(fmt::format("--configurations: the list is empty; expected one or more of {}", allowed));
+    std::set<std::string> listed;
+    for (const std::string& name : s.configurations) {
+      if (!find_configuration(name))
+        e.push_back(fmt::format("--configurations: \"{}\" is not a configuration; expected one or more of {}", name,
+                                allowed));
+      else if (!listed.insert(name).second)
+        e.push_back(fmt::format("--configurations: \"{}\" is listed twice; list each configuration once", name));
+    }
+  } else {
+    if (s.model != "rigid" && s.model != "siphpm")
+      e.push_back(fmt::format("--model: \"{}\"; expected rigid or siphpm", s.model));
+    if (!s.configurations.empty())
+      e.push_back("--configurations: only `sipdem study fidelity` runs configurations");
+  }
   for (const std::string& set : s.sets) {
     const std::string key = set.substr(0, set.find('='));
-    for (const auto& [k, option] : study_keys())
+    for (const auto& [k, option] : study_keys(s.kind))
       if (key == k) e.push_back(fmt::format("--set {}: the study sets {} for every case; use {} instead", set, k, option));
   }
   return e;
@@ -129,31 +210,51 @@ std::vector<std::string> validate(const StudySettings& s) {
 
 std::vector<StudyCase> study_cases(const StudySettings& s) {
   std::vector<StudyCase> out;
-  for (const std::string& name : s.shapes) {
-    const StudyShape shape = *find_shape(name);
-    for (double angle : s.base_angles)
-      for (double orifice : s.orifices)
-        for (int seed = 1; seed <= s.repeats; ++seed) {
-          StudyCase c;
-          c.shape = name;
-          c.sides = shape.sides;
-          c.base_angle = angle;
-          c.orifice = orifice;
-          c.seed = seed;
-          // The orifice is part of the name only where the study varies it.
-          c.name = s.orifices.size() > 1 ? fmt::format("{}_a{:g}_D{:g}_s{}", name, angle, orifice * 1e3, seed)
-                                         : fmt::format("{}_a{:g}_s{}", name, angle, seed);
-          c.sets = {shape.sides == 0 ? std::string("particles.shape=\"circle\"") : "particles.shape=\"polygon\""};
-          if (shape.sides > 0) c.sets.push_back(fmt::format("particles.sides={}", shape.sides));
-          c.sets.push_back(fmt::format("particles.count={}", s.count));
-          c.sets.push_back(fmt::format("hopper.base_angle={}", toml_float(angle)));
-          c.sets.push_back(fmt::format("hopper.orifice={}", toml_float(orifice)));
-          c.sets.push_back(fmt::format("simulation.seed={}", seed));
-          c.sets.push_back(fmt::format("subspheres.model=\"{}\"", s.model));
-          c.sets.insert(c.sets.end(), s.sets.begin(), s.sets.end());
-          out.push_back(std::move(c));
-        }
+  const auto models = model_sets(s);
+  for (size_t m = 0; m < models.size(); ++m) {
+    const std::string prefix = s.kind == StudyKind::fidelity ? s.configurations[m] + "/" : "";
+    for (const std::string& name : s.shapes) {
+      const StudyShape shape = *find_shape(name);
+      for (double angle : s.base_angles)
+        for (double orifice : s.orifices)
+          for (int seed = 1; seed <= s.repeats; ++seed) {
+            StudyCase c;
+            c.shape = name;
+            c.sides = shape.sides;
+            c.base_angle = angle;
+            c.orifice = orifice;
+            c.seed = seed;
+            if (s.kind == StudyKind::fidelity) c.configuration = s.configurations[m];
+            // The orifice is part of the name only where the study varies it.
+            c.name = prefix + (s.orifices.size() > 1
+                                   ? fmt::format("{}_a{:g}_D{:g}_s{}", name, angle, orifice * 1e3, seed)
+                                   : fmt::format("{}_a{:g}_s{}", name, angle, seed));
+            c.sets = shape_sets(shape);
+            c.sets.push_back(fmt::format("particles.count={}", s.count));
+            c.sets.push_back(fmt::format("hopper.base_angle={}", toml_float(angle)));
+            c.sets.push_back(fmt::format("hopper.orifice={}", toml_float(orifice)));
+            c.sets.push_back(fmt::format("simulation.seed={}", seed));
+            c.sets.insert(c.sets.end(), models[m].begin(), models[m].end());
+            c.sets.insert(c.sets.end(), s.sets.begin(), s.sets.end());
+            out.push_back(std::move(c));
+          }
+    }
   }
+  return out;
+}
+
+std::vector<StudyProbe> study_probes(const StudySettings& s) {
+  std::vector<StudyProbe> out;
+  if (s.kind != StudyKind::fidelity) return out;
+  const auto models = model_sets(s);
+  for (size_t m = 0; m < models.size(); ++m)
+    for (const std::string& name : s.shapes) {
+      const StudyShape shape = *find_shape(name);
+      StudyProbe p{s.configurations[m] + "/" + name, s.configurations[m], name, shape.sides, shape_sets(shape)};
+      p.sets.insert(p.sets.end(), models[m].begin(), models[m].end());
+      p.sets.insert(p.sets.end(), s.sets.begin(), s.sets.end());
+      out.push_back(std::move(p));
+    }
   return out;
 }
 
@@ -184,8 +285,11 @@ std::string study_file_text(const StudySettings& s) {
                     {"orifices", to_array(s.orifices)},
                     {"repeats", s.repeats},
                     {"count", s.count},
-                    {"model", s.model},
                     {"set", to_array(s.sets)}};
+  if (s.kind == StudyKind::fidelity)
+    study.insert("configurations", to_array(s.configurations));
+  else
+    study.insert("model", s.model);
   std::ostringstream os;
   os << "# The resolved settings of a sipdem study. Rerun it exactly (finished cases are kept) with\n"
      << "#   sipdem study " << to_string(s.kind) << " --study <this file> --out <its directory>\n"
@@ -265,21 +369,31 @@ StudyFileRead parse_study_file(const std::string& text, const std::string& sourc
   }
   StudyReader rd(*t, source_name, out.errors);
   std::string kind;
-  rd.scalar("kind", kind, "\"roundness\" or \"beverloo\"");
+  rd.scalar("kind", kind, "\"roundness\", \"beverloo\" or \"fidelity\"");
   if (kind == "beverloo")
     out.settings.kind = StudyKind::beverloo;
+  else if (kind == "fidelity")
+    out.settings.kind = StudyKind::fidelity;
   else if (kind != "roundness" && !kind.empty())
-    out.errors.push_back(fmt::format("{}: study.kind: \"{}\"; expected \"roundness\" or \"beverloo\"", source_name, kind));
+    out.errors.push_back(fmt::format("{}: study.kind: \"{}\"; expected \"roundness\", \"beverloo\" or \"fidelity\"",
+                                     source_name, kind));
   StudySettings& s = out.settings;
+  const bool fidelity = s.kind == StudyKind::fidelity;
   rd.scalar("preset", s.preset, "a preset name");
   rd.list("shapes", s.shapes, "shape names");
   rd.list("base_angles", s.base_angles, "angles in degrees");
   rd.list("orifices", s.orifices, "widths in m");
   rd.scalar("repeats", s.repeats, "an integer");
   rd.scalar("count", s.count, "an integer");
-  rd.scalar("model", s.model, "\"rigid\" or \"siphpm\"");
+  if (fidelity) {
+    s.model.clear();
+    rd.list("configurations", s.configurations, "configuration names");
+  } else {
+    rd.scalar("model", s.model, "\"rigid\" or \"siphpm\"");
+  }
   rd.list("set", s.sets, "\"section.key=value\" strings");
-  rd.unknown_keys({"kind", "preset", "shapes", "base_angles", "orifices", "repeats", "count", "model", "set"});
+  rd.unknown_keys({"kind", "preset", "shapes", "base_angles", "orifices", "repeats", "count",
+                   fidelity ? "configurations" : "model", "set"});
   return out;
 }
 

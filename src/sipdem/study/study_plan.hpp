@@ -1,6 +1,6 @@
 #pragma once
 // A study is a set of ordinary hopper runs (cases) spanning shapes, base angles,
-// orifice widths and seeds. This file turns a preset plus the user's options into
+// orifice widths and seeds (and, for the fidelity study, model configurations). This file turns a preset plus the user's options into
 // resolved settings, checks them, and lists the cases with the overrides of each.
 // Plain data and functions: nothing here runs a case or touches the file system.
 #include <optional>
@@ -10,7 +10,7 @@
 
 namespace sipdem::study {
 
-enum class StudyKind { roundness, beverloo };
+enum class StudyKind { roundness, beverloo, fidelity };
 std::string to_string(StudyKind k);
 
 // A shape of the roundness series: sides = 0 is the circle (disc).
@@ -22,6 +22,17 @@ struct StudyShape {
 const std::vector<StudyShape>& roundness_shapes();
 std::optional<StudyShape> find_shape(std::string_view name);
 
+// A model configuration of the fidelity study: a name and the case keys that select it.
+// Each removes one more artefact of the paper's sub-sphere cover than the one before.
+struct StudyConfiguration {
+  std::string name;
+  std::string removes;            // what it removes against the previous configuration
+  std::vector<std::string> sets;  // "section.key=value"
+};
+// paper, paper-rigid, fair, spheropolygon: in this order, each step removes one artefact.
+const std::vector<StudyConfiguration>& fidelity_configurations();
+std::optional<StudyConfiguration> find_configuration(std::string_view name);
+
 struct StudySettings {
   StudyKind kind = StudyKind::roundness;
   std::string preset;
@@ -30,7 +41,8 @@ struct StudySettings {
   std::vector<double> orifices;      // m
   int repeats = 1;                   // seeds 1..repeats per (shape, angle, orifice)
   int count = 300;                   // particles per case
-  std::string model = "rigid";       // subspheres.model
+  std::string model = "rigid";       // subspheres.model; empty for fidelity (each configuration sets it)
+  std::vector<std::string> configurations;  // fidelity only: names from fidelity_configurations()
   std::vector<std::string> sets;     // further case overrides, "section.key=value"
   bool operator==(const StudySettings&) const = default;
 };
@@ -44,7 +56,9 @@ std::optional<StudySettings> preset_settings(StudyKind kind, std::string_view pr
 std::vector<std::string> validate(const StudySettings& s);
 
 struct StudyCase {
-  std::string name;         // "<shape>_a<angle>[_D<orifice mm>]_s<seed>", a directory name
+  // "[<configuration>/]<shape>_a<angle>[_D<orifice mm>]_s<seed>", a directory path
+  std::string name;
+  std::string configuration;  // fidelity only
   std::string shape;
   int sides = 0;
   double base_angle = 0.0;
@@ -55,6 +69,17 @@ struct StudyCase {
 
 // Every (shape, base angle, orifice, seed) of a valid study, in a fixed order.
 std::vector<StudyCase> study_cases(const StudySettings& s);
+
+// The probe of the fidelity study: `sipdem probe` once per (configuration, shape), on
+// the particle and contact keys of that configuration's cases.
+struct StudyProbe {
+  std::string name;  // "<configuration>/<shape>", the path of its JSON under probe/
+  std::string configuration, shape;
+  int sides = 0;
+  std::vector<std::string> sets;
+};
+// Empty unless the study is a fidelity study.
+std::vector<StudyProbe> study_probes(const StudySettings& s);
 
 // The case file every case starts from: all keys at their defaults, the case's own
 // values come as --set overrides (study_case.sets), so `sipdem run` reads them exactly as

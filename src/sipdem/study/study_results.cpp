@@ -93,9 +93,11 @@ std::optional<double> value_at_opening(const std::string& series_csv, const std:
   return last;
 }
 
-CaseResult case_result(const std::string& shape, const nlohmann::json& s, const std::string& series_csv) {
+CaseResult case_result(const std::string& configuration, const std::string& shape, const nlohmann::json& s,
+                       const std::string& series_csv) {
   const auto& in = s["inputs"];
   CaseResult r;
+  r.configuration = configuration;
   r.shape = shape;
   r.sides = in["particles"]["shape"] == "circle" ? 0 : in["particles"]["sides"].get<int>();
   r.roundness = s["shape"]["roundness"].get<double>();
@@ -145,10 +147,11 @@ std::vector<StudyRow> aggregate(const std::vector<CaseResult>& cases) {
   for (const CaseResult& c : cases) {
     size_t g = 0;
     while (g < rows.size() &&
-           !(rows[g].shape == c.shape && rows[g].base_angle == c.base_angle && rows[g].orifice == c.orifice))
+           !(rows[g].configuration == c.configuration && rows[g].shape == c.shape && rows[g].base_angle == c.base_angle && rows[g].orifice == c.orifice))
       ++g;
     if (g == rows.size()) {
       StudyRow r;
+      r.configuration = c.configuration;
       r.shape = c.shape;
       r.sides = c.sides;
       r.roundness = c.roundness;
@@ -200,17 +203,18 @@ std::string mean_sd(const Stat& s, const char* spec) {
 
 }  // namespace
 
-std::string summary_csv(const std::vector<StudyRow>& rows) {
-  std::string out =
-      "shape,sides,roundness,base_angle,orifice,equivalent_diameter,repeats,"
+std::string summary_csv_header() {
+  return "shape,sides,roundness,base_angle,orifice,equivalent_diameter,repeats,"
       "flow_rate_particles_per_second_mean,flow_rate_particles_per_second_sd,"
       "flow_rate_kg_per_second_per_metre_mean,flow_rate_kg_per_second_per_metre_sd,"
       "time_to_50_percent_mean,time_to_90_percent_mean,clogs,"
       "voidage_at_opening_mean,voidage_steady_mean,orifice_voidage_at_opening_mean,orifice_voidage_steady_mean,"
       "envelope_voidage_at_opening_mean,envelope_voidage_steady_mean,envelope_orifice_voidage_at_opening_mean,"
-      "envelope_orifice_voidage_steady_mean\n";
-  for (const StudyRow& r : rows)
-    out += fmt::format("{},{},{:.6g},{:g},{:g},{:.6g},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.shape, r.sides,
+      "envelope_orifice_voidage_steady_mean";
+}
+
+std::string summary_csv_cells(const StudyRow& r) {
+  return fmt::format("{},{},{:.6g},{:g},{:g},{:.6g},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", r.shape, r.sides,
                        r.roundness, r.base_angle, r.orifice, r.equivalent_diameter, r.repeats,
                        cell(r.flow_particles.mean), cell(r.flow_particles.sd), cell(r.flow_kg.mean),
                        cell(r.flow_kg.sd), cell(r.t50.mean), cell(r.t90.mean), r.clogs,
@@ -218,6 +222,11 @@ std::string summary_csv(const std::vector<StudyRow>& rows) {
                        cell(r.orifice_voidage_at_opening.mean), cell(r.orifice_voidage_steady.mean),
                        cell(r.envelope_voidage_at_opening.mean), cell(r.envelope_voidage_steady.mean),
                        cell(r.envelope_orifice_voidage_at_opening.mean), cell(r.envelope_orifice_voidage_steady.mean));
+}
+
+std::string summary_csv(const std::vector<StudyRow>& rows) {
+  std::string out = summary_csv_header() + "\n";
+  for (const StudyRow& r : rows) out += summary_csv_cells(r) + "\n";
   return out;
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // The results of a study: one case's numbers read back from its run outputs
-// (summary.json, series.csv), and their aggregation into one row per (shape, base angle,
-// orifice) with means and standard deviations over the seeds, written as summary.csv
+// (summary.json, series.csv), and their aggregation into one row per (configuration,
+// shape, base angle, orifice) with means and standard deviations over the seeds, written as summary.csv
 // and summary.md.
 #include <optional>
 #include <string>
@@ -24,6 +24,7 @@ std::optional<double> steady_mean(const std::string& series_csv, const std::stri
 std::optional<double> value_at_opening(const std::string& series_csv, const std::string& column);
 
 struct CaseResult {
+  std::string configuration;  // fidelity study only
   std::string shape;
   int sides = 0;                   // 0 = circle
   double roundness = 0.0;          // 4 pi A / P^2
@@ -44,7 +45,7 @@ struct CaseResult {
 };
 
 // One case from its summary.json and series.csv texts (`shape` is the study's name for it).
-CaseResult case_result(const std::string& shape, const nlohmann::json& summary, const std::string& series_csv);
+CaseResult case_result(const std::string& configuration, const std::string& shape, const nlohmann::json& summary, const std::string& series_csv);
 
 struct Stat {
   std::optional<double> mean, sd;  // sd: sample standard deviation, from 2 values up
@@ -53,6 +54,7 @@ struct Stat {
 Stat stat_of(const std::vector<std::optional<double>>& values);
 
 struct StudyRow {
+  std::string configuration;
   std::string shape;
   int sides = 0;
   double roundness = 0.0, base_angle = 0.0, orifice = 0.0, equivalent_diameter = 0.0, density = 0.0;
@@ -62,9 +64,14 @@ struct StudyRow {
       envelope_orifice_voidage_at_opening, envelope_orifice_voidage_steady;
 };
 
-// Groups cases by (shape, base angle, orifice), keeping the order of first appearance.
+// Groups cases by (configuration, shape, base angle, orifice), keeping the order of first
+// appearance.
 std::vector<StudyRow> aggregate(const std::vector<CaseResult>& cases);
 
+// summary.csv: its header line (without the newline) and one row's cells, for tables
+// that add columns on either side.
+std::string summary_csv_header();
+std::string summary_csv_cells(const StudyRow& r);
 std::string summary_csv(const std::vector<StudyRow>& rows);
 std::string summary_markdown(const std::vector<StudyRow>& rows);
 
