@@ -272,6 +272,22 @@ TEST(FidelityFindings, AStepOverAConfigurationLeftOutNamesBothRemovals) {
   EXPECT_FALSE(g.shares[0].remaining);
 }
 
+TEST(FidelityFindings, ASmallerSeriesComparesTheCircleWithItsPolygons) {
+  std::vector<CaseResult> c;
+  add(c, "paper", "square", 4, 100);
+  add(c, "paper", "circle", 0, 150);
+  add(c, "fair", "square", 4, 120);
+  add(c, "fair", "circle", 0, 132);
+  const auto f = fidelity_findings(aggregate(c), {"paper", "fair"});
+  ASSERT_EQ(f.effects.size(), 2u);  // the rank correlation (unmeasured: two shapes) and circle - square
+  EXPECT_FALSE(f.effects[0].values[0]);
+  EXPECT_EQ(f.effects[1].effect, "flow(circle) - flow(square)");
+  EXPECT_TRUE(f.effects[1].holds);
+  ASSERT_EQ(f.shares.size(), 1u);
+  EXPECT_EQ(f.shares[0].ratio, "circle/square");
+  EXPECT_NEAR(*f.shares[0].steps[0].share, (0.5 - 0.1) / 0.5, 1e-12);
+}
+
 TEST(FidelityFindings, AMissingRowLeavesTheEffectUnjudgedThere) {
   const auto f = fidelity_findings(aggregate(synthetic(false)), {"paper", "paper-rigid", "fair", "spheropolygon"});
   const ShapeEffect& ct = effect(f, "flow(circle) - flow(triangle)");

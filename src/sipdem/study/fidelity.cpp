@@ -55,6 +55,14 @@ bool has_shape(const std::vector<StudyRow>& rows, const std::string& shape) {
   return std::any_of(rows.begin(), rows.end(), [&](const StudyRow& r) { return r.shape == shape; });
 }
 
+// The polygons of the study, fewest sides first.
+std::vector<std::string> polygons_of(const std::vector<StudyRow>& rows) {
+  std::vector<std::string> out;
+  for (const StudyShape& s : roundness_shapes())
+    if (s.sides > 0 && has_shape(rows, s.name)) out.push_back(s.name);
+  return out;
+}
+
 // Ranks 1..n, ties sharing their mean rank.
 std::vector<double> ranks(const std::vector<double>& v) {
   std::vector<double> out(v.size());
@@ -241,16 +249,23 @@ std::string fidelity_summary_markdown(const std::vector<StudyRow>& rows, const P
 FidelityFindings fidelity_findings(const std::vector<StudyRow>& rows, const std::vector<std::string>& configurations) {
   FidelityFindings f;
   f.configurations = in_study_order(configurations);
-  const std::vector<std::pair<std::string, std::string>> pairs{
-      {"circle", "decagon"}, {"circle", "triangle"}, {"square", "triangle"}};
+  // The circle against the most-sided and the least-round polygon, and the two least
+  // round against each other: circle/decagon, circle/triangle, square/triangle in the
+  // full series.
+  const std::vector<std::string> polygons = polygons_of(rows);
+  std::vector<std::string> against;  // the circle's partners
+  if (has_shape(rows, "circle") && !polygons.empty()) {
+    against.push_back(polygons.back());
+    if (polygons.size() > 1) against.push_back(polygons.front());
+  }
   for (const auto& [angle, orifice] : settings_of(rows)) {
     f.effects.push_back(trend(rows, f.configurations, angle, orifice));
-    for (const auto& [a, b] : pairs)
-      if (has_shape(rows, a) && has_shape(rows, b))
-        f.effects.push_back(difference(rows, f.configurations, a, b, angle, orifice));
-    for (const char* angular : {"triangle", "decagon"})
-      if (has_shape(rows, "circle") && has_shape(rows, angular))
-        f.shares.push_back(share(rows, f.configurations, "circle", angular, angle, orifice));
+    for (const std::string& polygon : against)
+      f.effects.push_back(difference(rows, f.configurations, "circle", polygon, angle, orifice));
+    if (polygons.size() > 1)
+      f.effects.push_back(difference(rows, f.configurations, polygons[1], polygons[0], angle, orifice));
+    for (auto it = against.rbegin(); it != against.rend(); ++it)
+      f.shares.push_back(share(rows, f.configurations, "circle", *it, angle, orifice));
   }
   return f;
 }

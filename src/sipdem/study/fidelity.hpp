@@ -34,7 +34,8 @@ std::string fidelity_summary_markdown(const std::vector<StudyRow>& rows, const P
                                       const std::vector<std::string>& configurations);
 
 // One shape effect at one (base angle, orifice), measured in every configuration: a
-// flow-rate difference between two shapes (particles/s), or the rank correlation of
+// flow-rate difference between two shapes (particles/s: the circle against the most-sided
+// and the least-round polygon, the two least-round against each other), or the rank correlation of
 // flow rate with roundness. It holds in every configuration when each has a value of
 // the same sign as the first.
 struct ShapeEffect {
@@ -47,7 +48,8 @@ struct ShapeEffect {
   std::vector<std::string> within_spread;      // configurations whose |value| is within its spread
 };
 
-// A roundness ratio (flow(circle) / flow(triangle) or / flow(decagon)) per configuration,
+// A roundness ratio (flow(circle) / flow(triangle) and / flow(decagon): the least-round and
+// the most-sided polygon of the study) per configuration,
 // its effect E = ratio - 1, and each step between consecutive configurations (in the
 // order of fidelity_configurations()): the change E(from) - E(to) and its share of
 // E(paper). `remaining` is E of the last configuration over E(paper).
