@@ -139,8 +139,8 @@ gtest_discover_tests(sipdem_reliability_tests DISCOVERY_TIMEOUT 60
 
 # Studies (test_study*.cpp): unit tests of the study library, and the program's bad options
 # and resume; then, as CTest fixtures, the quick roundness study reduced to one seed of 150
-# particles (24 cases, about a minute on 2 cores), and a 2-case study run with --jobs 1 and
-# with 2 MPI ranks, whose summaries must agree (test_study_e2e.cpp).
+# particles (24 cases, about a minute on 2 cores), a 2-case study run with --jobs 1 and
+# with 2 MPI ranks, whose summaries must agree, and a reduced fidelity study (test_study_e2e.cpp).
 add_executable(sipdem_study_tests test_study.cpp test_study_fidelity.cpp test_study_cli.cpp)
 target_compile_options(sipdem_study_tests PRIVATE ${SIPDEM_FLAGS})
 target_link_libraries(sipdem_study_tests PRIVATE sipdem_study GTest::gtest_main)
@@ -159,6 +159,11 @@ add_test(NAME study.jobs1 COMMAND sipdem study ${STUDY_SMALL} --jobs 1 --out ${S
 set_tests_properties(study.clean PROPERTIES FIXTURES_SETUP study_clean)
 set_tests_properties(study.quick PROPERTIES FIXTURES_SETUP study FIXTURES_REQUIRED study_clean PROCESSORS 2)
 set_tests_properties(study.jobs1 PROPERTIES FIXTURES_SETUP study FIXTURES_REQUIRED study_clean)
+# The fidelity study reduced to two configurations, a square and a circle, 30 particles:
+# 4 cases and 4 probes, under a minute on 2 cores.
+add_test(NAME study.fidelity COMMAND sipdem study fidelity --preset quick --configurations paper-rigid,fair
+  --shapes square,circle --angles 70 --repeats 1 --count 30 --jobs 2 --out ${STUDY_DIR}/fidelity)
+set_tests_properties(study.fidelity PROPERTIES FIXTURES_SETUP study FIXTURES_REQUIRED study_clean PROCESSORS 2)
 set(STUDY_MPI_DEFINITION "")
 if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
   # CI runs as root; the 2 ranks may outnumber the free cores.

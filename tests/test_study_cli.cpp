@@ -80,7 +80,14 @@ INSTANTIATE_TEST_SUITE_P(
                     BadOption{"roundness --preset quick --set particles.count=10", "use --count"},
                     BadOption{"roundness --preset quick --set contact.friction=-1", "contact.friction"},
                     BadOption{"beverloo --preset quick --model soft", "--model: \"soft\""},
-                    BadOption{"roundness --study /nonexistent/study.toml", "--study /nonexistent/study.toml"}),
+                    BadOption{"roundness --study /nonexistent/study.toml", "--study /nonexistent/study.toml"},
+                    BadOption{"fidelity --preset quick --model rigid",
+                              "--model: the fidelity study sets subspheres.model in each configuration"},
+                    BadOption{"fidelity --preset quick --configurations paper,smooth",
+                              "--configurations: \"smooth\" is not a configuration; expected one or more of "
+                              "paper,paper-rigid,fair,spheropolygon"},
+                    BadOption{"fidelity --preset quick --set 'contact.damping=\"per_host_pair\"'",
+                              "the study sets contact.damping for every case; use --configurations instead"}),
     [](const testing::TestParamInfo<BadOption>& i) { return "case" + std::to_string(i.index); });
 
 fs::file_time_type mtime(const fs::path& p) { return fs::last_write_time(p); }

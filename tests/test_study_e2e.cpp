@@ -97,6 +97,44 @@ TEST(QuickStudy, PlotsAndReportExist) {
   EXPECT_NE(read_text(quick / "report.md").find("Beverloo"), std::string::npos);
 }
 
+// The fidelity study of two configurations (paper-rigid, fair), a square and a circle.
+TEST(FidelityStudy, OneRowPerConfigurationShapeAndAngleWithItsProbe) {
+  const fs::path dir = fs::path(SIPDEM_STUDY_E2E_DIR) / "fidelity";
+  for (const char* f : {"summary.md", "study.toml", "fidelity.json", "report.md", "report.html",
+                        "plots/flow_rate_vs_sides_by_configuration.png", "plots/probe_vs_sides_by_configuration.png",
+                        "probe/paper-rigid/square.json", "probe/fair/circle.json",
+                        "cases/fair/square_a70_s1/summary.json"}) {
+    ASSERT_TRUE(fs::exists(dir / f)) << f;
+    EXPECT_GT(fs::file_size(dir / f), 100u) << f;
+  }
+  std::vector<std::string> h;
+  const auto rows = read_csv(dir / "summary.csv", h);
+  ASSERT_EQ(rows.size(), 4u);
+  std::set<std::pair<std::string, std::string>> keys;
+  for (const auto& r : rows) {
+    ASSERT_EQ(r.size(), h.size());
+    keys.insert({r[column(h, "configuration")], r[column(h, "shape")]});
+    EXPECT_GT(std::stod(r[column(h, "flow_rate_particles_per_second_mean")]), 0.0) << r[0];
+    const double face = std::stod(r[column(h, "face_restitution")]);
+    EXPECT_GT(face, 0.0);
+    EXPECT_LT(face, 1.0);
+    const double envelope = std::stod(r[column(h, "envelope_area_over_A")]);
+    // on_border polygons are larger than A; equal_area covers and the disc are A
+    if (r[column(h, "configuration")] == "paper-rigid" && r[column(h, "shape")] == "square")
+      EXPECT_GT(envelope, 1.2);
+    else
+      EXPECT_NEAR(envelope, 1.0, 1e-6) << r[0] << " " << r[1];
+  }
+  EXPECT_EQ(keys, (std::set<std::pair<std::string, std::string>>{
+                      {"paper-rigid", "square"}, {"paper-rigid", "circle"}, {"fair", "square"}, {"fair", "circle"}}));
+  const auto found = nlohmann::json::parse(read_text(dir / "fidelity.json"));
+  ASSERT_EQ(found["configurations"].size(), 2u);
+  EXPECT_EQ(found["configurations"][0]["name"], "paper-rigid");
+  ASSERT_EQ(found["shares"].size(), 1u);
+  EXPECT_EQ(found["shares"][0]["ratio"], "circle/square");
+  EXPECT_NE(read_text(dir / "report.md").find("Shape effects in every configuration"), std::string::npos);
+}
+
 TEST(MpiStudy, TwoRanksGiveTheSameSummaryAsOneJob) {
 #ifndef SIPDEM_STUDY_MPI
   GTEST_SKIP() << "sipdem was built without MPI";
