@@ -29,7 +29,13 @@ add_dependencies(sipdem_tests sipdem)
 # Label `unit`: what the sanitizer build runs (CMakePresets.json, test preset asan).
 # One OpenMP thread per unit test: their worlds are tiny, and with ctest -j2 two
 # spinning thread teams on two cores slow each other down a hundredfold.
-gtest_discover_tests(sipdem_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1)
+# The validations that take half a minute or more carry the label `long` instead
+# (`ctest -L long`); the quick start's test command and the sanitizer build leave them out.
+set(SIPDEM_LONG_UNIT_TESTS "ProbeConvergence.*")
+gtest_discover_tests(sipdem_tests TEST_FILTER "-${SIPDEM_LONG_UNIT_TESTS}" DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1)
+gtest_discover_tests(sipdem_tests TEST_FILTER "${SIPDEM_LONG_UNIT_TESTS}" DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS long ENVIRONMENT OMP_NUM_THREADS=1)
 
 # End to end: the hopper runs are the setup tests of the CTest fixture `e2e`; each runs
 # the program once (one thread unless the run names its own --threads, so parallel ctest

@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <unistd.h>
 #include <string>
@@ -110,6 +111,57 @@ TEST(ProbeOnset, SquareOnFixedSquareTipsBeforeItSlides) {
   const double rise = std::sqrt(ds * ds - 0.25 * l * l);
   const double pivot_deg = std::atan((half_side - 0.25 * l) / (a + 0.5 * rise)) * 180.0 / pi;
   EXPECT_LT(r.angle_deg, pivot_deg);
+}
+
+// A cover converges to the spheropolygon of its rounding: under equal_area the centres
+// lie on the core of the spheropolygon of rounding d_s / 2 and area A, and as the spacing
+// s goes to zero the grooves between neighbours vanish. A square face-on on a fixed square
+// slides once the tilt lifts its nested sub-spheres over the bumps, at atan(mu) plus the
+// groove angle asin(s / 2 d_s), towards the spheropolygon's atan(mu), monotonically
+// (coarser covers, s >= 0.5 d_s, tip over first: ProbeOnset). With per_host_pair damping
+// the face rebounds with the spheropolygon's restitution at every spacing. (The face's
+// stiffness n k_c does not converge: it grows as 1 / s, so the drops run at a dt that
+// resolves the finest face in about 200 steps.)
+TEST(ProbeConvergence, FinerCoversApproachTheSpheropolygon) {
+  const auto square = [](double spacing, Representation rep, std::optional<double> dt = std::nullopt) {
+    HopperCase d;
+    d.simulation.dt = dt;
+    d.particles.sides = 4;
+    d.particles.representation = rep;
+    d.subspheres.placement = Placement::equal_area;
+    d.subspheres.spacing = spacing;
+    d.contact.damping = Damping::per_host_pair;
+    return resolve(d);
+  };
+  // At four times the probe's rate the detected onset lags the quasi-static one by under
+  // 1 deg (docs/probe.md), the tolerance below.
+  const double rate = 4.0 * probe_tilt_rate, lag = 1.0;
+  const double friction_angle = std::atan(0.5) * 180.0 / pi;
+  const ResolvedCase sphero = square(1.0, Representation::spheropolygon);
+  const OnsetResult onset_ref = tilt_onset(sphero, ProbeTarget::copy, rate);
+  EXPECT_EQ(onset_ref.mode, OnsetMode::slide);
+  EXPECT_NEAR(onset_ref.angle_deg, friction_angle + 0.5 * lag, 0.5 * lag);
+  const double drop_dt = 2e-7;  // s
+  const double e_ref = drop_test(square(1.0, Representation::spheropolygon, drop_dt), 0.0, ProbeTarget::wall).restitution;
+  for (const double spacing : {1.0, 0.5, 0.25, 0.125}) {
+    const double e =
+        drop_test(square(spacing, Representation::subspheres, drop_dt), 0.0, ProbeTarget::wall).restitution;
+    std::printf("  spacing %.3f d_s: face e %.4f; spheropolygon %.4f\n", spacing, e, e_ref);
+    EXPECT_NEAR(e, e_ref, 0.01 * e_ref) << "spacing " << spacing;
+  }
+  double onset_gap = INFINITY;
+  for (const double spacing : {0.25, 0.125}) {
+    const ResolvedCase c = square(spacing, Representation::subspheres);
+    const OnsetResult onset = tilt_onset(c, ProbeTarget::copy, rate);
+    const double groove_deg = c.cover.groove_angle * 180.0 / pi;
+    std::printf("  spacing %.3f d_s: onset %.2f deg (%s), atan(mu) + groove %.2f deg; spheropolygon %.2f deg\n",
+                spacing, onset.angle_deg, to_string(onset.mode).c_str(), friction_angle + groove_deg,
+                onset_ref.angle_deg);
+    EXPECT_EQ(onset.mode, OnsetMode::slide) << "spacing " << spacing;
+    EXPECT_NEAR(onset.angle_deg, friction_angle + groove_deg + 0.5 * lag, 0.5 * lag) << "spacing " << spacing;
+    EXPECT_LT(onset.angle_deg - onset_ref.angle_deg, onset_gap) << "spacing " << spacing;
+    onset_gap = onset.angle_deg - onset_ref.angle_deg;
+  }
 }
 
 // The command, through the program: a circle probes fast (one disc rolls at once).

@@ -295,7 +295,7 @@ int run_study(const StudySettings& s, const StudyRunOptions& o) {
     write_file_atomically((dir / "study_run.json").string(), run.dump(2) + "\n");
     if (o.plots) {
       const fs::path script = plot_script(fs::read_symlink("/proc/self/exe"));
-      const int plot_rc = run_child({{python(), script.string(), to_string(s.kind), dir.string()}, ""});
+      const int plot_rc = run_child({{python(), script.string(), to_string(s.kind), dir.string()}, "", ""});
       if (plot_rc != 0) {
         fmt::print(stderr,
                    "error: the plot script {} failed (exit {}); the tables are written. It needs python3 with "
