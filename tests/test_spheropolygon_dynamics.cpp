@@ -11,7 +11,6 @@
 #include <cstdio>
 #include <numbers>
 
-#include <omp.h>
 
 #include "sipdem/geometry/spheropolygon.hpp"
 #include "sipdem/integrate/stepper.hpp"
@@ -19,6 +18,7 @@
 #include "sipdem/world/world.hpp"
 
 #include "paper_grain.hpp"
+#include "single_thread.hpp"
 
 namespace sipdem {
 namespace {
@@ -30,14 +30,6 @@ using grain::kK;
 constexpr double kRounding = 0.5 * kDs;
 constexpr double kG = 9.81;
 const double kDeq = std::sqrt(4.0 * kArea / pi);
-
-struct SingleThread {
-  int saved = omp_get_max_threads();
-  SingleThread() { omp_set_num_threads(1); }
-  ~SingleThread() { omp_set_num_threads(saved); }
-  SingleThread(const SingleThread&) = delete;
-  SingleThread& operator=(const SingleThread&) = delete;
-};
 
 HostShape sphero_shape(int sides) {
   return make_spheropolygon_host_shape({sides, kArea}, kRounding, grain::kDensity, grain::kThickness);

@@ -11,15 +11,13 @@
 #include "sipdem/study/study_plan.hpp"
 #include "sipdem/study/study_results.hpp"
 
+#include "messages.hpp"
+
 namespace {
 
 using namespace sipdem::study;
 
-bool any_mentions(const std::vector<std::string>& messages, const std::string& what) {
-  for (const std::string& m : messages)
-    if (m.find(what) != std::string::npos) return true;
-  return false;
-}
+using sipdem::any_mentions;
 
 TEST(StudyPlan, PresetsCoverThePapersShapesAndAngles) {
   for (const std::string& p : preset_names()) {
