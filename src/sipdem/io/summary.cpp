@@ -12,11 +12,14 @@ namespace {
 nlohmann::json optional_number(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); }
 
 // The cover as a neighbour meets it (geometry/cover.hpp); the spacing and groove are null
-// for a circle of one disc.
-nlohmann::json envelope_json(const CoverGeometry& g, double area) {
+// for a circle of one disc and for a spheropolygon.
+nlohmann::json envelope_json(const ResolvedCase& r) {
+  const CoverGeometry& g = r.cover;
+  const double area = r.props.area;
   const bool disc = g.per_side == 0;
   const auto unless_disc = [&](double v) { return disc ? nlohmann::json() : nlohmann::json(v); };
-  return {{"basis", "sub-sphere centre polygon dilated by d_s/2, rounded corners"},
+  return {{"basis", r.spheropolygon.core.empty() ? "sub-sphere centre polygon dilated by d_s/2, rounded corners"
+                                                 : "spheropolygon: core dilated by the rounding, area A"},
           {"area", g.envelope_area},
           {"area_over_nominal", g.envelope_area / area},
           {"equivalent_diameter", g.envelope_equivalent_diameter},
@@ -80,7 +83,7 @@ nlohmann::json summary_json(const ResolvedCase& r, const HopperResult& res, cons
                 {"mass", r.mass},
                 {"moment_of_inertia", r.inertia},
                 {"subspheres_per_particle", r.decoration.subspheres.size()}};
-  j["particles"]["envelope"] = envelope_json(r.cover, r.props.area);
+  j["particles"]["envelope"] = envelope_json(r);
   j["steps"] = res.steps;
   j["simulated_time"] = res.t_end;
   j["opening_time"] = res.t_open >= 0.0 ? nlohmann::json(res.t_open) : nlohmann::json();

@@ -35,8 +35,13 @@ ResolvedCase resolve(const HopperCase& c) {
                     : make_host_shape(r.shape, c.subspheres.diameter, c.subspheres.placement, c.particles.density,
                                       c.particles.thickness, c.subspheres.circle, c.subspheres.spacing);
   r.decoration = host.decoration;
-  if (!spheropolygon) r.cover = cover_geometry(r.decoration);
   r.spheropolygon = host.spheropolygon;
+  if (spheropolygon) {  // the dilated core has area A exactly, and no grooves
+    r.cover.envelope_area = r.cover.union_area = c.particles.area;
+    r.cover.envelope_equivalent_diameter = std::sqrt(4.0 * c.particles.area / M_PI);
+  } else {
+    r.cover = cover_geometry(r.decoration);
+  }
   r.mass = host.mass;
   r.inertia = host.inertia;
 

@@ -89,7 +89,7 @@ struct ResolvedCase {
   ShapeDef shape;
   ShapeProperties props;
   Decoration decoration;   // under spheropolygon: the one proxy sub-sphere (world.hpp)
-  CoverGeometry cover;     // envelope, union area, spacing and groove of the decoration (sub-spheres)
+  CoverGeometry cover;     // envelope, union area, spacing and groove of the cover (a spheropolygon: area A, no groove)
   Spheropolygon spheropolygon;  // core and rounding (spheropolygon only; empty otherwise)
   double mass = 0.0;       // M, kg
   double inertia = 0.0;    // I, kg m^2

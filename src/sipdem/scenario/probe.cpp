@@ -219,12 +219,7 @@ ProbeReport run_probe(const ResolvedCase& c) {
   r.corner_on_copy = circle ? r.face_on_copy : drop_test(c, corner, ProbeTarget::copy);
   r.on_copy = tilt_onset(c, ProbeTarget::copy);
   r.on_wall = tilt_onset(c, ProbeTarget::wall);
-  if (c.spheropolygon.core.empty()) {
-    r.envelope = cover_geometry(c.decoration);
-  } else {  // the dilated core has area A exactly (spheropolygon.hpp), with no grooves
-    r.envelope.envelope_area = r.envelope.union_area = c.props.area;
-    r.envelope.envelope_equivalent_diameter = c.props.equivalent_diameter;
-  }
+  r.envelope = c.cover;
   return r;
 }
 
