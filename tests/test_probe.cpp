@@ -86,6 +86,23 @@ TEST(ProbeDrop, FaceOnWallRealisesTheSqrtNDampingRatio) {
   }
 }
 
+// The default case with per_host_pair damping, at its own auto dt: every drop of the
+// probe, face or corner, on a wall or on a copy, within 5 % of the set e.
+TEST(ProbeDrop, HostPairDampingRealisesTheSetRestitutionAtTheAutoDt) {
+  for (const int sides : {3, 6}) {
+    HopperCase d;
+    d.particles.sides = sides;
+    d.contact.damping = Damping::per_host_pair;
+    const ResolvedCase c = resolve(d);
+    for (const ProbeTarget target : {ProbeTarget::wall, ProbeTarget::copy})
+      for (const double angle : {0.0, pi / sides}) {
+        const DropResult r = drop_test(c, angle, target);
+        EXPECT_NEAR(r.restitution, 0.5, 0.05 * 0.5)
+            << sides << "-gon, " << (angle == 0.0 ? "face" : "corner") << (target == ProbeTarget::wall ? " on a wall" : " on a copy");
+      }
+  }
+}
+
 TEST(ProbeDrop, CornerOnCopyRealisesTheSetRestitution) {
   // A square's face has a sub-sphere at its middle (9 per side): the vertex lands on it,
   // on the line of centres, one pair with m_eff = M/2. (A hexagon's 6 per side leave a
