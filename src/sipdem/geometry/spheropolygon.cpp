@@ -29,6 +29,15 @@ int edge_normals(const Vec2* v, int n, Vec2* normal) {
   return n;
 }
 
+// Room for the points of a core, left uninitialised: only the first n are written, then read
+// (value-initialising kMaxCoreVertices Vec2 per array would cost more than the collision).
+struct CorePoints {
+  CorePoints() {}
+  union {
+    Vec2 p[kMaxCoreVertices];
+  };
+};
+
 struct FaceSeparation {
   double separation = -std::numeric_limits<double>::infinity();
   int edge = -1;
@@ -139,12 +148,14 @@ Manifold collide_spheropolygons(const Vec2* core_a, int na, double ra, const Vec
   // Work relative to A's first vertex, so separations carry round-off of the bodies' size,
   // not of their distance from the world origin.
   const Vec2 origin = core_a[0];
-  Vec2 a[kMaxCoreVertices], b[kMaxCoreVertices];
+  CorePoints a_points, b_points;
+  Vec2 *a = a_points.p, *b = b_points.p;
   for (int k = 0; k < na; ++k) a[k] = core_a[k] - origin;
   for (int k = 0; k < nb; ++k) b[k] = core_b[k] - origin;
   if (na == 1 && nb == 1) return vertex_vertex(a[0], b[0], 0, 0, ra, rb, origin);
 
-  Vec2 normal_a[kMaxCoreVertices], normal_b[kMaxCoreVertices];
+  CorePoints normals_a, normals_b;
+  Vec2 *normal_a = normals_a.p, *normal_b = normals_b.p;
   const int edges_a = edge_normals(a, na, normal_a);
   const int edges_b = edge_normals(b, nb, normal_b);
   const FaceSeparation sa = max_separation(a, normal_a, edges_a, b, nb);
