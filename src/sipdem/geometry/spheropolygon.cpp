@@ -62,6 +62,30 @@ FaceSeparation max_separation(const Vec2* core, const Vec2* normal, int edges, c
   return best;
 }
 
+// The separation across the edge of `core` (n >= 2 vertices) whose outward normal most faces d,
+// with the normal and the vertex differences max_separation uses: a lower bound of its
+// maximum, as computed there. It stops once it is at most `enough`, not to be believed then.
+double facing_separation(const Vec2* core, int n, Vec2 d, const Vec2* other, int m, double enough) {
+  int facing = 0;
+  double most = -std::numeric_limits<double>::infinity();
+  for (int k = 0; k < n; ++k) {
+    const Vec2 e = core[(k + 1) % n] - core[k];
+    const double along = e.y * d.x - e.x * d.y;  // the unnormalised normal's component along d
+    if (along > most) most = along, facing = k;
+  }
+  const Vec2 e = core[(facing + 1) % n] - core[facing];
+  const Vec2 normal = Vec2{e.y, -e.x} * (1.0 / norm(e));
+  double s = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < m && s > enough; ++j) s = std::min(s, dot(normal, other[j] - core[facing]));
+  return s;
+}
+
+Vec2 vertex_mean(const Vec2* v, int n) {
+  Vec2 mean;
+  for (int j = 0; j < n; ++j) mean += v[j];
+  return mean * (1.0 / n);
+}
+
 // The incident edge: the one of `core` whose normal is most anti-parallel to the reference
 // normal (0 for a point core, whose "edge" is its vertex).
 int incident_edge(const Vec2* normal, int edges, Vec2 reference_normal) {
@@ -154,13 +178,21 @@ Manifold collide_spheropolygons(const Vec2* core_a, int na, double ra, const Vec
   for (int k = 0; k < nb; ++k) b[k] = core_b[k] - origin;
   if (na == 1 && nb == 1) return vertex_vertex(a[0], b[0], 0, 0, ra, rb, origin);
 
+  // Most pairs whose bounding discs overlap are cleared across the edge of one core that faces
+  // the other; the search below would find a separation at least as large, so returns the same.
+  const double r = ra + rb;
+  if (na > 1 || nb > 1) {
+    const Vec2 d = vertex_mean(b, nb) - vertex_mean(a, na);
+    if (na > 1 && facing_separation(a, na, d, b, nb, r) > r) return {};
+    if (nb > 1 && facing_separation(b, nb, -d, a, na, r) > r) return {};
+  }
+
   CorePoints normals_a, normals_b;
   Vec2 *normal_a = normals_a.p, *normal_b = normals_b.p;
   const int edges_a = edge_normals(a, na, normal_a);
   const int edges_b = edge_normals(b, nb, normal_b);
   const FaceSeparation sa = max_separation(a, normal_a, edges_a, b, nb);
   const FaceSeparation sb = max_separation(b, normal_b, edges_b, a, na);
-  const double r = ra + rb;
   Manifold m;
   if (std::max(sa.separation, sb.separation) > r) return m;
 
