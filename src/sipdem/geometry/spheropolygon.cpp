@@ -43,29 +43,35 @@ struct FaceSeparation {
   int edge = -1;
 };
 
-// Separating-axis search: the edge of `core` whose line the other core's vertices clear by the
-// most (the least vertex separation per edge, maximised over the edges). An edge's least
-// separation is at most that of the other's vertex mean, so an edge whose line the mean does
-// not clear by more than the best so far is skipped unread: most edges face away.
-FaceSeparation max_separation(const Vec2* core, const Vec2* normal, int edges, const Vec2* other,
-                              int m) {
+// The mean of n points.
+Vec2 vertex_mean(const Vec2* v, int n) {
   Vec2 mean;
-  for (int j = 0; j < m; ++j) mean += other[j];
-  mean = mean * (1.0 / m);
+  for (int j = 0; j < n; ++j) mean += v[j];
+  return mean * (1.0 / n);
+}
+
+// Separating-axis search: the edge of `core` whose line the other core's vertices clear by the
+// most (the least vertex separation per edge, maximised over the edges; of equal ones the
+// first). An edge's least separation is at most that of the other's vertex mean, so an edge
+// whose line the mean does not clear by more than the best so far is skipped unread; the
+// search starts at edge `first`, the one facing the other core, so most edges are skipped.
+FaceSeparation max_separation(const Vec2* core, const Vec2* normal, int edges, const Vec2* other, int m,
+                              int first) {
+  const Vec2 mean = vertex_mean(other, m);
   FaceSeparation best;
-  for (int k = 0; k < edges; ++k) {
-    if (!(dot(normal[k], mean - core[k]) > best.separation)) continue;
+  for (int i = 0; i < edges; ++i) {
+    const int k = (first + i) % edges;
+    const double bound = dot(normal[k], mean - core[k]);
+    if (!(bound > best.separation || (bound == best.separation && k < best.edge))) continue;
     double s = std::numeric_limits<double>::infinity();
-    for (int j = 0; j < m && s > best.separation; ++j) s = std::min(s, dot(normal[k], other[j] - core[k]));
-    if (s > best.separation) best = {s, k};
+    for (int j = 0; j < m && s >= best.separation; ++j) s = std::min(s, dot(normal[k], other[j] - core[k]));
+    if (s > best.separation || (s == best.separation && k < best.edge)) best = {s, k};
   }
   return best;
 }
 
-// The separation across the edge of `core` (n >= 2 vertices) whose outward normal most faces d,
-// with the normal and the vertex differences max_separation uses: a lower bound of its
-// maximum, as computed there. It stops once it is at most `enough`, not to be believed then.
-double facing_separation(const Vec2* core, int n, Vec2 d, const Vec2* other, int m, double enough) {
+// The edge of `core` (n >= 2 vertices) whose outward normal most faces direction d.
+int facing_edge(const Vec2* core, int n, Vec2 d) {
   int facing = 0;
   double most = -std::numeric_limits<double>::infinity();
   for (int k = 0; k < n; ++k) {
@@ -73,17 +79,17 @@ double facing_separation(const Vec2* core, int n, Vec2 d, const Vec2* other, int
     const double along = e.y * d.x - e.x * d.y;  // the unnormalised normal's component along d
     if (along > most) most = along, facing = k;
   }
-  const Vec2 e = core[(facing + 1) % n] - core[facing];
-  const Vec2 normal = Vec2{e.y, -e.x} * (1.0 / norm(e));
-  double s = std::numeric_limits<double>::infinity();
-  for (int j = 0; j < m && s > enough; ++j) s = std::min(s, dot(normal, other[j] - core[facing]));
-  return s;
+  return facing;
 }
 
-Vec2 vertex_mean(const Vec2* v, int n) {
-  Vec2 mean;
-  for (int j = 0; j < n; ++j) mean += v[j];
-  return mean * (1.0 / n);
+// The separation across edge k of `core` as max_separation computes it: a lower bound of its
+// maximum. It stops once it is at most `enough`, not to be believed then.
+double edge_separation(const Vec2* core, int n, int k, const Vec2* other, int m, double enough) {
+  const Vec2 e = core[(k + 1) % n] - core[k];
+  const Vec2 normal = Vec2{e.y, -e.x} * (1.0 / norm(e));
+  double s = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < m && s > enough; ++j) s = std::min(s, dot(normal, other[j] - core[k]));
+  return s;
 }
 
 // The incident edge: the one of `core` whose normal is most anti-parallel to the reference
@@ -181,18 +187,21 @@ Manifold collide_spheropolygons(const Vec2* core_a, int na, double ra, const Vec
   // Most pairs whose bounding discs overlap are cleared across the edge of one core that faces
   // the other; the search below would find a separation at least as large, so returns the same.
   const double r = ra + rb;
+  int face_a = 0, face_b = 0;  // the edges facing the other core
   if (na > 1 || nb > 1) {
     const Vec2 d = vertex_mean(b, nb) - vertex_mean(a, na);
-    if (na > 1 && facing_separation(a, na, d, b, nb, r) > r) return {};
-    if (nb > 1 && facing_separation(b, nb, -d, a, na, r) > r) return {};
+    if (na > 1) face_a = facing_edge(a, na, d);
+    if (na > 1 && edge_separation(a, na, face_a, b, nb, r) > r) return {};
+    if (nb > 1) face_b = facing_edge(b, nb, -d);
+    if (nb > 1 && edge_separation(b, nb, face_b, a, na, r) > r) return {};
   }
 
   CorePoints normals_a, normals_b;
   Vec2 *normal_a = normals_a.p, *normal_b = normals_b.p;
   const int edges_a = edge_normals(a, na, normal_a);
   const int edges_b = edge_normals(b, nb, normal_b);
-  const FaceSeparation sa = max_separation(a, normal_a, edges_a, b, nb);
-  const FaceSeparation sb = max_separation(b, normal_b, edges_b, a, na);
+  const FaceSeparation sa = max_separation(a, normal_a, edges_a, b, nb, face_a);
+  const FaceSeparation sb = max_separation(b, normal_b, edges_b, a, na, face_b);
   Manifold m;
   if (std::max(sa.separation, sb.separation) > r) return m;
 
