@@ -18,12 +18,15 @@ constexpr double pi = std::numbers::pi;
 // under round-off; a reference so chosen misstates the overlap by at most that much.
 constexpr double kReferenceTolerance = 1e-10;
 
+// The index after k around a core of n vertices (no division in the hot loops).
+constexpr int next(int k, int n) { return k + 1 < n ? k + 1 : 0; }
+
 // Outward unit normals of a core's edges (edge k from vertex k to k+1: its direction turned by
 // -90 degrees); a segment core's two edges face opposite ways. Returns the edge count.
 int edge_normals(const Vec2* v, int n, Vec2* normal) {
   if (n < 2) return 0;
   for (int k = 0; k < n; ++k) {
-    const Vec2 e = v[(k + 1) % n] - v[k];
+    const Vec2 e = v[next(k, n)] - v[k];
     normal[k] = Vec2{e.y, -e.x} * (1.0 / norm(e));
   }
   return n;
@@ -60,7 +63,7 @@ FaceSeparation max_separation(const Vec2* core, const Vec2* normal, int edges, c
   const Vec2 mean = vertex_mean(other, m);
   FaceSeparation best;
   for (int i = 0; i < edges; ++i) {
-    const int k = (first + i) % edges;
+    const int k = first + i < edges ? first + i : first + i - edges;
     const double bound = dot(normal[k], mean - core[k]);
     if (!(bound > best.separation || (bound == best.separation && k < best.edge))) continue;
     double s = std::numeric_limits<double>::infinity();
@@ -75,7 +78,7 @@ int facing_edge(const Vec2* core, int n, Vec2 d) {
   int facing = 0;
   double most = -std::numeric_limits<double>::infinity();
   for (int k = 0; k < n; ++k) {
-    const Vec2 e = core[(k + 1) % n] - core[k];
+    const Vec2 e = core[next(k, n)] - core[k];
     const double along = e.y * d.x - e.x * d.y;  // the unnormalised normal's component along d
     if (along > most) most = along, facing = k;
   }
@@ -85,7 +88,7 @@ int facing_edge(const Vec2* core, int n, Vec2 d) {
 // The separation across edge k of `core` as max_separation computes it: a lower bound of its
 // maximum. It stops once it is at most `enough`, not to be believed then.
 double edge_separation(const Vec2* core, int n, int k, const Vec2* other, int m, double enough) {
-  const Vec2 e = core[(k + 1) % n] - core[k];
+  const Vec2 e = core[next(k, n)] - core[k];
   const Vec2 normal = Vec2{e.y, -e.x} * (1.0 / norm(e));
   double s = std::numeric_limits<double>::infinity();
   for (int j = 0; j < m && s > enough; ++j) s = std::min(s, dot(normal, other[j] - core[k]));
@@ -205,7 +208,7 @@ Manifold collide_spheropolygons(const Vec2* core_a, int na, double ra, const Vec
   Manifold m;
   if (std::max(sa.separation, sb.separation) > r) return m;
 
-  const double length_a = edges_a > 0 ? norm(a[(sa.edge + 1) % na] - a[sa.edge]) : 0.0;
+  const double length_a = edges_a > 0 ? norm(a[next(sa.edge, na)] - a[sa.edge]) : 0.0;
   const double tolerance = kReferenceTolerance * (r + length_a);
   const bool flip = sb.separation > sa.separation + tolerance;  // B's edge is the reference
   const Vec2* ref = flip ? b : a;
@@ -216,8 +219,8 @@ Manifold collide_spheropolygons(const Vec2* core_a, int na, double ra, const Vec
   const Vec2 n = flip ? normal_b[sb.edge] : normal_a[sa.edge];
   const int ie = incident_edge(flip ? normal_a : normal_b, flip ? edges_a : edges_b, n);
 
-  const int i1 = face.edge, i2 = (face.edge + 1) % n_ref;  // reference edge v1 -> v2
-  const int j1 = ie, j2 = (ie + 1) % n_inc;                // incident edge w1 -> w2 (w1 == w2 for a point)
+  const int i1 = face.edge, i2 = next(face.edge, n_ref);  // reference edge v1 -> v2
+  const int j1 = ie, j2 = next(ie, n_inc);                // incident edge w1 -> w2 (w1 == w2 for a point)
   const Vec2 v1 = ref[i1], v2 = ref[i2], w1 = inc[j1], w2 = inc[j2];
 
   // Cores apart: if the two edges are closest at an end of each, the contact is vertex-vertex.
