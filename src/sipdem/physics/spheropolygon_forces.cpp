@@ -26,10 +26,14 @@ void place_cores(const World& w, const HostRotations& rot, WorldCores& out) {
 #pragma omp parallel for schedule(static)
   for (long il = 0; il < nl; ++il) {
     const size_t i = static_cast<size_t>(il);
+    // the pose in locals: the stores below could alias the arrays it is read from
     const Vec2 X{h.x[i], h.y[i]};
+    const double c = rot.cos[i], s = rot.sin[i];
     const std::vector<Vec2>& core = w.shapes[static_cast<size_t>(h.shape[i])].spheropolygon.core;
+    const Vec2* body = core.data();
+    const int count = static_cast<int>(core.size());
     Vec2* v = out.vertex.data() + out.begin[i];
-    for (size_t k = 0; k < core.size(); ++k) v[k] = X + rotate(core[k], rot.cos[i], rot.sin[i]);
+    for (int k = 0; k < count; ++k) v[k] = X + rotate(body[k], c, s);
   }
 }
 
