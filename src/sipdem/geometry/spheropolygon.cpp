@@ -108,16 +108,17 @@ int incident_edge(const Vec2* normal, int edges, Vec2 reference_normal) {
 }
 
 // Closest point of segment [p, q] to x: squared distance and where it lies (0 at p, 1 at q,
-// -1 inside). A projection beyond an end by no more than `slack` (m) counts as inside, so
-// faces whose ends line up exactly are not taken for vertex-vertex pairs by round-off.
+// -1 inside). A projection beyond an end by no more than slack (m) counts as inside, so
+// faces whose ends line up exactly are not taken for vertex-vertex pairs by round-off;
+// `margin` is slack times the segment's length.
 struct SegmentClosest {
   double distance2;
   int end;
 };
-SegmentClosest closest_on_segment(Vec2 x, Vec2 p, Vec2 q, double slack) {
+SegmentClosest closest_on_segment(Vec2 x, Vec2 p, Vec2 q, double margin) {
   const Vec2 e = q - p;
   const double ee = dot(e, e);
-  const double t = dot(x - p, e), margin = slack * std::sqrt(ee);
+  const double t = dot(x - p, e);
   if (t < -margin) return {dot(x - p, x - p), 0};
   if (t > ee + margin) return {dot(x - q, x - q), 1};
   const Vec2 d = x - (p + e * (std::clamp(t, 0.0, ee) / ee));
@@ -231,14 +232,16 @@ Manifold collide_spheropolygons(const Vec2* core_a, int na, double ra, const Vec
     };
     Candidate cand[4];
     int count = 0;
-    SegmentClosest c = closest_on_segment(w1, v1, v2, tolerance);
+    const double margin_ref = tolerance * std::sqrt(dot(v2 - v1, v2 - v1));
+    SegmentClosest c = closest_on_segment(w1, v1, v2, margin_ref);
     cand[count++] = {c, c.end == 1 ? i2 : i1, j1};
     if (n_inc > 1) {
-      c = closest_on_segment(w2, v1, v2, tolerance);
+      const double margin_inc = tolerance * std::sqrt(dot(w2 - w1, w2 - w1));
+      c = closest_on_segment(w2, v1, v2, margin_ref);
       cand[count++] = {c, c.end == 1 ? i2 : i1, j2};
-      c = closest_on_segment(v1, w1, w2, tolerance);
+      c = closest_on_segment(v1, w1, w2, margin_inc);
       cand[count++] = {c, i1, c.end == 1 ? j2 : j1};
-      c = closest_on_segment(v2, w1, w2, tolerance);
+      c = closest_on_segment(v2, w1, w2, margin_inc);
       cand[count++] = {c, i2, c.end == 1 ? j2 : j1};
     }
     const Candidate* best = &cand[0];
