@@ -18,39 +18,81 @@ constexpr double pi = std::numbers::pi;
 // under round-off; a reference so chosen misstates the overlap by at most that much.
 constexpr double kReferenceTolerance = 1e-10;
 
+// The index after k around a core of n vertices (no division in the hot loops).
+constexpr int next(int k, int n) { return k + 1 < n ? k + 1 : 0; }
+
 // Outward unit normals of a core's edges (edge k from vertex k to k+1: its direction turned by
 // -90 degrees); a segment core's two edges face opposite ways. Returns the edge count.
 int edge_normals(const Vec2* v, int n, Vec2* normal) {
   if (n < 2) return 0;
   for (int k = 0; k < n; ++k) {
-    const Vec2 e = v[(k + 1) % n] - v[k];
+    const Vec2 e = v[next(k, n)] - v[k];
     normal[k] = Vec2{e.y, -e.x} * (1.0 / norm(e));
   }
   return n;
 }
+
+// Room for the points of a core, left uninitialised: only the first n are written, then read
+// (value-initialising kMaxCoreVertices Vec2 per array would cost more than the collision).
+struct CorePoints {
+  CorePoints() {}
+  union {
+    Vec2 p[kMaxCoreVertices];
+  };
+};
 
 struct FaceSeparation {
   double separation = -std::numeric_limits<double>::infinity();
   int edge = -1;
 };
 
-// Separating-axis search: the edge of `core` whose line the other core's vertices clear by the
-// most (the least vertex separation per edge, maximised over the edges). An edge's least
-// separation is at most that of the other's vertex mean, so an edge whose line the mean does
-// not clear by more than the best so far is skipped unread: most edges face away.
-FaceSeparation max_separation(const Vec2* core, const Vec2* normal, int edges, const Vec2* other,
-                              int m) {
+// The mean of n points.
+Vec2 vertex_mean(const Vec2* v, int n) {
   Vec2 mean;
-  for (int j = 0; j < m; ++j) mean += other[j];
-  mean = mean * (1.0 / m);
+  for (int j = 0; j < n; ++j) mean += v[j];
+  return mean * (1.0 / n);
+}
+
+// Separating-axis search: the edge of `core` whose line the other core's vertices clear by the
+// most (the least vertex separation per edge, maximised over the edges; of equal ones the
+// first). An edge's least separation is at most that of the other's vertex mean, so an edge
+// whose line the mean does not clear by more than the best so far is skipped unread; the
+// search starts at edge `first`, the one facing the other core, so most edges are skipped.
+FaceSeparation max_separation(const Vec2* core, const Vec2* normal, int edges, const Vec2* other, int m,
+                              int first) {
+  const Vec2 mean = vertex_mean(other, m);
   FaceSeparation best;
-  for (int k = 0; k < edges; ++k) {
-    if (!(dot(normal[k], mean - core[k]) > best.separation)) continue;
+  for (int i = 0; i < edges; ++i) {
+    const int k = first + i < edges ? first + i : first + i - edges;
+    const double bound = dot(normal[k], mean - core[k]);
+    if (!(bound > best.separation || (bound == best.separation && k < best.edge))) continue;
     double s = std::numeric_limits<double>::infinity();
-    for (int j = 0; j < m && s > best.separation; ++j) s = std::min(s, dot(normal[k], other[j] - core[k]));
-    if (s > best.separation) best = {s, k};
+    for (int j = 0; j < m && s >= best.separation; ++j) s = std::min(s, dot(normal[k], other[j] - core[k]));
+    if (s > best.separation || (s == best.separation && k < best.edge)) best = {s, k};
   }
   return best;
+}
+
+// The edge of `core` (n >= 2 vertices) whose outward normal most faces direction d.
+int facing_edge(const Vec2* core, int n, Vec2 d) {
+  int facing = 0;
+  double most = -std::numeric_limits<double>::infinity();
+  for (int k = 0; k < n; ++k) {
+    const Vec2 e = core[next(k, n)] - core[k];
+    const double along = e.y * d.x - e.x * d.y;  // the unnormalised normal's component along d
+    if (along > most) most = along, facing = k;
+  }
+  return facing;
+}
+
+// The separation across edge k of `core` as max_separation computes it: a lower bound of its
+// maximum. It stops once it is at most `enough`, not to be believed then.
+double edge_separation(const Vec2* core, int n, int k, const Vec2* other, int m, double enough) {
+  const Vec2 e = core[next(k, n)] - core[k];
+  const Vec2 normal = Vec2{e.y, -e.x} * (1.0 / norm(e));
+  double s = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < m && s > enough; ++j) s = std::min(s, dot(normal, other[j] - core[k]));
+  return s;
 }
 
 // The incident edge: the one of `core` whose normal is most anti-parallel to the reference
@@ -66,16 +108,17 @@ int incident_edge(const Vec2* normal, int edges, Vec2 reference_normal) {
 }
 
 // Closest point of segment [p, q] to x: squared distance and where it lies (0 at p, 1 at q,
-// -1 inside). A projection beyond an end by no more than `slack` (m) counts as inside, so
-// faces whose ends line up exactly are not taken for vertex-vertex pairs by round-off.
+// -1 inside). A projection beyond an end by no more than slack (m) counts as inside, so
+// faces whose ends line up exactly are not taken for vertex-vertex pairs by round-off;
+// `margin` is slack times the segment's length.
 struct SegmentClosest {
   double distance2;
   int end;
 };
-SegmentClosest closest_on_segment(Vec2 x, Vec2 p, Vec2 q, double slack) {
+SegmentClosest closest_on_segment(Vec2 x, Vec2 p, Vec2 q, double margin) {
   const Vec2 e = q - p;
   const double ee = dot(e, e);
-  const double t = dot(x - p, e), margin = slack * std::sqrt(ee);
+  const double t = dot(x - p, e);
   if (t < -margin) return {dot(x - p, x - p), 0};
   if (t > ee + margin) return {dot(x - q, x - q), 1};
   const Vec2 d = x - (p + e * (std::clamp(t, 0.0, ee) / ee));
@@ -139,21 +182,34 @@ Manifold collide_spheropolygons(const Vec2* core_a, int na, double ra, const Vec
   // Work relative to A's first vertex, so separations carry round-off of the bodies' size,
   // not of their distance from the world origin.
   const Vec2 origin = core_a[0];
-  Vec2 a[kMaxCoreVertices], b[kMaxCoreVertices];
+  CorePoints a_points, b_points;
+  Vec2 *a = a_points.p, *b = b_points.p;
   for (int k = 0; k < na; ++k) a[k] = core_a[k] - origin;
   for (int k = 0; k < nb; ++k) b[k] = core_b[k] - origin;
   if (na == 1 && nb == 1) return vertex_vertex(a[0], b[0], 0, 0, ra, rb, origin);
 
-  Vec2 normal_a[kMaxCoreVertices], normal_b[kMaxCoreVertices];
+  // Most pairs whose bounding discs overlap are cleared across the edge of one core that faces
+  // the other; the search below would find a separation at least as large, so returns the same.
+  const double r = ra + rb;
+  int face_a = 0, face_b = 0;  // the edges facing the other core
+  if (na > 1 || nb > 1) {
+    const Vec2 d = vertex_mean(b, nb) - vertex_mean(a, na);
+    if (na > 1) face_a = facing_edge(a, na, d);
+    if (na > 1 && edge_separation(a, na, face_a, b, nb, r) > r) return {};
+    if (nb > 1) face_b = facing_edge(b, nb, -d);
+    if (nb > 1 && edge_separation(b, nb, face_b, a, na, r) > r) return {};
+  }
+
+  CorePoints normals_a, normals_b;
+  Vec2 *normal_a = normals_a.p, *normal_b = normals_b.p;
   const int edges_a = edge_normals(a, na, normal_a);
   const int edges_b = edge_normals(b, nb, normal_b);
-  const FaceSeparation sa = max_separation(a, normal_a, edges_a, b, nb);
-  const FaceSeparation sb = max_separation(b, normal_b, edges_b, a, na);
-  const double r = ra + rb;
+  const FaceSeparation sa = max_separation(a, normal_a, edges_a, b, nb, face_a);
+  const FaceSeparation sb = max_separation(b, normal_b, edges_b, a, na, face_b);
   Manifold m;
   if (std::max(sa.separation, sb.separation) > r) return m;
 
-  const double length_a = edges_a > 0 ? norm(a[(sa.edge + 1) % na] - a[sa.edge]) : 0.0;
+  const double length_a = edges_a > 0 ? norm(a[next(sa.edge, na)] - a[sa.edge]) : 0.0;
   const double tolerance = kReferenceTolerance * (r + length_a);
   const bool flip = sb.separation > sa.separation + tolerance;  // B's edge is the reference
   const Vec2* ref = flip ? b : a;
@@ -164,8 +220,8 @@ Manifold collide_spheropolygons(const Vec2* core_a, int na, double ra, const Vec
   const Vec2 n = flip ? normal_b[sb.edge] : normal_a[sa.edge];
   const int ie = incident_edge(flip ? normal_a : normal_b, flip ? edges_a : edges_b, n);
 
-  const int i1 = face.edge, i2 = (face.edge + 1) % n_ref;  // reference edge v1 -> v2
-  const int j1 = ie, j2 = (ie + 1) % n_inc;                // incident edge w1 -> w2 (w1 == w2 for a point)
+  const int i1 = face.edge, i2 = next(face.edge, n_ref);  // reference edge v1 -> v2
+  const int j1 = ie, j2 = next(ie, n_inc);                // incident edge w1 -> w2 (w1 == w2 for a point)
   const Vec2 v1 = ref[i1], v2 = ref[i2], w1 = inc[j1], w2 = inc[j2];
 
   // Cores apart: if the two edges are closest at an end of each, the contact is vertex-vertex.
@@ -176,14 +232,16 @@ Manifold collide_spheropolygons(const Vec2* core_a, int na, double ra, const Vec
     };
     Candidate cand[4];
     int count = 0;
-    SegmentClosest c = closest_on_segment(w1, v1, v2, tolerance);
+    const double margin_ref = tolerance * std::sqrt(dot(v2 - v1, v2 - v1));
+    SegmentClosest c = closest_on_segment(w1, v1, v2, margin_ref);
     cand[count++] = {c, c.end == 1 ? i2 : i1, j1};
     if (n_inc > 1) {
-      c = closest_on_segment(w2, v1, v2, tolerance);
+      const double margin_inc = tolerance * std::sqrt(dot(w2 - w1, w2 - w1));
+      c = closest_on_segment(w2, v1, v2, margin_ref);
       cand[count++] = {c, c.end == 1 ? i2 : i1, j2};
-      c = closest_on_segment(v1, w1, w2, tolerance);
+      c = closest_on_segment(v1, w1, w2, margin_inc);
       cand[count++] = {c, i1, c.end == 1 ? j2 : j1};
-      c = closest_on_segment(v2, w1, w2, tolerance);
+      c = closest_on_segment(v2, w1, w2, margin_inc);
       cand[count++] = {c, i2, c.end == 1 ? j2 : j1};
     }
     const Candidate* best = &cand[0];
