@@ -104,7 +104,7 @@ add_test(NAME cli.bench_ratio_case COMMAND sh -c
    echo \"$out\" | grep -q 'whole runs, 1 thread(s), slices in turn: [0-9.]* (median of [1-9][0-9]* slice pairs'")
 add_test(NAME cli.bench_ratio_case_refuses COMMAND sh -c
   "out=$($<TARGET_FILE:sipdem> bench --ratio-case ${E2E_CASE} --set subspheres.model=siphpm 2>&1); rc=$?;
-   echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q 'runs the case under both models' &&
+   echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q 'on each side itself' &&
    out=$($<TARGET_FILE:sipdem> bench --set particles.count=60 2>&1); rc=$?;
    echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q 'requires --ratio-case'")
 

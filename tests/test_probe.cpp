@@ -86,21 +86,24 @@ TEST(ProbeDrop, FaceOnWallRealisesTheSqrtNDampingRatio) {
   }
 }
 
-// The default case with per_host_pair damping, at its own auto dt: every drop of the
-// probe, face or corner, on a wall or on a copy, within 5 % of the set e.
+// The default case with per_host_pair damping, at its own auto dt, rigid and siphpm:
+// every drop of the probe, face or corner, on a wall or on a copy, within 5 % of the set e.
 TEST(ProbeDrop, HostPairDampingRealisesTheSetRestitutionAtTheAutoDt) {
-  for (const int sides : {3, 6}) {
-    HopperCase d;
-    d.particles.sides = sides;
-    d.contact.damping = Damping::per_host_pair;
-    const ResolvedCase c = resolve(d);
-    for (const ProbeTarget target : {ProbeTarget::wall, ProbeTarget::copy})
-      for (const double angle : {0.0, pi / sides}) {
-        const DropResult r = drop_test(c, angle, target);
-        EXPECT_NEAR(r.restitution, 0.5, 0.05 * 0.5)
-            << sides << "-gon, " << (angle == 0.0 ? "face" : "corner") << (target == ProbeTarget::wall ? " on a wall" : " on a copy");
-      }
-  }
+  for (const Model model : {Model::rigid, Model::siphpm})
+    for (const int sides : {3, 6}) {
+      HopperCase d;
+      d.particles.sides = sides;
+      d.subspheres.model = model;
+      d.contact.damping = Damping::per_host_pair;
+      const ResolvedCase c = resolve(d);
+      for (const ProbeTarget target : {ProbeTarget::wall, ProbeTarget::copy})
+        for (const double angle : {0.0, pi / sides}) {
+          const DropResult r = drop_test(c, angle, target);
+          EXPECT_NEAR(r.restitution, 0.5, 0.05 * 0.5)
+              << to_string(model) << ", " << sides << "-gon, " << (angle == 0.0 ? "face" : "corner")
+              << (target == ProbeTarget::wall ? " on a wall" : " on a copy");
+        }
+    }
 }
 
 TEST(ProbeDrop, CornerOnCopyRealisesTheSetRestitution) {
