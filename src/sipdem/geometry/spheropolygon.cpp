@@ -7,6 +7,7 @@
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <utility>
 
 namespace sipdem {
 
@@ -21,15 +22,12 @@ constexpr double kReferenceTolerance = 1e-10;
 // The index after k around a core of n vertices (no division in the hot loops).
 constexpr int next(int k, int n) { return k + 1 < n ? k + 1 : 0; }
 
-// Outward unit normals of a core's edges (edge k from vertex k to k+1: its direction turned by
-// -90 degrees); a segment core's two edges face opposite ways. Returns the edge count.
-int edge_normals(const Vec2* v, int n, Vec2* normal) {
-  if (n < 2) return 0;
+// Writes the outward unit normals of a core's n >= 2 edges (core_edge_normals).
+void edge_normals(const Vec2* v, int n, Vec2* normal) {
   for (int k = 0; k < n; ++k) {
     const Vec2 e = v[next(k, n)] - v[k];
     normal[k] = Vec2{e.y, -e.x} * (1.0 / norm(e));
   }
-  return n;
 }
 
 // Room for the points of a core, left uninitialised: only the first n are written, then read
@@ -59,8 +57,7 @@ Vec2 vertex_mean(const Vec2* v, int n) {
 // whose line the mean does not clear by more than the best so far is skipped unread; the
 // search starts at edge `first`, the one facing the other core, so most edges are skipped.
 FaceSeparation max_separation(const Vec2* core, const Vec2* normal, int edges, const Vec2* other, int m,
-                              int first) {
-  const Vec2 mean = vertex_mean(other, m);
+                              Vec2 mean, int first) {
   FaceSeparation best;
   for (int i = 0; i < edges; ++i) {
     const int k = first + i < edges ? first + i : first + i - edges;
@@ -73,25 +70,23 @@ FaceSeparation max_separation(const Vec2* core, const Vec2* normal, int edges, c
   return best;
 }
 
-// The edge of `core` (n >= 2 vertices) whose outward normal most faces direction d.
-int facing_edge(const Vec2* core, int n, Vec2 d) {
+// The edge (of `edges` >= 2) whose outward normal most faces direction d.
+int facing_edge(const Vec2* normal, int edges, Vec2 d) {
   int facing = 0;
   double most = -std::numeric_limits<double>::infinity();
-  for (int k = 0; k < n; ++k) {
-    const Vec2 e = core[next(k, n)] - core[k];
-    const double along = e.y * d.x - e.x * d.y;  // the unnormalised normal's component along d
+  for (int k = 0; k < edges; ++k) {
+    const double along = dot(normal[k], d);
     if (along > most) most = along, facing = k;
   }
   return facing;
 }
 
-// The separation across edge k of `core` as max_separation computes it: a lower bound of its
-// maximum. It stops once it is at most `enough`, not to be believed then.
-double edge_separation(const Vec2* core, int n, int k, const Vec2* other, int m, double enough) {
-  const Vec2 e = core[next(k, n)] - core[k];
-  const Vec2 normal = Vec2{e.y, -e.x} * (1.0 / norm(e));
+// The separation across the edge from vertex v with outward normal `normal`, as max_separation
+// computes it: a lower bound of its maximum. It stops once it is at most `enough`, not to be
+// believed then.
+double edge_separation(Vec2 v, Vec2 normal, const Vec2* other, int m, double enough) {
   double s = std::numeric_limits<double>::infinity();
-  for (int j = 0; j < m && s > enough; ++j) s = std::min(s, dot(normal, other[j] - core[k]));
+  for (int j = 0; j < m && s > enough; ++j) s = std::min(s, dot(normal, other[j] - v));
   return s;
 }
 
@@ -143,7 +138,7 @@ Manifold vertex_vertex(Vec2 va, Vec2 vb, int ia, int ib, double ra, double rb, V
 Spheropolygon spheropolygon_of(const ShapeDef& shape, double rounding) {
   if (!(shape.area > 0.0) || !std::isfinite(shape.area))
     throw std::invalid_argument(fmt::format("spheropolygon: shape area {} m^2 is not a positive number", shape.area));
-  if (shape.sides == 0) return {{Vec2{0.0, 0.0}}, std::sqrt(shape.area / pi)};
+  if (shape.sides == 0) return {{Vec2{0.0, 0.0}}, {}, std::sqrt(shape.area / pi)};
   if (shape.sides < 3 || shape.sides > kMaxCoreVertices)
     throw std::invalid_argument(
         fmt::format("spheropolygon: sides = {} is neither 0 (circle) nor 3..{}", shape.sides, kMaxCoreVertices));
@@ -158,7 +153,16 @@ Spheropolygon spheropolygon_of(const ShapeDef& shape, double rounding) {
   // root is taken in the form free of cancellation.
   const double p = shape_properties(shape).perimeter;
   const double s = 2.0 * free_area / (p * rounding + std::sqrt(p * p * rounding * rounding + 4.0 * shape.area * free_area));
-  return {regular_polygon_vertices(shape.sides, s * s * shape.area), rounding};
+  std::vector<Vec2> core = regular_polygon_vertices(shape.sides, s * s * shape.area);
+  std::vector<Vec2> normal = core_edge_normals(core);
+  return {std::move(core), std::move(normal), rounding};
+}
+
+std::vector<Vec2> core_edge_normals(const std::vector<Vec2>& core) {
+  if (core.size() < 2) return {};
+  std::vector<Vec2> normal(core.size());
+  edge_normals(core.data(), static_cast<int>(core.size()), normal.data());
+  return normal;
 }
 
 double dilated_area(const std::vector<Vec2>& core, double rounding) {
@@ -179,37 +183,47 @@ double spheropolygon_reach(const Spheropolygon& s) {
 
 Manifold collide_spheropolygons(const Vec2* core_a, int na, double ra, const Vec2* core_b, int nb,
                                 double rb) {
+  CorePoints normals_a, normals_b;
+  if (na > 1) edge_normals(core_a, na, normals_a.p);
+  if (nb > 1) edge_normals(core_b, nb, normals_b.p);
+  return collide_spheropolygons(PlacedCore{core_a, normals_a.p, na, ra}, PlacedCore{core_b, normals_b.p, nb, rb});
+}
+
+Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core_b) {
+  const int na = core_a.n, nb = core_b.n;
+  const double ra = core_a.rounding, rb = core_b.rounding;
   // Work relative to A's first vertex, so separations carry round-off of the bodies' size,
   // not of their distance from the world origin.
-  const Vec2 origin = core_a[0];
+  const Vec2 origin = core_a.vertex[0];
   CorePoints a_points, b_points;
   Vec2 *a = a_points.p, *b = b_points.p;
-  for (int k = 0; k < na; ++k) a[k] = core_a[k] - origin;
-  for (int k = 0; k < nb; ++k) b[k] = core_b[k] - origin;
+  for (int k = 0; k < na; ++k) a[k] = core_a.vertex[k] - origin;
+  for (int k = 0; k < nb; ++k) b[k] = core_b.vertex[k] - origin;
   if (na == 1 && nb == 1) return vertex_vertex(a[0], b[0], 0, 0, ra, rb, origin);
 
   // Most pairs whose bounding discs overlap are cleared across the edge of one core that faces
   // the other; the search below would find a separation at least as large, so returns the same.
   const double r = ra + rb;
+  const Vec2 *normal_a = core_a.normal, *normal_b = core_b.normal;
+  const int edges_a = na > 1 ? na : 0, edges_b = nb > 1 ? nb : 0;
+  const Vec2 mean_a = vertex_mean(a, na), mean_b = vertex_mean(b, nb);
   int face_a = 0, face_b = 0;  // the edges facing the other core
-  if (na > 1 || nb > 1) {
-    const Vec2 d = vertex_mean(b, nb) - vertex_mean(a, na);
-    if (na > 1) face_a = facing_edge(a, na, d);
-    if (na > 1 && edge_separation(a, na, face_a, b, nb, r) > r) return {};
-    if (nb > 1) face_b = facing_edge(b, nb, -d);
-    if (nb > 1 && edge_separation(b, nb, face_b, a, na, r) > r) return {};
+  if (edges_a > 0) {
+    face_a = facing_edge(normal_a, edges_a, mean_b - mean_a);
+    if (edge_separation(a[face_a], normal_a[face_a], b, nb, r) > r) return {};
+  }
+  if (edges_b > 0) {
+    face_b = facing_edge(normal_b, edges_b, mean_a - mean_b);
+    if (edge_separation(b[face_b], normal_b[face_b], a, na, r) > r) return {};
   }
 
-  CorePoints normals_a, normals_b;
-  Vec2 *normal_a = normals_a.p, *normal_b = normals_b.p;
-  const int edges_a = edge_normals(a, na, normal_a);
-  const int edges_b = edge_normals(b, nb, normal_b);
-  const FaceSeparation sa = max_separation(a, normal_a, edges_a, b, nb, face_a);
-  const FaceSeparation sb = max_separation(b, normal_b, edges_b, a, na, face_b);
+  const FaceSeparation sa = max_separation(a, normal_a, edges_a, b, nb, mean_b, face_a);
+  const FaceSeparation sb = max_separation(b, normal_b, edges_b, a, na, mean_a, face_b);
   Manifold m;
   if (std::max(sa.separation, sb.separation) > r) return m;
 
-  const double length_a = edges_a > 0 ? norm(a[next(sa.edge, na)] - a[sa.edge]) : 0.0;
+  // An edge's direction is its outward normal turned by +90 degrees.
+  const double length_a = edges_a > 0 ? dot(a[next(sa.edge, na)] - a[sa.edge], perp(normal_a[sa.edge])) : 0.0;
   const double tolerance = kReferenceTolerance * (r + length_a);
   const bool flip = sb.separation > sa.separation + tolerance;  // B's edge is the reference
   const Vec2* ref = flip ? b : a;
@@ -218,7 +232,9 @@ Manifold collide_spheropolygons(const Vec2* core_a, int na, double ra, const Vec
   const double r_ref = flip ? rb : ra, r_inc = flip ? ra : rb;
   const FaceSeparation face = flip ? sb : sa;
   const Vec2 n = flip ? normal_b[sb.edge] : normal_a[sa.edge];
-  const int ie = incident_edge(flip ? normal_a : normal_b, flip ? edges_a : edges_b, n);
+  const Vec2* normal_inc = flip ? normal_a : normal_b;
+  const int ie = incident_edge(normal_inc, flip ? edges_a : edges_b, n);
+  const Vec2 t = perp(n);  // the reference edge's direction
 
   const int i1 = face.edge, i2 = next(face.edge, n_ref);  // reference edge v1 -> v2
   const int j1 = ie, j2 = next(ie, n_inc);                // incident edge w1 -> w2 (w1 == w2 for a point)
@@ -232,11 +248,11 @@ Manifold collide_spheropolygons(const Vec2* core_a, int na, double ra, const Vec
     };
     Candidate cand[4];
     int count = 0;
-    const double margin_ref = tolerance * std::sqrt(dot(v2 - v1, v2 - v1));
+    const double margin_ref = tolerance * dot(v2 - v1, t);
     SegmentClosest c = closest_on_segment(w1, v1, v2, margin_ref);
     cand[count++] = {c, c.end == 1 ? i2 : i1, j1};
     if (n_inc > 1) {
-      const double margin_inc = tolerance * std::sqrt(dot(w2 - w1, w2 - w1));
+      const double margin_inc = tolerance * dot(w2 - w1, perp(normal_inc[ie]));
       c = closest_on_segment(w2, v1, v2, margin_ref);
       cand[count++] = {c, c.end == 1 ? i2 : i1, j2};
       c = closest_on_segment(v1, w1, w2, margin_inc);
@@ -260,8 +276,7 @@ Manifold collide_spheropolygons(const Vec2* core_a, int na, double ra, const Vec
   // Face contact: clip the incident edge to the reference edge's extent 0 <= x <= L along its
   // tangent; each end keeps its separation y along the reference normal.
   m.normal = flip ? n : -n;
-  const double length = norm(v2 - v1);
-  const Vec2 t = (v2 - v1) * (1.0 / length);
+  const double length = dot(v2 - v1, t);
   const double x1 = dot(w1 - v1, t), x2 = dot(w2 - v1, t);
   double lo = 0.0, hi = 1.0;
   if (x1 != x2) {

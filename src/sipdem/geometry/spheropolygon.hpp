@@ -16,9 +16,14 @@ inline constexpr int kMaxCoreVertices = 64;
 
 // A disc is a one-vertex core (the point {0,0}).
 struct Spheropolygon {
-  std::vector<Vec2> core;  // body-frame vertices, counter-clockwise about the centroid
-  double rounding = 0.0;   // m
+  std::vector<Vec2> core;    // body-frame vertices, counter-clockwise about the centroid
+  std::vector<Vec2> normal;  // body-frame outward unit edge normals (core_edge_normals)
+  double rounding = 0.0;     // m
 };
+
+// Outward unit normals of a core's edges, edge k from vertex k to k+1 (its direction turned by
+// -90 degrees); a segment core's two edges face opposite ways, a point core has none.
+std::vector<Vec2> core_edge_normals(const std::vector<Vec2>& core);
 
 // The spheropolygon of `shape` whose dilated area is exactly shape.area: a regular core similar
 // to the shape's polygon (same orientation), scaled by s so that s^2 A + s P r + pi r^2 = A.
@@ -62,9 +67,20 @@ struct Manifold {
   ManifoldPoint points[2];
 };
 
-// The contacts between two dilated convex cores given in world coordinates (counter-clockwise),
-// 1 <= na, nb <= kMaxCoreVertices vertices (1: a disc's point core; 2: a segment core such as a
-// wall of rounding 0). No heap allocation.
+// A dilated convex core in world coordinates: n vertices counter-clockwise, 1 <= n <=
+// kMaxCoreVertices (1: a disc's point core; 2: a segment core such as a wall of rounding 0), and
+// for n >= 2 the outward unit normals of its n edges (a body's, rotated with it).
+struct PlacedCore {
+  const Vec2* vertex;
+  const Vec2* normal;
+  int n;
+  double rounding;  // m
+};
+
+// The contacts between two dilated convex cores. No heap allocation.
+Manifold collide_spheropolygons(const PlacedCore& a, const PlacedCore& b);
+
+// The same, the edge normals computed from the vertices.
 Manifold collide_spheropolygons(const Vec2* core_a, int na, double ra, const Vec2* core_b, int nb,
                                 double rb);
 

@@ -223,6 +223,7 @@ void get_world(ByteReader& r, World& world) {
     s.spheropolygon.rounding = r.f64();
     if (s.spheropolygon.core.size() > static_cast<size_t>(kMaxCoreVertices))
       throw DecodeError(fmt::format("a spheropolygon core of {} vertices: corrupt", s.spheropolygon.core.size()));
+    s.spheropolygon.normal = core_edge_normals(s.spheropolygon.core);  // derived, not saved
     return s;
   });
   world.gravity = get_vec2(r);

@@ -22,6 +22,7 @@ void place_cores(const World& w, const HostRotations& rot, WorldCores& out) {
   }
   out.begin[n] = next;
   out.vertex.resize(static_cast<size_t>(next));
+  out.normal.resize(static_cast<size_t>(next));
   const long nl = static_cast<long>(n);
 #pragma omp parallel for schedule(static)
   for (long il = 0; il < nl; ++il) {
@@ -29,11 +30,15 @@ void place_cores(const World& w, const HostRotations& rot, WorldCores& out) {
     // the pose in locals: the stores below could alias the arrays it is read from
     const Vec2 X{h.x[i], h.y[i]};
     const double c = rot.cos[i], s = rot.sin[i];
-    const std::vector<Vec2>& core = w.shapes[static_cast<size_t>(h.shape[i])].spheropolygon.core;
-    const Vec2* body = core.data();
-    const int count = static_cast<int>(core.size());
+    const Spheropolygon& sp = w.shapes[static_cast<size_t>(h.shape[i])].spheropolygon;
+    const Vec2* body = sp.core.data();
+    const int count = static_cast<int>(sp.core.size());
     Vec2* v = out.vertex.data() + out.begin[i];
     for (int k = 0; k < count; ++k) v[k] = X + rotate(body[k], c, s);
+    const Vec2* body_normal = sp.normal.data();
+    const int edges = static_cast<int>(sp.normal.size());
+    Vec2* normal = out.normal.data() + out.begin[i];
+    for (int k = 0; k < edges; ++k) normal[k] = rotate(body_normal[k], c, s);
   }
 }
 
@@ -97,7 +102,11 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
   const double two_zeta_wall_sqrt_k = 2.0 * model.zeta_wall * std::sqrt(model.k_n);
   const long n_hosts = static_cast<long>(h.size());
   const Vec2* vertex = cores.vertex.data();
+  const Vec2* normal = cores.normal.data();
   const int32_t* begin = cores.begin.data();
+  auto placed_core = [&](size_t i) {
+    return PlacedCore{vertex + begin[i], normal + begin[i], begin[i + 1] - begin[i], cores.rounding[i]};
+  };
 
   int64_t contacts = 0, wall_contacts = 0;
   double max_overlap = 0.0;
@@ -106,9 +115,7 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
     const size_t hi = static_cast<size_t>(il);
     const size_t si = static_cast<size_t>(h.sub_begin[hi]);  // the proxy
     const Vec2 Xi{h.x[hi], h.y[hi]};
-    const Vec2* core_i = vertex + begin[hi];
-    const int ni = begin[hi + 1] - begin[hi];
-    const double ri = cores.rounding[hi];
+    const PlacedCore core_i = placed_core(hi);
     Vec2 f_host;
     double t_host = 0.0;
     for (int32_t k = list.row_begin[si]; k < list.row_begin[si + 1]; ++k) {
@@ -121,10 +128,8 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
       Manifold m;
       const bool i_is_a = h.id[hi] < h.id[hj];
       if (dot(d, d) < reach * reach) {
-        const Vec2* core_j = vertex + begin[hj];
-        const int nj = begin[hj + 1] - begin[hj];
-        m = i_is_a ? collide_spheropolygons(core_i, ni, ri, core_j, nj, cores.rounding[hj])
-                   : collide_spheropolygons(core_j, nj, cores.rounding[hj], core_i, ni, ri);
+        const PlacedCore core_j = placed_core(hj);
+        m = i_is_a ? collide_spheropolygons(core_i, core_j) : collide_spheropolygons(core_j, core_i);
       }
       if (m.count == 0) {
         out.active[sk] = 0;
@@ -154,7 +159,7 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
       Manifold m;
       if (wl.active) {
         const Vec2 segment[2] = {wl.a, wl.b};
-        m = collide_spheropolygons(core_i, ni, ri, segment, 2, 0.0);
+        m = collide_spheropolygons(core_i.vertex, core_i.n, core_i.rounding, segment, 2, 0.0);
       }
       if (m.count == 0) {
         if (rec.feature[0] != -1 || rec.feature[1] != -1) rec = ManifoldHistory{};

@@ -30,10 +30,12 @@ namespace sipdem {
 struct WorldCores {
   std::vector<int32_t> begin;    // n_host + 1
   std::vector<Vec2> vertex;      // m
+  std::vector<Vec2> normal;      // m: the outward unit normal of the edge from each vertex (none for a disc)
   std::vector<double> rounding;  // per host, m
 };
 
-// Places every host's core at X_i + R(phi_i) v (`rot` the rotations of the current angles).
+// Places every host's core at X_i + R(phi_i) v and turns its edge normals by R(phi_i) (`rot`
+// the rotations of the current angles).
 void place_cores(const World& w, const HostRotations& rot, WorldCores& out);
 
 // Computes the contact forces of every listed host pair and host-wall pair at the
