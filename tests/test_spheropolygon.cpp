@@ -37,11 +37,22 @@ Manifold collide(const std::vector<Vec2>& a, double ra, const std::vector<Vec2>&
   return collide_spheropolygons(a.data(), static_cast<int>(a.size()), ra, b.data(), static_cast<int>(b.size()), rb);
 }
 
-// The engine's path (place_cores): each core's body-frame edge normals turned with it.
-Manifold collide(const std::vector<Vec2>& a, const std::vector<Vec2>& normal_a, double ra,
-                 const std::vector<Vec2>& b, const std::vector<Vec2>& normal_b, double rb) {
-  return collide_spheropolygons(PlacedCore{a.data(), normal_a.data(), static_cast<int>(a.size()), ra},
-                                PlacedCore{b.data(), normal_b.data(), static_cast<int>(b.size()), rb});
+// A core as place_cores puts it in the world: the body's vertices and edge normals turned by
+// `angle`, the vertices moved to `at`, and the body's inradius.
+struct Placed {
+  std::vector<Vec2> vertex, normal;
+  double inradius;
+};
+Placed placed_core(const std::vector<Vec2>& body, double angle, Vec2 at) {
+  const std::vector<Vec2> normal = core_edge_normals(body);
+  return {placed(body, angle, at), placed(normal, angle, {0.0, 0.0}), core_inradius(body, normal)};
+}
+
+// The engine's path.
+Manifold collide(const Placed& a, double ra, const Placed& b, double rb) {
+  return collide_spheropolygons(
+      PlacedCore{a.vertex.data(), a.normal.data(), static_cast<int>(a.vertex.size()), ra, a.inradius},
+      PlacedCore{b.vertex.data(), b.normal.data(), static_cast<int>(b.vertex.size()), rb, b.inradius});
 }
 
 double deepest_overlap(const Manifold& m) {
@@ -199,22 +210,21 @@ TEST(SpheropolygonManifold, DeepestPointMatchesBruteForceClosestPair) {
     const double rb = (body_b.size() == 2 && unit(rng) < 0.3) ? 0.0 : 0.05e-3 + 0.45e-3 * unit(rng);  // some walls
     const double r = ra + rb;
     const Vec2 centre_a{0.1 * (unit(rng) - 0.5), 0.1 * (unit(rng) - 0.5)};
-    const double angle_a = 2.0 * pi * unit(rng);
-    const std::vector<Vec2> a = placed(body_a, angle_a, centre_a);
-    const std::vector<Vec2> normal_a = placed(core_edge_normals(body_a), angle_a, {0.0, 0.0});
+    const Placed pa = placed_core(body_a, 2.0 * pi * unit(rng), centre_a);
+    const std::vector<Vec2>& a = pa.vertex;
     // B beyond A along u, the cores cleared by a gap g > 0 across the line normal to u.
     const double phi = 2.0 * pi * unit(rng);
     const Vec2 u{std::cos(phi), std::sin(phi)};
-    const double angle_b = 2.0 * pi * unit(rng);
-    const std::vector<Vec2> b_body = placed(body_b, angle_b, {0.0, 0.0});
-    const std::vector<Vec2> normal_b = placed(core_edge_normals(body_b), angle_b, {0.0, 0.0});
+    Placed pb = placed_core(body_b, 2.0 * pi * unit(rng), {0.0, 0.0});
+    const std::vector<Vec2> b_body = pb.vertex;
     const double gap = r * (1e-3 + 1.3 * unit(rng));
     const Vec2 centre_b = centre_a + u * (support(a, u) - dot(centre_a, u) + support(b_body, -u) + gap);
-    const std::vector<Vec2> b = placed(b_body, 0.0, centre_b);
+    pb.vertex = placed(b_body, 0.0, centre_b);
+    const std::vector<Vec2>& b = pb.vertex;
 
     const ClosestPair exact = brute_closest(a, b);
     ASSERT_GT(exact.distance, 0.0);
-    const Manifold m = collide(a, normal_a, ra, b, normal_b, rb);
+    const Manifold m = collide(pa, ra, pb, rb);
     const std::string what = "trial " + std::to_string(trial) + ": " + std::to_string(a.size()) + " vs " +
                              std::to_string(b.size()) + " vertices";
     ASSERT_LE(m.count, 2) << what;
@@ -245,7 +255,7 @@ TEST(SpheropolygonManifold, DeepestPointMatchesBruteForceClosestPair) {
     }
 
     // A and B swapped: the opposite normal, the same points.
-    const Manifold s = collide(b, normal_b, rb, a, normal_a, ra);
+    const Manifold s = collide(pb, rb, pa, ra);
     ASSERT_EQ(s.count, m.count) << what;
     EXPECT_LT(norm(s.normal + m.normal), 1e-12) << what;
     for (int k = 0; k < m.count; ++k) {
@@ -261,7 +271,7 @@ TEST(SpheropolygonManifold, DeepestPointMatchesBruteForceClosestPair) {
     // B moved by a tiny step: the same features touch. Skipped where a point is within the
     // step of leaving (overlap near 0) or the closest pair is within it of changing type.
     const Vec2 step{0.7e-9, -0.4e-9};
-    const Manifold t = collide(a, normal_a, ra, placed(b, 0.0, step), normal_b, rb);
+    const Manifold t = collide(pa, ra, {placed(b, 0.0, step), pb.normal, pb.inradius}, rb);
     bool marginal = false;
     for (int k = 0; k < m.count; ++k) marginal |= m.points[k].overlap < 1e-4 * r;
     if (!marginal && t.count == m.count) {

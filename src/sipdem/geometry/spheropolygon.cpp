@@ -53,15 +53,16 @@ Vec2 vertex_mean(const Vec2* v, int n) {
 
 // Separating-axis search: the edge of `core` whose line the other core's vertices clear by the
 // most (the least vertex separation per edge, maximised over the edges; of equal ones the
-// first). An edge's least separation is at most that of the other's vertex mean, so an edge
-// whose line the mean does not clear by more than the best so far is skipped unread; the
-// search starts at edge `first`, the one facing the other core, so most edges are skipped.
+// first). The other core holds a disc of radius `inradius` about its vertex mean, so an edge's
+// least separation is at most the mean's less that radius: an edge whose bound does not beat
+// the best so far is skipped unread. The search starts at edge `first`, the one facing the
+// other core, so most edges are skipped.
 FaceSeparation max_separation(const Vec2* core, const Vec2* normal, int edges, const Vec2* other, int m,
-                              Vec2 mean, int first) {
+                              Vec2 mean, double inradius, int first) {
   FaceSeparation best;
   for (int i = 0; i < edges; ++i) {
     const int k = first + i < edges ? first + i : first + i - edges;
-    const double bound = dot(normal[k], mean - core[k]);
+    const double bound = dot(normal[k], mean - core[k]) - inradius;
     if (!(bound > best.separation || (bound == best.separation && k < best.edge))) continue;
     double s = std::numeric_limits<double>::infinity();
     for (int j = 0; j < m && s >= best.separation; ++j) s = std::min(s, dot(normal[k], other[j] - core[k]));
@@ -138,7 +139,7 @@ Manifold vertex_vertex(Vec2 va, Vec2 vb, int ia, int ib, double ra, double rb, V
 Spheropolygon spheropolygon_of(const ShapeDef& shape, double rounding) {
   if (!(shape.area > 0.0) || !std::isfinite(shape.area))
     throw std::invalid_argument(fmt::format("spheropolygon: shape area {} m^2 is not a positive number", shape.area));
-  if (shape.sides == 0) return {{Vec2{0.0, 0.0}}, {}, std::sqrt(shape.area / pi)};
+  if (shape.sides == 0) return {{Vec2{0.0, 0.0}}, {}, 0.0, std::sqrt(shape.area / pi)};
   if (shape.sides < 3 || shape.sides > kMaxCoreVertices)
     throw std::invalid_argument(
         fmt::format("spheropolygon: sides = {} is neither 0 (circle) nor 3..{}", shape.sides, kMaxCoreVertices));
@@ -155,7 +156,8 @@ Spheropolygon spheropolygon_of(const ShapeDef& shape, double rounding) {
   const double s = 2.0 * free_area / (p * rounding + std::sqrt(p * p * rounding * rounding + 4.0 * shape.area * free_area));
   std::vector<Vec2> core = regular_polygon_vertices(shape.sides, s * s * shape.area);
   std::vector<Vec2> normal = core_edge_normals(core);
-  return {std::move(core), std::move(normal), rounding};
+  const double inradius = core_inradius(core, normal);
+  return {std::move(core), std::move(normal), inradius, rounding};
 }
 
 std::vector<Vec2> core_edge_normals(const std::vector<Vec2>& core) {
@@ -163,6 +165,14 @@ std::vector<Vec2> core_edge_normals(const std::vector<Vec2>& core) {
   std::vector<Vec2> normal(core.size());
   edge_normals(core.data(), static_cast<int>(core.size()), normal.data());
   return normal;
+}
+
+double core_inradius(const std::vector<Vec2>& core, const std::vector<Vec2>& normal) {
+  if (core.size() < 3) return 0.0;
+  const Vec2 mean = vertex_mean(core.data(), static_cast<int>(core.size()));
+  double least = std::numeric_limits<double>::infinity();
+  for (size_t k = 0; k < core.size(); ++k) least = std::min(least, dot(normal[k], core[k] - mean));
+  return std::max(0.0, least * (1.0 - 1e-9));
 }
 
 double dilated_area(const std::vector<Vec2>& core, double rounding) {
@@ -186,7 +196,7 @@ Manifold collide_spheropolygons(const Vec2* core_a, int na, double ra, const Vec
   CorePoints normals_a, normals_b;
   if (na > 1) edge_normals(core_a, na, normals_a.p);
   if (nb > 1) edge_normals(core_b, nb, normals_b.p);
-  return collide_spheropolygons(PlacedCore{core_a, normals_a.p, na, ra}, PlacedCore{core_b, normals_b.p, nb, rb});
+  return collide_spheropolygons(PlacedCore{core_a, normals_a.p, na, ra, 0.0}, PlacedCore{core_b, normals_b.p, nb, rb, 0.0});
 }
 
 Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core_b) {
@@ -217,8 +227,8 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
     if (edge_separation(b[face_b], normal_b[face_b], a, na, r) > r) return {};
   }
 
-  const FaceSeparation sa = max_separation(a, normal_a, edges_a, b, nb, mean_b, face_a);
-  const FaceSeparation sb = max_separation(b, normal_b, edges_b, a, na, mean_a, face_b);
+  const FaceSeparation sa = max_separation(a, normal_a, edges_a, b, nb, mean_b, core_b.inradius, face_a);
+  const FaceSeparation sb = max_separation(b, normal_b, edges_b, a, na, mean_a, core_a.inradius, face_b);
   Manifold m;
   if (std::max(sa.separation, sb.separation) > r) return m;
 

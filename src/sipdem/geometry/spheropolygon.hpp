@@ -18,12 +18,18 @@ inline constexpr int kMaxCoreVertices = 64;
 struct Spheropolygon {
   std::vector<Vec2> core;    // body-frame vertices, counter-clockwise about the centroid
   std::vector<Vec2> normal;  // body-frame outward unit edge normals (core_edge_normals)
+  double inradius = 0.0;     // m: core_inradius
   double rounding = 0.0;     // m
 };
 
 // Outward unit normals of a core's edges, edge k from vertex k to k+1 (its direction turned by
 // -90 degrees); a segment core's two edges face opposite ways, a point core has none.
 std::vector<Vec2> core_edge_normals(const std::vector<Vec2>& core);
+
+// The radius of a disc about the core's vertex mean that lies inside the core: the least
+// distance from the mean to an edge's line, less 1e-9 of itself for the round-off of placing
+// the core (0 for a point or segment core).
+double core_inradius(const std::vector<Vec2>& core, const std::vector<Vec2>& normal);
 
 // The spheropolygon of `shape` whose dilated area is exactly shape.area: a regular core similar
 // to the shape's polygon (same orientation), scaled by s so that s^2 A + s P r + pi r^2 = A.
@@ -75,6 +81,7 @@ struct PlacedCore {
   const Vec2* normal;
   int n;
   double rounding;  // m
+  double inradius;  // m: of a disc about the vertex mean inside the core (core_inradius; 0 always does)
 };
 
 // The contacts between two dilated convex cores. No heap allocation.

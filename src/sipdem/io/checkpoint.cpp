@@ -224,6 +224,7 @@ void get_world(ByteReader& r, World& world) {
     if (s.spheropolygon.core.size() > static_cast<size_t>(kMaxCoreVertices))
       throw DecodeError(fmt::format("a spheropolygon core of {} vertices: corrupt", s.spheropolygon.core.size()));
     s.spheropolygon.normal = core_edge_normals(s.spheropolygon.core);  // derived, not saved
+    s.spheropolygon.inradius = core_inradius(s.spheropolygon.core, s.spheropolygon.normal);
     return s;
   });
   world.gravity = get_vec2(r);

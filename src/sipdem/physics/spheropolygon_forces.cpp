@@ -13,11 +13,13 @@ void place_cores(const World& w, const HostRotations& rot, WorldCores& out) {
   const size_t n = h.size();
   out.begin.resize(n + 1);
   out.rounding.resize(n);
+  out.inradius.resize(n);
   int32_t next = 0;
   for (size_t i = 0; i < n; ++i) {
     const Spheropolygon& sp = w.shapes[static_cast<size_t>(h.shape[i])].spheropolygon;
     out.begin[i] = next;
     out.rounding[i] = sp.rounding;
+    out.inradius[i] = sp.inradius;
     next += static_cast<int32_t>(sp.core.size());
   }
   out.begin[n] = next;
@@ -105,7 +107,7 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
   const Vec2* normal = cores.normal.data();
   const int32_t* begin = cores.begin.data();
   auto placed_core = [&](size_t i) {
-    return PlacedCore{vertex + begin[i], normal + begin[i], begin[i + 1] - begin[i], cores.rounding[i]};
+    return PlacedCore{vertex + begin[i], normal + begin[i], begin[i + 1] - begin[i], cores.rounding[i], cores.inradius[i]};
   };
 
   int64_t contacts = 0, wall_contacts = 0;

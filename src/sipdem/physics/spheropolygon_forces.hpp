@@ -32,6 +32,7 @@ struct WorldCores {
   std::vector<Vec2> vertex;      // m
   std::vector<Vec2> normal;      // m: the outward unit normal of the edge from each vertex (none for a disc)
   std::vector<double> rounding;  // per host, m
+  std::vector<double> inradius;  // per host, m (Spheropolygon::inradius)
 };
 
 // Places every host's core at X_i + R(phi_i) v and turns its edge normals by R(phi_i) (`rot`
