@@ -55,13 +55,13 @@ Vec2 vertex_mean(const Vec2* v, int n) {
 // most (the least vertex separation per edge, maximised over the edges; of equal ones the
 // first). The other core holds a disc of radius `inradius` about its vertex mean, so an edge's
 // least separation is at most the mean's less that radius: an edge whose bound does not beat
-// the best so far is skipped unread. The search starts at edge `first`, the one facing the
-// other core, so most edges are skipped.
+// the best so far is skipped unread. The search starts from `facing`, the edge facing the
+// other core with its separation, so most edges are skipped.
 FaceSeparation max_separation(const Vec2* core, const Vec2* normal, int edges, const Vec2* other, int m,
-                              Vec2 mean, double inradius, int first) {
-  FaceSeparation best;
-  for (int i = 0; i < edges; ++i) {
-    const int k = first + i < edges ? first + i : first + i - edges;
+                              Vec2 mean, double inradius, FaceSeparation facing) {
+  FaceSeparation best = facing;
+  for (int i = 1; i < edges; ++i) {
+    const int k = facing.edge + i < edges ? facing.edge + i : facing.edge + i - edges;
     const double bound = dot(normal[k], mean - core[k]) - inradius;
     if (!(bound > best.separation || (bound == best.separation && k < best.edge))) continue;
     double s = std::numeric_limits<double>::infinity();
@@ -82,13 +82,12 @@ int facing_edge(const Vec2* normal, int edges, Vec2 d) {
   return facing;
 }
 
-// The separation across the edge from vertex v with outward normal `normal`, as max_separation
-// computes it: a lower bound of its maximum. It stops once it is at most `enough`, not to be
-// believed then.
-double edge_separation(Vec2 v, Vec2 normal, const Vec2* other, int m, double enough) {
+// The least separation of the other core's vertices across edge k of `core`: a lower bound of
+// the maximum that max_separation finds.
+FaceSeparation edge_separation(const Vec2* core, const Vec2* normal, int k, const Vec2* other, int m) {
   double s = std::numeric_limits<double>::infinity();
-  for (int j = 0; j < m && s > enough; ++j) s = std::min(s, dot(normal, other[j] - v));
-  return s;
+  for (int j = 0; j < m; ++j) s = std::min(s, dot(normal[k], other[j] - core[k]));
+  return {s, k};
 }
 
 // The incident edge: the one of `core` whose normal is most anti-parallel to the reference
@@ -217,18 +216,17 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
   const Vec2 *normal_a = core_a.normal, *normal_b = core_b.normal;
   const int edges_a = na > 1 ? na : 0, edges_b = nb > 1 ? nb : 0;
   const Vec2 mean_a = vertex_mean(a, na), mean_b = vertex_mean(b, nb);
-  int face_a = 0, face_b = 0;  // the edges facing the other core
+  FaceSeparation sa, sb;  // across the edges facing the other core, then the most
   if (edges_a > 0) {
-    face_a = facing_edge(normal_a, edges_a, mean_b - mean_a);
-    if (edge_separation(a[face_a], normal_a[face_a], b, nb, r) > r) return {};
+    sa = edge_separation(a, normal_a, facing_edge(normal_a, edges_a, mean_b - mean_a), b, nb);
+    if (sa.separation > r) return {};
   }
   if (edges_b > 0) {
-    face_b = facing_edge(normal_b, edges_b, mean_a - mean_b);
-    if (edge_separation(b[face_b], normal_b[face_b], a, na, r) > r) return {};
+    sb = edge_separation(b, normal_b, facing_edge(normal_b, edges_b, mean_a - mean_b), a, na);
+    if (sb.separation > r) return {};
   }
-
-  const FaceSeparation sa = max_separation(a, normal_a, edges_a, b, nb, mean_b, core_b.inradius, face_a);
-  const FaceSeparation sb = max_separation(b, normal_b, edges_b, a, na, mean_a, core_a.inradius, face_b);
+  if (edges_a > 0) sa = max_separation(a, normal_a, edges_a, b, nb, mean_b, core_b.inradius, sa);
+  if (edges_b > 0) sb = max_separation(b, normal_b, edges_b, a, na, mean_a, core_a.inradius, sb);
   Manifold m;
   if (std::max(sa.separation, sb.separation) > r) return m;
 
