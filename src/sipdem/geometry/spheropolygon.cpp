@@ -1,13 +1,15 @@
 #include "sipdem/geometry/spheropolygon.hpp"
 
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <utility>
+
+#include <fmt/format.h>
+
+#include "sipdem/geometry/decoration.hpp"
 
 namespace sipdem {
 
@@ -149,11 +151,10 @@ Spheropolygon spheropolygon_of(const ShapeDef& shape, double rounding) {
     throw std::invalid_argument(fmt::format(
         "spheropolygon: rounding {} m leaves no core: pi r^2 = {} m^2 is not below the shape's area {} m^2",
         rounding, pi * rounding * rounding, shape.area));
-  // The core is the shape's polygon scaled by s: s^2 A + s P r = A - pi r^2, whose positive
-  // root is taken in the form free of cancellation.
-  const double p = shape_properties(shape).perimeter;
-  const double s = 2.0 * free_area / (p * rounding + std::sqrt(p * p * rounding * rounding + 4.0 * shape.area * free_area));
-  std::vector<Vec2> core = regular_polygon_vertices(shape.sides, s * s * shape.area);
+  // The core is the shape's polygon shrunk so that A_core + P_core r + pi r^2 = A: the
+  // centre polygon of an equal_area cover of sub-sphere radius r (decoration.hpp).
+  std::vector<Vec2> core =
+      regular_polygon_with_circumradius(shape.sides, circumradius_for_dilated_area(shape.sides, rounding, shape.area));
   std::vector<Vec2> normal = core_edge_normals(core);
   const double inradius = core_inradius(core, normal);
   return {std::move(core), std::move(normal), inradius, rounding};

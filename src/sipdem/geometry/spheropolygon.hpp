@@ -32,7 +32,8 @@ std::vector<Vec2> core_edge_normals(const std::vector<Vec2>& core);
 double core_inradius(const std::vector<Vec2>& core, const std::vector<Vec2>& normal);
 
 // The spheropolygon of `shape` whose dilated area is exactly shape.area: a regular core similar
-// to the shape's polygon (same orientation), scaled by s so that s^2 A + s P r + pi r^2 = A.
+// to the shape's polygon (same orientation) with A_core + P_core r + pi r^2 = A, the centre
+// polygon of an equal_area cover of sub-sphere radius r.
 // A circle is the point core with rounding sqrt(A/pi) (the rounding argument is ignored).
 // Throws std::invalid_argument naming the value if the rounding is not positive or so large that
 // no core exists (pi r^2 >= A), or if the shape's sides or area are out of range.
