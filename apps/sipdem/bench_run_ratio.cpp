@@ -47,6 +47,14 @@ Slice timed_slice(HopperState& st, const ResolvedCase& c, int steps) {
           st.result.steps - n0};
 }
 
+// The two sides compared: rigid sub-spheres against siphpm, or against spheropolygons.
+std::array<Side, 2> compared_sides(bool representations) {
+  if (representations)
+    return {Side{"rigid", {"particles.representation=subspheres", "subspheres.model=rigid"}},
+            Side{"spheropolygon", {"particles.representation=spheropolygon"}}};
+  return {Side{"rigid", {"subspheres.model=rigid"}}, Side{"siphpm", {"subspheres.model=siphpm"}}};
+}
+
 }  // namespace
 
 double median(std::vector<double> v) {
@@ -57,11 +65,7 @@ double median(std::vector<double> v) {
 
 int run_ratio_case(const std::string& path, const std::vector<std::string>& sets, int slice_steps,
                    bool representations) {
-  const std::array<Side, 2> models =
-      representations
-          ? std::array<Side, 2>{Side{"rigid", {"particles.representation=subspheres", "subspheres.model=rigid"}},
-                                Side{"spheropolygon", {"particles.representation=spheropolygon"}}}
-          : std::array<Side, 2>{Side{"rigid", {"subspheres.model=rigid"}}, Side{"siphpm", {"subspheres.model=siphpm"}}};
+  const std::array<Side, 2> models = compared_sides(representations);
   for (const std::string& s : sets)
     for (const std::string& own : models[0].sets)
       if (s.rfind(own.substr(0, own.find('=')), 0) == 0) {
