@@ -395,7 +395,7 @@ def roundness_report(study_dir, study, run, cases):
         blocks += [("p", f"W = C ρ_b √g (D − k d)^(3/2) per metre of depth, ρ_b = (1 − voidage at opening) ρ, "
                          f"d = d_eq. With the literature's k = {bev['reference_k']}, each measured rate implies the "
                          f"C below; the literature gives C ≈ {bev['literature_C_range'][0]}–"
-                         f"{bev['literature_C_range'][1]} (PHYSICS.md 2(d); flat-bottomed slots: a hopper's "
+                         f"{bev['literature_C_range'][1]} (docs/validation.md; flat-bottomed slots: a hopper's "
                          "inclined walls raise the rate). `sipdem study beverloo` fits C and k over orifice widths."),
                    ("table", ["base angle (deg)", "D (mm)", "solid fraction φ", "W (kg/s/m)",
                               f"C at k = {bev['reference_k']}"], circles)]
@@ -413,7 +413,7 @@ def beverloo_report(study_dir, study, run, cases):
               ("h2", "Fit of the 2D Beverloo law"),
               ("p", "W = C ρ_b √g (D − k d)^n per metre of depth, ρ_b = (1 − voidage at opening) ρ, d = d_eq. "
                     "n = 3/2: least squares of (W/(ρ_b √g))^(2/3) against D; n free: least squared log "
-                    "residual over k, C and n. Literature: C ≈ 0.5–1.1, k ≈ 1–2 (PHYSICS.md 2(d)). A small bed "
+                    "residual over k, C and n. Literature: C ≈ 0.5–1.1, k ≈ 1–2 (docs/validation.md). A small bed "
                     "(the quick preset) empties through the wide orifices before its flow is steady, which "
                     "bends the curve below the 3/2 law: judge the law on the default or paper preset.")]
     fits = []

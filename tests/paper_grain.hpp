@@ -1,5 +1,5 @@
 #pragma once
-// The paper's grain (its Table 1, DESIGN.md defaults), for the physics tests: each closed
+// The paper's grain (its Table 1, docs/validation.md's reference hopper), for the physics tests: each closed
 // form is checked on the particle the study itself uses, spelt out once.
 #include "sipdem/geometry/polygon.hpp"
 #include "sipdem/world/world.hpp"

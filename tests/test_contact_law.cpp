@@ -9,9 +9,9 @@
 //    closed forms of the no-tension law for the pair's effective mass (m_eff = M/2 for two
 //    equal hosts, M for a host on a wall), and with e = 1 kinetic energy is conserved.
 //    Circles are used because each is one sub-sphere, so exactly one pair touches
-//    (PHYSICS.md 2(a): two pairs would double k and eta).
+//    (docs/validation.md: two pairs would double k and eta).
 // 4. Elastic bounces under gravity (eta = 0, mu = 0) conserve the mechanical energy
-//    (PHYSICS.md 2(c)).
+//    (docs/validation.md).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -424,7 +424,7 @@ TEST(ContactEnergy, ElasticBouncesConserveEnergy) {
   const SingleThread one_thread;
   // With eta = 0 and mu = 0 the only forces are gravity and the conservative springs of
   // eq. 1 (velocity Verlet on eq. 5-6), so the mechanical energy must come back after
-  // every bounce (PHYSICS.md 2(c): within 1 % of M g h0 over 20 bounces at dt = 1e-5 s).
+  // every bounce (docs/validation.md: within 1 % of M g h0 over 20 bounces at dt = 1e-5 s).
   const double d_eq = std::sqrt(4.0 * kArea / pi);
   const double dt = 1e-5;
 

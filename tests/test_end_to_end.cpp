@@ -40,7 +40,7 @@ size_t column(const std::vector<std::string>& header, const std::string& name) {
 }
 
 // Largest overlap tolerated anywhere in the run, as a fraction of d_s: the reference
-// parameter set (PHYSICS.md sec. 3, item 7) bounds the maximum at 0.25 d_s. The auto
+// parameter set (docs/validation.md) bounds the maximum at 0.25 d_s. The auto
 // stiffness aims at about 1 % under the bed weight and 5 % for an impact at sqrt(g d_eq);
 // force chains and the impacts of the discharge reach several times those.
 constexpr double overlap_bound = 0.25;

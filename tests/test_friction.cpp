@@ -3,7 +3,7 @@
 //
 // A square host (n = 4, A = 6.5 mm^2, d_s = 0.36 mm on the border: 9 sub-spheres per side)
 // rests on a long horizontal floor wall. Instead of tilting the floor, gravity is turned by
-// theta, g = 9.81 (sin theta, -cos theta): the block-on-incline problem (PHYSICS.md 2(b)).
+// theta, g = 9.81 (sin theta, -cos theta): the block-on-incline problem (docs/validation.md).
 // With wall friction mu = 0.4 (atan mu = 21.8 deg, well below the square's tipping angle
 // of 40.7 deg):
 //  - below atan(mu) the tangential springs must hold the square at rest, with no creep (a
@@ -169,7 +169,7 @@ TEST(FrictionIncline, SquareSlidesAboveFrictionAngleWithCoulombAcceleration) {
 
 TEST(FrictionSliding, SquareLaunchedOnLevelFloorStopsAtCoulombDistance) {
   // A square sliding on its face at v0 = 0.3 m/s with mu = 0.5 decelerates at mu g and
-  // stops after v0^2 / (2 mu g) = 9.17 mm (PHYSICS.md 2(b)), then stays at rest (the spring
+  // stops after v0^2 / (2 mu g) = 9.17 mm (docs/validation.md), then stays at rest (the spring
   // takes over from the dashpot-free slip without a rebound).
   const double mu = 0.5, v0 = 0.3;
   SquareOnFloor sq(mu);

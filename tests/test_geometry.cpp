@@ -115,7 +115,7 @@ TEST(GeometryShape, DescriptorsMatchClosedForms) {
   EXPECT_NEAR(shape_properties({4, kArea}).roundness, pi / 4.0, 1e-14);
   EXPECT_NEAR(shape_properties({3, kArea}).roundness, pi / (3.0 * std::sqrt(3.0)), 1e-14);
   EXPECT_NEAR(shape_properties({6, kArea}).roundness, pi / (2.0 * std::sqrt(3.0)), 1e-14);
-  // Reference numbers of the study (PHYSICS.md): d_eq = 2.877 mm for A = 6.5 mm^2.
+  // Reference numbers of the study (docs/validation.md): d_eq = 2.877 mm for A = 6.5 mm^2.
   EXPECT_NEAR(shape_properties({6, kArea}).equivalent_diameter, 2.877e-3, 0.0005e-3);
 
   // Circle: radius sqrt(A/pi), roundness 1, and D_h = d_eq.
@@ -212,7 +212,7 @@ TEST(GeometryDecoration, SpacingVerticesAndEnvelopeBothPlacements) {
 }
 
 TEST(GeometryDecoration, DefaultSubSphereCountsOfTheStudy) {
-  // The inset counts of PHYSICS.md section 3 for d_s = 0.36 mm: ceil(L'/d_s) gaps per edge,
+  // The inset counts of docs/validation.md for d_s = 0.36 mm: ceil(L'/d_s) gaps per edge,
   // N_s = n ceil(L'/d_s) with L' = 2 (R - r_s/cos(pi/n)) sin(pi/n).
   const std::vector<std::pair<int, int>> want = {{3, 30}, {4, 28}, {5, 25}, {6, 24}, {7, 28}, {8, 24}, {10, 30}};
   for (auto [n, count] : want)

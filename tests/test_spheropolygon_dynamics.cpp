@@ -3,7 +3,7 @@
 // configured restitution whatever the number of contacts (damping per host pair), and
 // conserve kinetic energy at e = 1; a square resting face-on on a fixed square, or on a
 // wall, under gravity tilted to theta sticks below atan(mu) and slides above it with
-// a = g (sin theta - mu cos theta) (PHYSICS: block on an incline, eq. 1-3).
+// a = g (sin theta - mu cos theta) (block on an incline, docs/validation.md).
 #include <gtest/gtest.h>
 
 #include <algorithm>

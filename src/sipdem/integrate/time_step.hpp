@@ -10,7 +10,7 @@
 //     lever R loads the host through 1/m_eff = 2 (1/M + R^2/I). With
 //     w_max^2 = k_c max(2 per_side / M, 2 (1/M + R^2/I)) we take dt <= 0.3 / w_max.
 //  3. the damped modes: the dashpot reads the half-step velocity, so velocity Verlet is
-//     stable for dt < (2 / w) (sqrt(1 + z^2) - z) (PHYSICS of a damped oscillator), which
+//     stable for dt < (2 / w) (sqrt(1 + z^2) - z) (velocity Verlet on a damped oscillator), which
 //     shrinks with the mode's damping ratio z. The face mode has z = sqrt(per_side) zeta
 //     under per-sub-sphere-pair damping (zeta under per_host_pair); the vertex mode, whose
 //     dashpot is sized for m_eff = M/2, has z = zeta sqrt(1 + M R^2 / I). We take dt <= half
@@ -19,7 +19,7 @@
 // spheropolygon the same bounds hold with per_side = 2 (a face's two contacts, damped
 // per host pair) and the reach as lever arm.
 // For siphpm the sub-sphere on its restoring spring adds the mode
-// w_p = sqrt((k_r + per_side k_c) / m_p) (PHYSICS: a sub-sphere pressed by up to a face's
+// w_p = sqrt((k_r + per_side k_c) / m_p) (a sub-sphere pressed by up to a face's
 // worth of contacts) with period 2 pi / w_p. Integrated explicitly it is a further limit,
 // dt <= 0.3 / w_p, and its bound 2 / w_p; the exact restoring integrator removes it
 // (siphpm.hpp), and the limit is then reported but does not bind.

@@ -1,6 +1,6 @@
 #pragma once
 // The hopper case as plain definitions with defaults (the case-file sections of
-// DESIGN.md sec. 4), and its resolution into the numbers a run uses: mass properties,
+// docs/case-file.md), and its resolution into the numbers a run uses: mass properties,
 // "auto" stiffness and time step, with the reason for each.
 #include <cstdint>
 #include <optional>

@@ -1,5 +1,5 @@
 #pragma once
-// The 2D Beverloo law (PHYSICS.md sec. 2(d)) for the flow rate per metre of depth of a
+// The 2D Beverloo law (docs/validation.md, Discharge) for the flow rate per metre of depth of a
 // slot of width D:  W = C rho_b sqrt(g) (D - k d)^n,  n = 3/2,
 // with rho_b = phi rho the bulk density (phi = 1 - voidage) and d the grain diameter.
 // (Per particle of thickness t the mass rate is W t; per particle count, W / (rho A).)

@@ -10,7 +10,7 @@
 
 namespace sipdem::study {
 
-inline constexpr double reference_k = 1.5;  // middle of the literature's k = 1-2 (PHYSICS.md 2(d))
+inline constexpr double reference_k = 1.5;  // middle of the literature's k = 1-2 (docs/validation.md)
 
 nlohmann::json beverloo_summary(const std::vector<StudyRow>& rows);
 

@@ -115,7 +115,7 @@ std::string toml_float(double x) {
 }  // namespace
 
 // Particle counts: quick is the CI scale (a 300-particle case takes seconds on one core),
-// default is the examples' 2000, paper is the reference hopper of PHYSICS.md sec. 3 (a bed
+// default is the examples' 2000, paper is the reference hopper of docs/validation.md (a bed
 // about 0.25 m high, about 0.11 M sub-spheres), i.e. 4000 particles.
 std::optional<StudySettings> preset_settings(StudyKind kind, std::string_view preset) {
   StudySettings s;
@@ -136,7 +136,7 @@ std::optional<StudySettings> preset_settings(StudyKind kind, std::string_view pr
   if (kind != StudyKind::beverloo) {
     s.shapes = all_shape_names();
     s.base_angles = {65.0, 70.0, 75.0};
-    // 40 mm (13.9 d_eq), as PHYSICS.md advises where polygons clog: through the 25 mm of
+    // 40 mm (13.9 d_eq), as docs/validation.md advises where polygons clog: through the 25 mm of
     // the example cases, squares clogged at every base angle and pentagons at 65 degrees
     // (default preset, 2026-12-12), which leaves no flow rate to compare by roundness.
     // `--orifices` sets others.
