@@ -114,6 +114,7 @@ target_link_libraries(sipdem PRIVATE sipdem_io CLI11::CLI11)
 add_library(sipdem_study
   src/sipdem/study/study_plan.cpp
   src/sipdem/study/study_results.cpp
+  src/sipdem/study/study_progress.cpp
   src/sipdem/study/fidelity.cpp
   src/sipdem/study/beverloo.cpp
   src/sipdem/study/beverloo_summary.cpp

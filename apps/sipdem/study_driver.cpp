@@ -1,7 +1,10 @@
 #include "study_driver.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +18,7 @@
 #include "sipdem/io/output_files.hpp"
 #include "sipdem/study/beverloo_summary.hpp"
 #include "sipdem/study/fidelity.hpp"
+#include "sipdem/study/study_progress.hpp"
 #include "sipdem/study/study_results.hpp"
 #include "stop_signals.hpp"
 #include "study_processes.hpp"
@@ -209,6 +213,7 @@ int run_study(const StudySettings& s, const StudyRunOptions& o) {
     std::string name;  // as printed: a case's name, or probe/<configuration>/<shape>
     ChildJob job;
     fs::path part, result;  // a probe's JSON as it is written and once it is complete
+    StudyJobKind kind;
   };
   std::vector<Unit> units;
   for (const StudyProbe& p : probes) {
@@ -217,10 +222,15 @@ int run_study(const StudySettings& s, const StudyRunOptions& o) {
                      {with_sets({"/proc/self/exe", "probe", (dir / "base_case.toml").string()}, p.sets),
                       (dir / "logs" / "probe" / (p.name + ".log")).string(), json.string() + ".part"},
                      json.string() + ".part",
-                     json});
+                     json,
+                     {"probe", p.configuration, p.shape}});
   }
   for (const StudyCase& c : cases)
-    units.push_back({c.name, {run_argv(dir, c), (dir / "logs" / (c.name + ".log")).string(), ""}, {}, {}});
+    units.push_back({c.name,
+                     {run_argv(dir, c), (dir / "logs" / (c.name + ".log")).string(), ""},
+                     {},
+                     {},
+                     {"case", c.configuration, c.shape}});
   const auto finished = [&](const Unit& u) {
     return u.result.empty() ? case_finished(dir / "cases" / u.name) : probe_result(u.result).has_value();
   };
@@ -248,20 +258,54 @@ int run_study(const StudySettings& s, const StudyRunOptions& o) {
                parallel * ranks.size(),
                ranks.size() > 1 ? fmt::format(" ({} MPI ranks x --jobs {})", ranks.size(), parallel) : "");
   const std::string who = ranks.size() > 1 ? fmt::format("rank {}: ", ranks.rank()) : "";
+  std::vector<std::string> names;
+  std::vector<StudyJobKind> kinds;
+  for (const Unit* u : mine) {
+    names.push_back(u->name);
+    kinds.push_back(u->kind);
+  }
+  StudyProgress progress(names, kinds, parallel);
+  const auto now = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  // On a terminal the status is one line redrawn in place, at most twice a second; in a
+  // log it follows each finished job's line.
+  const bool tty = isatty(fileno(stdout)) != 0;
+  double drawn_at = -1.0;
+  const auto draw_status = [&] {
+    fmt::print("\r\033[K  {}{}", who, progress.status(now()));
+    std::fflush(stdout);
+    drawn_at = now();
+  };
   int done = 0;
   install_stop_handlers();
-  const auto codes = run_children(
-      jobs, parallel,
-      [&](size_t i, int code) {
-        ++done;
-        if (code == 0 && !mine[i]->part.empty()) fs::rename(mine[i]->part, mine[i]->result);
-        if (code == 0)
-          fmt::print("  {}[{}/{}] {} finished\n", who, done, jobs.size(), mine[i]->name);
-        else
-          fmt::print("  {}[{}/{}] {} FAILED (exit {}), see {}\n", who, done, jobs.size(), mine[i]->name, code,
-                     jobs[i].log);
-      },
-      stop_signal);
+  ChildEvents events;
+  events.started = [&](size_t i) {
+    progress.started(i, now());
+    if (tty) draw_status();
+  };
+  events.done = [&](size_t i, int code) {
+    ++done;
+    progress.finished(i, now());
+    if (code == 0 && !mine[i]->part.empty()) fs::rename(mine[i]->part, mine[i]->result);
+    if (tty) fmt::print("\r\033[K");
+    if (code == 0)
+      fmt::print("  {}[{}/{}] {} finished in {}", who, done, jobs.size(), mine[i]->name,
+                 format_duration(progress.duration(i)));
+    else
+      fmt::print("  {}[{}/{}] {} FAILED (exit {}), see {}", who, done, jobs.size(), mine[i]->name, code,
+                 jobs[i].log);
+    if (tty) {
+      fmt::print("\n");
+      draw_status();
+    } else {
+      fmt::print("; {}\n", progress.status(now()));
+    }
+  };
+  events.stop = stop_signal;
+  events.tick = [&] {
+    if (tty && now() - drawn_at >= 0.5) draw_status();
+  };
+  const auto codes = run_children(jobs, parallel, events);
+  if (tty && !jobs.empty()) fmt::print("\r\033[K");
   int my_failed = 0, my_failed_probes = 0;
   for (size_t i = 0; i < codes.size(); ++i)
     if (codes[i] != 0) ++(mine[i]->result.empty() ? my_failed : my_failed_probes);

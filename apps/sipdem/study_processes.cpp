@@ -53,8 +53,9 @@ int run_child(const ChildJob& job) {
   return exit_code(status);
 }
 
-std::vector<int> run_children(const std::vector<ChildJob>& jobs, int parallel,
-                              const std::function<void(size_t, int)>& done, const std::function<int()>& stop) {
+std::vector<int> run_children(const std::vector<ChildJob>& jobs, int parallel, const ChildEvents& events) {
+  const auto& stop = events.stop;
+  const auto& done = events.done;
   std::vector<int> codes(jobs.size(), not_started);
   std::vector<std::pair<pid_t, size_t>> running;
   size_t next = 0;
@@ -67,6 +68,7 @@ std::vector<int> run_children(const std::vector<ChildJob>& jobs, int parallel,
     while (next < jobs.size() && !stop() && static_cast<int>(running.size()) < parallel) {
       try {
         running.emplace_back(start(jobs[next]), next);
+        events.started(next);
       } catch (const std::runtime_error&) {
         codes[next] = 127;
         done(next, 127);
@@ -87,7 +89,10 @@ std::vector<int> run_children(const std::vector<ChildJob>& jobs, int parallel,
         ++r;
       }
     }
-    if (!reaped && !running.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (!reaped && !running.empty()) {
+      events.tick();
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
   }
   return codes;
 }

@@ -21,12 +21,18 @@ int run_child(const ChildJob& job);
 // Exit code of a job that was never started because the study was asked to stop.
 inline constexpr int not_started = -1;
 
-// Runs the jobs with at most `parallel` at once. `done(i, code)` is called as job i ends;
-// a job that cannot be started ends with code 127. Once `stop()` returns a signal, no
-// job is started and, for SIGTERM, the running ones are sent it too (a Ctrl-C reaches
-// them through the terminal already), so that none outlives the study; they are waited
-// for. Returns the exit codes in job order.
-std::vector<int> run_children(const std::vector<ChildJob>& jobs, int parallel,
-                              const std::function<void(size_t, int)>& done, const std::function<int()>& stop);
+// What run_children reports, and how it is asked to stop.
+struct ChildEvents {
+  std::function<void(size_t)> started;    // job i has started
+  std::function<void(size_t, int)> done;  // job i has ended with this exit code
+  std::function<int()> stop;              // a signal once the study is asked to stop, else 0
+  std::function<void()> tick;             // every poll (about 20 a second) while jobs run
+};
+
+// Runs the jobs with at most `parallel` at once. A job that cannot be started ends with
+// code 127. Once `stop()` returns a signal, no job is started and, for SIGTERM, the
+// running ones are sent it too (a Ctrl-C reaches them through the terminal already), so
+// that none outlives the study; they are waited for. Returns the exit codes in job order.
+std::vector<int> run_children(const std::vector<ChildJob>& jobs, int parallel, const ChildEvents& events);
 
 }  // namespace sipdem::cli
