@@ -46,6 +46,11 @@ def save(fig, plots, name):
     return plots / f"{name}.png"
 
 
+def series_id(*parts):
+    """The SVG group id of a plotted series, "series-70-circle": tests find each series by it."""
+    return "series-" + "-".join(f"{p:g}" if isinstance(p, float) else str(p) for p in parts)
+
+
 def side_position(sides, max_sides):
     return max_sides + CIRCLE_GAP if sides == 0 else sides
 
@@ -84,7 +89,7 @@ def discharge_curves(study, cases, plots):
                 continue
             grid = np.linspace(0.0, max(t[-1] for t, _ in runs), 400)
             mean = np.mean([np.interp(grid, t, f, right=f[-1]) for t, f in runs], axis=0)
-            ax.plot(grid, mean, label=shape)
+            ax.plot(grid, mean, label=shape, gid=series_id(angle, shape))
         ax.set_title(f"base angle {angle:g}°")
         ax.set_xlabel("time since opening (s)")
         ax.grid(alpha=0.3)
@@ -102,7 +107,7 @@ def flow_rate_vs_sides(rows, plots):
         y = [num(r["flow_rate_particles_per_second_mean"]) for r in group]
         err = [0.0 if math.isnan(num(r["flow_rate_particles_per_second_sd"])) else
                num(r["flow_rate_particles_per_second_sd"]) for r in group]
-        ax.errorbar(x, y, yerr=err, marker="o", capsize=3, label=f"{angle:g}°")
+        ax.errorbar(x, y, yerr=err, marker="o", capsize=3, label=f"{angle:g}°")[0].set_gid(series_id(angle))
     ax.set_ylabel("flow rate (particles/s)")
     ax.set_title("flow rate (fit of 20–80 % discharged), mean ± sd over seeds")
     ax.legend(title="base angle")
@@ -121,7 +126,7 @@ def voidage_vs_sides(rows, plots):
         for angle, group in by_angle(rows):
             group = sorted(group, key=lambda r: side_position(int(r["sides"]), max_sides))
             ax.plot([side_position(int(r["sides"]), max_sides) for r in group], [num(r[col]) for r in group],
-                    marker="o", label=f"{angle:g}°")
+                    marker="o", label=f"{angle:g}°", gid=series_id(col, angle))
         ax.set_title(title)
         ax.grid(alpha=0.3)
     axes[0][0].set_ylabel("voidage")
@@ -232,7 +237,7 @@ def flow_rate_by_configuration(rows, configurations, plots):
                    num(r["flow_rate_particles_per_second_sd"]) for r in mine]
             ax.errorbar([side_position(int(r["sides"]), max_sides) for r in mine],
                         [num(r["flow_rate_particles_per_second_mean"]) for r in mine], yerr=err, marker="o",
-                        capsize=3, label=conf)
+                        capsize=3, label=conf)[0].set_gid(series_id(angle, conf))
         ax.set_title(f"base angle {angle:g}°")
         ax.grid(alpha=0.3)
     axes[0][0].set_ylabel("flow rate (particles/s)")
@@ -255,7 +260,7 @@ def probe_by_configuration(rows, configurations, plots):
             mine = sorted(mine, key=lambda r: side_position(int(r["sides"]), max_sides))
             if mine:
                 ax.plot([side_position(int(r["sides"]), max_sides) for r in mine], [num(r[col]) for r in mine],
-                        marker="o", label=conf)
+                        marker="o", label=conf, gid=series_id(col, conf))
         ax.set_title(title)
         ax.grid(alpha=0.3)
     axes[0][-1].legend(title="configuration", fontsize=8)

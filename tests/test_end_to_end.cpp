@@ -181,6 +181,32 @@ TEST(EndToEndSiphpm, SettledBedIsPseudoRigid) {
   EXPECT_GT(s["restoring"]["stiffness"].get<double>(), 0.0);
 }
 
+// The small hopper's flow rate against its spread over seeds, measured once per model with
+//   scripts/flow_rate_band.py build/sipdem examples/small_hopper.toml 12 [--set KEY=VALUE]
+// (seeds 1-12, one thread): mean and standard deviation in particles/s.
+struct FlowRateBand {
+  const char* run;
+  double mean, sd;
+};
+constexpr FlowRateBand flow_rate_bands[] = {
+    {"rigid", 890.0, 80.6}, {"siphpm", 925.5, 90.3}, {"spheropolygon", 1325.5, 48.1}};
+
+TEST(EndToEndFlowRate, SeedOneLiesWithinThreeStandardDeviationsOfTheSeedMean) {
+  for (const FlowRateBand& b : flow_rate_bands) {
+    const double w = summary_of(b.run)["flow_rate_particles_per_second"].get<double>();
+    EXPECT_NEAR(w, b.mean, 3.0 * b.sd) << b.run;
+  }
+}
+
+// The mean of seeds 1-5 has the standard error sd / sqrt 5: a band of +-12 % for rigid.
+TEST(EndToEndFlowRate, MeanOfFiveSeedsLiesWithinThreeStandardErrors) {
+  double mean = 0.0;
+  for (int seed = 1; seed <= 5; ++seed)
+    mean += summary_of(seed == 1 ? "rigid" : "rigid_seed" + std::to_string(seed))["flow_rate_particles_per_second"]
+                .get<double>() / 5.0;
+  EXPECT_NEAR(mean, flow_rate_bands[0].mean, 3.0 * flow_rate_bands[0].sd / std::sqrt(5.0));
+}
+
 // With a stiff restoring spring (k_r = 100 k_c) siphpm is nearly a rigid clump: the flow
 // rate of the small hopper agrees with the rigid one within 15 %.
 TEST(EndToEndSiphpm, StiffSkinFlowRateMatchesRigid) {

@@ -278,15 +278,15 @@ TEST(Siphpm, ConservativeVariantConservesMomentum) {
   EXPECT_LT(drift / scale, 1e-12);
 }
 
-TEST(Siphpm, PaperVariantMomentumDriftIsMeasured) {
+// The paper's eq. 5 gives the host no reaction to R, so momentum drifts; the drift is
+// the restoring impulse alone, small next to the momentum scale (below 1e-4 of it over
+// the 20000 steps), where a contact force missing its reaction would give order one.
+TEST(Siphpm, PaperVariantMomentumDriftIsSmallButReal) {
   double scale = 0.0;
   const double drift = momentum_drift(false, scale);
   std::printf("  restoring_reaction = false (paper eq. 5): max |P - P0| / sum |p_i| = %.3e\n", drift / scale);
-  RecordProperty("paper_variant_momentum_drift", std::to_string(drift / scale));
-  // The paper's form gives the host no reaction to R: momentum is not conserved, and the
-  // drift is reported rather than hidden. It must be a real, finite effect.
-  EXPECT_TRUE(std::isfinite(drift));
   EXPECT_GT(drift / scale, 1e-9);
+  EXPECT_LT(drift / scale, 1e-4);
 }
 
 }  // namespace

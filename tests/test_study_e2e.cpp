@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <map>
+#include <regex>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -83,6 +85,105 @@ TEST(QuickStudy, SummaryHasOneRowPerShapeAndAngleWithPositiveFlowRates) {
     EXPECT_LT(voidage, 1.0);
   }
   EXPECT_EQ(keys.size(), 24u);
+}
+
+double flow_rate(const std::vector<std::string>& h, const std::vector<std::string>& row) {
+  return std::stod(row[column(h, "flow_rate_particles_per_second_mean")]);
+}
+
+// Spearman's rank correlation of two samples without ties.
+double rank_correlation(const std::vector<double>& a, const std::vector<double>& b) {
+  const auto ranks = [](const std::vector<double>& x) {
+    std::vector<size_t> order(x.size());
+    for (size_t i = 0; i < x.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](size_t i, size_t j) { return x[i] < x[j]; });
+    std::vector<double> r(x.size());
+    for (size_t k = 0; k < order.size(); ++k) r[order[k]] = static_cast<double>(k);
+    return r;
+  };
+  const std::vector<double> ra = ranks(a), rb = ranks(b);
+  const double n = static_cast<double>(a.size());
+  double d2 = 0.0;
+  for (size_t i = 0; i < a.size(); ++i) d2 += (ra[i] - rb[i]) * (ra[i] - rb[i]);
+  return 1.0 - 6.0 * d2 / (n * (n * n - 1.0));
+}
+
+// The roundness effect the study exists to show: circles discharge fastest at every base
+// angle, and the flow rate averaged over the angles rises with roundness (positive rank
+// correlation over the eight shapes).
+TEST(QuickStudy, CirclesAreFastestAndFlowRateRisesWithRoundness) {
+  std::vector<std::string> h;
+  const auto rows = read_csv(quick / "summary.csv", h);
+  std::map<std::string, std::vector<const std::vector<std::string>*>> by_angle;
+  std::map<std::string, double> mean_flow, roundness;
+  for (const auto& r : rows) {
+    by_angle[r[column(h, "base_angle")]].push_back(&r);
+    mean_flow[r[column(h, "shape")]] += flow_rate(h, r) / 3.0;
+    roundness[r[column(h, "shape")]] = std::stod(r[column(h, "roundness")]);
+  }
+  ASSERT_EQ(by_angle.size(), 3u);
+  for (const auto& [angle, group] : by_angle) {
+    const auto fastest = *std::max_element(group.begin(), group.end(), [&](const auto* a, const auto* b) {
+      return flow_rate(h, *a) < flow_rate(h, *b);
+    });
+    EXPECT_EQ((*fastest)[column(h, "shape")], "circle") << "base angle " << angle;
+  }
+  std::vector<double> flow, round;
+  for (const auto& [shape, w] : mean_flow) {
+    flow.push_back(w);
+    round.push_back(roundness[shape]);
+  }
+  EXPECT_GT(rank_correlation(round, flow), 0.0);
+}
+
+// The vertices of the line of one plotted series in an SVG that scripts/study_plots.py
+// wrote: the first path of the group with id `id` (series_id there).
+std::vector<std::pair<double, double>> svg_series(const std::string& svg, const std::string& id) {
+  const size_t group = svg.find("<g id=\"" + id + "\"");
+  if (group == std::string::npos) return {};
+  const size_t d = svg.find(" d=\"", group);
+  const std::string path = svg.substr(d + 4, svg.find('"', d + 4) - d - 4);
+  std::vector<std::pair<double, double>> points;
+  const std::regex vertex(R"([ML] ([-0-9.]+) ([-0-9.]+))");
+  for (auto it = std::sregex_iterator(path.begin(), path.end(), vertex); it != std::sregex_iterator(); ++it)
+    points.emplace_back(std::stod((*it)[1]), std::stod((*it)[2]));
+  return points;
+}
+
+// Each base angle's line in the flow-rate plot has one point per shape, placed in the
+// order of the table's flow rates (SVG y grows downwards).
+TEST(QuickStudy, FlowRatePlotHoldsEveryAnglesSeries) {
+  std::vector<std::string> h;
+  const auto rows = read_csv(quick / "summary.csv", h);
+  const std::string svg = read_text(quick / "plots/flow_rate_vs_sides.svg");
+  for (const char* angle : {"65", "70", "75"}) {
+    const auto points = svg_series(svg, std::string("series-") + angle);
+    std::vector<std::pair<int, double>> table;  // (x position: sides, circle last; flow rate)
+    for (const auto& r : rows)
+      if (r[column(h, "base_angle")] == angle) {
+        const int sides = std::stoi(r[column(h, "sides")]);
+        table.emplace_back(sides == 0 ? 1000 : sides, flow_rate(h, r));
+      }
+    std::sort(table.begin(), table.end());
+    ASSERT_EQ(points.size(), table.size()) << "base angle " << angle;
+    for (size_t i = 0; i < table.size(); ++i)
+      for (size_t j = 0; j < table.size(); ++j)
+        if (table[i].second > table[j].second) {
+          EXPECT_LT(points[i].second, points[j].second) << "base angle " << angle << ", points " << i << ", " << j;
+        }
+  }
+}
+
+// One discharge curve per shape and base angle, rising from 0 to 1 (y decreasing in SVG).
+TEST(QuickStudy, DischargePlotHoldsACurvePerShapeAndAngle) {
+  const std::string svg = read_text(quick / "plots/discharge_fraction.svg");
+  for (const char* angle : {"65", "70", "75"})
+    for (const char* shape : {"triangle", "square", "pentagon", "hexagon", "heptagon", "octagon", "decagon", "circle"}) {
+      const auto curve = svg_series(svg, std::string("series-") + angle + "-" + shape);
+      ASSERT_GT(curve.size(), 20u) << angle << " " << shape;
+      EXPECT_GT(curve.front().second, curve.back().second) << angle << " " << shape;
+      for (size_t i = 1; i < curve.size(); ++i) EXPECT_LE(curve[i].second, curve[i - 1].second + 1e-6);
+    }
 }
 
 TEST(QuickStudy, PlotsAndReportExist) {
