@@ -3,7 +3,7 @@
 //
 // A square host (n = 4, A = 6.5 mm^2, d_s = 0.36 mm on the border: 9 sub-spheres per side)
 // rests on a long horizontal floor wall. Instead of tilting the floor, gravity is turned by
-// theta, g = 9.81 (sin theta, -cos theta): the block-on-incline problem (docs/validation.md).
+// theta, g = standard_gravity (sin theta, -cos theta): the block-on-incline problem (docs/validation.md).
 // With wall friction mu = 0.4 (atan mu = 21.8 deg, well below the square's tipping angle
 // of 40.7 deg):
 //  - below atan(mu) the tangential springs must hold the square at rest, with no creep (a
@@ -38,7 +38,7 @@ using grain::kArea;
 using grain::kDs;
 using grain::kK;
 using grain::host_shape;
-constexpr double kG = 9.81;  // m/s^2
+constexpr double kG = standard_gravity;
 constexpr double kMu = 0.4;  // wall friction
 const double kDeq = std::sqrt(4.0 * kArea / pi);
 

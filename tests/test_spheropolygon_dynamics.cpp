@@ -28,7 +28,7 @@ using grain::kArea;
 using grain::kDs;
 using grain::kK;
 constexpr double kRounding = 0.5 * kDs;
-constexpr double kG = 9.81;
+constexpr double kG = standard_gravity;
 const double kDeq = std::sqrt(4.0 * kArea / pi);
 
 HostShape sphero_shape(int sides) {
@@ -135,7 +135,7 @@ TEST(SpheropolygonDynamics, ElasticDropsConserveKineticEnergy) {
 }
 
 // A square resting face-on on a fixed square (inv_mass = inv_inertia = 0) or on a wall,
-// mu = 0.5 on both; gravity turned by theta, g = 9.81 (sin theta, -cos theta).
+// mu = 0.5 on both; gravity turned by theta, g = standard_gravity (sin theta, -cos theta).
 class SquareOnSupport {
  public:
   explicit SquareOnSupport(Target support) {

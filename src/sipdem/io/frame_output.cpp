@@ -144,7 +144,7 @@ FrameOutput::FrameOutput(std::string dir, const ResolvedCase& c)
       subspheres_(c.def.particles.representation == Representation::subspheres),
       y_exit_(-exit_depth_diameters * c.props.equivalent_diameter),
       // Twice the free-fall speed over one orifice width: the jet's speeds stay on scale.
-      speed_scale_(2.0 * std::sqrt(9.81 * c.def.hopper.orifice)),
+      speed_scale_(2.0 * std::sqrt(c.gravity * c.def.hopper.orifice)),
       grid_(hopper_field_grid(c.def.hopper.width, c.def.hopper.height, c.props.equivalent_diameter)) {
   const HopperGeometry g(c.def.hopper);
   const std::vector<Wall> all = g.walls(c.def.contact.wall_friction);

@@ -49,16 +49,15 @@ ResolvedCase resolve(const HopperCase& c) {
   r.capacity = static_cast<int>(pour_sites(g, r.decoration.max_reach, c.simulation.seed).size());
   r.bed_height = g.height_for_area(c.particles.count * c.particles.area / assumed_solid_fraction);
 
-  const double g_abs = 9.81;
   if (c.contact.stiffness) {
     r.k_c = *c.contact.stiffness;
     r.k_c_reason = "set in the case file";
   } else {
-    const double column_weight = assumed_solid_fraction * c.particles.density * g_abs * r.bed_height *
+    const double column_weight = assumed_solid_fraction * c.particles.density * r.gravity * r.bed_height *
                                  r.props.equivalent_diameter * c.particles.thickness;
     const double k_weight = column_weight / (2.0 * auto_stiffness_overlap * c.subspheres.diameter);
     const double impact_overlap = auto_stiffness_impact_overlap * c.subspheres.diameter;
-    const double k_impact = 0.5 * r.mass * g_abs * r.props.equivalent_diameter / (impact_overlap * impact_overlap);
+    const double k_impact = 0.5 * r.mass * r.gravity * r.props.equivalent_diameter / (impact_overlap * impact_overlap);
     r.k_c = std::max(k_weight, k_impact);
     if (k_weight >= k_impact)
       r.k_c_reason = fmt::format(

@@ -91,6 +91,7 @@ struct ResolvedCase {
   Decoration decoration;   // under spheropolygon: the one proxy sub-sphere (world.hpp)
   CoverGeometry cover;     // envelope, union area, spacing and groove of the cover (a spheropolygon: area A, no groove)
   Spheropolygon spheropolygon;  // core and rounding (spheropolygon only; empty otherwise)
+  double gravity = standard_gravity;  // |g|, m/s^2, pointing down (-y)
   double mass = 0.0;       // M, kg
   double inertia = 0.0;    // I, kg m^2
   double bed_height = 0.0; // estimated settled bed height, m

@@ -64,7 +64,7 @@ struct HopperFrame {
   explicit HopperFrame(const ResolvedCase& c)
       : geometry(c.def.hopper),
         y_exit(-exit_depth_diameters * c.props.equivalent_diameter),
-        v_rest(rest_speed_fraction * std::sqrt(9.81 * c.props.equivalent_diameter)),
+        v_rest(rest_speed_fraction * std::sqrt(c.gravity * c.props.equivalent_diameter)),
         d_s(c.def.subspheres.diameter) {}
 };
 
@@ -75,6 +75,7 @@ HopperState start_hopper(const ResolvedCase& c) {
   const HopperFrame f(c);
   HopperState st;
   World& w = st.world;
+  w.gravity = {0.0, -c.gravity};
   w.shapes.push_back({c.shape, c.decoration, c.mass, c.inertia, c.spheropolygon});
   w.walls = f.geometry.walls(d.contact.wall_friction);
   for (const PourSite& site : pour_sites(f.geometry, c.decoration.max_reach, d.simulation.seed, d.particles.count))
@@ -82,7 +83,7 @@ HopperState start_hopper(const ResolvedCase& c) {
 
   Stepper& s = st.stepper;
   s = case_stepper(c);
-  s.drag = c.mass * 9.81 / fill_terminal_speed;
+  s.drag = c.mass * c.gravity / fill_terminal_speed;
   const double margin = 4.0 * c.decoration.max_reach;
   s.neighbor.lo = {-0.5 * f.geometry.width - margin, f.y_exit - margin};
   s.neighbor.hi = {0.5 * f.geometry.width + margin, f.geometry.height + margin};

@@ -17,7 +17,7 @@ namespace sipdem {
 namespace {
 
 constexpr double pi = std::numbers::pi;
-constexpr double g_abs = 9.81;  // m/s^2, the onset tests' gravity
+constexpr double g_abs = standard_gravity;  // the onset tests' gravity
 
 // One probe scene: the case's shape as shape 0, the case's stepper, no gravity, a
 // neighbour box wide enough for everything a probe does near the origin.

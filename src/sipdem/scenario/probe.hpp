@@ -49,7 +49,7 @@ struct OnsetResult {
   double rate_deg_s = 0.0;    // the tilt rate used
 };
 
-// A particle resting face-on (angle 0) on the target, under gravity g = 9.81 m/s^2 turned
+// A particle resting face-on (angle 0) on the target, under gravity g = standard_gravity turned
 // from the vertical at `rate_deg_s` after probe_settle_time at level: the tilt at which
 // its centroid has moved probe_slide_fraction d_s along the face (slide) or it has turned
 // by probe_tip_rotation (tip). On a copy the particle starts nested half a sub-sphere

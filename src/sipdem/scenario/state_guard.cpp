@@ -11,7 +11,7 @@ namespace sipdem {
 
 namespace {
 
-double speed_limit(const ResolvedCase& c) { return blowup_speed_factor * std::sqrt(2.0 * 9.81 * c.def.hopper.height); }
+double speed_limit(const ResolvedCase& c) { return blowup_speed_factor * std::sqrt(2.0 * c.gravity * c.def.hopper.height); }
 
 bool host_ok(const Hosts& h, size_t i, double v_max) {
   const double v2 = h.vx[i] * h.vx[i] + h.vy[i] * h.vy[i];

@@ -41,7 +41,7 @@ size_t distinct_widths(const std::vector<BeverlooPoint>& points) {
 }
 
 // The law's scale-free rate W / (rho_b sqrt g), m^(3/2) for n = 3/2.
-double reduced_flow(const BeverlooPoint& p) { return p.flow / (p.bulk_density * std::sqrt(gravity)); }
+double reduced_flow(const BeverlooPoint& p) { return p.flow / (p.bulk_density * std::sqrt(standard_gravity)); }
 
 double rms_relative_error(const BeverlooFit& f, const std::vector<BeverlooPoint>& points, double d) {
   double ss = 0.0;
@@ -53,7 +53,7 @@ double rms_relative_error(const BeverlooFit& f, const std::vector<BeverlooPoint>
 
 double beverloo_flow(const BeverlooFit& f, double orifice, double d, double bulk_density) {
   const double opening = orifice - f.k * d;
-  return opening > 0.0 ? f.C * bulk_density * std::sqrt(gravity) * std::pow(opening, f.n) : 0.0;
+  return opening > 0.0 ? f.C * bulk_density * std::sqrt(standard_gravity) * std::pow(opening, f.n) : 0.0;
 }
 
 double beverloo_c(const BeverlooPoint& p, double d, double k) { return reduced_flow(p) / std::pow(p.orifice - k * d, 1.5); }

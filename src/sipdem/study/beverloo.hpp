@@ -6,9 +6,9 @@
 #include <optional>
 #include <vector>
 
-namespace sipdem::study {
+#include "sipdem/world/gravity.hpp"
 
-inline constexpr double gravity = 9.81;  // m/s^2, as in the hopper scenario
+namespace sipdem::study {
 
 struct BeverlooPoint {
   double orifice = 0.0;       // D, m

@@ -44,7 +44,7 @@ nlohmann::json beverloo_summary(const std::vector<StudyRow>& rows) {
                       {"free_exponent_fit", fit_json(fit_beverloo_free_exponent(points, first.equivalent_diameter))}});
   }
   return {{"law", "W = C rho_b sqrt(g) (D - k d)^n, rho_b = (1 - voidage_at_opening) rho, d = d_eq"},
-          {"g", gravity},
+          {"g", standard_gravity},
           {"reference_k", reference_k},
           {"literature_C_range", {0.5, 1.1}},
           {"groups", groups}};

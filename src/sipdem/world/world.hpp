@@ -9,6 +9,7 @@
 #include "sipdem/geometry/decoration.hpp"
 #include "sipdem/geometry/spheropolygon.hpp"
 #include "sipdem/geometry/vec2.hpp"
+#include "sipdem/world/gravity.hpp"
 
 namespace sipdem {
 
@@ -134,7 +135,7 @@ struct World {
   SubSpheres subs;
   std::vector<Wall> walls;
   std::vector<HostShape> shapes;
-  Vec2 gravity{0.0, -9.81};  // m/s^2
+  Vec2 gravity{0.0, -standard_gravity};  // m/s^2
   double time = 0.0;         // s
 };
 
