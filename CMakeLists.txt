@@ -57,6 +57,8 @@ add_library(sipdem_core
   src/sipdem/scenario/hopper_geometry.cpp
   src/sipdem/scenario/pour.cpp
   src/sipdem/scenario/hopper_run.cpp
+  src/sipdem/scenario/run.cpp
+  src/sipdem/scenario/scenarios.cpp
   src/sipdem/scenario/state_guard.cpp
   src/sipdem/scenario/probe.cpp
   src/sipdem/measure/discharge.cpp

@@ -7,26 +7,26 @@
 #include <omp.h>
 
 #include "sipdem/physics/contact_law.hpp"
-#include "sipdem/scenario/hopper_run.hpp"
+#include "sipdem/scenario/run.hpp"
 
 namespace {
 
 using namespace sipdem;
 
-HopperState make_bed(Model model) {
+RunState make_bed(Model model) {
   omp_set_num_threads(1);
   HopperCase d;
   d.subspheres.model = model;
   const ResolvedCase c = resolve(d);
-  HopperState s = start_hopper(c);
-  advance_hopper(s, c, {}, 16000);
+  RunState s = start_run(c);
+  advance_run(s, c, {}, 16000);
   return s;
 }
 
-HopperState& bed(Model model = Model::rigid) {
-  static HopperState rigid = make_bed(Model::rigid);
+RunState& bed(Model model = Model::rigid) {
+  static RunState rigid = make_bed(Model::rigid);
   if (model == Model::rigid) return rigid;
-  static HopperState siphpm = make_bed(Model::siphpm);
+  static RunState siphpm = make_bed(Model::siphpm);
   return siphpm;
 }
 
@@ -48,7 +48,7 @@ BENCHMARK(BM_ContactLaw);
 // (stepper.cpp), so their j-side shares pile up from call to call: the same work.
 void BM_ContactStage(benchmark::State& state) {
   const bool free = state.range(1) != 0;
-  HopperState& st = bed(free ? Model::siphpm : Model::rigid);
+  RunState& st = bed(free ? Model::siphpm : Model::rigid);
   omp_set_num_threads(static_cast<int>(state.range(0)));
   for (auto _ : state)
     compute_contact_forces(st.world, st.stepper.list, st.stepper.rotations, st.stepper.contact, st.stepper.dt, 0.0,
@@ -63,7 +63,7 @@ BENCHMARK(BM_ContactStage)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMicr
 // a step, so the forces and the stepped set stay those of a bed (the hosts do not move,
 // and the offsets settle towards their static values).
 void BM_SiphpmUpdate(benchmark::State& state) {
-  HopperState& st = bed(Model::siphpm);
+  RunState& st = bed(Model::siphpm);
   omp_set_num_threads(static_cast<int>(state.range(0)));
   Stepper& s = st.stepper;
   compute_host_rotations(st.world.hosts, s.rotations);
@@ -81,7 +81,7 @@ void BM_SiphpmUpdate(benchmark::State& state) {
 BENCHMARK(BM_SiphpmUpdate)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 void BM_NeighborBuild(benchmark::State& state) {
-  HopperState& st = bed();
+  RunState& st = bed();
   omp_set_num_threads(static_cast<int>(state.range(0)));
   NeighborList out;
   for (auto _ : state) build_neighbor_list(st.world, st.stepper.neighbor, st.stepper.list, out);

@@ -57,6 +57,7 @@ function(sipdem_e2e_run name)
 endfunction()
 sipdem_e2e_run(rigid)
 sipdem_e2e_run(siphpm --set subspheres.model=siphpm)
+sipdem_e2e_run(rigid_no_frames --set output.frame_interval=0)  # the pinned fingerprint
 sipdem_e2e_run(siphpm_stiff --set subspheres.model=siphpm --set subspheres.restoring_stiffness=2.0e5)
 # Four more seeds of rigid and stiff-skin siphpm: one realisation of 300 grains has a
 # flow rate scattered by about 8 %, too much to compare the models on one seed.

@@ -12,7 +12,7 @@
 #include "sipdem/io/byte_codec.hpp"
 #include "sipdem/io/case_file.hpp"
 #include "sipdem/io/checkpoint.hpp"
-#include "sipdem/scenario/hopper_run.hpp"
+#include "sipdem/scenario/run.hpp"
 #include "sipdem/scenario/state_guard.hpp"
 
 namespace {
@@ -23,7 +23,7 @@ using namespace sipdem;
 // thread: the test is about bits, not speed, and parallel ctest jobs would contend.
 struct Fixture {
   ResolvedCase c;
-  HopperState st;
+  RunState st;
 };
 
 Fixture small(const std::string& model) {
@@ -31,8 +31,8 @@ Fixture small(const std::string& model) {
                                   {"particles.count=40", "subspheres.model=" + model, "output.frame_interval=0"});
   EXPECT_TRUE(lc.ok());
   omp_set_num_threads(1);
-  Fixture f{lc.resolved, start_hopper(lc.resolved)};
-  advance_hopper(f.st, f.c, {}, 300);
+  Fixture f{lc.resolved, start_run(lc.resolved)};
+  advance_run(f.st, f.c, {}, 300);
   return f;
 }
 
@@ -62,8 +62,8 @@ TEST_P(CheckpointRoundTrip, ContinuesBitForBit) {
   EXPECT_EQ(cp.outputs[1].bytes, 45u);
 
   const int64_t builds = f.st.stepper.list.builds;
-  advance_hopper(f.st, f.c, {}, 300);
-  advance_hopper(cp.state, f.c, {}, 300);
+  advance_run(f.st, f.c, {}, 300);
+  advance_run(cp.state, f.c, {}, 300);
   EXPECT_EQ(f.st.result.steps, 600);
   EXPECT_GT(f.st.stepper.list.builds, builds);
   EXPECT_EQ(encode_checkpoint(fp, cp.state, {}), encode_checkpoint(fp, f.st, {}));
@@ -116,7 +116,7 @@ TEST(Checkpoint, RefusesInconsistentState) {
   EXPECT_THROW(decode_checkpoint(encode_checkpoint(0, f.st, {}), 0), DecodeError);
   Fixture g = small("rigid");
   // Until the falling grains come within the skin of each other and the list has pairs.
-  for (int k = 0; k < 40 && g.st.stepper.list.partner.empty(); ++k) advance_hopper(g.st, g.c, {}, 500);
+  for (int k = 0; k < 40 && g.st.stepper.list.partner.empty(); ++k) advance_run(g.st, g.c, {}, 500);
   ASSERT_GT(g.st.stepper.list.partner.size(), 0u);
   g.st.stepper.list.partner.back() = static_cast<int32_t>(g.st.world.subs.size());
   EXPECT_THROW(decode_checkpoint(encode_checkpoint(0, g.st, {}), 0), DecodeError);

@@ -223,4 +223,12 @@ TEST_P(Determinism, TwoThreadsGiveTheResultOfOne) {
 
 INSTANTIATE_TEST_SUITE_P(Models, Determinism, ::testing::Values("rigid", "siphpm", "spheropolygon"));
 
+// The small hopper in the default configuration keeps its results bit for bit (every
+// exit time and the final state, measure/fingerprint.hpp). Only a deliberate change of
+// the physics or the pour may change this value; its source is `sipdem run
+// examples/small_hopper.toml --threads 1 --set output.frame_interval=0`.
+TEST(EndToEndFingerprint, DefaultCaseKeepsItsResults) {
+  EXPECT_EQ(summary_of("rigid_no_frames")["fingerprint"], "5e73debba97da7f2");
+}
+
 }  // namespace

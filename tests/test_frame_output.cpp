@@ -11,7 +11,7 @@
 #include "sipdem/io/case_file.hpp"
 #include "sipdem/io/frame_output.hpp"
 #include "sipdem/io/output_files.hpp"
-#include "sipdem/scenario/hopper_run.hpp"
+#include "sipdem/scenario/run.hpp"
 
 namespace sipdem {
 namespace {
@@ -82,7 +82,7 @@ Png read_png(const std::string& path) {
 TEST(FrameOutput, PouredBedFrameAndSnapshot) {
   LoadedCase lc = load_case(std::string(SIPDEM_EXAMPLES_DIR) + "/small_hopper.toml", {"particles.count=60"});
   ASSERT_TRUE(lc.ok());
-  const HopperState st = start_hopper(lc.resolved);
+  const RunState st = start_run(lc.resolved);
   const fs::path d = fresh_dir("frame_output");
   FrameOutput out(d.string(), lc.resolved);
   out.write(st.world, {0, 0.0, Phase::fill, -1.0, 0, 60});
@@ -126,7 +126,7 @@ TEST(FrameOutput, PouredBedFrameAndSnapshot) {
 TEST(FrameOutput, AResumedRunContinuesTheSeries) {
   LoadedCase lc = load_case(std::string(SIPDEM_EXAMPLES_DIR) + "/small_hopper.toml", {"particles.count=30"});
   ASSERT_TRUE(lc.ok());
-  HopperState st = start_hopper(lc.resolved);
+  RunState st = start_run(lc.resolved);
   const fs::path d = fresh_dir("frame_resume");
   {
     FrameOutput first(d.string(), lc.resolved);

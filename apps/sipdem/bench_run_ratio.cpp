@@ -11,7 +11,7 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
-#include "sipdem/scenario/hopper_run.hpp"
+#include "sipdem/scenario/run.hpp"
 
 namespace sipdem::cli {
 
@@ -38,11 +38,11 @@ struct Slice {
   int64_t steps = 0;
 };
 
-Slice timed_slice(HopperState& st, const ResolvedCase& c, int steps) {
+Slice timed_slice(RunState& st, const ResolvedCase& c, int steps) {
   const double t0 = st.world.time;
   const int64_t n0 = st.result.steps;
   const auto w0 = std::chrono::steady_clock::now();
-  advance_hopper(st, c, {}, steps);
+  advance_run(st, c, {}, steps);
   return {std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count(), st.world.time - t0,
           st.result.steps - n0};
 }
@@ -89,11 +89,11 @@ int run_ratio_case(const std::string& path, const std::vector<std::string>& sets
              path, c[0].def.particles.count, threads, a, b, slice_steps, c[0].dt, c[1].dt);
   std::fflush(stdout);  // before the progress lines on stderr
 
-  std::array<std::optional<HopperState>, 2> st;
+  std::array<std::optional<RunState>, 2> st;
   std::array<std::array<PhaseCost, phases.size()>, 2> cost{};
   std::vector<double> pair_ratios;  // of the rounds where both models took a slice
   try {
-    for (size_t m = 0; m < models.size(); ++m) st[m].emplace(start_hopper(c[m]));
+    for (size_t m = 0; m < models.size(); ++m) st[m].emplace(start_run(c[m]));
     auto last_note = std::chrono::steady_clock::now();
     for (int round = 0; !st[0]->done || !st[1]->done; ++round) {
       // rigid first in even rounds, siphpm first in odd ones
@@ -136,7 +136,7 @@ int run_ratio_case(const std::string& path, const std::vector<std::string>& sets
                r.wall, s.simulated, s.wall, s.per_simulated_second() / r.per_simulated_second());
   }
   for (size_t m = 0; m < models.size(); ++m) {
-    const HopperResult& res = st[m]->result;
+    const RunResult& res = st[m]->result;
     fmt::print("{}: {} at t = {:.4f} s, {} of {} particles discharged, {} steps, {:.1f} s wall\n",
                models[m].name, res.stop_reason, res.t_end, res.discharged, res.inserted, res.steps,
                total[m].wall);

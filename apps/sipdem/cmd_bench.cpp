@@ -37,7 +37,7 @@
 #include "commands.hpp"
 #include "sipdem/io/lammps_data.hpp"
 #include "sipdem/physics/contact_forces.hpp"
-#include "sipdem/scenario/hopper_run.hpp"
+#include "sipdem/scenario/run.hpp"
 
 namespace sipdem::cli {
 
@@ -61,12 +61,12 @@ double status_bytes(const std::string& field) {
 
 // The benchmark bed of one model: the default case after `warmup` filling steps, tiled
 // side by side to `count` particles, prepared for timed steps.
-HopperState make_bed(Model model, int count, int warmup, ResolvedCase& c) {
+RunState make_bed(Model model, int count, int warmup, ResolvedCase& c) {
   HopperCase def;
   def.subspheres.model = model;
   c = resolve(def);
-  HopperState st = start_hopper(c);
-  advance_hopper(st, c, {}, warmup);
+  RunState st = start_run(c);
+  advance_run(st, c, {}, warmup);
   World& w = st.world;
   const double pitch = 1.1 * c.def.hopper.width;
   const int copies = std::max(1, (count + c.def.particles.count - 1) / c.def.particles.count);
@@ -80,7 +80,7 @@ HopperState make_bed(Model model, int count, int warmup, ResolvedCase& c) {
 }
 
 // Wall seconds of n steps.
-double timed_steps(HopperState& st, int n) {
+double timed_steps(RunState& st, int n) {
   const auto t0 = std::chrono::steady_clock::now();
   for (int k = 0; k < n; ++k) step(st.world, st.stepper);
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -101,7 +101,7 @@ int run_one(const std::string& spec, int warmup, int steps) {
   const double start_bytes = status_bytes("VmRSS");
   omp_set_num_threads(b.threads);
   ResolvedCase c;
-  HopperState st = make_bed(b.model, b.count, warmup, c);
+  RunState st = make_bed(b.model, b.count, warmup, c);
   World& w = st.world;
   Stepper& s = st.stepper;
   const int64_t builds0 = s.list.builds;
@@ -218,8 +218,8 @@ int run_ratio(const std::string& spec, int warmup, int steps) {
   }
   omp_set_num_threads(threads);
   ResolvedCase cr, cs;
-  HopperState rigid = make_bed(Model::rigid, count, warmup, cr);
-  HopperState siphpm = make_bed(Model::siphpm, count, warmup, cs);
+  RunState rigid = make_bed(Model::rigid, count, warmup, cr);
+  RunState siphpm = make_bed(Model::siphpm, count, warmup, cs);
   const int slices = 10, n = steps / slices;
   std::vector<double> ratios;
   double wall_r = 0.0, wall_s = 0.0;
@@ -233,7 +233,7 @@ int run_ratio(const std::string& spec, int warmup, int steps) {
     wall_s += t_s;
   }
   std::sort(ratios.begin(), ratios.end());
-  const auto ns_per_subsphere_step = [&](double wall, const HopperState& st) {
+  const auto ns_per_subsphere_step = [&](double wall, const RunState& st) {
     return 1e9 * wall / (static_cast<double>(st.world.subs.size()) * n * slices);
   };
   fmt::print("wall time per simulated second, siphpm / rigid, {} particles, {} thread(s), slices in turn: median {:.2f} "

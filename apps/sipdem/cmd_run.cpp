@@ -18,7 +18,7 @@
 #include "sipdem/io/output_files.hpp"
 #include "sipdem/io/progress.hpp"
 #include "sipdem/io/summary.hpp"
-#include "sipdem/scenario/hopper_run.hpp"
+#include "sipdem/scenario/run.hpp"
 #include "stop_signals.hpp"
 
 namespace sipdem::cli {
@@ -114,7 +114,7 @@ int run_case(const std::string& path, const std::string& out_dir, const std::vec
     CsvFile discharge(dir + "/discharge.csv", "t,discharged,discharged_mass,fraction", mark_of("discharge.csv"));
     if (!resumed) discharge.row("0,0,0,0");
     ProgressPrinter progress(stderr, r.def.simulation.end_time);
-    HopperCallbacks cb;
+    RunCallbacks cb;
     cb.series = [&](const SeriesRow& s) {
       series.row(fmt::format("{:.6f},{},{:.9g},{},{},{:.6g},{:.6f},{},{},{:.6g},{:.6g},{:.6f},{:.6f},{:.6f}", s.t,
                              to_string(s.phase), s.kinetic_energy, s.contacts, s.wall_contacts, s.max_overlap_ds,
@@ -137,10 +137,10 @@ int run_case(const std::string& path, const std::string& out_dir, const std::vec
                                 return std::vector<OutputMark>{{"series.csv", series.sync()},
                                                                {"discharge.csv", discharge.sync()}};
                               }};
-    std::optional<HopperState> state;
+    std::optional<RunState> state;
     DriveEnd end;
     try {
-      state.emplace(resumed ? std::move(resumed->state) : start_hopper(r));
+      state.emplace(resumed ? std::move(resumed->state) : start_run(r));
       resumed.reset();
       end = drive_hopper(*state, r, cb, plan);
     } catch (const NumericalFailure& e) {
@@ -157,7 +157,7 @@ int run_case(const std::string& path, const std::string& out_dir, const std::vec
                  end.signal, state->world.time, state->result.steps, end.last_checkpoint, path, dir);
       return exit_code_for_signal(end.signal);
     }
-    const HopperResult& res = state->result;
+    const RunResult& res = state->result;
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     series.close();
     discharge.close();

@@ -33,7 +33,7 @@ struct DriveEnd {
 
 // Advances `st` to its end or to a stop signal. Throws NumericalFailure (the last good
 // checkpoint stays) and OutputError.
-DriveEnd drive_hopper(HopperState& st, const ResolvedCase& c, const HopperCallbacks& cb, const CheckpointPlan& plan);
+DriveEnd drive_hopper(RunState& st, const ResolvedCase& c, const RunCallbacks& cb, const CheckpointPlan& plan);
 
 // The newest checkpoint in dir that decodes for this case. A file that does not (corrupt,
 // truncated, another version or case) is passed over with its reason in `refused`;

@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "sipdem/scenario/scenarios.hpp"
+
 namespace sipdem {
 
 namespace {
@@ -115,10 +117,11 @@ void put_stepper(ByteWriter& w, const Stepper& s) {
   w.f64(s.max_deviation);
 }
 
-void put_result(ByteWriter& w, const HopperResult& r) {
+void put_result(ByteWriter& w, const RunResult& r) {
   w.i32(r.inserted);
   w.i32(r.discharged);
   w.i32(r.in_bed);
+  w.i32(r.reinserted);
   w.i64(r.steps);
   w.i64(r.subsphere_steps);
   w.i64(r.neighbor_builds);
@@ -134,19 +137,19 @@ void put_result(ByteWriter& w, const HopperResult& r) {
   w.u64(r.fingerprint);
 }
 
-void put_state(ByteWriter& w, const HopperState& st) {
+void put_state(ByteWriter& w, const RunState& st) {
+  w.text(st.scenario->name);
   put_world(w, st.world);
   put_stepper(w, st.stepper);
   w.u8(static_cast<uint8_t>(st.phase));
-  w.f64(st.phase_start);
   w.f64(st.next_series);
   w.f64(st.next_frame);
   w.i32(st.next_frame_index);
-  w.f64(st.last_exit);
   w.i64(st.pending_since);
   w.vec(st.counted, [&](char c) { w.boolean(c != 0); });
   put_result(w, st.result);
   w.boolean(st.done);
+  st.scenario->put_scene(w, st);
 }
 
 // ---- reading, the same order ----
@@ -284,10 +287,11 @@ void get_stepper(ByteReader& r, Stepper& s) {
   s.max_deviation = r.f64();
 }
 
-void get_result(ByteReader& r, HopperResult& res) {
+void get_result(ByteReader& r, RunResult& res) {
   res.inserted = r.i32();
   res.discharged = r.i32();
   res.in_bed = r.i32();
+  res.reinserted = r.i32();
   res.steps = r.i64();
   res.subsphere_steps = r.i64();
   res.neighbor_builds = r.i64();
@@ -303,19 +307,21 @@ void get_result(ByteReader& r, HopperResult& res) {
   res.fingerprint = r.u64();
 }
 
-void get_state(ByteReader& r, HopperState& st) {
+void get_state(ByteReader& r, RunState& st) {
+  const std::string name = r.text();
+  st.scenario = find_scenario(name);
+  if (!st.scenario) throw DecodeError(fmt::format("written by the scenario \"{}\", which this sipdem does not know", name));
   get_world(r, st.world);
   get_stepper(r, st.stepper);
   st.phase = get_enum<Phase>(r, static_cast<uint8_t>(Phase::discharge), "the phase");
-  st.phase_start = r.f64();
   st.next_series = r.f64();
   st.next_frame = r.f64();
   st.next_frame_index = r.i32();
-  st.last_exit = r.f64();
   st.pending_since = r.i64();
   st.counted = r.vec<char>(1, [&] { return static_cast<char>(r.boolean()); });
   get_result(r, st.result);
   st.done = r.boolean();
+  st.scenario->get_scene(r, st);
 }
 
 // ---- consistency: the indices the stepper follows must stay inside their arrays ----
@@ -353,7 +359,7 @@ bool all_below(const std::vector<int32_t>& v, size_t n) {
 // siphpm: a sub-sphere that is not stepped follows its host's free response exactly (no
 // offset, placed at its body-frame offset, no force sums), and all are stepped where
 // the free response is not used; else the offsets would be lost or misread.
-void require_stepped_set(const HopperState& st) {
+void require_stepped_set(const RunState& st) {
   const SubSpheres& b = st.world.subs;
   if (!b.free_state) return;
   const bool all = steps_every_subsphere(st.stepper.siphpm);
@@ -366,7 +372,7 @@ void require_stepped_set(const HopperState& st) {
   require(ok, "a sub-sphere that is not stepped holds an offset or a force of its own");
 }
 
-void validate(const HopperState& st) {
+void validate(const RunState& st) {
   const World& w = st.world;
   const Hosts& h = w.hosts;
   const SubSpheres& b = w.subs;
@@ -409,9 +415,11 @@ void validate(const HopperState& st) {
               l.wall_manifold_history.size() == (spheropolygon ? l.wall.size() : 0),
           "the spheropolygon contact histories do not match the list");
   require(st.counted.size() <= nh, "more exit flags than hosts");
-  require(st.result.inserted >= 0 && st.result.discharged >= 0 && st.result.discharged <= st.result.inserted &&
-              static_cast<size_t>(st.result.inserted - st.result.discharged) <= nh &&
-              st.result.exit_times.size() == static_cast<size_t>(st.result.discharged),
+  const RunResult& res = st.result;
+  require(res.inserted >= 0 && res.discharged >= 0 && res.reinserted >= 0 && res.reinserted <= res.discharged &&
+              res.discharged <= res.inserted + res.reinserted &&
+              static_cast<size_t>(res.inserted - res.discharged + res.reinserted) <= nh &&
+              res.exit_times.size() == static_cast<size_t>(res.discharged),
           "the counts do not add up");
 }
 
@@ -459,7 +467,7 @@ uint64_t case_fingerprint(const ResolvedCase& c) {
   return fnv1a64(w.bytes());
 }
 
-std::string encode_checkpoint(uint64_t case_fingerprint, const HopperState& state,
+std::string encode_checkpoint(uint64_t case_fingerprint, const RunState& state,
                               const std::vector<OutputMark>& outputs) {
   ByteWriter payload;
   put_state(payload, state);

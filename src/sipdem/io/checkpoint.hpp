@@ -1,5 +1,5 @@
 #pragma once
-// Checkpoints: the complete state of a hopper run between two steps (HopperState) in a
+// Checkpoints: the complete state of a run between two steps (RunState) in a
 // versioned binary file, so that a resumed run continues bit for bit.
 //
 // Layout (all integers little-endian):
@@ -8,7 +8,7 @@
 //   u64      fingerprint of the resolved case (case_fingerprint): a checkpoint of
 //            another case is refused
 //   u64      payload size in bytes
-//   payload  every field of HopperState, one by one (checkpoint.cpp), then the sizes
+//   payload  every field of RunState, one by one (checkpoint.cpp), then the sizes
 //            of the output files at the checkpoint
 //   u32      CRC-32 of everything before it
 #include <cstddef>
@@ -19,12 +19,12 @@
 
 #include "sipdem/io/byte_codec.hpp"
 #include "sipdem/scenario/hopper_case.hpp"
-#include "sipdem/scenario/hopper_run.hpp"
+#include "sipdem/scenario/run.hpp"
 
 namespace sipdem {
 
-// Bump on any change of the payload (a new field of HopperState included).
-inline constexpr uint32_t checkpoint_format_version = 8;
+// Bump on any change of the payload (a new field of RunState included).
+inline constexpr uint32_t checkpoint_format_version = 9;
 
 // A checkpoint file is its header (the SIPDEMCK mark, the format version, the case
 // fingerprint and the payload's length), the payload, and a CRC-32 of all before it.
@@ -40,7 +40,7 @@ struct OutputMark {
 
 struct Checkpoint {
   uint64_t case_fingerprint = 0;
-  HopperState state;
+  RunState state;
   std::vector<OutputMark> outputs;
 };
 
@@ -50,7 +50,7 @@ struct Checkpoint {
 uint64_t case_fingerprint(const ResolvedCase& c);
 
 // The file bytes of a checkpoint of `state`, with the output files' lengths.
-std::string encode_checkpoint(uint64_t case_fingerprint, const HopperState& state,
+std::string encode_checkpoint(uint64_t case_fingerprint, const RunState& state,
                               const std::vector<OutputMark>& outputs);
 
 // Decodes a checkpoint file's bytes. Throws DecodeError saying what is wrong: not a

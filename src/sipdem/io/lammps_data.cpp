@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sipdem/physics/contact_forces.hpp"
-#include "sipdem/scenario/hopper_run.hpp"
+#include "sipdem/scenario/run.hpp"
 
 namespace sipdem {
 
@@ -212,8 +212,8 @@ int lammps_bench_export(const std::string& data, int warmup, int steps) {
     HopperCase def;
     def.subspheres.model = Model::rigid;
     const ResolvedCase c = resolve(def);
-    HopperState st = start_hopper(c);
-    advance_hopper(st, c, {}, warmup);
+    RunState st = start_run(c);
+    advance_run(st, c, {}, warmup);
     World& w = st.world;
     Stepper& s = st.stepper;
     prepare(w, s);  // as the benchmark does before its timed steps; places the sub-spheres

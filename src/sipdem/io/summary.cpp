@@ -59,7 +59,7 @@ nlohmann::json resolved_inputs_json(const ResolvedCase& r) {
   return j;
 }
 
-nlohmann::json summary_json(const ResolvedCase& r, const HopperResult& res, const RunInfo& info) {
+nlohmann::json summary_json(const ResolvedCase& r, const RunResult& res, const RunInfo& info) {
   nlohmann::json j;
   j["inputs"] = resolved_inputs_json(r);
   j["model"] = to_string(case_model(r.def));

@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sipdem/scenario/hopper_case.hpp"
-#include "sipdem/scenario/hopper_run.hpp"
+#include "sipdem/scenario/run.hpp"
 
 namespace sipdem {
 
@@ -15,6 +15,6 @@ struct RunInfo {
 };
 
 nlohmann::json resolved_inputs_json(const ResolvedCase& r);
-nlohmann::json summary_json(const ResolvedCase& r, const HopperResult& res, const RunInfo& info);
+nlohmann::json summary_json(const ResolvedCase& r, const RunResult& res, const RunInfo& info);
 
 }  // namespace sipdem

@@ -5,7 +5,7 @@
 
 #include <fmt/format.h>
 
-#include "sipdem/scenario/hopper_run.hpp"
+#include "sipdem/scenario/run.hpp"
 
 namespace sipdem {
 
