@@ -94,9 +94,28 @@ const std::vector<BadCase>& bad_cases() {
       {"restitution_above_1", "[contact]\nrestitution = 1.5\n", "contact.restitution", 2, "in (0, 1]"},
       {"friction_negative", "[contact]\nfriction = -0.1\n", "contact.friction", 2, ">= 0"},
       {"wall_friction_negative", "[contact]\nwall_friction = -1\n", "contact.wall_friction", 2, ">= 0"},
-      {"base_angle_zero", "[hopper]\nbase_angle = 0.0\n", "hopper.base_angle", 2, "strictly between 0 and 90"},
-      {"base_angle_90", "[hopper]\nbase_angle = 90\n", "hopper.base_angle", 2, "strictly between 0 and 90"},
-      {"base_angle_negative", "[hopper]\nbase_angle = -30.0\n", "hopper.base_angle", 2, "strictly between 0 and 90"},
+      {"base_angle_90", "[hopper]\nbase_angle = 90\n", "hopper.base_angle", 2, "from 0 (a flat-bottomed silo) to below 90"},
+      {"base_angle_negative", "[hopper]\nbase_angle = -30.0\n", "hopper.base_angle", 2, "from 0 (a flat-bottomed silo)"},
+      {"obstacle_bad_shape", "[obstacle]\nshape = \"square\"\n", "obstacle.shape", 2,
+       "expected one of \"none\", \"disc\", \"segment\""},
+      {"obstacle_diameter_zero", "[obstacle]\nshape = \"disc\"\ndiameter = 0\nheight = 0.04\n", "obstacle.diameter", 3,
+       "expected a disc diameter in m > 0"},
+      {"obstacle_length_string", "[obstacle]\nshape = \"segment\"\nlength = \"long\"\nheight = 0.04\n",
+       "obstacle.length", 3, "expected a segment length in m > 0"},
+      {"obstacle_height_negative", "[obstacle]\nshape = \"disc\"\ndiameter = 0.02\nheight = -0.04\n",
+       "obstacle.height", 4, "expected the height in m > 0"},
+      {"obstacle_disc_without_diameter", "[obstacle]\nshape = \"disc\"\nheight = 0.04\n", "obstacle.diameter", 2,
+       "needs obstacle.diameter"},
+      {"obstacle_without_height", "[obstacle]\nshape = \"segment\"\nlength = 0.03\n", "obstacle.height", 2,
+       "needs obstacle.height"},
+      {"obstacle_disc_with_length", "[obstacle]\nshape = \"disc\"\ndiameter = 0.02\nlength = 0.03\nheight = 0.04\n",
+       "obstacle.length", 4, "has no length; expected diameter and height"},
+      {"obstacle_keys_without_shape", "[obstacle]\nheight = 0.04\n", "obstacle.height", 2,
+       "expected shape = \"disc\" or \"segment\""},
+      {"obstacle_wider_than_bin", "[obstacle]\nshape = \"segment\"\nlength = 0.3\nheight = 0.04\n",
+       "obstacle.length", 3, "expected length < width = 0.2 m"},
+      {"obstacle_disc_below_orifice", "[obstacle]\nshape = \"disc\"\ndiameter = 0.04\nheight = 0.01\n",
+       "obstacle.height", 4, "expected diameter / 2 < height < hopper.height"},
       {"threads_negative", "[simulation]\nthreads = -1\n", "simulation.threads", 2, "a whole number from 0"},
       {"frame_interval_negative", "[output]\nframe_interval = -0.1\n", "output.frame_interval", 2, ">= 0"},
       // Inconsistent values (checks between keys).
@@ -365,7 +384,9 @@ const std::vector<BadCase> cli_rows() {
       "unknown_key",      "unknown_section",    "float_for_integer",     "string_for_number",
       "sides_below_3",    "restitution_zero",   "base_angle_90",         "orifice_wider_than_bin",
       "count_cannot_fit", "dt_above_stability", "subsphere_not_smaller", "syntax_missing_equals", "bad_placement", "bad_circle_cover",
-      "empty_file",       "binary_elf"};
+      "empty_file",       "binary_elf",         "obstacle_bad_shape",    "obstacle_diameter_zero",
+      "obstacle_length_string", "obstacle_height_negative", "obstacle_disc_without_diameter",
+      "obstacle_disc_with_length", "obstacle_wider_than_bin", "obstacle_disc_below_orifice"};
   std::vector<BadCase> rows;
   for (const auto& n : names)
     for (const auto& r : bad_cases())

@@ -68,6 +68,7 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& schema() {
                       "restoring_reaction", "restoring_integrator"}},
       {"contact", {"stiffness", "restitution", "friction", "wall_friction", "damping"}},
       {"hopper", {"width", "height", "base_angle", "orifice", "clog_time"}},
+      {"obstacle", {"shape", "diameter", "length", "height"}},
       {"output", {"dir", "series_interval", "frame_interval", "colour", "checkpoint_interval", "checkpoint_wall_interval"}},
   };
   return s;
@@ -324,10 +325,19 @@ HopperCase read_case(Reader& rd) {
   auto& h = c.hopper;
   h.width = rd.number_or("hopper", "width", h.width, positive, "a bin width in m > 0", "0.2");
   h.height = rd.number_or("hopper", "height", h.height, positive, "a bin height in m > 0", "0.65");
-  h.base_angle = rd.number_or("hopper", "base_angle", h.base_angle, [](double v) { return v > 0.0 && v < 90.0; },
-                              "an angle in degrees from the horizontal, strictly between 0 and 90", "70.0");
+  h.base_angle = rd.number_or("hopper", "base_angle", h.base_angle, [](double v) { return v >= 0.0 && v < 90.0; },
+                              "an angle in degrees from the horizontal, from 0 (a flat-bottomed silo) to below 90",
+                              "70.0");
   h.orifice = rd.number_or("hopper", "orifice", h.orifice, positive, "an orifice width D_o in m > 0", "0.025");
   h.clog_time = rd.number_or("hopper", "clog_time", h.clog_time, positive, "a time in seconds > 0", "2.0");
+
+  auto& ob = c.obstacle;
+  const std::string shape = rd.choice("obstacle", "shape", "none", {"none", "disc", "segment"});
+  ob.shape = shape == "disc" ? ObstacleShape::disc : shape == "segment" ? ObstacleShape::segment : ObstacleShape::none;
+  ob.diameter = rd.number_or("obstacle", "diameter", ob.diameter, positive, "a disc diameter in m > 0", "0.03");
+  ob.length = rd.number_or("obstacle", "length", ob.length, positive, "a segment length in m > 0", "0.03");
+  ob.height = rd.number_or("obstacle", "height", ob.height, positive,
+                           "the height in m > 0 of the obstacle's centre above the orifice", "0.04");
 
   auto& o = c.output;
   o.dir = rd.text("output", "dir", o.dir);
@@ -344,6 +354,42 @@ HopperCase read_case(Reader& rd) {
   return c;
 }
 
+// The obstacle's keys: those of its shape, all needed, none of the other shape's, and the
+// body clear of the walls and the orifice plane.
+void check_obstacle(Reader& rd, const HopperCase& c) {
+  const ObstacleDef& ob = c.obstacle;
+  const bool disc = ob.shape == ObstacleShape::disc, segment = ob.shape == ObstacleShape::segment;
+  const std::string shape = to_string(ob.shape);
+  for (const auto& [key, used] : {std::pair{"diameter", disc}, {"length", segment}, {"height", disc || segment}}) {
+    const bool given = rd.find("obstacle", key) != nullptr;
+    if (given && !used)
+      rd.error_near(std::string("obstacle.") + key, {{"obstacle", key}},
+                    fmt::format("an obstacle of shape \"{}\" has no {}; expected {}", shape, key,
+                                disc ? "diameter and height" : segment ? "length and height"
+                                                                       : "shape = \"disc\" or \"segment\" first"));
+    else if (!given && used)
+      rd.error_near(std::string("obstacle.") + key, {{"obstacle", "shape"}},
+                    fmt::format("an obstacle of shape \"{}\" needs obstacle.{}: expected it in [obstacle], for "
+                                "example {} = {}",
+                                shape, key, key, std::string(key) == "height" ? "0.04" : "0.03"));
+  }
+  if (!disc && !segment) return;
+  const double half_size = 0.5 * (disc ? ob.diameter : ob.length);
+  const char* size_key = disc ? "diameter" : "length";
+  if (ob.diameter > 0.0 || ob.length > 0.0) {
+    if (!(half_size < 0.5 * c.hopper.width))
+      rd.error_near(std::string("obstacle.") + size_key, {{"obstacle", size_key}, {"hopper", "width"}},
+                    fmt::format("obstacle {} {} m does not fit in the bin: expected {} < width = {} m", size_key,
+                                2.0 * half_size, size_key, c.hopper.width));
+    const double bottom = ob.height - (disc ? half_size : 0.0);
+    if (ob.height > 0.0 && (!(bottom > 0.0) || !(ob.height < c.hopper.height)))
+      rd.error_near("obstacle.height", {{"obstacle", "height"}, {"obstacle", size_key}, {"hopper", "height"}},
+                    fmt::format("obstacle height {} m puts the body outside the bin: expected {} < height < "
+                                "hopper.height = {} m",
+                                ob.height, disc ? "diameter / 2" : "0", c.hopper.height));
+  }
+}
+
 // Checks between keys, and those that need the resolved case. An error is placed at the
 // first of its keys that the file (or a --set) gives, so that a clash with a default
 // still points at a line.
@@ -355,6 +401,7 @@ void check_consistency(Reader& rd, const HopperCase& c, std::vector<CaseError>& 
         fmt::format("orifice {} m is not narrower than the bin: expected orifice < width = {} m; make orifice "
                     "smaller or width larger",
                     h.orifice, h.width));
+  check_obstacle(rd, c);
   if (!errors.empty()) return;
   const HopperGeometry g(h);
   if (g.y_shoulder >= h.height)
@@ -628,6 +675,13 @@ std::string describe_resolved(const ResolvedCase& r) {
   append_line(s, "base_angle = {}", c.hopper.base_angle);
   append_line(s, "orifice = {}", c.hopper.orifice);
   append_line(s, "clog_time = {}", c.hopper.clog_time);
+  if (c.obstacle.shape != ObstacleShape::none) {
+    append_line(s, "\n[obstacle]");
+    append_line(s, "shape = \"{}\"", to_string(c.obstacle.shape));
+    if (c.obstacle.shape == ObstacleShape::disc) append_line(s, "diameter = {}", c.obstacle.diameter);
+    else append_line(s, "length = {}", c.obstacle.length);
+    append_line(s, "height = {}", c.obstacle.height);
+  }
   append_line(s, "# estimated settled bed height {:.4f} m (solid fraction {})", r.bed_height, assumed_solid_fraction);
   append_line(s, "\n[output]");
   append_line(s, "dir = \"{}\"", c.output.dir);

@@ -47,6 +47,7 @@ void put_world(ByteWriter& w, const World& world) {
     put_vec2(w, wl.b);
     w.f64(wl.friction);
     w.boolean(wl.active);
+    w.f64(wl.radius);
   });
   w.vec(world.shapes, [&](const HostShape& s) {
     w.i32(s.shape.sides);
@@ -200,12 +201,13 @@ void get_subs(ByteReader& r, SubSpheres& b) {
 void get_world(ByteReader& r, World& world) {
   get_hosts(r, world.hosts);
   get_subs(r, world.subs);
-  world.walls = r.vec<Wall>(8 * 5 + 1, [&] {
+  world.walls = r.vec<Wall>(8 * 6 + 1, [&] {
     Wall wl;
     wl.a = get_vec2(r);
     wl.b = get_vec2(r);
     wl.friction = r.f64();
     wl.active = r.boolean();
+    wl.radius = r.f64();
     return wl;
   });
   world.shapes = r.vec<HostShape>(4 + 8 + 8 + 8 + 4 + 8 + 8 + 8 + 8, [&] {
@@ -462,6 +464,10 @@ uint64_t case_fingerprint(const ResolvedCase& c) {
   w.f64(d.hopper.base_angle);
   w.f64(d.hopper.orifice);
   w.f64(d.hopper.clog_time);
+  w.u8(static_cast<uint8_t>(d.obstacle.shape));
+  w.f64(d.obstacle.diameter);
+  w.f64(d.obstacle.length);
+  w.f64(d.obstacle.height);
   w.f64(d.output.series_interval);
   w.f64(d.output.frame_interval);
   return fnv1a64(w.bytes());

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <stdexcept>
 #include <tuple>
 
@@ -119,6 +120,21 @@ VtkImageData field_image(const Fields& f, double t) {
   return img;
 }
 
+// A wall as the segments that draw it: the segment itself, or a disc wall's circle as
+// 48 chords (frames and snapshots draw walls as lines).
+void append_outline(const Wall& w, std::vector<Segment>& out) {
+  if (w.radius == 0.0) {
+    out.push_back({w.a, w.b});
+    return;
+  }
+  constexpr int chords = 48;
+  auto at = [&](int k) {
+    const double t = 2.0 * std::numbers::pi * k / chords;
+    return w.a + Vec2{std::cos(t), std::sin(t)} * w.radius;
+  };
+  for (int k = 0; k < chords; ++k) out.push_back({at(k), at(k + 1)});
+}
+
 // The region the snapshots show, from walls.vtp.
 std::pair<Vec2, Vec2> view_box(const VtkPolyData& walls) {
   const VtkArray* box = walls.find(walls.field_data, "view_box");
@@ -146,10 +162,10 @@ FrameOutput::FrameOutput(std::string dir, const ResolvedCase& c)
       // Twice the free-fall speed over one orifice width: the jet's speeds stay on scale.
       speed_scale_(2.0 * std::sqrt(9.81 * c.def.hopper.orifice)),
       grid_(hopper_field_grid(c.def.hopper.width, c.def.hopper.height, c.props.equivalent_diameter)) {
-  const HopperGeometry g(c.def.hopper);
+  const HopperGeometry g(c.def.hopper, c.def.obstacle);
   const std::vector<Wall> all = g.walls(c.def.contact.wall_friction);
   for (size_t k = 0; k < all.size(); ++k)
-    if (static_cast<int>(k) != HopperGeometry::plug_wall) walls_.push_back({all[k].a, all[k].b});
+    if (static_cast<int>(k) != HopperGeometry::plug_wall) append_outline(all[k], walls_);
 }
 
 void FrameOutput::write(const World& w, const FrameInfo& f) {

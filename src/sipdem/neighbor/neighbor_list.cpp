@@ -11,6 +11,7 @@ namespace sipdem {
 
 Vec2 closest_point_on_segment(Vec2 p, Vec2 a, Vec2 b) {
   const Vec2 ab = b - a;
+  if (ab.x == 0.0 && ab.y == 0.0) return a;  // a point (a disc wall)
   const double t = std::clamp(dot(p - a, ab) / dot(ab, ab), 0.0, 1.0);
   return a + ab * t;
 }
@@ -254,12 +255,12 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
       for (size_t wi = 0; wi < w.walls.size(); ++wi) {
         const Wall& wl = w.walls[wi];
         const Vec2 dh = X - closest_point_on_segment(X, wl.a, wl.b);
-        const double host_cut = h.reach[i] + s.skin;
+        const double host_cut = h.reach[i] + s.skin + wl.radius;
         if (!wl.active || dot(dh, dh) >= host_cut * host_cut) continue;
         for (size_t m = m0; m < m1; ++m) {
           const Vec2 p{b.x[m], b.y[m]};
           const Vec2 d = p - closest_point_on_segment(p, wl.a, wl.b);
-          const double cut = b.radius[m] + s.skin;
+          const double cut = b.radius[m] + s.skin + wl.radius;
           if (dot(d, d) < cut * cut) f(m, static_cast<int32_t>(wi));
         }
       }

@@ -111,7 +111,7 @@ template <SubSphereMotion Motion>
 
 // Where a sub-sphere of radius ri overlaps another or a wall: d from the other's centre
 // (or the wall's nearest point) to it, dist2 = |d|^2 > 0, contact within `reach` (r_i +
-// r_j, or r_i). The contact point is at the middle of the overlap; `lever` runs to it
+// r_j, or r_i + the wall's radius). The contact point is at the middle of the overlap; `lever` runs to it
 // from the sub-sphere's centre.
 struct Overlap {
   Vec2 nrm;       // unit normal, from the other towards this sub-sphere
@@ -176,7 +176,8 @@ void count_host_pairs(const World& w, const StageArrays& a, size_t hi, const Hos
     }
     for (int32_t k = a.wall_begin[si]; k < a.wall_begin[si + 1]; ++k) {
       const int32_t wi = a.wall[static_cast<size_t>(k)];
-      if (wall_gap(xi, w.walls[static_cast<size_t>(wi)]).touches(ri)) counts.add(-1 - wi);
+      const Wall& wl = w.walls[static_cast<size_t>(wi)];
+      if (wall_gap(xi, wl).touches(ri + wl.radius)) counts.add(-1 - wi);
     }
   }
 }
@@ -280,11 +281,11 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
           const int32_t wi = a.wall[sk];
           const Wall& wl = w.walls[static_cast<size_t>(wi)];
           const Gap g = wall_gap(xi, wl);
-          if (!g.touches(ri)) {
+          if (!g.touches(ri + wl.radius)) {
             if (a.wall_history[sk] != 0.0) a.wall_history[sk] = 0.0;
             continue;
           }
-          const auto [nrm, overlap, li] = overlap_of(g.d, g.dist2, ri, ri);
+          const auto [nrm, overlap, li] = overlap_of(g.d, g.dist2, ri + wl.radius, ri);
           ++wall_contacts;
           max_overlap = std::max(max_overlap, overlap);
           const Vec2 v_rel = vi() + cross(om_i, li);

@@ -161,7 +161,8 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
       Manifold m;
       if (wl.active) {
         const Vec2 segment[2] = {wl.a, wl.b};
-        m = collide_spheropolygons(core_i.vertex, core_i.n, core_i.rounding, segment, 2, 0.0);
+        const int n_wall = wl.a.x == wl.b.x && wl.a.y == wl.b.y ? 1 : 2;  // a disc wall is a point core
+        m = collide_spheropolygons(core_i.vertex, core_i.n, core_i.rounding, segment, n_wall, wl.radius);
       }
       if (m.count == 0) {
         if (rec.feature[0] != -1 || rec.feature[1] != -1) rec = ManifoldHistory{};

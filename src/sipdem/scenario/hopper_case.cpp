@@ -24,6 +24,10 @@ Model case_model(const HopperCase& c) {
 
 std::string to_string(RestoringIntegrator i) { return i == RestoringIntegrator::exact ? "exact" : "explicit"; }
 
+std::string to_string(ObstacleShape s) {
+  return s == ObstacleShape::disc ? "disc" : s == ObstacleShape::segment ? "segment" : "none";
+}
+
 ResolvedCase resolve(const HopperCase& c) {
   ResolvedCase r;
   r.def = c;
@@ -45,7 +49,7 @@ ResolvedCase resolve(const HopperCase& c) {
   r.mass = host.mass;
   r.inertia = host.inertia;
 
-  const HopperGeometry g(c.hopper);
+  const HopperGeometry g(c.hopper, c.obstacle);
   r.capacity = static_cast<int>(pour_sites(g, r.decoration.max_reach, c.simulation.seed).size());
   r.bed_height = g.height_for_area(c.particles.count * c.particles.area / assumed_solid_fraction);
 

@@ -57,9 +57,19 @@ struct ContactDef {
 struct HopperDef {
   double width = 0.2;         // W, m
   double height = 0.65;       // H, m, from the orifice plane to the top of the bin
-  double base_angle = 70.0;   // alpha, degrees from the horizontal
+  double base_angle = 70.0;   // alpha, degrees from the horizontal, [0, 90): 0 is a flat-bottomed silo
   double orifice = 0.025;     // D_o, m
   double clog_time = 2.0;     // s without an exit (while particles remain) that means a clog
+};
+
+// A fixed body centred above the orifice (x = 0) at `height` over the orifice plane: a
+// disc of `diameter` or a horizontal segment of `length`.
+enum class ObstacleShape { none, disc, segment };
+struct ObstacleDef {
+  ObstacleShape shape = ObstacleShape::none;
+  double diameter = 0.0;      // m (disc)
+  double length = 0.0;        // m (segment)
+  double height = 0.0;        // m, of its centre above the orifice plane
 };
 
 // How snapshots fill the particles: by initial height layer (the paper's banded
@@ -81,6 +91,7 @@ struct HopperCase {
   SubspheresDef subspheres;
   ContactDef contact;
   HopperDef hopper;
+  ObstacleDef obstacle;
   OutputDef output;
 };
 
@@ -140,5 +151,6 @@ inline constexpr double auto_stiffness_impact_overlap = 0.05;
 std::string to_string(Model m);
 std::string to_string(Representation r);
 std::string to_string(RestoringIntegrator i);
+std::string to_string(ObstacleShape s);
 
 }  // namespace sipdem

@@ -3,10 +3,13 @@
 #include <cmath>
 #include <numbers>
 
+#include "sipdem/neighbor/neighbor_list.hpp"
+
 namespace sipdem {
 
-HopperGeometry::HopperGeometry(const HopperDef& d)
-    : width(d.width), height(d.height), orifice(d.orifice), alpha(d.base_angle * std::numbers::pi / 180.0) {
+HopperGeometry::HopperGeometry(const HopperDef& d, const ObstacleDef& o)
+    : width(d.width), height(d.height), orifice(d.orifice), alpha(d.base_angle * std::numbers::pi / 180.0),
+      obstacle(o) {
   y_shoulder = 0.5 * (width - orifice) * std::tan(alpha);
 }
 
@@ -19,7 +22,7 @@ double HopperGeometry::interior_width(double y) const {
 double HopperGeometry::interior_area_below(double y) const {
   if (y <= 0.0) return 0.0;
   const double yf = std::min(y, y_shoulder);
-  double a = orifice * yf + yf * yf / std::tan(alpha);  // trapezoid of the funnel
+  double a = yf > 0.0 ? orifice * yf + yf * yf / std::tan(alpha) : 0.0;  // trapezoid of the funnel (none if flat)
   if (y > y_shoulder) a += width * (y - y_shoulder);
   return a;
 }
@@ -32,15 +35,29 @@ double HopperGeometry::height_for_area(double area) const {
   return (-orifice + std::sqrt(orifice * orifice + 4.0 * a * area)) / (2.0 * a);
 }
 
+double HopperGeometry::obstacle_clearance(Vec2 p) const {
+  if (obstacle.shape == ObstacleShape::none) return INFINITY;
+  const Wall w = walls(0.0)[obstacle_wall];
+  const Vec2 d = p - closest_point_on_segment(p, w.a, w.b);
+  return std::sqrt(dot(d, d)) - w.radius;
+}
+
 std::vector<Wall> HopperGeometry::walls(double wall_friction) const {
   const double h = 0.5 * width, o = 0.5 * orifice;
-  return {
+  std::vector<Wall> w = {
       {{-o, 0.0}, {-h, y_shoulder}, wall_friction, true},
       {{o, 0.0}, {h, y_shoulder}, wall_friction, true},
       {{-h, y_shoulder}, {-h, height}, wall_friction, true},
       {{h, y_shoulder}, {h, height}, wall_friction, true},
       {{-o, 0.0}, {o, 0.0}, wall_friction, true},
   };
+  const Vec2 c{0.0, obstacle.height};
+  if (obstacle.shape == ObstacleShape::disc) w.push_back({c, c, wall_friction, true, 0.5 * obstacle.diameter});
+  if (obstacle.shape == ObstacleShape::segment) {
+    const Vec2 half{0.5 * obstacle.length, 0.0};
+    w.push_back({c - half, c + half, wall_friction, true});
+  }
+  return w;
 }
 
 }  // namespace sipdem

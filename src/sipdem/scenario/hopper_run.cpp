@@ -20,7 +20,7 @@ struct HopperFrame {
   double v_rest;  // rest criterion, m/s
 
   explicit HopperFrame(const ResolvedCase& c)
-      : geometry(c.def.hopper),
+      : geometry(c.def.hopper, c.def.obstacle),
         y_exit(-exit_depth_diameters * c.props.equivalent_diameter),
         v_rest(rest_speed_fraction * std::sqrt(9.81 * c.props.equivalent_diameter)) {}
 };

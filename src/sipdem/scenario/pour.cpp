@@ -34,7 +34,9 @@ std::vector<PourSite> pour_sites(const HopperGeometry& g, double reach, uint64_t
       const double dx = (2.0 * rng.uniform() - 1.0) * jitter;
       const double dy = (2.0 * rng.uniform() - 1.0) * jitter;
       const double angle = 2.0 * std::numbers::pi * rng.uniform();
-      sites.push_back({{x0 + k * spacing + dx, y + dy}, angle});
+      const Vec2 p{x0 + k * spacing + dx, y + dy};
+      if (g.obstacle_clearance(p) < wall_gap) continue;  // the site overlaps the obstacle
+      sites.push_back({p, angle});
     }
   }
   return sites;

@@ -1,7 +1,7 @@
 #pragma once
 // Filling the hopper: a loose lattice of sites inside the bin (spacing 1.1 times the
 // host's bounding diameter, so no two hosts touch at insertion), small random offsets
-// and random orientations, placed from the plug upward. Inserting the whole charge at
+// and random orientations, placed from the plug upward (sites on the obstacle left out). Inserting the whole charge at
 // once, close to the bed, avoids the impact speeds of a pour from height (they would
 // exceed the overlap budget); a drag during filling takes the fall energy out.
 #include <cstdint>

@@ -101,11 +101,13 @@ struct SubSpheres {
   size_t size() const { return x.size(); }
 };
 
-// A rigid wall: a line segment from a to b. Walls do not move; a plug is switched off.
+// A rigid wall: the points within `radius` of the segment from a to b (a line segment at
+// radius 0, a disc where a = b). Walls do not move; a plug is switched off.
 struct Wall {
   Vec2 a, b;
   double friction = 0.5;
   bool active = true;
+  double radius = 0.0;  // m
 };
 
 struct HostShape {

@@ -1,0 +1,126 @@
+// The flat-bottomed silo and the obstacle above its orifice: the walls, the orifice and
+// the obstacle against their closed forms, a pour clear of the obstacle, and a discharge
+// whose particles never press into the obstacle beyond the contact bound.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "sipdem/io/case_file.hpp"
+#include "sipdem/scenario/hopper_geometry.hpp"
+#include "sipdem/scenario/pour.hpp"
+#include "sipdem/scenario/run.hpp"
+
+namespace {
+
+using namespace sipdem;
+
+TEST(FlatSilo, FloorOrificeAndAreaAreThoseOfARectangle) {
+  HopperDef d;
+  d.width = 0.1;
+  d.height = 0.3;
+  d.base_angle = 0.0;
+  d.orifice = 0.02;
+  const HopperGeometry g(d);
+  EXPECT_EQ(g.y_shoulder, 0.0);
+  const auto walls = g.walls(0.5);
+  ASSERT_EQ(walls.size(), 5u);
+  // The floor: y = 0 from the orifice edges +-D/2 out to the side walls +-W/2.
+  EXPECT_EQ(walls[0].a.x, -0.01);
+  EXPECT_EQ(walls[0].b.x, -0.05);
+  EXPECT_EQ(walls[1].a.x, 0.01);
+  EXPECT_EQ(walls[1].b.x, 0.05);
+  for (int k : {0, 1}) {
+    EXPECT_EQ(walls[k].a.y, 0.0);
+    EXPECT_EQ(walls[k].b.y, 0.0);
+  }
+  EXPECT_EQ(walls[2].a.x, -0.05);  // side walls from the floor to H
+  EXPECT_EQ(walls[3].b.y, 0.3);
+  EXPECT_EQ(walls[HopperGeometry::plug_wall].a.x, -0.01);
+  EXPECT_EQ(walls[HopperGeometry::plug_wall].b.x, 0.01);
+  // The interior is the rectangle W x y: its area, and the height that holds an area.
+  for (double y : {0.01, 0.1, 0.25}) {
+    EXPECT_NEAR(g.interior_area_below(y), 0.1 * y, 1e-15);
+    EXPECT_NEAR(g.height_for_area(0.1 * y), y, 1e-15);
+    EXPECT_EQ(g.interior_width(y), 0.1);
+  }
+  EXPECT_EQ(g.interior_area_below(0.0), 0.0);
+}
+
+TEST(Obstacle, DiscIsOneDiscWallCentredAboveTheOrifice) {
+  ObstacleDef o{ObstacleShape::disc, 0.02, 0.0, 0.05};
+  const HopperGeometry g(HopperDef{}, o);
+  const auto walls = g.walls(0.4);
+  ASSERT_EQ(walls.size(), 6u);
+  const Wall& w = walls[HopperGeometry::obstacle_wall];
+  EXPECT_EQ(w.a.x, 0.0);
+  EXPECT_EQ(w.a.y, 0.05);
+  EXPECT_EQ(w.b.x, w.a.x);
+  EXPECT_EQ(w.b.y, w.a.y);
+  EXPECT_EQ(w.radius, 0.01);
+  EXPECT_EQ(w.friction, 0.4);
+  EXPECT_TRUE(w.active);
+  // Clearance: distance to the centre less the radius.
+  EXPECT_NEAR(g.obstacle_clearance({0.0, 0.07}), 0.01, 1e-15);
+  EXPECT_NEAR(g.obstacle_clearance({0.03, 0.09}), 0.05 - 0.01, 1e-15);
+  EXPECT_NEAR(g.obstacle_clearance({0.0, 0.05}), -0.01, 1e-15);
+}
+
+TEST(Obstacle, SegmentIsHorizontalOfItsLengthAtItsHeight) {
+  ObstacleDef o{ObstacleShape::segment, 0.0, 0.04, 0.06};
+  const HopperGeometry g(HopperDef{}, o);
+  const Wall& w = g.walls(0.5)[HopperGeometry::obstacle_wall];
+  EXPECT_EQ(w.a.x, -0.02);
+  EXPECT_EQ(w.b.x, 0.02);
+  EXPECT_EQ(w.a.y, 0.06);
+  EXPECT_EQ(w.b.y, 0.06);
+  EXPECT_EQ(w.radius, 0.0);
+  EXPECT_NEAR(g.obstacle_clearance({0.0, 0.065}), 0.005, 1e-15);        // above its middle
+  EXPECT_NEAR(g.obstacle_clearance({0.023, 0.064}), 0.005, 1e-15);      // beyond its end: 3-4-5
+  EXPECT_EQ(HopperGeometry(HopperDef{}).obstacle_clearance({0.0, 0.06}), INFINITY);  // none
+}
+
+TEST(Obstacle, PourLeavesTheObstacleClear) {
+  ObstacleDef o{ObstacleShape::disc, 0.03, 0.0, 0.08};
+  const HopperGeometry g(HopperDef{}, o);
+  const double reach = 1.7e-3;
+  const auto with = pour_sites(g, reach, 3, 2000), without = pour_sites(HopperGeometry(HopperDef{}), reach, 3, 2000);
+  ASSERT_EQ(with.size(), 2000u);
+  for (const PourSite& s : with) EXPECT_GT(g.obstacle_clearance(s.position), reach);
+  // Some sites of the pour without the obstacle lie on it; those are the ones left out.
+  EXPECT_TRUE(std::any_of(without.begin(), without.end(),
+                          [&](const PourSite& s) { return g.obstacle_clearance(s.position) < reach; }));
+}
+
+// A flat-bottomed silo with a disc above the orifice, filled, settled and discharged for
+// 0.3 s: the bed rests on the disc (some sub-sphere touches it) and no sub-sphere
+// presses into it by more than the contact bound 0.25 d_s (tests/test_end_to_end.cpp)
+// at any of the checks, one every 200 steps.
+TEST(Obstacle, ParticlesNeverOverlapTheDiscBeyondTheBound) {
+  const LoadedCase lc = load_case(std::string(SIPDEM_EXAMPLES_DIR) + "/small_hopper.toml",
+                                  {"particles.count=150", "hopper.base_angle=0", "hopper.width=0.08",
+                                   "hopper.height=0.25", "hopper.orifice=0.02", "obstacle.shape=\"disc\"",
+                                   "obstacle.diameter=0.015", "obstacle.height=0.03", "output.frame_interval=0"});
+  ASSERT_TRUE(lc.ok());
+  omp_set_num_threads(1);
+  const ResolvedCase& c = lc.resolved;
+  RunState st = start_run(c);
+  const Vec2 centre{0.0, 0.03};
+  const double radius = 0.0075, d_s = c.def.subspheres.diameter;
+  double max_overlap = -INFINITY;
+  while (!st.done && !(st.result.t_open >= 0.0 && st.world.time > st.result.t_open + 0.3)) {
+    advance_run(st, c, {}, 200);
+    const SubSpheres& b = st.world.subs;
+    for (size_t m = 0; m < b.size(); ++m)
+      max_overlap = std::max(max_overlap, b.radius[m] + radius - std::hypot(b.x[m] - centre.x, b.y[m] - centre.y));
+    ASSERT_LE(max_overlap, 0.25 * d_s) << "at t = " << st.world.time;
+  }
+  EXPECT_GE(st.result.t_open, 0.0) << "the orifice never opened";
+  EXPECT_GT(st.result.discharged, 0);
+  EXPECT_GT(max_overlap, 0.0) << "no particle ever touched the obstacle";
+}
+
+}  // namespace
