@@ -96,6 +96,7 @@ const std::vector<BadCase>& bad_cases() {
       {"wall_friction_negative", "[contact]\nwall_friction = -1\n", "contact.wall_friction", 2, ">= 0"},
       {"base_angle_90", "[hopper]\nbase_angle = 90\n", "hopper.base_angle", 2, "from 0 (a flat-bottomed silo) to below 90"},
       {"base_angle_negative", "[hopper]\nbase_angle = -30.0\n", "hopper.base_angle", 2, "from 0 (a flat-bottomed silo)"},
+      {"refill_not_a_flag", "[hopper]\nrefill = 1\n", "hopper.refill", 2, "expected true or false"},
       {"obstacle_bad_shape", "[obstacle]\nshape = \"square\"\n", "obstacle.shape", 2,
        "expected one of \"none\", \"disc\", \"segment\""},
       {"obstacle_diameter_zero", "[obstacle]\nshape = \"disc\"\ndiameter = 0\nheight = 0.04\n", "obstacle.diameter", 3,
@@ -384,7 +385,7 @@ const std::vector<BadCase> cli_rows() {
       "unknown_key",      "unknown_section",    "float_for_integer",     "string_for_number",
       "sides_below_3",    "restitution_zero",   "base_angle_90",         "orifice_wider_than_bin",
       "count_cannot_fit", "dt_above_stability", "subsphere_not_smaller", "syntax_missing_equals", "bad_placement", "bad_circle_cover",
-      "empty_file",       "binary_elf",         "obstacle_bad_shape",    "obstacle_diameter_zero",
+      "empty_file",       "binary_elf",         "refill_not_a_flag",     "obstacle_bad_shape",    "obstacle_diameter_zero",
       "obstacle_length_string", "obstacle_height_negative", "obstacle_disc_without_diameter",
       "obstacle_disc_with_length", "obstacle_wider_than_bin", "obstacle_disc_below_orifice"};
   std::vector<BadCase> rows;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "sipdem/io/case_file.hpp"
+#include "sipdem/io/checkpoint.hpp"
 #include "sipdem/scenario/hopper_geometry.hpp"
 #include "sipdem/scenario/pour.hpp"
 #include "sipdem/scenario/run.hpp"
@@ -121,6 +122,60 @@ TEST(Obstacle, ParticlesNeverOverlapTheDiscBeyondTheBound) {
   EXPECT_GE(st.result.t_open, 0.0) << "the orifice never opened";
   EXPECT_GT(st.result.discharged, 0);
   EXPECT_GT(max_overlap, 0.0) << "no particle ever touched the obstacle";
+}
+
+// A narrow hopper of 80 hexagons with refill on: the outlet passes its charge in about
+// a quarter of a second.
+ResolvedCase refilled_case() {
+  const LoadedCase lc = load_case(std::string(SIPDEM_EXAMPLES_DIR) + "/small_hopper.toml",
+                                  {"particles.count=80", "hopper.width=0.06", "hopper.orifice=0.02",
+                                   "hopper.refill=true", "output.frame_interval=0"});
+  EXPECT_TRUE(lc.ok());
+  return lc.resolved;
+}
+
+// Every series row's bed (the particles in the world whose exit is not recorded) is the
+// charge less the exits plus the reinsertions, through a run of twice as many exits as
+// particles; the bed never empties, and the reinserted particles keep new identities.
+TEST(Refill, BedPlusDischargedLessReinsertedIsTheCountAtEveryRow) {
+  const ResolvedCase c = refilled_case();
+  omp_set_num_threads(1);
+  RunState st = start_run(c);
+  int rows = 0;
+  RunCallbacks cb;
+  cb.series = [&](const SeriesRow& row) {
+    ++rows;
+    ASSERT_EQ(row.in_bed + row.discharged - row.reinserted, 80) << "at t = " << row.t;
+    ASSERT_LE(row.reinserted, row.discharged);
+  };
+  while (!st.done && st.result.discharged < 160) advance_run(st, c, cb, 1000);
+  EXPECT_FALSE(st.done) << st.result.stop_reason;
+  EXPECT_GE(st.result.discharged, 160);
+  EXPECT_GT(st.result.reinserted, 80);
+  EXPECT_GT(rows, 50);
+  std::vector<int32_t> ids = st.world.hosts.id;
+  std::sort(ids.begin(), ids.end());
+  EXPECT_EQ(std::adjacent_find(ids.begin(), ids.end()), ids.end()) << "two particles share an identity";
+  EXPECT_GE(ids.back(), 80) << "no reinserted particle in the world";
+}
+
+// A checkpoint taken while particles are being reinserted continues to the same bytes as
+// the run it came from, and two threads reach the same state as one.
+TEST(Refill, CheckpointContinuesBitForBitAndThreadsAgree) {
+  const ResolvedCase c = refilled_case();
+  omp_set_num_threads(1);
+  RunState st = start_run(c);
+  while (!st.done && st.result.reinserted < 20) advance_run(st, c, {}, 1000);
+  ASSERT_FALSE(st.done);
+  const uint64_t fp = case_fingerprint(c);
+  Checkpoint cp = decode_checkpoint(encode_checkpoint(fp, st, {}), fp);
+  const int before = st.result.reinserted;
+  advance_run(st, c, {}, 6000);
+  omp_set_num_threads(2);
+  advance_run(cp.state, c, {}, 6000);
+  omp_set_num_threads(1);
+  EXPECT_GT(st.result.reinserted, before) << "no reinsertion after the checkpoint";
+  EXPECT_EQ(encode_checkpoint(fp, cp.state, {}), encode_checkpoint(fp, st, {}));
 }
 
 }  // namespace

@@ -109,17 +109,17 @@ int run_case(const std::string& path, const std::string& out_dir, const std::vec
     make_output_dir(dir);
     CsvFile series(dir + "/series.csv",
                    "t,phase,kinetic_energy,contacts,wall_contacts,max_overlap_over_ds,voidage,in_bed,discharged,"
-                   "max_dzeta_over_ds,mean_dzeta_over_ds,orifice_voidage,envelope_voidage,envelope_orifice_voidage",
+                   "max_dzeta_over_ds,mean_dzeta_over_ds,orifice_voidage,envelope_voidage,envelope_orifice_voidage,reinserted",
                    mark_of("series.csv"));
     CsvFile discharge(dir + "/discharge.csv", "t,discharged,discharged_mass,fraction", mark_of("discharge.csv"));
     if (!resumed) discharge.row("0,0,0,0");
     ProgressPrinter progress(stderr, r.def.simulation.end_time);
     RunCallbacks cb;
     cb.series = [&](const SeriesRow& s) {
-      series.row(fmt::format("{:.6f},{},{:.9g},{},{},{:.6g},{:.6f},{},{},{:.6g},{:.6g},{:.6f},{:.6f},{:.6f}", s.t,
+      series.row(fmt::format("{:.6f},{},{:.9g},{},{},{:.6g},{:.6f},{},{},{:.6g},{:.6g},{:.6f},{:.6f},{:.6f},{}", s.t,
                              to_string(s.phase), s.kinetic_energy, s.contacts, s.wall_contacts, s.max_overlap_ds,
                              s.voidage, s.in_bed, s.discharged, s.max_dzeta_ds, s.mean_dzeta_ds, s.orifice_voidage,
-                             s.envelope_voidage, s.envelope_orifice_voidage));
+                             s.envelope_voidage, s.envelope_orifice_voidage, s.reinserted));
     };
     cb.exit = [&](const ExitEvent& e) {
       discharge.row(fmt::format("{:.6f},{},{:.9g},{:.6f}", e.t, e.discharged, e.mass, e.fraction));

@@ -67,7 +67,7 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& schema() {
       {"subspheres", {"model", "diameter", "placement", "circle", "spacing", "mass_fraction", "restoring_stiffness", "restoring_damping",
                       "restoring_reaction", "restoring_integrator"}},
       {"contact", {"stiffness", "restitution", "friction", "wall_friction", "damping"}},
-      {"hopper", {"width", "height", "base_angle", "orifice", "clog_time"}},
+      {"hopper", {"width", "height", "base_angle", "orifice", "clog_time", "refill"}},
       {"obstacle", {"shape", "diameter", "length", "height"}},
       {"output", {"dir", "series_interval", "frame_interval", "colour", "checkpoint_interval", "checkpoint_wall_interval"}},
   };
@@ -330,6 +330,7 @@ HopperCase read_case(Reader& rd) {
                               "70.0");
   h.orifice = rd.number_or("hopper", "orifice", h.orifice, positive, "an orifice width D_o in m > 0", "0.025");
   h.clog_time = rd.number_or("hopper", "clog_time", h.clog_time, positive, "a time in seconds > 0", "2.0");
+  h.refill = rd.flag("hopper", "refill", h.refill);
 
   auto& ob = c.obstacle;
   const std::string shape = rd.choice("obstacle", "shape", "none", {"none", "disc", "segment"});
@@ -675,6 +676,7 @@ std::string describe_resolved(const ResolvedCase& r) {
   append_line(s, "base_angle = {}", c.hopper.base_angle);
   append_line(s, "orifice = {}", c.hopper.orifice);
   append_line(s, "clog_time = {}", c.hopper.clog_time);
+  append_line(s, "refill = {}", c.hopper.refill);
   if (c.obstacle.shape != ObstacleShape::none) {
     append_line(s, "\n[obstacle]");
     append_line(s, "shape = \"{}\"", to_string(c.obstacle.shape));

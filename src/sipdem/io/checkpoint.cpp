@@ -464,6 +464,7 @@ uint64_t case_fingerprint(const ResolvedCase& c) {
   w.f64(d.hopper.base_angle);
   w.f64(d.hopper.orifice);
   w.f64(d.hopper.clog_time);
+  w.boolean(d.hopper.refill);
   w.u8(static_cast<uint8_t>(d.obstacle.shape));
   w.f64(d.obstacle.diameter);
   w.f64(d.obstacle.length);

@@ -53,7 +53,13 @@ nlohmann::json resolved_inputs_json(const ResolvedCase& r) {
   j["contact"] = {{"stiffness", r.k_c}, {"restitution", c.contact.restitution}, {"friction", c.contact.friction},
                   {"wall_friction", c.contact.wall_friction}, {"damping", to_string(c.contact.damping)}};
   j["hopper"] = {{"width", c.hopper.width}, {"height", c.hopper.height}, {"base_angle", c.hopper.base_angle},
-                 {"orifice", c.hopper.orifice}, {"clog_time", c.hopper.clog_time}};
+                 {"orifice", c.hopper.orifice}, {"clog_time", c.hopper.clog_time},
+                 {"refill", c.hopper.refill}};
+  if (c.obstacle.shape != ObstacleShape::none)
+    j["obstacle"] = {{"shape", to_string(c.obstacle.shape)},
+                     {c.obstacle.shape == ObstacleShape::disc ? "diameter" : "length",
+                      c.obstacle.shape == ObstacleShape::disc ? c.obstacle.diameter : c.obstacle.length},
+                     {"height", c.obstacle.height}};
   j["output"] = {{"dir", c.output.dir}, {"series_interval", c.output.series_interval},
                  {"frame_interval", c.output.frame_interval}};
   return j;
@@ -105,7 +111,8 @@ nlohmann::json summary_json(const ResolvedCase& r, const RunResult& res, const R
   j["time_to_90_percent"] = optional_number(time_to_fraction(res.exit_times, total, 0.9));
   j["clogged"] = res.clogged;
   j["stop_reason"] = res.stop_reason;
-  j["counts"] = {{"inserted", res.inserted}, {"discharged", res.discharged}, {"in_bed", res.in_bed}};
+  j["counts"] = {{"inserted", res.inserted}, {"discharged", res.discharged}, {"in_bed", res.in_bed},
+                 {"reinserted", res.reinserted}};
   j["discharged_fraction"] = total > 0 ? static_cast<double>(res.discharged) / total : 0.0;
   j["voidage_at_opening"] = res.voidage_at_opening;
   // The same bed with A_env per particle in place of A: 1 - (1 - voidage) A_env / A.

@@ -60,6 +60,7 @@ struct HopperDef {
   double base_angle = 70.0;   // alpha, degrees from the horizontal, [0, 90): 0 is a flat-bottomed silo
   double orifice = 0.025;     // D_o, m
   double clog_time = 2.0;     // s without an exit (while particles remain) that means a clog
+  bool refill = false;        // every particle that leaves is put back on top of the bed
 };
 
 // A fixed body centred above the orifice (x = 0) at `height` over the orifice plane: a

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include <fmt/format.h>
 
@@ -106,14 +107,39 @@ void after_step(RunState& st, const ResolvedCase& c, const RunCallbacks& cb) {
   }
 }
 
-void at_regroup(RunState&, const ResolvedCase&) {}
+// Refill: each exited particle (all dropped by now) comes back at rest, at a random x
+// across the bin and a random orientation, stacked above the highest point of the bed
+// and of the obstacle. The q-th reinsertion draws from its own SplitMix64 stream of the
+// seed, so the pour is the same whenever the regroups fall and for any thread count.
+void at_regroup(RunState& st, const ResolvedCase& c) {
+  if (!c.def.hopper.refill) return;
+  const HopperGeometry g(c.def.hopper, c.def.obstacle);
+  World& w = st.world;
+  RunResult& r = st.result;
+  const double reach = c.decoration.max_reach;
+  double top = 0.0;
+  for (size_t i = 0; i < w.hosts.size(); ++i) top = std::max(top, w.hosts.y[i] + w.hosts.reach[i]);
+  if (c.def.obstacle.shape != ObstacleShape::none) {
+    const Wall& ob = w.walls[HopperGeometry::obstacle_wall];
+    top = std::max(top, std::max(ob.a.y, ob.b.y) + ob.radius);
+  }
+  const double half = 0.5 * g.width - 1.05 * reach;  // clear of the side walls
+  for (int k = 0; r.reinserted < r.discharged; ++k) {
+    SplitMix64 rng{SplitMix64{c.def.simulation.seed ^ refill_stream}.next() + static_cast<uint64_t>(r.reinserted)};
+    const double x = (2.0 * rng.uniform() - 1.0) * half;
+    const double angle = 2.0 * std::numbers::pi * rng.uniform();
+    add_host(w, 0, {x, top + 1.1 * reach * (2 * k + 1)}, angle, 9);  // the top layer
+    w.hosts.id.back() = r.inserted + r.reinserted;  // a new identity, after all others
+    ++r.reinserted;
+  }
+}
 
 std::string stop_rule(RunState& st, const ResolvedCase& c) {
   const HopperCase& d = c.def;
   const HopperScene& sc = std::any_cast<const HopperScene&>(st.scene);
   RunResult& r = st.result;
   const double t = st.world.time;
-  if (st.phase == Phase::discharge && r.inserted - r.discharged + r.reinserted == 0) return "empty";
+  if (st.phase == Phase::discharge && !d.hopper.refill && r.inserted - r.discharged == 0) return "empty";
   if (st.phase == Phase::discharge && t - sc.last_exit > d.hopper.clog_time) {
     r.clogged = true;
     return "clogged";

@@ -1,6 +1,8 @@
 #pragma once
 // The hopper discharge as a scenario (scenario/run.hpp): walls, plug and exit line from
 // the case, then fill -> settle -> discharge, with its stop rules.
+#include <cstdint>
+
 #include "sipdem/scenario/run.hpp"
 
 namespace sipdem {
@@ -17,6 +19,9 @@ inline constexpr double settle_min_time = 0.1;      // s without drag before ope
 inline constexpr double settle_max_time = 2.0;      // s
 // A grain whose centroid falls this many d_eq below the orifice plane has left.
 inline constexpr double exit_depth_diameters = 5.0;
+
+// Salt of the seed for the reinsertions' random streams (refill).
+inline constexpr uint64_t refill_stream = 0x726566696c6cULL;
 
 // The hopper's own state between steps (RunState::scene).
 struct HopperScene {
