@@ -106,8 +106,7 @@ nlohmann::json comparable_summary(const fs::path& dir) {
   return j;
 }
 
-void expect_same_results(const fs::path& dir) {
-  const fs::path ref = base / "reference";
+void expect_same_results(const fs::path& dir, const fs::path& ref = base / "reference") {
   EXPECT_EQ(read_text(dir / "discharge.csv"), read_text(ref / "discharge.csv"));
   EXPECT_EQ(read_text(dir / "series.csv"), read_text(ref / "series.csv"));
   EXPECT_EQ(comparable_summary(dir), comparable_summary(ref));
@@ -124,6 +123,27 @@ TEST(KillAndResume, SigkillAtSixtyPercentResumesToTheSameBytes) {
   ASSERT_EQ(run(dir, {"--resume"}), 0) << log_of(dir);
   EXPECT_NE(log_of(dir).find("resuming from"), std::string::npos);
   expect_same_results(dir);
+}
+
+// With hopper.refill, killed once more particles have left than the bed holds (the
+// reinsertions under way), the resumed run ends in the bytes of one never interrupted.
+TEST(KillAndResume, RefilledRunResumesToTheSameBytes) {
+  const std::vector<std::string> refill = {"--set", "particles.count=80",   "--set", "hopper.width=0.06",
+                                           "--set", "hopper.orifice=0.02", "--set", "hopper.refill=true",
+                                           "--set", "simulation.end_time=0.8"};
+  const fs::path ref = fresh("refill_reference"), dir = fresh("refill_sigkill");
+  ASSERT_EQ(run(ref, refill), 0) << log_of(ref);
+  ASSERT_GT(line_count(ref / "discharge.csv"), 2u * 80u) << "the reference run had fewer exits than asked";
+  const pid_t pid = start(dir, refill);
+  // 120 exits of the 80 grains (the header and the 0 row besides).
+  signal_when(pid, SIGKILL, [&] { return line_count(dir / "discharge.csv") >= 122 && !checkpoints(dir).empty(); });
+  ASSERT_EQ(wait_for(pid), 1000 + SIGKILL);
+  ASSERT_FALSE(fs::exists(dir / "summary.json")) << "the run finished before the kill";
+  std::vector<std::string> resume = refill;
+  resume.push_back("--resume");
+  ASSERT_EQ(run(dir, resume), 0) << log_of(dir);
+  EXPECT_NE(log_of(dir).find("resuming from"), std::string::npos);
+  expect_same_results(dir, ref);
 }
 
 TEST(Signals, SigtermWritesACheckpointThatResumes) {
