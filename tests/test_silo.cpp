@@ -20,12 +20,7 @@ namespace {
 using namespace sipdem;
 
 TEST(FlatSilo, FloorOrificeAndAreaAreThoseOfARectangle) {
-  HopperDef d;
-  d.width = 0.1;
-  d.height = 0.3;
-  d.base_angle = 0.0;
-  d.orifice = 0.02;
-  const HopperGeometry g(d);
+  const HopperGeometry g(HopperDef{.width = 0.1, .height = 0.3, .base_angle = 0.0, .orifice = 0.02});
   EXPECT_EQ(g.y_shoulder, 0.0);
   const auto walls = g.walls(0.5);
   ASSERT_EQ(walls.size(), 5u);
