@@ -166,6 +166,10 @@ FrameOutput::FrameOutput(std::string dir, const ResolvedCase& c)
   const std::vector<Wall> all = g.walls(c.def.contact.wall_friction);
   for (size_t k = 0; k < all.size(); ++k)
     if (static_cast<int>(k) != HopperGeometry::plug_wall) append_outline(all[k], walls_);
+  if (all.size() > HopperGeometry::obstacle_wall) {
+    const Wall& ob = all[HopperGeometry::obstacle_wall];
+    obstacle_top_ = std::max(ob.a.y, ob.b.y) + ob.radius;
+  }
 }
 
 void FrameOutput::write(const World& w, const FrameInfo& f) {
@@ -190,8 +194,8 @@ void FrameOutput::write(const World& w, const FrameInfo& f) {
     for (const std::string sub : {"frames", "fields", "snapshots"}) make_output_dir(dir_ + "/" + sub);
     if (subspheres_) make_output_dir(dir_ + "/subspheres");
     // The view: the bin's width, from the exit line to the top of the charge as poured
-    // (grains only fall from there), at most the bin's height.
-    double top = 0.0;
+    // (grains only fall from there) or of the obstacle, at most the bin's height.
+    double top = obstacle_top_;
     for (size_t i : bed) top = std::max(top, w.hosts.y[i] + w.hosts.reach[i]);
     const double half = 0.5 * grid_.nx * grid_.cell;
     const double y_top = std::min(std::max(top, grid_.cell), grid_.origin.y + grid_.ny * grid_.cell);

@@ -37,6 +37,7 @@ class FrameOutput {
   Colouring colour_;
   bool subspheres_;  // the hosts are sub-sphere covers (else spheropolygons: no sub-sphere frames)
   double y_exit_, speed_scale_;
+  double obstacle_top_ = 0.0;  // m, the top of the obstacle (0 without one)
   Grid grid_;
   std::vector<Segment> walls_;
   Vec2 view_lo_, view_hi_;  // set at the first frame
