@@ -90,6 +90,7 @@ add_library(sipdem_io
   src/sipdem/io/snapshot.cpp
   src/sipdem/io/frame_output.cpp
   src/sipdem/io/lammps_data.cpp
+  src/sipdem/io/run_outputs.cpp
 )
 target_compile_options(sipdem_io PRIVATE ${SIPDEM_FLAGS})
 target_link_libraries(sipdem_io PUBLIC sipdem_core tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)

@@ -14,10 +14,9 @@
 #include "run_checkpoints.hpp"
 #include "sipdem/io/checkpoint_files.hpp"
 #include "sipdem/io/output_dir.hpp"
-#include "sipdem/io/frame_output.hpp"
 #include "sipdem/io/output_files.hpp"
 #include "sipdem/io/progress.hpp"
-#include "sipdem/io/summary.hpp"
+#include "sipdem/io/run_outputs.hpp"
 #include "sipdem/scenario/hopper_run.hpp"
 #include "stop_signals.hpp"
 
@@ -97,35 +96,13 @@ int run_case(const std::string& path, const std::string& out_dir, const std::vec
   if (resumed)
     fmt::print("  resuming from {}: t = {:.6f} s, step {}, phase {}\n", resumed_from, resumed->state.world.time,
                resumed->state.result.steps, to_string(resumed->state.phase));
-  auto mark_of = [&](const std::string& name) -> std::optional<uint64_t> {
-    if (!resumed) return std::nullopt;
-    for (const OutputMark& m : resumed->outputs)
-      if (m.name == name) return m.bytes;
-    return std::nullopt;  // not recorded (a file newer than the checkpoint's format): written afresh
-  };
   install_stop_handlers();
 
   try {
-    make_output_dir(dir);
-    CsvFile series(dir + "/series.csv",
-                   "t,phase,kinetic_energy,contacts,wall_contacts,max_overlap_over_ds,voidage,in_bed,discharged,"
-                   "max_dzeta_over_ds,mean_dzeta_over_ds,orifice_voidage,envelope_voidage,envelope_orifice_voidage",
-                   mark_of("series.csv"));
-    CsvFile discharge(dir + "/discharge.csv", "t,discharged,discharged_mass,fraction", mark_of("discharge.csv"));
-    if (!resumed) discharge.row("0,0,0,0");
+    RunOutputs outputs(dir, r, resumed ? &resumed->outputs : nullptr);
     ProgressPrinter progress(stderr, r.def.simulation.end_time);
     HopperCallbacks cb;
-    cb.series = [&](const SeriesRow& s) {
-      series.row(fmt::format("{:.6f},{},{:.9g},{},{},{:.6g},{:.6f},{},{},{:.6g},{:.6g},{:.6f},{:.6f},{:.6f}", s.t,
-                             to_string(s.phase), s.kinetic_energy, s.contacts, s.wall_contacts, s.max_overlap_ds,
-                             s.voidage, s.in_bed, s.discharged, s.max_dzeta_ds, s.mean_dzeta_ds, s.orifice_voidage,
-                             s.envelope_voidage, s.envelope_orifice_voidage));
-    };
-    cb.exit = [&](const ExitEvent& e) {
-      discharge.row(fmt::format("{:.6f},{},{:.9g},{:.6f}", e.t, e.discharged, e.mass, e.fraction));
-    };
-    FrameOutput frames(dir, r);
-    cb.frame = [&](const World& w, const FrameInfo& f) { frames.write(w, f); };
+    outputs.attach(cb);
     cb.progress = [&](const Progress& p) { progress.update(p); };
     cb.note = [&](const std::string& s) {
       progress.finish();
@@ -133,10 +110,7 @@ int run_case(const std::string& path, const std::string& out_dir, const std::vec
     };
     const auto t0 = std::chrono::steady_clock::now();
     const CheckpointPlan plan{dir, r.def.output.checkpoint_interval, r.def.output.checkpoint_wall_interval,
-                              fingerprint, [&] {
-                                return std::vector<OutputMark>{{"series.csv", series.sync()},
-                                                               {"discharge.csv", discharge.sync()}};
-                              }};
+                              fingerprint, [&] { return outputs.sync(); }};
     std::optional<HopperState> state;
     DriveEnd end;
     try {
@@ -159,18 +133,15 @@ int run_case(const std::string& path, const std::string& out_dir, const std::vec
     }
     const HopperResult& res = state->result;
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    series.close();
-    discharge.close();
+    RunInfo info{wall, n_threads, static_cast<int>(r.def.particles.count * r.decoration.subspheres.size())};
+    int averaged = 0;
+    const nlohmann::json summary = outputs.finish(r, res, info, averaged);
     if (r.def.output.frame_interval > 0.0) {
-      const int averaged = frames.finish();
       fmt::print("frames: {}/particles.pvd (ParaView), {}/snapshots/*.png; {}\n", dir, dir,
                  averaged > 0 ? fmt::format("mean fields over {} frames of the 20-80 % discharge in {}/fields_mean.vti",
                                             averaged, dir)
                               : "no frame in the 20-80 % discharge, so no fields_mean.vti");
     }
-    RunInfo info{wall, n_threads, static_cast<int>(r.def.particles.count * r.decoration.subspheres.size())};
-    const nlohmann::json summary = summary_json(r, res, info);
-    write_file_atomically(dir + "/summary.json", summary.dump(2) + "\n");
 
     fmt::print("done: {} ({}), {} of {} particles discharged, {} steps in {:.1f} s wall ({:.3g} sub-sphere-steps/s)\n",
                res.stop_reason, res.clogged ? "clogged" : "not clogged", res.discharged, res.inserted, res.steps, wall,

@@ -1,8 +1,7 @@
 #pragma once
 // `run` with checkpoints: the hopper advances in chunks of steps; between chunks the
 // loop writes a checkpoint when one is due (simulated or wall-clock interval) and stops
-// with a final checkpoint when SIGINT or SIGTERM arrived. `run --resume` starts from
-// the newest valid checkpoint of the output directory.
+// with a final checkpoint when SIGINT or SIGTERM arrived.
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -34,11 +33,5 @@ struct DriveEnd {
 // Advances `st` to its end or to a stop signal. Throws NumericalFailure (the last good
 // checkpoint stays) and OutputError.
 DriveEnd drive_hopper(HopperState& st, const ResolvedCase& c, const HopperCallbacks& cb, const CheckpointPlan& plan);
-
-// The newest checkpoint in dir that decodes for this case. A file that does not (corrupt,
-// truncated, another version or case) is passed over with its reason in `refused`;
-// nullopt when none is usable.
-std::optional<Checkpoint> newest_valid_checkpoint(const std::string& dir, uint64_t fingerprint,
-                                                  std::vector<std::string>& refused, std::string& path);
 
 }  // namespace sipdem::cli

@@ -100,4 +100,20 @@ std::string read_file_bytes(const std::string& path) {
   return bytes;
 }
 
+std::optional<Checkpoint> newest_valid_checkpoint(const std::string& dir, uint64_t fingerprint,
+                                                  std::vector<std::string>& refused, std::string& path) {
+  for (const std::string& p : list_checkpoints(dir)) {
+    try {
+      Checkpoint cp = decode_checkpoint(read_file_bytes(p), fingerprint);
+      path = p;
+      return cp;
+    } catch (const DecodeError& e) {
+      refused.push_back(p + ": " + e.what());
+    } catch (const OutputError& e) {
+      refused.push_back(e.what());
+    }
+  }
+  return std::nullopt;
+}
+
 }  // namespace sipdem

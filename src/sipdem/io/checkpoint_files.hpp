@@ -2,8 +2,11 @@
 // Checkpoint files in an output directory: checkpoint_<step>.sdck, written durably
 // (temporary file, fsync, rename, fsync of the directory), the last two kept.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "sipdem/io/checkpoint.hpp"
 
 namespace sipdem {
 
@@ -23,5 +26,11 @@ std::string read_file_bytes(const std::string& path);
 
 // Flushes a file's data to the disk (fsync); throws OutputError naming the path.
 void sync_file(const std::string& path);
+
+// The newest checkpoint in dir that decodes for this case. A file that does not (corrupt,
+// truncated, another version or case) is passed over with its reason in `refused`;
+// nullopt when none is usable.
+std::optional<Checkpoint> newest_valid_checkpoint(const std::string& dir, uint64_t fingerprint,
+                                                  std::vector<std::string>& refused, std::string& path);
 
 }  // namespace sipdem

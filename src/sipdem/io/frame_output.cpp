@@ -173,23 +173,8 @@ void FrameOutput::write(const World& w, const FrameInfo& f) {
     // leaves no empty folders.
     for (const std::string sub : {"frames", "fields", "snapshots"}) make_output_dir(dir_ + "/" + sub);
     if (subspheres_) make_output_dir(dir_ + "/subspheres");
-    // The view: the bin's width, from the exit line to the top of the charge as poured
-    // (grains only fall from there), at most the bin's height.
-    double top = 0.0;
-    for (size_t i : bed) top = std::max(top, w.hosts.y[i] + w.hosts.reach[i]);
-    const double half = 0.5 * grid_.nx * grid_.cell;
-    const double y_top = std::min(std::max(top, grid_.cell), grid_.origin.y + grid_.ny * grid_.cell);
-    for (const Segment& s : walls_) {
-      walls_vtp_.connectivity.push_back(static_cast<int64_t>(walls_vtp_.points.size() / 3));
-      walls_vtp_.points.insert(walls_vtp_.points.end(), {s.a.x, s.a.y, 0.0});
-      walls_vtp_.connectivity.push_back(static_cast<int64_t>(walls_vtp_.points.size() / 3));
-      walls_vtp_.points.insert(walls_vtp_.points.end(), {s.b.x, s.b.y, 0.0});
-      walls_vtp_.offsets.push_back(static_cast<int64_t>(walls_vtp_.connectivity.size()));
-    }
-    walls_vtp_.cell_kind = VtkCells::lines;
-    view_lo_ = {-half, y_exit_};
-    view_hi_ = {half, y_top};
-    walls_vtp_.field_data = {vtk_array("view_box", std::vector<double>{-half, y_exit_, half, y_top}, 4)};
+    walls_vtp_ = walls_poly(w, bed);
+    std::tie(view_lo_, view_hi_) = view_box(walls_vtp_);
     write_file_atomically(dir_ + "/walls.vtp", vtp_text(walls_vtp_, compress_frames));
   }
   const std::string name = frame_name(f.index);
@@ -209,6 +194,31 @@ void FrameOutput::write(const World& w, const FrameInfo& f) {
   write_file_atomically(dir_ + "/particles.pvd", pvd_text(particles_pvd_));
   if (subspheres_) write_file_atomically(dir_ + "/subspheres.pvd", pvd_text(subspheres_pvd_));
   write_file_atomically(dir_ + "/fields.pvd", pvd_text(fields_pvd_));
+}
+
+VtkPolyData FrameOutput::walls_poly(const World& w, const std::vector<size_t>& bed) const {
+  // The view: the bin's width, from the exit line to the top of the charge as poured
+  // (grains only fall from there), at most the bin's height.
+  double top = 0.0;
+  for (size_t i : bed) top = std::max(top, w.hosts.y[i] + w.hosts.reach[i]);
+  const double half = 0.5 * grid_.nx * grid_.cell;
+  const double y_top = std::min(std::max(top, grid_.cell), grid_.origin.y + grid_.ny * grid_.cell);
+  VtkPolyData p;
+  for (const Segment& s : walls_) {
+    p.connectivity.push_back(static_cast<int64_t>(p.points.size() / 3));
+    p.points.insert(p.points.end(), {s.a.x, s.a.y, 0.0});
+    p.connectivity.push_back(static_cast<int64_t>(p.points.size() / 3));
+    p.points.insert(p.points.end(), {s.b.x, s.b.y, 0.0});
+    p.offsets.push_back(static_cast<int64_t>(p.connectivity.size()));
+  }
+  p.cell_kind = VtkCells::lines;
+  p.field_data = {vtk_array("view_box", std::vector<double>{-half, y_exit_, half, y_top}, 4)};
+  return p;
+}
+
+SnapshotScene FrameOutput::scene(const World& w, const FrameInfo& f) const {
+  const std::vector<size_t> bed = hosts_above(w.hosts, y_exit_);
+  return scene_from_frame(host_frame(w, bed, f, speed_scale_), walls_vtp_.points.empty() ? walls_poly(w, bed) : walls_vtp_);
 }
 
 int FrameOutput::finish() {

@@ -31,8 +31,13 @@ class FrameOutput {
   // Writes the time-averaged fields; returns the number of frames averaged (0: none in
   // the steady window, and nothing is written).
   int finish();
+  // The picture of the world now, as a frame's snapshot would show it (the view of the
+  // first frame once one was written, else from the charge as it stands).
+  SnapshotScene scene(const World& w, const FrameInfo& f) const;
 
  private:
+  VtkPolyData walls_poly(const World& w, const std::vector<size_t>& bed) const;
+
   std::string dir_;
   Colouring colour_;
   bool subspheres_;  // the hosts are sub-sphere covers (else spheropolygons: no sub-sphere frames)

@@ -117,13 +117,13 @@ class Canvas {
   Canvas(const Canvas&) = delete;
   Canvas& operator=(const Canvas&) = delete;
   cairo_t* cr() const { return cr_; }
-  void save(const std::string& path) {
+  std::string png(const std::string& what) {
     cairo_surface_flush(surface_);
-    std::string png;
-    if (!encode_png(surface_, png))
-      throw OutputError(fmt::format("cannot encode the PNG {}", path));
-    write_file_atomically(path, png);
+    std::string out;
+    if (!encode_png(surface_, out)) throw OutputError(fmt::format("cannot encode the PNG {}", what));
+    return out;
   }
+  void save(const std::string& path) { write_file_atomically(path, png(path)); }
 
  private:
   cairo_surface_t* surface_;
@@ -159,7 +159,7 @@ void draw_caption(cairo_t* cr, const std::string& text) {
 
 }  // namespace
 
-void render_snapshot_png(const std::string& path, const SnapshotScene& sc, Colouring colour) {
+std::string snapshot_png(const SnapshotScene& sc, Colouring colour) {
   int w = 0, h = 0;
   const View v = make_view(sc.view_lo, sc.view_hi, w, h);
   Canvas canvas(w, h);
@@ -185,7 +185,11 @@ void render_snapshot_png(const std::string& path, const SnapshotScene& sc, Colou
   }
   draw_walls(cr, v, sc.walls);
   draw_caption(cr, sc.caption);
-  canvas.save(path);
+  return canvas.png("of the snapshot");
+}
+
+void render_snapshot_png(const std::string& path, const SnapshotScene& sc, Colouring colour) {
+  write_file_atomically(path, snapshot_png(sc, colour));
 }
 
 void render_heatmap_png(const std::string& path, const Grid& g, const std::vector<double>& values,

@@ -30,7 +30,9 @@ struct SnapshotScene {
 // H.264 in yuv420p needs even sizes).
 inline constexpr int snapshot_width_px = 800;
 
-// Renders the scene to a PNG of snapshot_width_px x (even height). Throws OutputError.
+// The scene as the bytes of a PNG of snapshot_width_px x (even height), and written to
+// path. Throw OutputError.
+std::string snapshot_png(const SnapshotScene& scene, Colouring colour);
 void render_snapshot_png(const std::string& path, const SnapshotScene& scene, Colouring colour);
 
 // A heat map of one cell field on `grid` (value lo -> dark, hi -> bright) over the view

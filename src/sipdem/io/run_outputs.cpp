@@ -1,0 +1,73 @@
+#include "sipdem/io/run_outputs.hpp"
+
+#include <fmt/format.h>
+
+namespace sipdem {
+
+namespace {
+
+// The length recorded for `name` in a checkpoint's marks; none for a fresh run, or for a
+// file newer than the checkpoint's format (it is written afresh).
+std::optional<uint64_t> mark_of(const std::vector<OutputMark>* marks, const std::string& name) {
+  if (marks == nullptr) return std::nullopt;
+  for (const OutputMark& m : *marks)
+    if (m.name == name) return m.bytes;
+  return std::nullopt;
+}
+
+const std::string& made(const std::string& dir) {
+  make_output_dir(dir);
+  return dir;
+}
+
+}  // namespace
+
+std::string series_csv_row(const SeriesRow& s) {
+  return fmt::format("{:.6f},{},{:.9g},{},{},{:.6g},{:.6f},{},{},{:.6g},{:.6g},{:.6f},{:.6f},{:.6f}", s.t,
+                     to_string(s.phase), s.kinetic_energy, s.contacts, s.wall_contacts, s.max_overlap_ds, s.voidage,
+                     s.in_bed, s.discharged, s.max_dzeta_ds, s.mean_dzeta_ds, s.orifice_voidage, s.envelope_voidage,
+                     s.envelope_orifice_voidage);
+}
+
+std::string discharge_csv_row(const ExitEvent& e) {
+  return fmt::format("{:.6f},{},{:.9g},{:.6f}", e.t, e.discharged, e.mass, e.fraction);
+}
+
+RunOutputs::RunOutputs(const std::string& dir, const ResolvedCase& r, const std::vector<OutputMark>* resumed)
+    : dir_(made(dir)),
+      frame_interval_(r.def.output.frame_interval),
+      series_(dir + "/series.csv",
+              "t,phase,kinetic_energy,contacts,wall_contacts,max_overlap_over_ds,voidage,in_bed,discharged,"
+              "max_dzeta_over_ds,mean_dzeta_over_ds,orifice_voidage,envelope_voidage,envelope_orifice_voidage",
+              mark_of(resumed, "series.csv")),
+      discharge_(dir + "/discharge.csv", "t,discharged,discharged_mass,fraction", mark_of(resumed, "discharge.csv")),
+      frames_(dir, r) {
+  if (resumed == nullptr) discharge_.row("0,0,0,0");
+}
+
+void RunOutputs::attach(HopperCallbacks& cb) {
+  cb.series = [this, next = cb.series](const SeriesRow& s) {
+    series_.row(series_csv_row(s));
+    if (next) next(s);
+  };
+  cb.exit = [this, next = cb.exit](const ExitEvent& e) {
+    discharge_.row(discharge_csv_row(e));
+    if (next) next(e);
+  };
+  cb.frame = [this](const World& w, const FrameInfo& f) { frames_.write(w, f); };
+}
+
+std::vector<OutputMark> RunOutputs::sync() {
+  return {{"series.csv", series_.sync()}, {"discharge.csv", discharge_.sync()}};
+}
+
+nlohmann::json RunOutputs::finish(const ResolvedCase& r, const HopperResult& res, const RunInfo& info, int& averaged) {
+  series_.close();
+  discharge_.close();
+  averaged = frame_interval_ > 0.0 ? frames_.finish() : 0;
+  nlohmann::json summary = summary_json(r, res, info);
+  write_file_atomically(dir_ + "/summary.json", summary.dump(2) + "\n");
+  return summary;
+}
+
+}  // namespace sipdem
