@@ -164,3 +164,24 @@ endif()
 if(SIPDEM_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# The Python module (python/): on when pybind11 and a Python with NumPy are found. A
+# python3 earlier in PATH (pyenv's, say) may lack NumPy; Debian's /usr/bin/python3 is
+# preferred then. Pass -DPython3_EXECUTABLE to choose another.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  execute_process(COMMAND /usr/bin/python3 -c "import numpy" RESULT_VARIABLE SIPDEM_SYSTEM_NUMPY
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(SIPDEM_SYSTEM_NUMPY EQUAL 0)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+if(Python3_FOUND)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+include(CMakeDependentOption)
+cmake_dependent_option(SIPDEM_PYTHON_MODULE "Build the Python module sipdem (pybind11)" ON
+                       "Python3_FOUND;pybind11_FOUND" OFF)
+if(SIPDEM_PYTHON_MODULE)
+  add_subdirectory(python)
+endif()

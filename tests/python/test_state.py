@@ -1,0 +1,76 @@
+"""The NumPy views of the state: current after stepping, read-only, never dangling."""
+import gc
+import math
+
+import numpy as np
+import pytest
+
+import sipdem
+
+
+def test_arrays_reflect_state_after_step(case):
+    sim = sipdem.Simulation(case, threads=1)
+    before = sim.particles
+    y0 = before.y.copy()
+    sim.step(400)
+    assert sim.steps == 400 and sim.time == pytest.approx(400 * sim.dt, rel=1e-9)
+    now = sim.particles
+    assert len(now) == sim.inserted == 80
+    # the charge falls while filling: every centroid lower than at the pour
+    assert np.all(now.y < y0)
+    # the old view still shows the pour, the new one the state now
+    np.testing.assert_array_equal(before.y, y0)
+    # rigid cover: each sub-sphere sits at its host's centroid plus its turned offset, at
+    # the radius of the case
+    subs = sim.subspheres
+    h = subs.host
+    dx, dy = subs.x - now.x[h], subs.y - now.y[h]
+    dist = np.hypot(dx, dy)
+    assert np.ptp(dist) < 1e-12 + 0.5 * dist.max()
+    assert np.allclose(subs.radius, 0.5 * sim.summary["inputs"]["subspheres"]["diameter"])
+    # velocities of the sub-spheres are the host's rigid-body velocity at their offset
+    np.testing.assert_allclose(subs.vx, now.vx[h] - now.omega[h] * dy, atol=1e-12)
+    np.testing.assert_allclose(subs.vy, now.vy[h] + now.omega[h] * dx, atol=1e-12)
+    assert now.positions.shape == (80, 2)
+    assert sorted(now.id) == list(range(80))
+
+
+def test_views_are_read_only(case):
+    sim = sipdem.Simulation(case, threads=1)
+    p = sim.particles
+    for a in (p.x, p.angle, p.id, p.layer, sim.subspheres.radius, p.positions):
+        with pytest.raises(ValueError):
+            a[0] = 1
+    with pytest.raises(ValueError):
+        p.x.flags.writeable = True
+
+
+def test_view_keeps_simulation_alive(case):
+    sim = sipdem.Simulation(case, threads=1)
+    sim.step(50)
+    x = sim.particles.x
+    expect = x.copy()
+    del sim
+    gc.collect()
+    junk = [np.full(10000, math.pi) for _ in range(100)]  # reuse freed memory, if any was freed
+    np.testing.assert_array_equal(x, expect)
+    del junk
+
+
+def test_contacts_after_settling(case):
+    sim = sipdem.Simulation(case, threads=1)
+    sim.advance_to(0.15)
+    c = sim.contacts()
+    assert len(c["i"]) > 0
+    # contact pairs overlap, and the repulsive normal force is at most k_c times the overlap
+    assert np.all(c["overlap"] > 0)
+    k_c = sim.summary["stiffness"]
+    assert np.all(c["normal_force"] > 0)
+    assert np.all(c["normal_force"] <= k_c * c["overlap"] * 1.5)
+    assert np.all(c["host_i"] != c["host_j"])
+
+
+def test_render_is_png(case):
+    sim = sipdem.Simulation(case, threads=1)
+    png = sim.render(colour="speed")
+    assert png[:8] == b"\x89PNG\r\n\x1a\n" and png._repr_png_() == bytes(png)
