@@ -18,6 +18,9 @@ packages=(
   zlib1g-dev            # zlib-compressed binary data in the VTK frames
   ffmpeg                # render --movie: MP4 and GIF from the snapshots; ffprobe in tests
   python3-vtk9          # tests read our .vtp/.vti back with VTK's own readers
+  pybind11-dev python3-dev   # the Python module sipdem (python/): pybind11 binding, Python headers
+  python3-pytest        # its tests (tests/python/, run by CTest)
+  python3-venv python3-pip python3-setuptools python3-wheel  # `pip install --no-build-isolation .` into a venv
   clang libclang-rt-14-dev libomp-dev  # the `asan` preset: ASan+UBSan unit tests and libFuzzer (scripts/fuzz.sh)
 )
 
