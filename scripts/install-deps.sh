@@ -21,6 +21,7 @@ packages=(
   pybind11-dev python3-dev   # the Python module sipdem (python/): pybind11 binding, Python headers
   python3-pytest        # its tests (tests/python/, run by CTest)
   python3-venv python3-pip python3-setuptools python3-wheel  # `pip install --no-build-isolation .` into a venv
+  ccache                # CI: the pip build of the module reuses the objects of the CMake build
   clang libclang-rt-14-dev libomp-dev  # the `asan` preset: ASan+UBSan unit tests and libFuzzer (scripts/fuzz.sh)
 )
 

@@ -3,7 +3,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -45,15 +44,10 @@ int claim_output_dir(const std::string& dir, bool resume, bool force, uint64_t f
           fmt::print(stderr, "error: --resume: no usable checkpoint in {}; start the run again with --force\n", dir);
         return exit_bad_input;
       }
-      for (const OutputMark& m : resumed->outputs) {
-        std::error_code ec;
-        const auto size = std::filesystem::file_size(dir + "/" + m.name, ec);
-        if (ec || size < m.bytes) {
-          fmt::print(stderr, "error: --resume: {}/{} {} the {} bytes recorded in {}: the outputs do not belong "
-                             "to this checkpoint; start the run again with --force\n",
-                     dir, m.name, ec ? "is missing, expected" : "is shorter than", m.bytes, resumed_from);
-          return exit_bad_input;
-        }
+      if (const std::string shortfall = outputs_short_of(dir, *resumed, resumed_from); !shortfall.empty()) {
+        fmt::print(stderr, "error: --resume: {}: the outputs do not belong to this checkpoint; start the run again "
+                           "with --force\n", shortfall);
+        return exit_bad_input;
       }
     } else if (!entries.empty()) {
       if (!force) {

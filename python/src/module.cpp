@@ -34,13 +34,19 @@ py::tuple case_result(const LoadedCase& lc) {
 // Runs the steps with the GIL released, in chunks, taking it between them to let a
 // KeyboardInterrupt through (the state stays whole: advance_hopper ends on a whole step).
 void advance(Simulation& sim, int64_t n) {
+  sim.check_idle();
   sim.detach_views();
   while (n > 0 && !sim.core->state().done) {
     const int64_t chunk = std::min(n, steps_per_chunk);
-    {
+    sim.stepping = true;
+    try {
       const py::gil_scoped_release unlocked;
       sim.core->advance(chunk);
+    } catch (...) {
+      sim.stepping = false;
+      throw;
     }
+    sim.stepping = false;
     n -= chunk;
     if (PyErr_CheckSignals() != 0) throw py::error_already_set();
   }
@@ -165,8 +171,13 @@ PYBIND11_MODULE(_sipdem, m) {
       .def("series", [](Simulation& s) { return series_columns(s.core->series()); })
       .def("discharge", [](Simulation& s) { return discharge_columns(s.core->exits()); })
       .def("summary", [](Simulation& s) { return json_value(s.core->summary()); })
-      .def("checkpoint", [](Simulation& s, const std::string& dir) { return s.core->checkpoint(dir); })
+      .def("checkpoint",
+           [](Simulation& s, const std::string& dir) {
+             s.check_idle();
+             return s.core->checkpoint(dir);
+           })
       .def("render", [](Simulation& s, const std::string& colour) {
+        s.check_idle();
         const std::string png = s.core->render(colour == "speed" ? Colouring::speed : Colouring::layer);
         return py::bytes(png);
       });

@@ -49,14 +49,8 @@ std::unique_ptr<SimCore> SimCore::resume(const ResolvedCase& c, const std::strin
   if (!cp)
     throw OutputError(fmt::format("resume {}: no usable checkpoint of this case{}{}", dir, refused.empty() ? "" : ": ",
                                   refused.empty() ? "" : refused.front()));
-  for (const OutputMark& m : cp->outputs) {
-    std::error_code ec;
-    const auto size = std::filesystem::file_size(dir + "/" + m.name, ec);
-    if (ec || size < m.bytes)
-      throw OutputError(fmt::format("resume {}: {} {} the {} bytes recorded in {}: the outputs do not belong to this "
-                                    "checkpoint", dir, m.name, ec ? "is missing, expected" : "is shorter than", m.bytes,
-                                    from));
-  }
+  if (const std::string shortfall = outputs_short_of(dir, *cp, from); !shortfall.empty())
+    throw OutputError(fmt::format("resume {}: {}: the outputs do not belong to this checkpoint", dir, shortfall));
   s->out_ = std::make_unique<RunOutputs>(dir, s->c_, &cp->outputs);
   s->st_ = std::move(cp->state);
   s->attach();

@@ -38,6 +38,10 @@ void Simulation::detach_views() {
   pins.clear();
 }
 
+void Simulation::check_idle() const {
+  if (stepping) throw std::runtime_error("the simulation is stepping in another thread; wait for it to return");
+}
+
 namespace {
 
 template <class T>
@@ -54,6 +58,7 @@ using Named = std::vector<std::pair<const char*, std::vector<double>*>>;
 using NamedInts = std::vector<std::pair<const char*, std::vector<int32_t>*>>;
 
 py::dict views(const std::shared_ptr<Simulation>& s, const Named& doubles, const NamedInts& ints) {
+  s->check_idle();
   auto pin = std::make_shared<ViewPin>();
   pin->owner = s;
   s->pins.push_back(pin);
@@ -89,6 +94,7 @@ py::dict subsphere_views(const std::shared_ptr<Simulation>& s) {
 }
 
 py::dict contacts(Simulation& s) {
+  s.check_idle();
   const ResolvedCase& c = s.core->resolved();
   if (c.def.particles.representation == Representation::spheropolygon)
     throw py::value_error("contacts(): the spheropolygon representation has no sub-sphere pairs; its contacts are "

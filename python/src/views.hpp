@@ -19,8 +19,11 @@ struct Simulation {
   explicit Simulation(std::unique_ptr<SimCore> c) : core(std::move(c)) {}
   std::unique_ptr<SimCore> core;
   std::vector<std::weak_ptr<ViewPin>> pins;
+  bool stepping = false;  // steps run without the GIL: another Python thread must wait
   // Called before every change of the state.
   void detach_views();
+  // Throws RuntimeError while another thread steps this simulation.
+  void check_idle() const;
 };
 
 // x, y, angle, vx, vy, omega (float64), id, layer, species (int32): one entry per host.

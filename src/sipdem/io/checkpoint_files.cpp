@@ -116,4 +116,15 @@ std::optional<Checkpoint> newest_valid_checkpoint(const std::string& dir, uint64
   return std::nullopt;
 }
 
+std::string outputs_short_of(const std::string& dir, const Checkpoint& cp, const std::string& cp_path) {
+  for (const OutputMark& m : cp.outputs) {
+    std::error_code ec;
+    const auto size = fs::file_size(dir + "/" + m.name, ec);
+    if (ec || size < m.bytes)
+      return fmt::format("{}/{} {} the {} bytes recorded in {}", dir, m.name,
+                         ec ? "is missing, expected" : "is shorter than", m.bytes, cp_path);
+  }
+  return "";
+}
+
 }  // namespace sipdem

@@ -33,4 +33,9 @@ void sync_file(const std::string& path);
 std::optional<Checkpoint> newest_valid_checkpoint(const std::string& dir, uint64_t fingerprint,
                                                   std::vector<std::string>& refused, std::string& path);
 
+// Whether the output files in dir hold at least what checkpoint `cp` (read from cp_path)
+// recorded of them: "" if so, else which one does not, e.g. "DIR/series.csv is shorter
+// than the 1234 bytes recorded in DIR/checkpoint_00000100.sdck".
+std::string outputs_short_of(const std::string& dir, const Checkpoint& cp, const std::string& cp_path);
+
 }  // namespace sipdem
