@@ -50,6 +50,12 @@ def _frozen(a):
     return a
 
 
+def _stops(result):
+    """A callback stops the run by returning True (a bool, NumPy's included); any other
+    value, such as a measure it computed, is ignored."""
+    return isinstance(result, (bool, np.bool_)) and bool(result)
+
+
 class _Callback:
     def __init__(self, fn, every, interval, sim):
         if (every is None) == (interval is None):
@@ -161,8 +167,8 @@ class Simulation:
     # --- stepping ----------------------------------------------------------------------
     def add_callback(self, fn, every=None, interval=None):
         """Calls fn(sim) every `every` steps or every `interval` s of simulated time while
-        the simulation steps. fn may read the whole state; returning True stops the run
-        (run, step and advance_to return). An exception in fn reaches the caller of the
+        the simulation steps. fn may read the whole state; returning True (a bool) stops
+        the run (run, step and advance_to return); other return values are ignored. An exception in fn reaches the caller of the
         stepping call, and the simulation stays usable. Returns fn (for remove_callback)."""
         self._callbacks.append(_Callback(fn, every, interval, self))
         return fn
@@ -208,7 +214,7 @@ class Simulation:
             for c in list(self._callbacks):
                 if c.due(self):
                     c.advance_schedule(self)
-                    stop = bool(c.fn(self)) or stop
+                    stop = _stops(c.fn(self)) or stop
             if stop:
                 return
 

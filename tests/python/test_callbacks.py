@@ -28,8 +28,9 @@ def test_callback_every_n_steps(case):
     sim = sipdem.Simulation(case, threads=1)
     steps = []
     sim.add_callback(lambda s: steps.append(s.steps), every=100)
+    sim.add_callback(lambda s: float(s.particles.y.mean()), every=30)  # a value, not a stop
     sim.step(1000)
-    assert steps == list(range(100, 1001, 100))
+    assert steps == list(range(100, 1001, 100)) and sim.steps == 1000
 
 
 def test_callback_exception_reaches_caller_and_sim_stays_usable(case):
