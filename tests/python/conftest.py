@@ -21,8 +21,11 @@ def set_args(sets=SETS):
 
 
 def cli(*args):
-    """Runs the sipdem program; returns the completed process (output captured)."""
-    return subprocess.run([sipdem.study.executable(), *map(str, args)], capture_output=True, text=True)
+    """Runs the sipdem program; returns the completed process (output captured). Without
+    the interpreter's LD_PRELOAD: under the sanitizer build that is the ASan runtime, which
+    the program carries linked in already."""
+    env = {k: v for k, v in os.environ.items() if k != "LD_PRELOAD"}
+    return subprocess.run([sipdem.study.executable(), *map(str, args)], capture_output=True, text=True, env=env)
 
 
 @pytest.fixture
