@@ -23,9 +23,9 @@ fig, ax = plt.subplots(figsize=(5, 3.5))
 for angle in sorted(set(np.asarray(table["base_angle"]))):
     rows = np.asarray(table["base_angle"]) == angle
     order = np.argsort(sides[rows])
-    ax.errorbar(sides[rows][order], np.asarray(table["flow_rate_particles_per_second_mean"])[rows][order],
-                yerr=np.asarray(table["flow_rate_particles_per_second_sd"])[rows][order], marker="o", capsize=3,
-                label=f"base angle {angle:g} deg")
+    mean = np.asarray(table["flow_rate_particles_per_second_mean"])[rows][order]
+    sd = np.nan_to_num(np.asarray(table["flow_rate_particles_per_second_sd"])[rows][order])  # none of one seed
+    ax.errorbar(sides[rows][order], mean, yerr=sd, marker="o", capsize=3, label=f"base angle {angle:g} deg")
 ax.set_xlabel("sides (12: circle)")
 ax.set_ylabel("flow rate (particles/s)")
 ax.legend()
