@@ -17,7 +17,10 @@ target_link_libraries(_sipdem PRIVATE sipdem_io)
 target_compile_definitions(_sipdem PRIVATE SIPDEM_CLI="$<TARGET_FILE:sipdem>")
 add_dependencies(_sipdem sipdem)
 set_target_properties(_sipdem PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SIPDEM_PY_DIR})
-file(GLOB SIPDEM_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sipdem/*.py)
+set(SIPDEM_PY_SOURCES)
+foreach(f __init__ case simulation progress tables study)
+  list(APPEND SIPDEM_PY_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/sipdem/${f}.py)
+endforeach()
 add_custom_target(sipdem_python_files ALL
   COMMAND ${CMAKE_COMMAND} -E make_directory ${SIPDEM_PY_DIR}
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${SIPDEM_PY_SOURCES} ${PROJECT_SOURCE_DIR}/scripts/study_plots.py
@@ -28,11 +31,10 @@ add_dependencies(_sipdem sipdem_python_files)
 
 if(BUILD_TESTING)
   # pytest, one CTest test per file, with the interpreter the module was built for.
-  file(GLOB SIPDEM_PY_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/python/test_*.py)
-  foreach(t ${SIPDEM_PY_TESTS})
-    get_filename_component(name ${t} NAME_WE)
-    add_test(NAME python.${name} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t})
+  foreach(name test_cases test_state test_callbacks test_threads test_cli_parity)
+    add_test(NAME python.${name} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+             ${PROJECT_SOURCE_DIR}/tests/python/${name}.py)
     set_tests_properties(python.${name} PROPERTIES LABELS python
-      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SIPDEM_EXE=$<TARGET_FILE:sipdem>;SIPDEM_TEST_TMP=${CMAKE_BINARY_DIR}/python_tests;OMP_NUM_THREADS=1")
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SIPDEM_EXE=$<TARGET_FILE:sipdem>;OMP_NUM_THREADS=1")
   endforeach()
 endif()

@@ -13,7 +13,7 @@ from sipdem.tables import read_csv
 
 out = sys.argv[1] if len(sys.argv) > 1 else "out/py_small"
 if not os.path.exists(os.path.join(out, "summary.json")):
-    sipdem.Simulation("examples/small_hopper.toml", out=out, force=True).run(progress=True)
+    sipdem.Simulation("examples/small_hopper.toml", out=out, force=True, threads=1).run(progress=True)
 
 with open(os.path.join(out, "summary.json")) as f:
     summary = json.load(f)
