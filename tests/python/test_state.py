@@ -50,6 +50,10 @@ def test_view_keeps_simulation_alive(case):
     sim.step(50)
     x = sim.particles.x
     expect = x.copy()
+    # steps past a re-sort of the hosts, which reallocates the arrays in a new order:
+    # the view keeps the storage it showed
+    sim.step(3000)
+    assert np.any(sim.particles.id != np.arange(len(x)))
     del sim
     gc.collect()
     junk = [np.full(10000, math.pi) for _ in range(100)]  # reuse freed memory, if any was freed
