@@ -100,4 +100,31 @@ std::string read_file_bytes(const std::string& path) {
   return bytes;
 }
 
+std::optional<Checkpoint> newest_valid_checkpoint(const std::string& dir, uint64_t fingerprint,
+                                                  std::vector<std::string>& refused, std::string& path) {
+  for (const std::string& p : list_checkpoints(dir)) {
+    try {
+      Checkpoint cp = decode_checkpoint(read_file_bytes(p), fingerprint);
+      path = p;
+      return cp;
+    } catch (const DecodeError& e) {
+      refused.push_back(p + ": " + e.what());
+    } catch (const OutputError& e) {
+      refused.push_back(e.what());
+    }
+  }
+  return std::nullopt;
+}
+
+std::string outputs_short_of(const std::string& dir, const Checkpoint& cp, const std::string& cp_path) {
+  for (const OutputMark& m : cp.outputs) {
+    std::error_code ec;
+    const auto size = fs::file_size(dir + "/" + m.name, ec);
+    if (ec || size < m.bytes)
+      return fmt::format("{}/{} {} the {} bytes recorded in {}", dir, m.name,
+                         ec ? "is missing, expected" : "is shorter than", m.bytes, cp_path);
+  }
+  return "";
+}
+
 }  // namespace sipdem
