@@ -245,7 +245,7 @@ TEST(CaseFile, SetOverrideChangesValues) {
   EXPECT_EQ(c.def.particles.count, 500);
   EXPECT_DOUBLE_EQ(c.def.contact.friction, 0.3);
   EXPECT_EQ(c.def.output.dir, "out/elsewhere");
-  EXPECT_TRUE(c.def.particles.circle);
+  EXPECT_EQ(c.def.particles.shape, sipdem::ShapeKind::circle);
   EXPECT_FALSE(c.def.simulation.dt.has_value());
   EXPECT_DOUBLE_EQ(c.resolved.def.hopper.base_angle, 65.0);
 }
@@ -489,6 +489,91 @@ TEST(Cli, CommandLineErrorsExitTwo) {
     EXPECT_EQ(o.status, 2) << o.err;
     EXPECT_FALSE(fs::exists(out_dir));
   }
+}
+
+// --- outlines: every invalid class refused by the program, at its file, line and vertex ---
+
+struct BadOutline {
+  const char* name;
+  std::string particles;  // the [particles] lines of the case
+  std::string csv;        // grain.csv beside it ("" = none)
+  const char* file;       // the file the error names: "case.toml" or "grain.csv"
+  int line;
+  const char* key;
+  const char* expected;
+};
+
+const std::vector<BadOutline>& bad_outlines() {
+  static const std::vector<BadOutline> rows = {
+      {"repeated_vertex", "vertices = [\n  [0, 0],\n  [1, 0],\n  [1, 1],\n  [1, 0],\n  [0, 1],\n]\n", "", "case.toml",
+       8, "particles.vertices", "vertex 4 (1, 0): repeats vertex 2"},
+      {"zero_area", "vertices = [\n  [0, 0],\n  [1, 1],\n  [2, 2],\n]\n", "", "case.toml", 5, "particles.vertices",
+       "vertex 1 (0, 0): the outline encloses no area"},
+      {"two_vertices", "vertices = [\n  [0, 0],\n  [1, 1],\n]\n", "", "case.toml", 6, "particles.vertices",
+       "at least 3 vertices"},
+      {"self_intersecting", "vertices_file = \"grain.csv\"\n", "# a bow tie\n0,0\n2,2\n2,0\n0,1\n", "grain.csv", 4,
+       "particles.vertices_file", "vertex 3 (2, 0): its side to the next vertex crosses"},
+      {"repeated_in_file", "vertices_file = \"grain.csv\"\n", "0,0\n1,0\n1,1\n0,1\n0,0\n", "grain.csv", 5,
+       "particles.vertices_file", "vertex 5 (0, 0): repeats vertex 1"},
+      {"not_a_vertex_line", "vertices_file = \"grain.csv\"\n", "0,0\n1,0\n1;1\n", "grain.csv", 3,
+       "particles.vertices_file", "expected one vertex as two numbers x,y"},
+      // A 100:1 sliver of 6.5 mm^2 is 0.25 mm wide, below d_s = 0.36 mm.
+      {"too_thin_for_ds", "vertices_file = \"grain.csv\"\n", "0,0\n100,0\n100,1\n0,1\n", "grain.csv", 2,
+       "particles.vertices_file", "vertex 2 (100, 0): its side to the next vertex vanishes when moved inward for "
+                                  "sub-spheres of d_s"},
+  };
+  return rows;
+}
+
+class CliBadOutline : public testing::TestWithParam<BadOutline> {};
+
+TEST_P(CliBadOutline, RunExitsTwoNamingFileLineAndVertexAndWritesNothing) {
+  const BadOutline& row = GetParam();
+  TempDir tmp;
+  const fs::path case_path =
+      tmp.write("case.toml", "[particles]\nshape = \"vertices\"\ncount = 50\n" + row.particles);
+  std::vector<std::string> files = {"case.toml"};
+  if (!row.csv.empty()) {
+    tmp.write("grain.csv", row.csv);
+    files.push_back("grain.csv");
+  }
+  const fs::path out_dir = tmp.path() / "results";
+  const Outcome o =
+      run_sipdem(tmp, "run " + quoted(case_path.string()) + " --out " + quoted(out_dir.string()), tmp.path());
+  SCOPED_TRACE(o.err);
+  EXPECT_EQ(o.status, 2);
+  const std::string where = (tmp.path() / row.file).string() + ":" + std::to_string(row.line);
+  EXPECT_NE(o.err.find(where + ": " + row.key + ": "), std::string::npos) << "stderr lacks " << where << ": " << row.key;
+  EXPECT_NE(o.err.find(row.expected), std::string::npos);
+  EXPECT_FALSE(fs::exists(out_dir));
+  EXPECT_EQ(tmp.listing(), files) << "something was written";
+  EXPECT_EQ(o.out, "");
+}
+
+INSTANTIATE_TEST_SUITE_P(Cli, CliBadOutline, testing::ValuesIn(bad_outlines()),
+                         [](const testing::TestParamInfo<BadOutline>& row) { return std::string(row.param.name); });
+
+TEST(CaseFileOutline, RefusesAConcaveSpheropolygonAndAThinRectangle) {
+  const LoadedCase concave = parse_case(
+      "[particles]\nshape = \"vertices\"\nvertices = [[0, 0], [2, 0], [2, 1], [1, 1], [1, 3], [0, 3]]\n"
+      "representation = \"spheropolygon\"\n",
+      "l.toml");
+  ASSERT_EQ(concave.errors.size(), 1u);
+  EXPECT_EQ(concave.errors[0].where, "l.toml:4");
+  EXPECT_EQ(concave.errors[0].key, "particles.representation");
+  EXPECT_NE(concave.errors[0].message.find("concave"), std::string::npos) << concave.errors[0].text();
+  // 6.5 mm^2 at 60:1 is 0.33 mm wide, below d_s = 0.36 mm.
+  const LoadedCase thin = parse_case("[particles]\nshape = \"rectangle\"\naspect_ratio = 60.0\n", "r.toml");
+  ASSERT_EQ(thin.errors.size(), 1u);
+  EXPECT_EQ(thin.errors[0].where, "r.toml:3");
+  EXPECT_EQ(thin.errors[0].key, "particles.aspect_ratio");
+  const LoadedCase ok = parse_case("[particles]\nshape = \"rectangle\"\naspect_ratio = 40.0\ncount = 100\n", "r.toml");
+  EXPECT_TRUE(ok.ok()) << (ok.errors.empty() ? "" : ok.errors[0].text());
+  const LoadedCase convex = parse_case(
+      "[particles]\nshape = \"rectangle\"\naspect_ratio = 3.0\nrepresentation = \"spheropolygon\"\ncount = 100\n",
+      "r.toml");
+  ASSERT_TRUE(convex.ok()) << convex.errors[0].text();
+  EXPECT_EQ(convex.resolved.spheropolygon.core.size(), 4u);
 }
 
 }  // namespace

@@ -33,7 +33,7 @@ constexpr double pi = std::numbers::pi;
 
 ResolvedCase case_of(int sides, double restitution = 0.5) {
   HopperCase d;
-  d.particles.circle = sides == 0;
+  d.particles.shape = sides == 0 ? ShapeKind::circle : ShapeKind::polygon;
   d.particles.sides = sides == 0 ? 6 : sides;
   d.contact.restitution = restitution;
   return resolve(d);
@@ -43,7 +43,7 @@ TEST(ProbeDrop, CircleOnWallRealisesTheSetRestitution) {
   // One disc, m_eff = M: the configured e, resolved in 300+ steps a contact.
   for (const double e : {0.1, 0.5, 0.9}) {
     HopperCase d;
-    d.particles.circle = true;
+    d.particles.shape = ShapeKind::circle;
     d.contact.restitution = e;
     d.simulation.dt = 1e-6;
     const DropResult r = drop_test(resolve(d), 0.0, ProbeTarget::wall);

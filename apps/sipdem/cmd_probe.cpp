@@ -22,7 +22,7 @@ namespace {
 
 nlohmann::json settings_json(const ResolvedCase& r) {
   const HopperCase& d = r.def;
-  nlohmann::json j = {{"shape", d.particles.circle ? "circle" : "polygon"},
+  nlohmann::json j = {{"shape", to_string(d.particles.shape)},
                       {"area", d.particles.area},
                       {"representation", to_string(d.particles.representation)},
                       {"rounding", r.spheropolygon.rounding},
@@ -42,7 +42,7 @@ nlohmann::json settings_json(const ResolvedCase& r) {
                       {"approach_speed", probe_approach_speed},
                       {"drop_phases", probe_drop_phases},
                       {"tilt_rate_deg_s", probe_tilt_rate}};
-  if (!d.particles.circle) j["sides"] = d.particles.sides;
+  if (d.particles.shape != ShapeKind::circle) j["sides"] = r.shape.sides;
   return j;
 }
 
@@ -78,7 +78,7 @@ nlohmann::json report_json(const ResolvedCase& c, const ProbeReport& p) {
 
 void print_table(const ResolvedCase& c, const ProbeReport& p) {
   const HopperCase& d = c.def;
-  const std::string shape = d.particles.circle ? "circle" : fmt::format("{}-gon", d.particles.sides);
+  const std::string shape = shape_name(d.particles);
   if (c.spheropolygon.core.empty())
     fmt::print("probe: {}, A = {:.4g} m^2, model {}, d_s = {:.4g} m ({}), {} sub-spheres, {} damping\n", shape,
                d.particles.area, to_string(d.subspheres.model), d.subspheres.diameter, to_string(d.subspheres.placement),

@@ -83,7 +83,7 @@ int run_case(const std::string& path, const std::string& out_dir, const std::vec
   omp_set_num_threads(n_threads);
 
   fmt::print("sipdem run {}: {} {} x {}, model {}, base angle {} deg, orifice {} m\n", path, r.def.particles.count,
-             r.def.particles.circle ? "circles" : fmt::format("{}-gons", r.def.particles.sides),
+             shape_name(r.def.particles) + "s",
              r.decoration.subspheres.size(), to_string(r.def.subspheres.model), r.def.hopper.base_angle,
              r.def.hopper.orifice);
   fmt::print("  stiffness k_c = {:.4g} N/m ({})\n", r.k_c, r.k_c_reason);

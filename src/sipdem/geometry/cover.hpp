@@ -3,15 +3,20 @@
 // exact area inside the union of its discs, the spacing of neighbouring sub-spheres and
 // the groove between them.
 //
-// The centres form a closed convex chain c_0 .. c_{n-1} (a polygon's or a ring's
-// decoration) of equal radius r = d_s/2. The envelope is the centre polygon dilated by r,
-// rounded corners included: A_env = A_c + P_c r + pi r^2 (Steiner). The union of the discs
+// The centres form a closed chain c_0 .. c_{n-1} (a polygon's or a ring's decoration) of
+// equal radius r = d_s/2. The envelope is the centre polygon dilated by r, rounded corners
+// included: A_env = A_c + P_c r + pi r^2 (Steiner) for a convex chain; at a reflex centre
+// of turn -t the strips of its two sides overlap in a kite, and A_env loses
+// r^2 (tan(t/2) - t/2) (simple_polygon.hpp's outline_dilated_area). The union of the discs
 // (the hole inside the chain filled, since neighbours overlap when the spacing is <= d_s)
 // is the envelope less one scallop per pair of neighbours at spacing s <= 2r: the part of
 // the s x r strip outside both discs,
 //   a(s) = 2 [ r h - (h/2) sqrt(r^2 - h^2) - (r^2/2) asin(h/r) ],  h = s/2.
 // This is exact while each strip is reached by its two end discs only (true for regular
-// covers whose centre polygon is wider than d_s; tests check it against a fine grid).
+// covers whose centre polygon is wider than d_s; tests check it against a fine grid). At
+// a reflex centre the part of the kite outside its disc lies in both neighbouring strips'
+// scallops and back in the envelope's kite term, so the union is the convex Steiner area
+// less the scallops there too, while the neighbours' discs do not reach into the kite.
 //
 // Groove: a sub-sphere of the same diameter d resting on two neighbours at spacing s sits
 // on their bisector at distance d from both, so each contact normal is tilted from the

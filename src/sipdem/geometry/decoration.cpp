@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "sipdem/geometry/simple_polygon.hpp"
+
 namespace sipdem {
 
 namespace {
@@ -48,30 +50,49 @@ Decoration decorate(const ShapeDef& shape, double diameter, Placement placement,
     return d;
   }
   std::vector<Vec2> v;
+  const double rs = 0.5 * diameter;
   if (shape.sides == 0) {
     v = ring_centres(shape.area, diameter, placement, max_spacing);
+  } else if (!shape.outline.empty()) {
+    v = placement == Placement::equal_area ? equal_area_offset(shape.outline, rs)
+        : placement == Placement::inset    ? inward_offset(shape.outline, rs)
+                                           : shape.outline;
   } else if (placement == Placement::equal_area) {
-    v = regular_polygon_with_circumradius(shape.sides, circumradius_for_dilated_area(shape.sides, 0.5 * diameter, shape.area));
+    v = regular_polygon_with_circumradius(shape.sides, circumradius_for_dilated_area(shape.sides, rs, shape.area));
   } else {
     v = regular_polygon_vertices(shape.sides, shape.area);
     if (placement == Placement::inset) {
       // Move every side inward by r_s: the vertex moves by r_s / cos(pi/N) along its radius.
-      const double scale_to = 0.5 * diameter / std::cos(pi / shape.sides);
+      const double scale_to = rs / std::cos(pi / shape.sides);
       for (Vec2& p : v) p = p * ((norm(p) - scale_to) / norm(p));
     }
   }
-  const double side = norm(v[1] - v[0]);
-  // ceil(L / (spacing d_s)) equal gaps per side, so the spacing is <= spacing d_s (never more).
-  const int gaps = std::max(1, static_cast<int>(std::ceil(side / max_spacing - spacing_slack)));
-  d.per_side = gaps + 1;
+  // Each side gets ceil(L / (spacing d_s)) equal gaps of its own, so the spacing is <=
+  // spacing d_s (never more). A straight run is a chain of sides that continue in one
+  // direction (a digitised outline's collinear vertices); per_side is the longest's count.
   const size_t n = v.size();
+  const auto straight_on = [](Vec2 e, Vec2 f) {
+    return std::abs(cross(e, f)) <= 1e-9 * norm(e) * norm(f) && dot(e, f) > 0.0;
+  };
+  int run = 0, first_run = -1;
+  Vec2 run_dir;
   for (size_t k = 0; k < n; ++k) {
     const Vec2 a = v[k], b = v[(k + 1) % n];
+    const Vec2 e = b - a;
+    const int gaps = std::max(1, static_cast<int>(std::ceil(norm(e) / max_spacing - spacing_slack)));
     for (int g = 0; g < gaps; ++g) {  // the vertex at a, then the interior points; b is next side's
       const double s = static_cast<double>(g) / gaps;
-      d.subspheres.push_back({a + (b - a) * s, 0.5 * diameter});
+      d.subspheres.push_back({a + (b - a) * s, rs});
     }
+    const bool on = k > 0 && straight_on(run_dir, e);
+    if (!on && k > 0 && first_run < 0) first_run = run;
+    run = on ? run + gaps : gaps;
+    run_dir = e;
+    d.per_side = std::max(d.per_side, run + 1);
   }
+  // The run through vertex 0 continues the last one.
+  if (first_run >= 0 && straight_on(run_dir, v[1] - v[0]))
+    d.per_side = std::max(d.per_side, run + first_run + 1);
   for (const SubSphere& s : d.subspheres) d.max_reach = std::max(d.max_reach, norm(s.offset) + s.radius);
   return d;
 }

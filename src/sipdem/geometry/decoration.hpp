@@ -15,7 +15,7 @@ namespace sipdem {
 enum class Placement {
   on_border,   // centres on the polygon border (the paper's S in dOmega)
   inset,       // centres on the polygon inset by d_s/2: the envelope's flat sides are the polygon's
-  equal_area,  // centres on the polygon shrunk (similar, concentric) so that the envelope's area is A
+  equal_area,  // centres on the polygon moved inward (a regular one: similar, concentric) so that the envelope's area is A
 };
 
 // How a circle is covered: one disc of the full area-equivalent diameter (the paper's), or
@@ -30,7 +30,8 @@ struct SubSphere {
 struct Decoration {
   std::vector<SubSphere> subspheres;
   double max_reach = 0.0;   // max |offset| + radius: bounding radius of the host, m
-  int per_side = 0;         // sub-spheres on one side, both vertices included (0 for a disc circle)
+  int per_side = 0;         // sub-spheres on the longest straight run of the border (a regular polygon's side),
+                            // both ends included (0 for a disc circle)
 };
 
 // For polygons, diameter is d_s. A circle is, by default, one disc of the full
@@ -38,6 +39,9 @@ struct Decoration {
 // circle's centres are the vertices of a regular n-gon of circumradius R_c, n the fewest
 // with spacing 2 R_c sin(pi/n) <= d_s: R_c = R (on_border), R - r_s (inset), or the R_c
 // whose n-gon dilated by r_s has area A (equal_area).
+// An outline's centres lie on the outline (on_border), on its true inward offset by d_s/2
+// (inset) or on the inward offset whose dilation by d_s/2 has area A (equal_area,
+// simple_polygon.hpp), every side with its own equal spacing.
 // Neighbouring centres are at most `spacing` d_s apart (spacing in (0, 1]; 1 is the
 // paper's cover, smaller values give finer, smoother covers).
 Decoration decorate(const ShapeDef& shape, double diameter, Placement placement,

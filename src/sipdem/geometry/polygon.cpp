@@ -1,6 +1,8 @@
 #include "sipdem/geometry/polygon.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace sipdem {
@@ -29,12 +31,45 @@ std::vector<Vec2> regular_polygon_with_circumradius(int sides, double r) {
   return v;
 }
 
+ShapeDef make_outline_shape(std::vector<Vec2> v, double area) {
+  if (polygon_area(v) < 0.0) std::reverse(v.begin(), v.end());
+  const Vec2 c = polygon_centroid(v);
+  const double scale = std::sqrt(area / polygon_area(v));
+  for (Vec2& p : v) p = (p - c) * scale;
+  const int n = static_cast<int>(v.size());
+  return {n, area, std::move(v)};
+}
+
+ShapeDef make_rectangle_shape(double aspect_ratio, double area) {
+  const double b = std::sqrt(area / aspect_ratio), a = aspect_ratio * b;
+  return make_outline_shape({{-0.5 * a, -0.5 * b}, {0.5 * a, -0.5 * b}, {0.5 * a, 0.5 * b}, {-0.5 * a, 0.5 * b}}, area);
+}
+
+std::vector<Vec2> shape_vertices(const ShapeDef& shape) {
+  if (!shape.outline.empty()) return shape.outline;
+  if (shape.sides == 0) return {};
+  return regular_polygon_vertices(shape.sides, shape.area);
+}
+
 ShapeProperties shape_properties(const ShapeDef& shape) {
   ShapeProperties p;
   p.sides = shape.sides;
   p.area = shape.area;
   p.equivalent_diameter = std::sqrt(4.0 * shape.area / pi);
-  if (shape.sides == 0) {
+  if (!shape.outline.empty()) {
+    const std::vector<Vec2>& v = shape.outline;
+    p.inradius = std::numeric_limits<double>::infinity();
+    p.side = std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k < v.size(); ++k) {
+      const Vec2 a = v[k], b = v[(k + 1) % v.size()];
+      const double len = norm(b - a);
+      p.circumradius = std::max(p.circumradius, norm(a));
+      p.side = std::min(p.side, len);
+      p.inradius = std::min(p.inradius, std::abs(cross(b - a, a)) / len);
+    }
+    p.perimeter = polygon_perimeter(v);
+    p.polar_moment_per_area = polygon_polar_moment(v) / polygon_area(v);
+  } else if (shape.sides == 0) {
     const double r = std::sqrt(shape.area / pi);
     p.circumradius = r;
     p.inradius = r;
@@ -72,6 +107,12 @@ Vec2 polygon_centroid(const std::vector<Vec2>& v) {
     c += (p + q) * w;
   }
   return c * (1.0 / (3.0 * a));
+}
+
+double polygon_perimeter(const std::vector<Vec2>& v) {
+  double p = 0.0;
+  for (size_t k = 0; k < v.size(); ++k) p += norm(v[(k + 1) % v.size()] - v[k]);
+  return p;
 }
 
 double polygon_polar_moment(const std::vector<Vec2>& v) {

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "sipdem/geometry/decoration.hpp"
+#include "sipdem/geometry/simple_polygon.hpp"
 
 namespace sipdem {
 
@@ -153,8 +154,12 @@ Spheropolygon spheropolygon_of(const ShapeDef& shape, double rounding) {
         rounding, pi * rounding * rounding, shape.area));
   // The core is the shape's polygon shrunk so that A_core + P_core r + pi r^2 = A: the
   // centre polygon of an equal_area cover of sub-sphere radius r (decoration.hpp).
+  if (!shape.outline.empty() && !is_convex(shape.outline))
+    throw std::invalid_argument("spheropolygon: the outline is concave; a core must be convex");
   std::vector<Vec2> core =
-      regular_polygon_with_circumradius(shape.sides, circumradius_for_dilated_area(shape.sides, rounding, shape.area));
+      shape.outline.empty()
+          ? regular_polygon_with_circumradius(shape.sides, circumradius_for_dilated_area(shape.sides, rounding, shape.area))
+          : equal_area_offset(shape.outline, rounding);
   std::vector<Vec2> normal = core_edge_normals(core);
   const double inradius = core_inradius(core, normal);
   return {std::move(core), std::move(normal), inradius, rounding};

@@ -33,7 +33,8 @@ double core_inradius(const std::vector<Vec2>& core, const std::vector<Vec2>& nor
 
 // The spheropolygon of `shape` whose dilated area is exactly shape.area: a regular core similar
 // to the shape's polygon (same orientation) with A_core + P_core r + pi r^2 = A, the centre
-// polygon of an equal_area cover of sub-sphere radius r.
+// polygon of an equal_area cover of sub-sphere radius r; a convex outline's core is its
+// equal-area inward offset (simple_polygon.hpp), a concave outline is refused.
 // A circle is the point core with rounding sqrt(A/pi) (the rounding argument is ignored).
 // Throws std::invalid_argument naming the value if the rounding is not positive or so large that
 // no core exists (pi r^2 >= A), or if the shape's sides or area are out of range.

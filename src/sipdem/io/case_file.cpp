@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "sipdem/geometry/simple_polygon.hpp"
 #include "sipdem/scenario/hopper_geometry.hpp"
 
 namespace sipdem {
@@ -63,7 +64,8 @@ std::string node_text(const toml::node& n) {
 const std::vector<std::pair<std::string, std::vector<std::string>>>& schema() {
   static const std::vector<std::pair<std::string, std::vector<std::string>>> s = {
       {"simulation", {"seed", "dt", "end_time", "threads"}},
-      {"particles", {"shape", "sides", "area", "count", "density", "thickness", "representation", "rounding"}},
+      {"particles", {"shape", "sides", "aspect_ratio", "vertices", "vertices_file", "area", "count", "density", "thickness",
+                     "representation", "rounding"}},
       {"subspheres", {"model", "diameter", "placement", "circle", "spacing", "mass_fraction", "restoring_stiffness", "restoring_damping",
                       "restoring_reaction", "restoring_integrator"}},
       {"contact", {"stiffness", "restitution", "friction", "wall_friction", "damping"}},
@@ -92,6 +94,11 @@ class Reader {
   void error(const std::string& key, const toml::node* n, std::string message) {
     errors_.push_back({where(key, n), key, std::move(message)});
   }
+  // An error at a place the caller names ("grain.csv:4").
+  void error_at(std::string place, const std::string& key, std::string message) {
+    errors_.push_back({std::move(place), key, std::move(message)});
+  }
+  const std::string& file() const { return file_; }
 
   // An error between keys, placed at the first of `at` that the file (or a --set) gives;
   // an empty `key` names that one.
@@ -266,6 +273,122 @@ class Reader {
 
 auto positive = [](double v) { return v > 0.0; };
 
+// One "x,y" per line of a vertices file; blank lines and lines starting with # are skipped.
+bool read_vertices_file(Reader& rd, ParticlesDef& p, const toml::node* n) {
+  namespace fs = std::filesystem;
+  const std::string key = "particles.vertices_file";
+  const fs::path given(p.vertices_file);
+  const fs::path path = given.is_absolute() ? given : fs::path(rd.file()).parent_path() / given;
+  p.vertices_file = path.lexically_normal().string();
+  std::ifstream in(path);
+  if (!in) {
+    rd.error(key, n, fmt::format("cannot read {}; expected a text file of one x,y vertex per line, the path relative "
+                                 "to the case file: check the path",
+                                 p.vertices_file));
+    return false;
+  }
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const size_t first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line[first] == '#') continue;
+    double x = 0.0, y = 0.0;
+    char comma = 0, rest = 0;
+    std::istringstream ls(line);
+    if (!(ls >> x >> comma >> y) || comma != ',' || (ls >> rest) || !std::isfinite(x) || !std::isfinite(y)) {
+      rd.error_at(fmt::format("{}:{}", p.vertices_file, number), key,
+                  fmt::format("found `{}`; expected one vertex as two numbers x,y, for example 0.5,-1.25", line));
+      return false;
+    }
+    p.vertices.push_back({x, y});
+    p.vertex_lines.push_back(number);
+  }
+  return true;
+}
+
+// The most vertices an outline may have (its checks take n^2 steps).
+constexpr size_t max_outline_vertices = 1000;
+
+// An outline fault at its vertex: the vertex's line in the vertices file or the case file.
+void outline_error(Reader& rd, const ParticlesDef& p, const std::string& key, const OutlineFault& f,
+                   const std::string& advice) {
+  const bool from_file = !p.vertices_file.empty();
+  std::string place = from_file ? p.vertices_file : rd.file();
+  std::string vertex = "the outline";
+  if (f.vertex < p.vertices.size()) {
+    place += fmt::format(":{}", p.vertex_lines[f.vertex]);
+    vertex = fmt::format("vertex {} ({:g}, {:g})", f.vertex + 1, p.vertices[f.vertex].x, p.vertices[f.vertex].y);
+  }
+  rd.error_at(place, key,
+              fmt::format("{}: {}{}", vertex, f.what,
+                          advice.empty() ? "; fix the outline (a simple polygon: no repeated vertex, no crossing "
+                                           "sides, some area)"
+                                         : advice));
+}
+
+// particles.vertices = [[x, y], ...] or particles.vertices_file, for shape = "vertices";
+// then the outline checks, each naming the vertex and its line.
+void read_outline(Reader& rd, ParticlesDef& p) {
+  const toml::node* inline_v = rd.find("particles", "vertices");
+  const toml::node* file_v = rd.find("particles", "vertices_file");
+  if (p.shape != ShapeKind::vertices) {
+    if (inline_v || file_v)
+      rd.error(inline_v ? "particles.vertices" : "particles.vertices_file", inline_v ? inline_v : file_v,
+               "is given but shape is not \"vertices\"; expected shape = \"vertices\" with an outline, or remove "
+               "this line");
+    return;
+  }
+  if (inline_v && file_v) {
+    rd.error("particles.vertices_file", file_v,
+             "is given together with particles.vertices; expected one of them: remove one");
+    return;
+  }
+  if (!inline_v && !file_v) {
+    rd.error_near("particles.vertices", {{"particles", "shape"}},
+                  "shape = \"vertices\" needs an outline; expected vertices = [[x, y], ...] or vertices_file = "
+                  "\"grain.csv\" (one x,y per line) in [particles]");
+    return;
+  }
+  std::string key = "particles.vertices";
+  if (file_v) {
+    key = "particles.vertices_file";
+    const toml::value<std::string>* name = file_v->as_string();
+    if (!name || name->get().empty()) {
+      rd.error(key, file_v, fmt::format("found {}; expected a file name, for example vertices_file = \"grain.csv\" "
+                                        "(relative to the case file)",
+                                        node_text(*file_v)));
+      return;
+    }
+    p.vertices_file = name->get();
+    if (!read_vertices_file(rd, p, file_v)) return;
+  } else {
+    const toml::array* a = inline_v->as_array();
+    if (!a) {
+      rd.error(key, inline_v, fmt::format("found {}; expected a list of vertices, for example vertices = [[0, 0], "
+                                          "[3, 0], [3, 1], [0, 1]]",
+                                          node_text(*inline_v)));
+      return;
+    }
+    for (const toml::node& e : *a) {
+      const toml::array* xy = e.as_array();
+      if (!xy || xy->size() != 2 || !(*xy)[0].is_number() || !(*xy)[1].is_number()) {
+        rd.error(key, &e, fmt::format("vertex {} is {}; expected [x, y], two numbers", p.vertices.size() + 1,
+                                      node_text(e)));
+        return;
+      }
+      p.vertices.push_back({*(*xy)[0].value<double>(), *(*xy)[1].value<double>()});
+      p.vertex_lines.push_back(static_cast<int>(e.source().begin.line));
+    }
+  }
+  const size_t before = p.vertices.size();
+  if (before > max_outline_vertices) {
+    rd.error(key, file_v ? file_v : inline_v,
+             fmt::format("{} vertices; expected at most {}: simplify the outline", before, max_outline_vertices));
+    return;
+  }
+  if (const auto f = outline_fault(p.vertices)) outline_error(rd, p, key, *f, "");
+}
+
 HopperCase read_case(Reader& rd) {
   HopperCase c;
   auto& s = c.simulation;
@@ -275,8 +398,15 @@ HopperCase read_case(Reader& rd) {
   s.threads = static_cast<int>(rd.integer("simulation", "threads", 0, 0, 1024, "0"));
 
   auto& p = c.particles;
-  p.circle = rd.choice("particles", "shape", "polygon", {"polygon", "circle"}) == "circle";
+  const std::string shape = rd.choice("particles", "shape", "polygon", {"polygon", "circle", "rectangle", "vertices"});
+  p.shape = shape == "circle"      ? ShapeKind::circle
+            : shape == "rectangle" ? ShapeKind::rectangle
+            : shape == "vertices"  ? ShapeKind::vertices
+                                   : ShapeKind::polygon;
   p.sides = static_cast<int>(rd.integer("particles", "sides", p.sides, 3, 64, "6"));
+  p.aspect_ratio = rd.number_or("particles", "aspect_ratio", p.aspect_ratio, [](double v) { return v >= 1.0; },
+                                "a long side over short side >= 1", "3.0");
+  read_outline(rd, p);
   p.area = rd.number_or("particles", "area", p.area, positive, "an area in m^2 > 0", "6.5e-6");
   p.count = static_cast<int>(rd.integer("particles", "count", p.count, 1, 10000000, "2000"));
   p.density = rd.number_or("particles", "density", p.density, positive, "a density in kg/m^3 > 0", "2500.0");
@@ -362,12 +492,42 @@ void check_consistency(Reader& rd, const HopperCase& c, std::vector<CaseError>& 
                   fmt::format("the inclined walls reach y = {:.4f} m, above the bin height {} m at base angle {} deg; "
                               "expected height > {:.4f} m: raise height or lower base_angle",
                               g.y_shoulder, h.height, h.base_angle, g.y_shoulder));
-  const ShapeProperties props = shape_properties({c.particles.circle ? 0 : c.particles.sides, c.particles.area});
+  const ShapeDef shape = case_shape(c.particles);
+  const ShapeProperties props = shape_properties(shape);
+  const bool outline = !shape.outline.empty();
+  // An outline too thin for an inward offset by `depth` (the cover's d_s/2, a core's rounding).
+  const auto check_thickness = [&](double depth, const std::string& what, const std::string& advice) {
+    const auto f = offset_fault(shape.outline, depth);
+    if (!f) return;
+    if (c.particles.shape == ShapeKind::vertices) {
+      // make_outline_shape keeps the given order unless it had to turn it counter-clockwise.
+      const size_t n = shape.outline.size();
+      const size_t given = polygon_area(c.particles.vertices) < 0.0 ? n - 1 - f->vertex : f->vertex;
+      outline_error(rd, c.particles, c.particles.vertices_file.empty() ? "particles.vertices" : "particles.vertices_file",
+                    {given, fmt::format("{} for {}", f->what, what)}, advice);
+    } else {
+      rd.error_near("particles.aspect_ratio", {{"particles", "aspect_ratio"}, {"subspheres", "diameter"}},
+                    fmt::format("the {} is too thin for {}; {}", shape_name(c.particles), what, advice));
+    }
+  };
   if (c.particles.representation == Representation::spheropolygon) {
     // The [subspheres] table is ignored but for d_s, the rounding's default: the core
     // must exist, pi r^2 < A (a circle is a point core of radius d_eq / 2 whatever r).
     const double r = case_rounding(c);
-    if (!c.particles.circle && !(M_PI * r * r < c.particles.area))
+    if (outline && !is_convex(shape.outline))
+      rd.error_near("particles.representation", {{"particles", "representation"}},
+                    fmt::format("the {} is concave; expected a convex shape under representation = "
+                                "\"spheropolygon\" (a core is one convex polygon): use representation = "
+                                "\"subspheres\", whose covers take concave outlines",
+                                shape_name(c.particles)));
+    else if (outline && shape.outline.size() > static_cast<size_t>(kMaxCoreVertices))
+      rd.error_near("particles.representation", {{"particles", "representation"}},
+                    fmt::format("the {} has more vertices than a spheropolygon core may have; expected at most {}: "
+                                "simplify the outline or use representation = \"subspheres\"",
+                                shape_name(c.particles), kMaxCoreVertices));
+    else if (outline)
+      check_thickness(r, fmt::format("the spheropolygon rounding {} m", r), "; use a smaller particles.rounding");
+    if (c.particles.shape != ShapeKind::circle && !(M_PI * r * r < c.particles.area))
       rd.error_near(
           "particles.rounding", {{"particles", "rounding"}, {"subspheres", "diameter"}, {"particles", "area"}},
           fmt::format("rounding {} m leaves no core: expected pi r^2 < A = {} m^2, so r < {:.4g} m; use a smaller "
@@ -380,10 +540,14 @@ void check_consistency(Reader& rd, const HopperCase& c, std::vector<CaseError>& 
       {"subspheres", "diameter"}, {"particles", "area"}, {"particles", "sides"}};
   // A ring circle is covered like a polygon: its inscribed diameter is d_eq; a disc circle is
   // one disc of d_eq.
-  const bool ring_or_polygon = !c.particles.circle || c.subspheres.circle == CircleCover::ring;
-  const std::string particle = c.particles.circle ? std::string("circle")
-                                                  : fmt::format("{}-gon", c.particles.sides);
-  if (covered && ring_or_polygon && d_s >= 2.0 * props.inradius)
+  const bool ring_or_polygon = c.particles.shape != ShapeKind::circle || c.subspheres.circle == CircleCover::ring;
+  const std::string particle = shape_name(c.particles);
+  if (covered && outline)
+    check_thickness(0.5 * d_s, fmt::format("sub-spheres of d_s = {} m (the outline moved inward by d_s/2)", d_s),
+                    fmt::format("; expected every part of the outline wider than d_s: use a smaller "
+                                "subspheres.diameter, such as d_eq/8 = {:.3g} m, or a larger particles.area",
+                                props.equivalent_diameter / 8));
+  else if (covered && ring_or_polygon && d_s >= 2.0 * props.inradius)
     rd.error_near(
         "subspheres.diameter", ds_at,
         fmt::format("d_s = {} m is not smaller than the particle: expected d_s < {:.4g} m (the inscribed "
@@ -394,8 +558,13 @@ void check_consistency(Reader& rd, const HopperCase& c, std::vector<CaseError>& 
   constexpr double max_subspheres = 10000, max_sites = 1e7;
   if (covered && ring_or_polygon && errors.empty()) {
     const double max_spacing = c.subspheres.spacing * d_s;
-    const double per_particle = c.particles.circle ? std::ceil(props.perimeter / max_spacing) + 1.0
-                                                   : c.particles.sides * std::ceil(props.side / max_spacing);
+    double per_particle = c.particles.shape == ShapeKind::circle ? std::ceil(props.perimeter / max_spacing) + 1.0
+                                                                 : c.particles.sides * std::ceil(props.side / max_spacing);
+    if (outline) {
+      per_particle = 0.0;
+      for (size_t k = 0; k < shape.outline.size(); ++k)
+        per_particle += std::ceil(norm(shape.outline[(k + 1) % shape.outline.size()] - shape.outline[k]) / max_spacing);
+    }
     if (per_particle > max_subspheres)
       rd.error_near(
           "subspheres.diameter", ds_at,
@@ -574,8 +743,15 @@ std::string describe_resolved(const ResolvedCase& r) {
   append_line(s, "end_time = {}", c.simulation.end_time);
   append_line(s, "threads = {}", c.simulation.threads);
   append_line(s, "\n[particles]");
-  append_line(s, "shape = \"{}\"", c.particles.circle ? "circle" : "polygon");
-  if (!c.particles.circle) append_line(s, "sides = {}", c.particles.sides);
+  append_line(s, "shape = \"{}\"", to_string(c.particles.shape));
+  if (c.particles.shape == ShapeKind::polygon) append_line(s, "sides = {}", c.particles.sides);
+  if (c.particles.shape == ShapeKind::rectangle) append_line(s, "aspect_ratio = {}", c.particles.aspect_ratio);
+  if (c.particles.shape == ShapeKind::vertices) {
+    append_line(s, "vertices = [              # {}, scaled to the area about its centroid{}", shape_name(c.particles),
+                c.particles.vertices_file.empty() ? "" : ", from " + c.particles.vertices_file);
+    for (Vec2 v : r.shape.outline) append_line(s, "  [{:.9g}, {:.9g}],", v.x, v.y);
+    append_line(s, "]");
+  }
   append_line(s, "area = {:.6g}", c.particles.area);
   append_line(s, "count = {}            # the pour lattice holds {}", c.particles.count, r.capacity);
   append_line(s, "density = {}", c.particles.density);
@@ -588,7 +764,7 @@ std::string describe_resolved(const ResolvedCase& r) {
   append_line(s, "representation = \"{}\"", to_string(c.particles.representation));
   if (spheropolygon) {
     append_line(s, "rounding = {:.6g}       # {}", r.spheropolygon.rounding,
-                c.particles.circle ? "a circle: a point core of radius d_eq / 2"
+                c.particles.shape == ShapeKind::circle ? "a circle: a point core of radius d_eq / 2"
                 : c.particles.rounding ? "set in the case file"
                                        : "default: d_s / 2");
     append_line(s, "# core of {} vertices, reach {:.6g} m; dilated area = A", r.spheropolygon.core.size(),

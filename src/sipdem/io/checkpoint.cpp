@@ -49,6 +49,7 @@ void put_world(ByteWriter& w, const World& world) {
   w.vec(world.shapes, [&](const HostShape& s) {
     w.i32(s.shape.sides);
     w.f64(s.shape.area);
+    w.vec(s.shape.outline, [&](Vec2 v) { put_vec2(w, v); });
     w.vec(s.decoration.subspheres, [&](const SubSphere& ss) {
       put_vec2(w, ss.offset);
       w.f64(ss.radius);
@@ -205,10 +206,11 @@ void get_world(ByteReader& r, World& world) {
     wl.active = r.boolean();
     return wl;
   });
-  world.shapes = r.vec<HostShape>(4 + 8 + 8 + 8 + 4 + 8 + 8 + 8 + 8, [&] {
+  world.shapes = r.vec<HostShape>(4 + 8 + 8 + 8 + 8 + 4 + 8 + 8 + 8 + 8, [&] {
     HostShape s;
     s.shape.sides = r.i32();
     s.shape.area = r.f64();
+    s.shape.outline = r.vec<Vec2>(16, [&] { return get_vec2(r); });
     s.decoration.subspheres = r.vec<SubSphere>(24, [&] {
       SubSphere ss;
       ss.offset = get_vec2(r);
@@ -424,8 +426,9 @@ uint64_t case_fingerprint(const ResolvedCase& c) {
   w.u64(d.simulation.seed);
   w.f64(c.dt);
   w.f64(d.simulation.end_time);
-  w.boolean(d.particles.circle);
+  w.u8(static_cast<uint8_t>(d.particles.shape));
   w.i32(d.particles.sides);
+  w.vec(c.shape.outline, [&](Vec2 v) { put_vec2(w, v); });
   w.f64(d.particles.area);
   w.i32(d.particles.count);
   w.f64(d.particles.density);
@@ -435,7 +438,7 @@ uint64_t case_fingerprint(const ResolvedCase& c) {
   w.u8(static_cast<uint8_t>(d.subspheres.model));
   w.f64(d.subspheres.diameter);
   w.u8(static_cast<uint8_t>(d.subspheres.placement));
-  if (d.particles.circle) w.u8(static_cast<uint8_t>(d.subspheres.circle));  // a polygon's cover ignores it
+  if (d.particles.shape == ShapeKind::circle) w.u8(static_cast<uint8_t>(d.subspheres.circle));  // a polygon's cover ignores it
   w.f64(d.subspheres.spacing);
   w.f64(d.subspheres.mass_fraction);
   w.f64(c.siphpm.m_p);

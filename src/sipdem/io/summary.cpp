@@ -37,7 +37,7 @@ nlohmann::json resolved_inputs_json(const ResolvedCase& r) {
   nlohmann::json j;
   j["simulation"] = {{"seed", c.simulation.seed}, {"dt", r.dt}, {"end_time", c.simulation.end_time},
                      {"threads", c.simulation.threads}};
-  j["particles"] = {{"shape", c.particles.circle ? "circle" : "polygon"}, {"sides", c.particles.circle ? 0 : c.particles.sides},
+  j["particles"] = {{"shape", to_string(c.particles.shape)}, {"sides", r.shape.sides},
                     {"area", c.particles.area}, {"count", c.particles.count}, {"density", c.particles.density},
                     {"thickness", c.particles.thickness}};
   j["subspheres"] = {{"model", to_string(c.subspheres.model)}, {"diameter", c.subspheres.diameter},

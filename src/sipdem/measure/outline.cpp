@@ -1,5 +1,8 @@
 #include "sipdem/measure/outline.hpp"
 
+#include <cmath>
+#include <utility>
+
 #include "sipdem/geometry/cover.hpp"
 #include "sipdem/geometry/polygon.hpp"
 
@@ -9,9 +12,16 @@ std::vector<std::vector<Vec2>> shape_outlines(const World& w, AreaBasis basis) {
   std::vector<std::vector<Vec2>> out;
   out.reserve(w.shapes.size());
   for (const HostShape& s : w.shapes) {
-    const int sides = s.shape.sides == 0 ? circle_outline_sides : s.shape.sides;
     const double area = basis == AreaBasis::envelope ? cover_geometry(s.decoration).envelope_area : s.shape.area;
-    out.push_back(regular_polygon_vertices(sides, area));
+    if (s.shape.outline.empty()) {
+      const int sides = s.shape.sides == 0 ? circle_outline_sides : s.shape.sides;
+      out.push_back(regular_polygon_vertices(sides, area));
+    } else {  // the outline scaled to the area about its centroid
+      std::vector<Vec2> v = s.shape.outline;
+      const double scale = std::sqrt(area / s.shape.area);
+      for (Vec2& p : v) p = p * scale;
+      out.push_back(std::move(v));
+    }
   }
   return out;
 }

@@ -24,10 +24,37 @@ Model case_model(const HopperCase& c) {
 
 std::string to_string(RestoringIntegrator i) { return i == RestoringIntegrator::exact ? "exact" : "explicit"; }
 
+ShapeDef case_shape(const ParticlesDef& p) {
+  switch (p.shape) {
+    case ShapeKind::circle: return {0, p.area};
+    case ShapeKind::rectangle: return make_rectangle_shape(p.aspect_ratio, p.area);
+    case ShapeKind::vertices: return make_outline_shape(p.vertices, p.area);
+    default: return {p.sides, p.area};
+  }
+}
+
+std::string to_string(ShapeKind k) {
+  switch (k) {
+    case ShapeKind::circle: return "circle";
+    case ShapeKind::rectangle: return "rectangle";
+    case ShapeKind::vertices: return "vertices";
+    default: return "polygon";
+  }
+}
+
+std::string shape_name(const ParticlesDef& p) {
+  switch (p.shape) {
+    case ShapeKind::circle: return "circle";
+    case ShapeKind::rectangle: return fmt::format("{:g}:1 rectangle", p.aspect_ratio);
+    case ShapeKind::vertices: return fmt::format("{}-vertex outline", p.vertices.size());
+    default: return fmt::format("{}-gon", p.sides);
+  }
+}
+
 ResolvedCase resolve(const HopperCase& c) {
   ResolvedCase r;
   r.def = c;
-  r.shape = {c.particles.circle ? 0 : c.particles.sides, c.particles.area};
+  r.shape = case_shape(c.particles);
   r.props = shape_properties(r.shape);
   const bool spheropolygon = c.particles.representation == Representation::spheropolygon;
   const HostShape host =
@@ -94,7 +121,7 @@ ResolvedCase resolve(const HopperCase& c) {
   TimeStepInputs ts{r.mass,
                     r.inertia,
                     r.decoration.max_reach,
-                    spheropolygon ? (c.particles.circle ? 1 : 2) : std::max(1, r.decoration.per_side),
+                    spheropolygon ? (r.shape.sides == 0 ? 1 : 2) : std::max(1, r.decoration.per_side),
                     r.k_c,
                     r.zeta,
                     spheropolygon || c.contact.damping == Damping::per_host_pair};

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "sipdem/geometry/cover.hpp"
 #include "sipdem/geometry/decoration.hpp"
@@ -21,9 +22,17 @@ struct SimulationDef {
   int threads = 0;            // 0 = all cores
 };
 
+// particles.shape: a regular polygon of `sides`, a circle, a rectangle of `aspect_ratio`,
+// or any simple polygon given by its vertices.
+enum class ShapeKind { polygon, circle, rectangle, vertices };
+
 struct ParticlesDef {
-  bool circle = false;        // shape = "circle" (else "polygon")
+  ShapeKind shape = ShapeKind::polygon;
   int sides = 6;              // polygon sides, 3..64
+  double aspect_ratio = 2.0;  // rectangle: long side / short side, >= 1
+  std::vector<Vec2> vertices; // vertices: the outline as given (any position, scale and orientation), m or any unit
+  std::string vertices_file;  // where the vertices came from ("" = particles.vertices in the case file)
+  std::vector<int> vertex_lines;  // the line of each vertex in its file
   double area = 6.5e-6;       // m^2, every particle (the paper's A_p)
   int count = 2000;
   double density = 2500.0;    // kg/m^3
@@ -113,6 +122,13 @@ inline constexpr double auto_restoring_stiffness_factor = 10.0;
 // Packing fraction assumed for the settled bed when estimating its height (2D random
 // packings of frictional discs and polygons lie at 0.76-0.82).
 inline constexpr double assumed_solid_fraction = 0.8;
+
+// The shape of the case's particles: the regular polygon or circle {sides, area}, or the
+// rectangle's or vertices' outline scaled to the area and centred on its centroid.
+ShapeDef case_shape(const ParticlesDef& p);
+// Its name in words: "circle", "6-gon", "3:1 rectangle", "12-vertex outline".
+std::string shape_name(const ParticlesDef& p);
+std::string to_string(ShapeKind k);
 
 // Computes every derived quantity; assumes the definition passed validation.
 ResolvedCase resolve(const HopperCase& c);

@@ -212,7 +212,9 @@ OnsetResult tilt_onset(const ResolvedCase& c, ProbeTarget target, double rate_de
 ProbeReport run_probe(const ResolvedCase& c) {
   ProbeReport r;
   const bool circle = c.shape.sides == 0;
-  const double corner = circle ? 0.0 : pi / c.shape.sides;
+  // The turn that puts vertex 0 straight down (pi/N for a regular polygon).
+  const Vec2 v0 = c.shape.outline.empty() ? Vec2{} : c.shape.outline.front();
+  const double corner = circle ? 0.0 : c.shape.outline.empty() ? pi / c.shape.sides : -0.5 * pi - std::atan2(v0.y, v0.x);
   r.face_on_wall = drop_test(c, 0.0, ProbeTarget::wall);
   r.corner_on_wall = circle ? r.face_on_wall : drop_test(c, corner, ProbeTarget::wall);
   r.face_on_copy = drop_test(c, 0.0, ProbeTarget::copy);
