@@ -1,6 +1,7 @@
 // Bad input: every malformed case is refused with exit code 2 and one message naming the
 // file, line and key, what was found and expected, and what to do; nothing is written.
 // Two levels: the library (parse_case / load_case) and the sipdem program itself.
+#include <cairo.h>
 #include <gtest/gtest.h>
 #include <stdlib.h>
 #include <sys/wait.h>
@@ -574,6 +575,33 @@ TEST(CaseFileOutline, RefusesAConcaveSpheropolygonAndAThinRectangle) {
       "r.toml");
   ASSERT_TRUE(convex.ok()) << convex.errors[0].text();
   EXPECT_EQ(convex.resolved.spheropolygon.core.size(), 4u);
+}
+
+TEST(Cli, ShapePrintsAnOutlinesDescriptorsAndDrawsItsCover) {
+  TempDir tmp;
+  const fs::path png = tmp.path() / "cross.png";
+  const std::string cross = std::string(SIPDEM_EXAMPLES_DIR) + "/hopper_cross.toml";
+  const Outcome o = run_sipdem(tmp, "shape --case " + quoted(cross) + " --png " + quoted(png.string()), tmp.path());
+  ASSERT_EQ(o.status, 0) << o.err;
+  // The plus of 3:1 bars: A = 5 of a 3 x 3 square less four corner triangles (hull 7).
+  EXPECT_NE(o.out.find("convexity             0.714286"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("aspect ratio          1.000000"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("48 of diameter 0.00036 m, on_border"), std::string::npos) << o.out;
+  ASSERT_TRUE(fs::exists(png));
+  cairo_surface_t* s = cairo_image_surface_create_from_png(png.string().c_str());
+  EXPECT_EQ(cairo_surface_status(s), CAIRO_STATUS_SUCCESS);
+  EXPECT_EQ(cairo_image_surface_get_width(s), 800);
+  cairo_surface_destroy(s);
+  const Outcome rod = run_sipdem(tmp, "shape --shape rectangle --aspect-ratio 3", tmp.path());
+  ASSERT_EQ(rod.status, 0) << rod.err;
+  EXPECT_NE(rod.out.find("aspect ratio          3.000000"), std::string::npos) << rod.out;
+  // A bad outline: exit 2, the file and line named, no picture.
+  tmp.write("bow.csv", "0,0\n1,1\n1,0\n0,1.5\n");
+  const fs::path bad_png = tmp.path() / "bow.png";
+  const Outcome bad = run_sipdem(tmp, "shape --vertices-file bow.csv --png " + quoted(bad_png.string()), tmp.path());
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("bow.csv:3: particles.vertices_file: vertex 3 (1, 0)"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(bad_png));
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 #include <limits>
 #include <numbers>
 
+#include "sipdem/geometry/simple_polygon.hpp"
+
 namespace sipdem {
 
 namespace {
@@ -85,6 +87,12 @@ ShapeProperties shape_properties(const ShapeDef& shape) {
     // Regular N-gon about its centre: J/A = (R^2 / 6) (1 + 2 cos^2(pi/N)); tends to R^2/2.
     const double c = std::cos(pi / n);
     p.polar_moment_per_area = r * r / 6.0 * (1.0 + 2.0 * c * c);
+  }
+  if (shape.sides != 0) {
+    const std::vector<Vec2> hull = convex_hull(shape_vertices(shape));
+    p.aspect_ratio = bounding_aspect_ratio(hull);
+    p.convexity = shape.area / polygon_area(hull);
+    p.circularity = p.equivalent_diameter / (2.0 * p.circumradius);
   }
   p.hydraulic_diameter = 4.0 * shape.area / p.perimeter;
   p.roundness = 4.0 * pi * shape.area / (p.perimeter * p.perimeter);

@@ -40,6 +40,9 @@ struct ShapeProperties {
   double hydraulic_diameter = 0.0;  // D_h = 4A/P, m
   double roundness = 0.0;           // 4 pi A / P^2, 1 for a circle
   double polar_moment_per_area = 0.0;  // J/A = integral of r^2 dA / A about the centroid, m^2
+  double aspect_ratio = 1.0;        // long over short side of the smallest-area bounding rectangle
+  double convexity = 1.0;           // A / A_hull (solidity): 1 for a convex shape
+  double circularity = 1.0;         // d_eq / (2 circumradius): the area's circle over the centroid's enclosing one
 };
 
 // Vertices counter-clockwise about the centroid at the origin, one side lying flat at

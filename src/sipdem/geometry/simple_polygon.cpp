@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "sipdem/geometry/polygon.hpp"
@@ -82,6 +83,38 @@ std::optional<OutlineFault> offset_fault(const std::vector<Vec2>& v, double h) {
   }
   if (const auto f = outline_fault(w)) return OutlineFault{f->vertex, "the outline is too thin here"};
   return std::nullopt;
+}
+
+std::vector<Vec2> convex_hull(std::vector<Vec2> p) {
+  std::sort(p.begin(), p.end(), [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  std::vector<Vec2> h(2 * p.size());
+  size_t k = 0;
+  for (size_t i = 0; i < p.size(); ++i) {  // lower chain
+    while (k >= 2 && cross(h[k - 1] - h[k - 2], p[i] - h[k - 2]) <= 0.0) --k;
+    h[k++] = p[i];
+  }
+  for (size_t i = p.size() - 1, lower = k + 1; i-- > 0;) {  // upper chain
+    while (k >= lower && cross(h[k - 1] - h[k - 2], p[i] - h[k - 2]) <= 0.0) --k;
+    h[k++] = p[i];
+  }
+  h.resize(k > 1 ? k - 1 : k);
+  return h;
+}
+
+double bounding_aspect_ratio(const std::vector<Vec2>& hull) {
+  double best_area = std::numeric_limits<double>::infinity(), ratio = 1.0;
+  for (size_t k = 0; k < hull.size(); ++k) {
+    const Vec2 e = hull[(k + 1) % hull.size()] - hull[k];
+    const Vec2 u = e * (1.0 / norm(e)), n = perp(u);
+    double lo_u = std::numeric_limits<double>::infinity(), hi_u = -lo_u, lo_n = lo_u, hi_n = -lo_u;
+    for (Vec2 p : hull) {
+      lo_u = std::min(lo_u, dot(p, u)), hi_u = std::max(hi_u, dot(p, u));
+      lo_n = std::min(lo_n, dot(p, n)), hi_n = std::max(hi_n, dot(p, n));
+    }
+    const double a = hi_u - lo_u, b = hi_n - lo_n;
+    if (a * b < best_area) best_area = a * b, ratio = std::max(a, b) / std::min(a, b);
+  }
+  return ratio;
 }
 
 std::vector<double> turning_angles(const std::vector<Vec2>& v) {

@@ -32,6 +32,13 @@ std::vector<Vec2> inward_offset(const std::vector<Vec2>& ccw, double h);
 // vertex where it shows; nothing if it is.
 std::optional<OutlineFault> offset_fault(const std::vector<Vec2>& ccw, double h);
 
+// The convex hull, counter-clockwise (Andrew's monotone chain; collinear points dropped).
+std::vector<Vec2> convex_hull(std::vector<Vec2> points);
+
+// Long side over short side of the smallest-area rectangle around a convex polygon (one
+// of its sides lies on a hull side).
+double bounding_aspect_ratio(const std::vector<Vec2>& hull);
+
 // The signed turn at each vertex of a counter-clockwise polygon, in (-pi, pi]: positive
 // at a convex corner, negative at a reflex one, zero where the outline runs straight on.
 std::vector<double> turning_angles(const std::vector<Vec2>& ccw);

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include <fmt/format.h>
@@ -185,6 +186,49 @@ void render_snapshot_png(const std::string& path, const SnapshotScene& sc, Colou
   }
   draw_walls(cr, v, sc.walls);
   draw_caption(cr, sc.caption);
+  canvas.save(path);
+}
+
+void render_shape_png(const std::string& path, const std::vector<Vec2>& outline, const Decoration& cover,
+                      const std::string& caption) {
+  const double reach = 1.08 * cover.max_reach;
+  int w = 0, h = 0;
+  const View v = make_view({-reach, -reach}, {reach, reach}, w, h);
+  Canvas canvas(w, h);
+  cairo_t* cr = canvas.cr();
+  clip_below_caption(cr, w, h);
+  for (size_t k = 0; k < outline.size(); ++k) {
+    const Vec2 p = v.px(outline[k]);
+    if (k == 0) cairo_move_to(cr, p.x, p.y);
+    else cairo_line_to(cr, p.x, p.y);
+  }
+  cairo_close_path(cr);
+  cairo_set_source_rgb(cr, 0.85, 0.82, 0.74);
+  cairo_fill_preserve(cr);
+  cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+  cairo_set_line_width(cr, 1.5);
+  cairo_stroke(cr);
+  cairo_set_line_width(cr, 1.0);
+  for (const SubSphere& s : cover.subspheres) {
+    const Vec2 c = v.px(s.offset);
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, c.x, c.y, s.radius * v.scale, 0.0, 2.0 * std::numbers::pi);
+    cairo_set_source_rgba(cr, 0.2, 0.4, 0.8, 0.25);
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, 0.15, 0.3, 0.65);
+    cairo_stroke(cr);
+    cairo_arc(cr, c.x, c.y, 1.5, 0.0, 2.0 * std::numbers::pi);
+    cairo_fill(cr);
+  }
+  const Vec2 o = v.px({0.0, 0.0});  // the centroid
+  cairo_set_source_rgb(cr, 0.8, 0.1, 0.1);
+  cairo_set_line_width(cr, 1.5);
+  cairo_move_to(cr, o.x - 6.0, o.y);
+  cairo_line_to(cr, o.x + 6.0, o.y);
+  cairo_move_to(cr, o.x, o.y - 6.0);
+  cairo_line_to(cr, o.x, o.y + 6.0);
+  cairo_stroke(cr);
+  draw_caption(cr, caption);
   canvas.save(path);
 }
 

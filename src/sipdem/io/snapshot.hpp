@@ -33,6 +33,12 @@ inline constexpr int snapshot_width_px = 800;
 // Renders the scene to a PNG of snapshot_width_px x (even height). Throws OutputError.
 void render_snapshot_png(const std::string& path, const SnapshotScene& scene, Colouring colour);
 
+// One particle as the model sees it (sipdem shape --png): its outline filled, the discs
+// of its cover over it with their centres, the centroid marked, and a caption. Throws
+// OutputError.
+void render_shape_png(const std::string& path, const std::vector<Vec2>& outline, const Decoration& cover,
+                      const std::string& caption);
+
 // A heat map of one cell field on `grid` (value lo -> dark, hi -> bright) over the view
 // [view_lo, view_hi] (as a snapshot's), with the walls drawn over it and a title with the
 // colour range. Throws OutputError.
