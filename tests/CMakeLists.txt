@@ -19,6 +19,7 @@ add_executable(sipdem_tests
   test_damping_rule.cpp
   test_probe.cpp
   test_outline.cpp
+  test_outline_dynamics.cpp
 )
 target_compile_options(sipdem_tests PRIVATE ${SIPDEM_FLAGS})
 target_link_libraries(sipdem_tests PRIVATE sipdem_io GTest::gtest_main)
