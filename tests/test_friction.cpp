@@ -1,8 +1,8 @@
 // Friction validation (paper eq. 1-3: Cundall-Strack tangential spring with the Coulomb cap
 // |F_t| <= mu F_n), through the whole stepper (eq. 5-6 for the host, velocity Verlet).
 //
-// A square host (n = 4, A = 6.5 mm^2, d_s = 0.36 mm on the border: 9 sub-spheres per side)
-// rests on a long horizontal floor wall. Instead of tilting the floor, gravity is turned by
+// A square host (n = 4, A = 6.5 mm^2, d_s = 0.36 mm on the border: 9 sub-spheres per side),
+// and a 3:1 rectangular rod on its long side, rests on a long horizontal floor wall. Instead of tilting the floor, gravity is turned by
 // theta, g = 9.81 (sin theta, -cos theta): the block-on-incline problem (docs/validation.md).
 // With wall friction mu = 0.4 (atan mu = 21.8 deg, well below the square's tipping angle
 // of 40.7 deg):
@@ -48,16 +48,16 @@ double deg(double d) { return d * pi / 180.0; }
 // the work: run on one thread (results do not depend on the thread count).
 class SquareOnFloor {
  public:
-  explicit SquareOnFloor(double wall_mu) : saved_threads_(omp_get_max_threads()) {
+  explicit SquareOnFloor(double wall_mu, const ShapeDef& square = {4, kArea}) : saved_threads_(omp_get_max_threads()) {
     omp_set_num_threads(1);
-    const ShapeDef square{4, kArea};
     const HostShape hs = host_shape(square);
     per_side = hs.decoration.per_side;
     mass = hs.mass;
     w.shapes.push_back(hs);
     w.gravity = {0.0, -kG};
     w.walls.push_back(Wall{{-0.05, 0.0}, {0.10, 0.0}, wall_mu, true});
-    // Resting on its bottom face (angle 0 puts a side flat at the bottom): the centres of the
+    // Resting on its bottom face (angle 0 puts a side flat at the bottom, a rectangle's long
+    // one, whose line is the nearest to the centroid): the centres of the
     // bottom sub-spheres sit at -apothem, so they touch the floor with the static overlap
     // M g / (per_side k) of the per_side springs in parallel.
     const double apothem = shape_properties(square).inradius;
@@ -107,8 +107,11 @@ class SquareOnFloor {
 TEST(FrictionIncline, SquareSticksBelowFrictionAngle) {
   // theta = atan(mu) - 1 deg = 20.8 deg: the weight's tangential part M g sin theta is
   // 95 % of the Coulomb bound mu M g cos theta, so the tangential springs must hold it.
-  SquareOnFloor sq(kMu);
-  EXPECT_EQ(sq.per_side, 9);
+  // Also a 3:1 rod on its long side (a face of 14 sub-spheres), which tips only at 71.6 deg.
+  for (const ShapeDef& shape : {ShapeDef{4, kArea}, make_rectangle_shape(3.0, kArea)}) {
+  SCOPED_TRACE(shape.outline.empty() ? "square" : "3:1 rod");
+  SquareOnFloor sq(kMu, shape);
+  EXPECT_EQ(sq.per_side, shape.outline.empty() ? 9 : 14);
   sq.run(0.02, 0.0, 0.0);  // settle on the level floor
   EXPECT_EQ(sq.s.contacts.wall_contacts, sq.per_side);
   const double x0 = sq.w.hosts.x[0], y0 = sq.w.hosts.y[0];
@@ -134,12 +137,15 @@ TEST(FrictionIncline, SquareSticksBelowFrictionAngle) {
   EXPECT_LT(max_disp, 1e-3 * kDeq);
   EXPECT_LT(creep, 1e-4 * kDeq);
   EXPECT_LT(max_angle, 1e-3);  // neither tipping nor rocking
+  }
 }
 
 TEST(FrictionIncline, SquareSlidesAboveFrictionAngleWithCoulombAcceleration) {
   // theta = atan(mu) + 1 deg = 22.8 deg: the square must slide down the "incline" with
   // a = g (sin theta - mu cos theta) = 0.184 m/s^2 (Coulomb, eq. 3, on all contacts).
-  SquareOnFloor sq(kMu);
+  for (const ShapeDef& shape : {ShapeDef{4, kArea}, make_rectangle_shape(3.0, kArea)}) {
+  SCOPED_TRACE(shape.outline.empty() ? "square" : "3:1 rod");
+  SquareOnFloor sq(kMu, shape);
   sq.run(0.02, 0.0, 0.0);
   const double theta = std::atan(kMu) + deg(1.0);
   sq.run(0.05, 0.0, theta);
@@ -165,6 +171,7 @@ TEST(FrictionIncline, SquareSlidesAboveFrictionAngleWithCoulombAcceleration) {
   // 1 % of a is 0.05 % of the friction force.
   EXPECT_NEAR(a, want, 0.01 * want);
   EXPECT_LT(max_angle, 1e-3);  // it slides, it does not tip
+  }
 }
 
 TEST(FrictionSliding, SquareLaunchedOnLevelFloorStopsAtCoulombDistance) {

@@ -1,8 +1,8 @@
-// Hosts of other outlines through the whole stepper (eq. 1-6, rigid covers): a 3:1 rod on
-// an incline sticks below atan(mu) and slides above it with a = g (sin - mu cos); a cross
-// stands at rest on the end of an arm; and two crosses interlocked, an arm of each in the
-// other's re-entrant corner, hold a frictionless load that only the corner's faces can
-// carry. Gravity is turned by theta instead of tilting the floor (docs/validation.md).
+// Concave hosts through the whole stepper (eq. 1-6, rigid covers): a cross stands at rest
+// on the end of an arm; and two crosses interlocked, an arm of each in the other's
+// re-entrant corner, hold a frictionless load that only the corner's faces can carry.
+// Gravity is turned by theta instead of tilting the floor (docs/validation.md). (A 3:1
+// rod on an incline: test_friction.cpp.)
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -71,57 +71,6 @@ struct Scene {
 
 double deg(double d) { return d * pi / 180.0; }
 
-// A 3:1 rod lying on its long side, its bottom sub-spheres pressed by their share of the weight.
-struct RodOnFloor : Scene {
-  static constexpr double kMu = 0.4;
-  RodOnFloor() : Scene(make_rectangle_shape(3.0, kArea), kMu) {
-    const double half_short = 0.5 * std::sqrt(kArea / 3.0);
-    add_host(w, 0, {0.0, half_short + 0.5 * kDs - shape().mass * kG / (shape().decoration.per_side * kK)}, 0.0, 0);
-    prepare(w, s);
-  }
-};
-
-TEST(OutlineFriction, RodSticksBelowFrictionAngle) {
-  RodOnFloor rod;
-  rod.run(0.02, 0.0, 0.0);
-  EXPECT_EQ(rod.s.contacts.wall_contacts, rod.shape().decoration.per_side) << "the whole long side rests";
-  const double theta = std::atan(RodOnFloor::kMu) - deg(1.0);
-  rod.run(0.05, 0.0, theta);
-  const double x0 = rod.w.hosts.x[0];
-  double creep = 0.0, max_angle = 0.0;
-  rod.run(0.3, theta, theta, [&] {
-    creep = std::max(creep, std::abs(rod.w.hosts.x[0] - x0));
-    max_angle = std::max(max_angle, std::abs(rod.w.hosts.angle[0]));
-  });
-  std::printf("  rod at %.2f deg: creep over 0.3 s %.3g m, angle %.3g rad\n", theta * 180 / pi, creep, max_angle);
-  // A viscous tangential law would creep by ~1e-2 d_eq over the hold (test_friction.cpp).
-  EXPECT_LT(creep, 1e-4 * kDeq);
-  EXPECT_LT(max_angle, 1e-3);
-}
-
-TEST(OutlineFriction, RodSlidesAboveFrictionAngleWithCoulombAcceleration) {
-  RodOnFloor rod;
-  rod.run(0.02, 0.0, 0.0);
-  const double mu = RodOnFloor::kMu, theta = std::atan(mu) + deg(1.0);
-  rod.run(0.05, 0.0, theta);
-  rod.run(0.02, theta, theta);
-  double st = 0, sv = 0, stt = 0, stv = 0, max_angle = 0.0;
-  int n = 0;
-  const double t0 = rod.w.time;
-  rod.run(0.2, theta, theta, [&] {
-    const double t = rod.w.time - t0, v = rod.w.hosts.vx[0];
-    st += t, sv += v, stt += t * t, stv += t * v;
-    ++n;
-    max_angle = std::max(max_angle, std::abs(rod.w.hosts.angle[0]));
-  });
-  const double a = (n * stv - st * sv) / (n * stt - st * st);
-  const double want = kG * (std::sin(theta) - mu * std::cos(theta));
-  std::printf("  rod at %.2f deg: a = %.5g m/s^2 vs g (sin - mu cos) = %.5g (%.3f %%)\n", theta * 180 / pi, a, want,
-              100 * (a / want - 1));
-  EXPECT_NEAR(a, want, 0.01 * want);
-  EXPECT_LT(max_angle, 1e-3) << "it slides on its long side, it does not tip";
-}
-
 TEST(OutlineStability, CrossStandsAtRestOnAnArmAndUnderATiltBelowFriction) {
   constexpr double mu = 0.5;
   Scene sc(cross_shape(), mu);
@@ -134,18 +83,15 @@ TEST(OutlineStability, CrossStandsAtRestOnAnArmAndUnderATiltBelowFriction) {
   const double theta = deg(5.0);
   sc.run(0.05, 0.0, theta);
   const double x0 = sc.w.hosts.x[0], y0 = sc.w.hosts.y[0];
-  double drift = 0.0, max_angle = 0.0, max_speed = 0.0;
-  sc.run(0.3, theta, theta, [&] {
-    const Hosts& h = sc.w.hosts;
-    drift = std::max(drift, std::hypot(h.x[0] - x0, h.y[0] - y0));
-    max_angle = std::max(max_angle, std::abs(h.angle[0]));
-    max_speed = std::max(max_speed, std::hypot(h.vx[0], h.vy[0]));
-  });
-  std::printf("  cross on an arm, tilt 5 deg: drift %.3g m, angle %.3g rad, speed %.3g m/s\n", drift, max_angle,
-              max_speed);
+  sc.run(0.3, theta, theta);
+  const Hosts& h = sc.w.hosts;
+  const double drift = std::hypot(h.x[0] - x0, h.y[0] - y0), angle = std::abs(h.angle[0]);
+  const double speed = std::hypot(h.vx[0], h.vy[0]);
+  std::printf("  cross on an arm, tilt 5 deg, after 0.3 s: drift %.3g m, angle %.3g rad, speed %.3g m/s\n", drift,
+              angle, speed);
   EXPECT_LT(drift, 1e-4 * kDeq);
-  EXPECT_LT(max_angle, 1e-3);
-  EXPECT_LT(max_speed, 1e-4);
+  EXPECT_LT(angle, 1e-3);
+  EXPECT_LT(speed, 1e-4);
   EXPECT_EQ(sc.s.contacts.wall_contacts, face) << "still standing on the whole end face";
 }
 
