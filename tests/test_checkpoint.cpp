@@ -98,6 +98,32 @@ TEST(Checkpoint, RefusesDamagedFiles) {
 }
 
 // The fingerprint ignores what may change between a run and its resumption.
+// An outline shape travels in the checkpoint with its vertices, and its case fingerprint
+// follows them: the same cross with one vertex moved is another case.
+TEST(Checkpoint, OutlineShapeRoundTripsWithItsVertices) {
+  const std::string cross = std::string(SIPDEM_EXAMPLES_DIR) + "/hopper_cross.toml";
+  const LoadedCase lc = load_case(cross, {"particles.count=40", "output.frame_interval=0"});
+  ASSERT_TRUE(lc.ok());
+  omp_set_num_threads(1);
+  HopperState st = start_hopper(lc.resolved);
+  advance_hopper(st, lc.resolved, {}, 200);
+  const uint64_t fp = case_fingerprint(lc.resolved);
+  const std::string bytes = encode_checkpoint(fp, st, {});
+  const Checkpoint cp = decode_checkpoint(bytes, fp);
+  EXPECT_EQ(encode_checkpoint(fp, cp.state, {}), bytes);
+  ASSERT_EQ(cp.state.world.shapes.size(), 1u);
+  const std::vector<Vec2>& got = cp.state.world.shapes[0].shape.outline;
+  ASSERT_EQ(got.size(), 12u);
+  for (size_t k = 0; k < got.size(); ++k) {
+    EXPECT_EQ(got[k].x, lc.resolved.shape.outline[k].x);
+    EXPECT_EQ(got[k].y, lc.resolved.shape.outline[k].y);
+  }
+  LoadedCase moved = load_case(cross, {"particles.count=40", "output.frame_interval=0"});
+  ASSERT_TRUE(moved.ok());
+  moved.resolved.shape.outline[0].x *= 1.01;
+  EXPECT_NE(case_fingerprint(moved.resolved), fp);
+}
+
 TEST(Checkpoint, FingerprintIgnoresThreadsDirAndIntervals) {
   const std::string path = std::string(SIPDEM_EXAMPLES_DIR) + "/small_hopper.toml";
   const LoadedCase a = load_case(path);

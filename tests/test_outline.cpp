@@ -196,6 +196,35 @@ TEST(OutlineCover, ConcaveEnvelopeAreaIsTheTrueDilation) {
   EXPECT_LT(rel(cover_geometry(d).envelope_area, outline_dilated_area(plus, r)), 1e-12);
 }
 
+// Area of the union of a cover's discs with the hole inside its chain filled, on a grid.
+double grid_union_area(const Decoration& d, int cells) {
+  std::vector<Vec2> c;
+  for (const SubSphere& q : d.subspheres) c.push_back(q.offset);
+  const double r = d.subspheres[0].radius;
+  const double reach = d.max_reach * 1.01, h = 2.0 * reach / cells;
+  long in = 0;
+  for (int i = 0; i < cells; ++i)
+    for (int j = 0; j < cells; ++j) {
+      const Vec2 p{-reach + (i + 0.5) * h, -reach + (j + 0.5) * h};
+      bool inside = false;
+      for (const Vec2 q : c) inside = inside || norm(p - q) <= r;
+      if (!inside)
+        for (size_t k = 0, l = c.size() - 1; k < c.size(); l = k++)
+          if ((c[l].y > p.y) != (c[k].y > p.y) && p.x < c[l].x + (p.y - c[l].y) * (c[k].x - c[l].x) / (c[k].y - c[l].y))
+            inside = !inside;
+      in += inside;
+    }
+  return static_cast<double>(in) * h * h;
+}
+
+TEST(OutlineCover, ConcaveUnionOfDiscsIsTheSteinerAreaLessTheScallops) {
+  const Decoration d = decorate(make_outline_shape(cross_outline(3.0, 1.0), kArea), kDs, Placement::on_border);
+  const double grid = grid_union_area(d, 1500), got = cover_geometry(d).union_area;
+  std::printf("  cross cover: union of the discs %.6g m^2, sampled %.6g m^2 (%.2e of A)\n", got, grid,
+              (got - grid) / kArea);
+  EXPECT_LT(std::abs(got - grid), 2e-4 * kArea);
+}
+
 TEST(OutlineCover, SpacingAtMostDsOnEverySideOfAnIrregularGrain) {
   const ShapeDef s = make_outline_shape(kGrain, kArea);
   for (const Placement pl : {Placement::on_border, Placement::inset, Placement::equal_area}) {

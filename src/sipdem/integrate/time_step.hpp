@@ -31,7 +31,7 @@ struct TimeStepInputs {
   double host_mass;      // M, kg
   double host_inertia;   // I, kg m^2
   double reach;          // bounding radius of the host, m
-  int per_side;          // sub-spheres along one side (1 for a circle)
+  int per_side;          // sub-spheres along the longest straight run of the border (1 for a circle)
   double k_c;            // N/m
   double zeta;           // damping ratio of particle-particle contacts
   bool per_host_pair_damping = false;  // contact.damping = "per_host_pair"

@@ -787,8 +787,9 @@ std::string describe_resolved(const ResolvedCase& r) {
       append_line(s, "restoring_integrator = \"{}\"   # restoring period {:.3g} s", to_string(r.siphpm.integrator),
                   r.limits.restoring_period);
     }
-    append_line(s, "# {} sub-spheres per particle ({} per side), bounding radius {:.6g} m", r.decoration.subspheres.size(),
-         r.decoration.per_side, r.decoration.max_reach);
+    append_line(s, "# {} sub-spheres per particle ({} {}), bounding radius {:.6g} m", r.decoration.subspheres.size(),
+                r.decoration.per_side, r.shape.outline.empty() ? "per side" : "on the longest straight run",
+                r.decoration.max_reach);
     append_line(s, "# {}", describe_cover(r.cover, r.props.area));
   }
   append_line(s, "\n[contact]");

@@ -80,6 +80,9 @@ nlohmann::json summary_json(const ResolvedCase& r, const HopperResult& res, cons
                 {"equivalent_diameter", r.props.equivalent_diameter},
                 {"hydraulic_diameter", r.props.hydraulic_diameter},
                 {"roundness", r.props.roundness},
+                {"aspect_ratio", r.props.aspect_ratio},
+                {"convexity", r.props.convexity},
+                {"circularity", r.props.circularity},
                 {"mass", r.mass},
                 {"moment_of_inertia", r.inertia},
                 {"subspheres_per_particle", r.decoration.subspheres.size()}};
