@@ -595,6 +595,8 @@ TEST(Cli, ShapePrintsAnOutlinesDescriptorsAndDrawsItsCover) {
   const Outcome rod = run_sipdem(tmp, "shape --shape rectangle --aspect-ratio 3", tmp.path());
   ASSERT_EQ(rod.status, 0) << rod.err;
   EXPECT_NE(rod.out.find("aspect ratio          3.000000"), std::string::npos) << rod.out;
+  // A case gives the whole shape and cover: a shape option beside it is refused.
+  EXPECT_EQ(run_sipdem(tmp, "shape --case " + quoted(cross) + " --placement inset", tmp.path()).status, 2);
   // A bad outline: exit 2, the file and line named, no picture.
   tmp.write("bow.csv", "0,0\n1,1\n1,0\n0,1.5\n");
   const fs::path bad_png = tmp.path() / "bow.png";

@@ -144,7 +144,7 @@ void add_check_command(CLI::App& app, int& rc) {
 void add_shape_command(CLI::App& app, int& rc) {
   auto o = std::make_shared<ShapeOptions>();
   auto* shape = app.add_subcommand("shape", "print the properties of a particle shape and its cover");
-  shape->add_option("--case", o->case_path, "take the shape and cover of this case file's [particles]");
+  auto* from_case = shape->add_option("--case", o->case_path, "take the shape and cover of this case file's [particles]");
   shape->add_option("--shape", o->shape, "polygon, circle, rectangle or vertices")
       ->check(CLI::IsMember({"polygon", "circle", "rectangle", "vertices"}));
   shape->add_option("--sides", o->sides, "polygon sides (3..64)")->check(CLI::Range(3, 64));
@@ -159,6 +159,8 @@ void add_shape_command(CLI::App& app, int& rc) {
   shape->add_option("--circle-cover", o->circle_cover, "a circle's cover: disc or ring")
       ->check(CLI::IsMember({"disc", "ring"}));
   shape->add_option("--png", o->png, "draw the shape with its cover into this PNG");
+  for (CLI::Option* opt : shape->get_options())  // a case gives every one of them
+    if (opt != from_case && opt->get_name() != "--png" && opt->get_name() != "--help") from_case->excludes(opt);
   shape->callback([o, &rc] {
     if (!o->vertices_file.empty()) o->shape = "vertices";
     rc = print_shape(*o);
