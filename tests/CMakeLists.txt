@@ -19,6 +19,8 @@ add_executable(sipdem_tests
   test_neighbor.cpp
   test_damping_rule.cpp
   test_probe.cpp
+  test_outline.cpp
+  test_outline_dynamics.cpp
 )
 target_compile_options(sipdem_tests PRIVATE ${SIPDEM_FLAGS})
 target_link_libraries(sipdem_tests PRIVATE sipdem_io GTest::gtest_main)

@@ -37,7 +37,7 @@ nlohmann::json resolved_inputs_json(const ResolvedCase& r) {
   nlohmann::json j;
   j["simulation"] = {{"seed", c.simulation.seed}, {"dt", r.dt}, {"end_time", c.simulation.end_time},
                      {"threads", c.simulation.threads}};
-  j["particles"] = {{"shape", c.particles.circle ? "circle" : "polygon"}, {"sides", c.particles.circle ? 0 : c.particles.sides},
+  j["particles"] = {{"shape", to_string(c.particles.shape)}, {"sides", r.shape.sides},
                     {"area", c.particles.area}, {"count", c.particles.count}, {"density", c.particles.density},
                     {"thickness", c.particles.thickness}};
   j["subspheres"] = {{"model", to_string(c.subspheres.model)}, {"diameter", c.subspheres.diameter},
@@ -86,6 +86,9 @@ nlohmann::json summary_json(const ResolvedCase& r, const RunResult& res, const R
                 {"equivalent_diameter", r.props.equivalent_diameter},
                 {"hydraulic_diameter", r.props.hydraulic_diameter},
                 {"roundness", r.props.roundness},
+                {"aspect_ratio", r.props.aspect_ratio},
+                {"convexity", r.props.convexity},
+                {"circularity", r.props.circularity},
                 {"mass", r.mass},
                 {"moment_of_inertia", r.inertia},
                 {"subspheres_per_particle", r.decoration.subspheres.size()}};
