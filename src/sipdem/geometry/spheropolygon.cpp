@@ -21,6 +21,10 @@ constexpr double pi = std::numbers::pi;
 // under round-off; a reference so chosen misstates the overlap by at most that much.
 constexpr double kReferenceTolerance = 1e-10;
 
+// The separating-axis search's bounds are widened by this fraction of the pair's length scale
+// (ra + rb + |mean to mean|), far above their round-off, so no edge is skipped that could win.
+constexpr double kBoundSlack = 1e-12;
+
 // The index after k around a core of n vertices (no division in the hot loops).
 constexpr int next(int k, int n) { return k + 1 < n ? k + 1 : 0; }
 
@@ -53,35 +57,54 @@ Vec2 vertex_mean(const Vec2* v, int n) {
   return mean * (1.0 / n);
 }
 
+// Writes v[k] - origin to out[k] and returns their mean (vertex_mean of out).
+Vec2 relative_points(const Vec2* v, int n, Vec2 origin, Vec2* out) {
+  Vec2 mean;
+  for (int k = 0; k < n; ++k) {
+    out[k] = v[k] - origin;
+    mean += out[k];
+  }
+  return mean * (1.0 / n);
+}
+
+// The edge (of `edges` >= 2) whose outward normal most faces direction d (the first of equal
+// ones), and the most that any other edge's normal goes along d.
+struct Facing {
+  int edge = 0;
+  double runner_up = -std::numeric_limits<double>::infinity();
+};
+Facing facing_edge(const Vec2* normal, int edges, Vec2 d) {
+  Facing f;
+  double most = dot(normal[0], d);
+  for (int k = 1; k < edges; ++k) {
+    const double along = dot(normal[k], d);
+    if (along > most) {
+      f.runner_up = most, most = along, f.edge = k;
+    } else {
+      f.runner_up = std::max(f.runner_up, along);
+    }
+  }
+  return f;
+}
+
 // Separating-axis search: the edge of `core` whose line the other core's vertices clear by the
 // most (the least vertex separation per edge, maximised over the edges; of equal ones the
-// first). The other core holds a disc of radius `inradius` about its vertex mean, so an edge's
-// least separation is at most the mean's less that radius: an edge whose bound does not beat
-// the best so far is skipped unread. The search starts from `facing`, the edge facing the
-// other core with its separation, so most edges are skipped.
-FaceSeparation max_separation(const Vec2* core, const Vec2* normal, int edges, const Vec2* other, int m,
-                              Vec2 mean, double inradius, FaceSeparation facing) {
+// first), from `facing`, the separation across the edge facing the other core. The cores hold
+// discs of radii summing to `inradii` about their vertex means, d apart, so the least
+// separation across edge k is at most normal[k] . d - inradii: an edge whose bound, widened by
+// `slack` for round-off, misses the best so far is skipped, and all others at once when the
+// runner-up's does (facing_edge).
+FaceSeparation max_separation(const Vec2* core, const Vec2* normal, int edges, const Vec2* other, int m, Vec2 d,
+                              double runner_up, double inradii, double slack, FaceSeparation facing) {
+  if (runner_up - inradii + slack < facing.separation) return facing;
   FaceSeparation best = facing;
-  for (int i = 1; i < edges; ++i) {
-    const int k = facing.edge + i < edges ? facing.edge + i : facing.edge + i - edges;
-    const double bound = dot(normal[k], mean - core[k]) - inradius;
-    if (!(bound > best.separation || (bound == best.separation && k < best.edge))) continue;
+  for (int k = 0; k < edges; ++k) {
+    if (k == facing.edge || dot(normal[k], d) - inradii + slack < best.separation) continue;
     double s = std::numeric_limits<double>::infinity();
     for (int j = 0; j < m && s >= best.separation; ++j) s = std::min(s, dot(normal[k], other[j] - core[k]));
     if (s > best.separation || (s == best.separation && k < best.edge)) best = {s, k};
   }
   return best;
-}
-
-// The edge (of `edges` >= 2) whose outward normal most faces direction d.
-int facing_edge(const Vec2* normal, int edges, Vec2 d) {
-  int facing = 0;
-  double most = -std::numeric_limits<double>::infinity();
-  for (int k = 0; k < edges; ++k) {
-    const double along = dot(normal[k], d);
-    if (along > most) most = along, facing = k;
-  }
-  return facing;
 }
 
 // The least separation of the other core's vertices across edge k of `core`: a lower bound of
@@ -207,8 +230,8 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
   const Vec2 origin = core_a.vertex[0];
   CorePoints a_points, b_points;
   Vec2 *a = a_points.p, *b = b_points.p;
-  for (int k = 0; k < na; ++k) a[k] = core_a.vertex[k] - origin;
-  for (int k = 0; k < nb; ++k) b[k] = core_b.vertex[k] - origin;
+  const Vec2 mean_a = relative_points(core_a.vertex, na, origin, a);
+  const Vec2 mean_b = relative_points(core_b.vertex, nb, origin, b);
   if (na == 1 && nb == 1) return vertex_vertex(a[0], b[0], 0, 0, ra, rb, origin);
 
   // Most pairs whose bounding discs overlap are cleared across the edge of one core that faces
@@ -216,18 +239,23 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
   const double r = ra + rb;
   const Vec2 *normal_a = core_a.normal, *normal_b = core_b.normal;
   const int edges_a = na > 1 ? na : 0, edges_b = nb > 1 ? nb : 0;
-  const Vec2 mean_a = vertex_mean(a, na), mean_b = vertex_mean(b, nb);
+  const Vec2 d = mean_b - mean_a;
+  Facing fa, fb;
   FaceSeparation sa, sb;  // across the edges facing the other core, then the most
   if (edges_a > 0) {
-    sa = edge_separation(a, normal_a, facing_edge(normal_a, edges_a, mean_b - mean_a), b, nb);
+    fa = facing_edge(normal_a, edges_a, d);
+    sa = edge_separation(a, normal_a, fa.edge, b, nb);
     if (sa.separation > r) return {};
   }
   if (edges_b > 0) {
-    sb = edge_separation(b, normal_b, facing_edge(normal_b, edges_b, mean_a - mean_b), a, na);
+    fb = facing_edge(normal_b, edges_b, -d);
+    sb = edge_separation(b, normal_b, fb.edge, a, na);
     if (sb.separation > r) return {};
   }
-  if (edges_a > 0) sa = max_separation(a, normal_a, edges_a, b, nb, mean_b, core_b.inradius, sa);
-  if (edges_b > 0) sb = max_separation(b, normal_b, edges_b, a, na, mean_a, core_a.inradius, sb);
+  const double inradii = core_a.inradius + core_b.inradius;
+  const double slack = kBoundSlack * (r + std::abs(d.x) + std::abs(d.y));
+  if (edges_a > 0) sa = max_separation(a, normal_a, edges_a, b, nb, d, fa.runner_up, inradii, slack, sa);
+  if (edges_b > 0) sb = max_separation(b, normal_b, edges_b, a, na, -d, fb.runner_up, inradii, slack, sb);
   Manifold m;
   if (std::max(sa.separation, sb.separation) > r) return m;
 
