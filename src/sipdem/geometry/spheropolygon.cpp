@@ -115,6 +115,15 @@ FaceSeparation edge_separation(const Vec2* core, const Vec2* normal, int k, cons
   return {s, k};
 }
 
+// edge_separation of placed cores, their points taken relative to `origin` on the way (the same
+// operations, so the same value).
+double world_edge_separation(const PlacedCore& core, int k, const PlacedCore& other, Vec2 origin) {
+  const Vec2 v = core.vertex[k] - origin, n = core.normal[k];
+  double s = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < other.n; ++j) s = std::min(s, dot(n, (other.vertex[j] - origin) - v));
+  return s;
+}
+
 // The incident edge: the one of `core` whose normal is most anti-parallel to the reference
 // normal (0 for a point core, whose "edge" is its vertex).
 int incident_edge(const Vec2* normal, int edges, Vec2 reference_normal) {
@@ -223,20 +232,40 @@ Manifold collide_spheropolygons(const Vec2* core_a, int na, double ra, const Vec
 }
 
 Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core_b) {
+  int32_t axis = -1;
+  return collide_spheropolygons(core_a, core_b, axis);
+}
+
+Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core_b, int32_t& axis) {
   const int na = core_a.n, nb = core_b.n;
   const double ra = core_a.rounding, rb = core_b.rounding;
+  const double r = ra + rb;
   // Work relative to A's first vertex, so separations carry round-off of the bodies' size,
   // not of their distance from the world origin.
   const Vec2 origin = core_a.vertex[0];
+  // The last step's separating axis first: a pair it still clears needs nothing else.
+  FaceSeparation hinted;
+  const bool hint_on_b = (axis & kReferenceOnBBit) != 0;
+  if (axis >= 0) {
+    const PlacedCore& ref = hint_on_b ? core_b : core_a;
+    const PlacedCore& other = hint_on_b ? core_a : core_b;
+    const int edge = axis & 0xff;
+    if (ref.n > 1 && edge < ref.n) {
+      hinted = {world_edge_separation(ref, edge, other, origin), edge};
+      if (hinted.separation > r) return {};
+    }
+  }
   CorePoints a_points, b_points;
   Vec2 *a = a_points.p, *b = b_points.p;
   const Vec2 mean_a = relative_points(core_a.vertex, na, origin, a);
   const Vec2 mean_b = relative_points(core_b.vertex, nb, origin, b);
-  if (na == 1 && nb == 1) return vertex_vertex(a[0], b[0], 0, 0, ra, rb, origin);
+  if (na == 1 && nb == 1) {
+    axis = -1;
+    return vertex_vertex(a[0], b[0], 0, 0, ra, rb, origin);
+  }
 
   // Most pairs whose bounding discs overlap are cleared across the edge of one core that faces
   // the other; the search below would find a separation at least as large, so returns the same.
-  const double r = ra + rb;
   const Vec2 *normal_a = core_a.normal, *normal_b = core_b.normal;
   const int edges_a = na > 1 ? na : 0, edges_b = nb > 1 ? nb : 0;
   const Vec2 d = mean_b - mean_a;
@@ -244,18 +273,25 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
   FaceSeparation sa, sb;  // across the edges facing the other core, then the most
   if (edges_a > 0) {
     fa = facing_edge(normal_a, edges_a, d);
-    sa = edge_separation(a, normal_a, fa.edge, b, nb);
-    if (sa.separation > r) return {};
+    sa = !hint_on_b && hinted.edge == fa.edge ? hinted : edge_separation(a, normal_a, fa.edge, b, nb);
+    if (sa.separation > r) {
+      axis = separating_axis(false, sa.edge);
+      return {};
+    }
   }
   if (edges_b > 0) {
     fb = facing_edge(normal_b, edges_b, -d);
-    sb = edge_separation(b, normal_b, fb.edge, a, na);
-    if (sb.separation > r) return {};
+    sb = hint_on_b && hinted.edge == fb.edge ? hinted : edge_separation(b, normal_b, fb.edge, a, na);
+    if (sb.separation > r) {
+      axis = separating_axis(true, sb.edge);
+      return {};
+    }
   }
   const double inradii = core_a.inradius + core_b.inradius;
   const double slack = kBoundSlack * (r + std::abs(d.x) + std::abs(d.y));
   if (edges_a > 0) sa = max_separation(a, normal_a, edges_a, b, nb, d, fa.runner_up, inradii, slack, sa);
   if (edges_b > 0) sb = max_separation(b, normal_b, edges_b, a, na, -d, fb.runner_up, inradii, slack, sb);
+  axis = sb.separation > sa.separation ? separating_axis(true, sb.edge) : separating_axis(false, sa.edge);
   Manifold m;
   if (std::max(sa.separation, sb.separation) > r) return m;
 

@@ -88,6 +88,15 @@ struct PlacedCore {
 // The contacts between two dilated convex cores. No heap allocation.
 Manifold collide_spheropolygons(const PlacedCore& a, const PlacedCore& b);
 
+// The same, with `axis` the pair's separating axis of the last step, an edge keyed as
+// separating_axis writes it (-1: none): a pair still cleared across it by more than the
+// roundings is returned at once. On return it holds the edge of the larger separation found
+// (-1 for two point cores). The manifold does not depend on it.
+Manifold collide_spheropolygons(const PlacedCore& a, const PlacedCore& b, int32_t& axis);
+
+// A separating-axis key: bits 0-7 the edge, bit 16 set when it is one of B's.
+constexpr int32_t separating_axis(bool on_b, int edge) { return (on_b ? kReferenceOnBBit : 0) | edge; }
+
 // The same, the edge normals computed from the vertices.
 Manifold collide_spheropolygons(const Vec2* core_a, int na, double ra, const Vec2* core_b, int nb,
                                 double rb);

@@ -37,6 +37,9 @@ struct NeighborSettings {
 struct ManifoldHistory {
   int32_t feature[2] = {-1, -1};
   double xi[2] = {0.0, 0.0};  // m
+  // The pair's separating axis at its last collision (collide_spheropolygons), a cache that
+  // speeds the next one and changes no result: not checkpointed.
+  int32_t axis = -1;
 };
 
 struct NeighborList {

@@ -54,6 +54,12 @@ double spring_of(const ManifoldHistory& rec, int32_t feature) {
   return 0.0;
 }
 
+// A record's springs replaced by `next`'s, or cleared; its separating axis stays.
+void keep_springs(ManifoldHistory& rec, const ManifoldHistory& next) {
+  for (int q = 0; q < 2; ++q) rec.feature[q] = next.feature[q], rec.xi[q] = next.xi[q];
+}
+void forget_springs(ManifoldHistory& rec) { keep_springs(rec, ManifoldHistory{}); }
+
 // The rigid-body velocity of host i at world point p: V_i + Omega_i x (p - X_i).
 Vec2 host_velocity(const Hosts& h, size_t i, Vec2 p) {
   return Vec2{h.vx[i], h.vy[i]} + cross(h.omega[i], p - Vec2{h.x[i], h.y[i]});
@@ -131,11 +137,11 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
       const bool i_is_a = h.id[hi] < h.id[hj];
       if (dot(d, d) < reach * reach) {
         const PlacedCore core_j = placed_core(hj);
-        m = i_is_a ? collide_spheropolygons(core_i, core_j) : collide_spheropolygons(core_j, core_i);
+        m = i_is_a ? collide_spheropolygons(core_i, core_j, rec.axis) : collide_spheropolygons(core_j, core_i, rec.axis);
       }
       if (m.count == 0) {
         out.active[sk] = 0;
-        if (rec.feature[0] != -1 || rec.feature[1] != -1) rec = ManifoldHistory{};
+        if (rec.feature[0] != -1 || rec.feature[1] != -1) forget_springs(rec);
         continue;
       }
       contacts += m.count;
@@ -145,7 +151,7 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
       const size_t a = i_is_a ? hi : hj, b = i_is_a ? hj : hi;
       const PairResult r =
           manifold_forces(h, m, a, static_cast<long>(b), model.k_n, model.k_t, eta, model.mu, dt, rec);
-      rec = r.rec;
+      keep_springs(rec, r.rec);
       const Vec2 f_i = i_is_a ? r.force : r.force * -1.0;
       f_host += f_i;
       t_host += i_is_a ? r.torque_a : r.torque_b;
@@ -164,7 +170,7 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
         m = collide_spheropolygons(core_i.vertex, core_i.n, core_i.rounding, segment, 2, 0.0);
       }
       if (m.count == 0) {
-        if (rec.feature[0] != -1 || rec.feature[1] != -1) rec = ManifoldHistory{};
+        if (rec.feature[0] != -1 || rec.feature[1] != -1) forget_springs(rec);
         continue;
       }
       wall_contacts += m.count;
@@ -172,7 +178,7 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
       const PairResult r =
           manifold_forces(h, m, hi, -1, model.k_n, model.k_t, two_zeta_wall_sqrt_k / std::sqrt(h.inv_mass[hi]),
                           wl.friction, dt, rec);
-      rec = r.rec;
+      keep_springs(rec, r.rec);
       f_host += r.force;
       t_host += r.torque_a;
     }
