@@ -166,8 +166,12 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
       ManifoldHistory& rec = list.wall_manifold_history[sk];
       Manifold m;
       if (wl.active) {
+        // the wall as a two-vertex core of rounding 0, its edges facing either way (core_edge_normals)
         const Vec2 segment[2] = {wl.a, wl.b};
-        m = collide_spheropolygons(core_i.vertex, core_i.n, core_i.rounding, segment, 2, 0.0);
+        const Vec2 e = wl.b - wl.a;
+        const Vec2 n = Vec2{e.y, -e.x} * (1.0 / norm(e));
+        const Vec2 wall_normal[2] = {n, -n};
+        m = collide_spheropolygons(core_i, PlacedCore{segment, wall_normal, 2, 0.0, 0.0}, rec.axis);
       }
       if (m.count == 0) {
         if (rec.feature[0] != -1 || rec.feature[1] != -1) forget_springs(rec);
