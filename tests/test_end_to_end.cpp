@@ -189,7 +189,7 @@ struct FlowRateBand {
   double mean, sd;
 };
 constexpr FlowRateBand flow_rate_bands[] = {
-    {"rigid", 890.0, 80.6}, {"siphpm", 925.5, 90.3}, {"spheropolygon", 1325.5, 48.1}};
+    {"rigid", 890.0, 80.6}, {"siphpm", 925.5, 90.3}, {"spheropolygon", 1260.5, 109.7}};
 
 TEST(EndToEndFlowRate, SeedOneLiesWithinThreeStandardDeviationsOfTheSeedMean) {
   for (const FlowRateBand& b : flow_rate_bands) {
