@@ -56,6 +56,8 @@ add_library(sipdem_core
   src/sipdem/scenario/hopper_case.cpp
   src/sipdem/scenario/hopper_geometry.cpp
   src/sipdem/scenario/pour.cpp
+  src/sipdem/scenario/avalanche_stats.cpp
+  src/sipdem/scenario/clogging.cpp
   src/sipdem/scenario/hopper_run.cpp
   src/sipdem/scenario/run.cpp
   src/sipdem/scenario/scenarios.cpp
@@ -81,6 +83,7 @@ target_link_libraries(sipdem_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt)
 
 add_library(sipdem_io
   src/sipdem/io/case_file.cpp
+  src/sipdem/io/avalanche_table.cpp
   src/sipdem/io/output_files.cpp
   src/sipdem/io/summary.cpp
   src/sipdem/io/progress.cpp

@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "run_checkpoints.hpp"
+#include "sipdem/io/avalanche_table.hpp"
 #include "sipdem/io/checkpoint_files.hpp"
 #include "sipdem/io/output_dir.hpp"
 #include "sipdem/io/frame_output.hpp"
@@ -171,6 +172,7 @@ int run_case(const std::string& path, const std::string& out_dir, const std::vec
     RunInfo info{wall, n_threads, static_cast<int>(r.def.particles.count * r.decoration.subspheres.size())};
     const nlohmann::json summary = summary_json(r, res, info);
     write_file_atomically(dir + "/summary.json", summary.dump(2) + "\n");
+    if (r.def.clogging.unclog != Unclog::none) write_file_atomically(dir + "/avalanches.csv", avalanches_csv(res.avalanches));
 
     fmt::print("done: {} ({}), {} of {} particles discharged, {} steps in {:.1f} s wall ({:.3g} sub-sphere-steps/s)\n",
                res.stop_reason, res.clogged ? "clogged" : "not clogged", res.discharged, res.inserted, res.steps, wall,
@@ -179,6 +181,11 @@ int run_case(const std::string& path, const std::string& out_dir, const std::vec
       fmt::print("flow rate {:.1f} particles/s = {:.4g} kg/s per metre of depth (fit of the 20-80 % discharge)\n",
                  summary["flow_rate_particles_per_second"].get<double>(),
                  summary["flow_rate_kg_per_second_per_metre"].get<double>());
+    if (r.def.clogging.unclog != Unclog::none) {
+      const nlohmann::json& cl = summary["clogging"];
+      fmt::print("clogging: {} avalanches, mean size {} particles; {}/avalanches.csv\n", cl["avalanches"].get<int>(),
+                 cl["mean_avalanche_size"].dump(), dir);
+    }
     fmt::print("results: {}/summary.json, {}/discharge.csv, {}/series.csv\n", dir, dir, dir);
   } catch (const OutputError& e) {
     fmt::print(stderr, "error: {}\n", e.what());

@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "sipdem/scenario/clogging.hpp"
 #include "sipdem/scenario/hopper_geometry.hpp"
 
 namespace sipdem {
@@ -69,6 +70,8 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& schema() {
       {"contact", {"stiffness", "restitution", "friction", "wall_friction", "damping"}},
       {"hopper", {"width", "height", "base_angle", "orifice", "clog_time", "refill"}},
       {"obstacle", {"shape", "diameter", "length", "height"}},
+      {"clogging", {"unclog", "detect_time", "avalanches", "blow_acceleration", "blow_duration", "vibrate_amplitude",
+                    "vibrate_frequency", "vibrate_duration"}},
       {"output", {"dir", "series_interval", "frame_interval", "colour", "checkpoint_interval", "checkpoint_wall_interval"}},
   };
   return s;
@@ -340,6 +343,23 @@ HopperCase read_case(Reader& rd) {
   ob.height = rd.number_or("obstacle", "height", ob.height, positive,
                            "the height in m > 0 of the obstacle's centre above the orifice", "0.04");
 
+  auto& cl = c.clogging;
+  const std::string unclog = rd.choice("clogging", "unclog", "none", {"none", "blow", "vibrate"});
+  cl.unclog = unclog == "blow" ? Unclog::blow : unclog == "vibrate" ? Unclog::vibrate : Unclog::none;
+  cl.detect_time = rd.number("clogging", "detect_time", std::nullopt, positive,
+                             "a time in seconds > 0 without an exit that means a clog", "2.0");
+  cl.avalanches = static_cast<int>(rd.integer("clogging", "avalanches", cl.avalanches, 0, 1000000, "50"));
+  cl.blow_acceleration = rd.number_or("clogging", "blow_acceleration", cl.blow_acceleration, positive,
+                                      "an upward acceleration in m/s^2 > 0", "100");
+  cl.blow_duration = rd.number_or("clogging", "blow_duration", cl.blow_duration, positive, "a time in seconds > 0",
+                                  "0.02");
+  cl.vibrate_amplitude = rd.number_or("clogging", "vibrate_amplitude", cl.vibrate_amplitude, positive,
+                                      "a displacement amplitude in m > 0", "0.003");
+  cl.vibrate_frequency = rd.number_or("clogging", "vibrate_frequency", cl.vibrate_frequency, positive,
+                                      "a frequency in Hz > 0", "30");
+  cl.vibrate_duration = rd.number_or("clogging", "vibrate_duration", cl.vibrate_duration, positive,
+                                     "a time in seconds > 0", "0.1");
+
   auto& o = c.output;
   o.dir = rd.text("output", "dir", o.dir);
   o.series_interval = rd.number_or("output", "series_interval", o.series_interval, positive, "a time in seconds > 0", "0.01");
@@ -391,6 +411,26 @@ void check_obstacle(Reader& rd, const HopperCase& c) {
   }
 }
 
+// The clogging keys: those of the chosen perturbation only, the number of avalanches only
+// with a perturbation, and one name for the detect time.
+void check_clogging(Reader& rd, const HopperCase& c) {
+  const Unclog u = c.clogging.unclog;
+  const std::string unclog = to_string(u);
+  for (const auto& [key, used] : {std::pair{"avalanches", u != Unclog::none}, {"blow_acceleration", u == Unclog::blow},
+                                  {"blow_duration", u == Unclog::blow}, {"vibrate_amplitude", u == Unclog::vibrate},
+                                  {"vibrate_frequency", u == Unclog::vibrate}, {"vibrate_duration", u == Unclog::vibrate}})
+    if (!used && rd.find("clogging", key) != nullptr)
+      rd.error_near(std::string("clogging.") + key, {{"clogging", key}},
+                    fmt::format("clogging.unclog = \"{}\" does not use {}; expected {}", unclog, key,
+                                u == Unclog::none ? "unclog = \"blow\" or \"vibrate\" first"
+                                : u == Unclog::blow ? "blow_acceleration and blow_duration"
+                                                    : "vibrate_amplitude, vibrate_frequency and vibrate_duration"));
+  if (rd.find("clogging", "detect_time") != nullptr && rd.find("hopper", "clog_time") != nullptr)
+    rd.error_near("clogging.detect_time", {{"clogging", "detect_time"}},
+                  "hopper.clog_time is given too, and both are the time without an exit that means a clog; expected "
+                  "only one of them");
+}
+
 // Checks between keys, and those that need the resolved case. An error is placed at the
 // first of its keys that the file (or a --set) gives, so that a clash with a default
 // still points at a line.
@@ -403,6 +443,7 @@ void check_consistency(Reader& rd, const HopperCase& c, std::vector<CaseError>& 
                     "smaller or width larger",
                     h.orifice, h.width));
   check_obstacle(rd, c);
+  check_clogging(rd, c);
   if (!errors.empty()) return;
   const HopperGeometry g(h);
   if (g.y_shoulder >= h.height)
@@ -675,7 +716,7 @@ std::string describe_resolved(const ResolvedCase& r) {
   append_line(s, "height = {}", c.hopper.height);
   append_line(s, "base_angle = {}", c.hopper.base_angle);
   append_line(s, "orifice = {}", c.hopper.orifice);
-  append_line(s, "clog_time = {}", c.hopper.clog_time);
+  append_line(s, "clog_time = {}{}", clog_detect_time(c), c.clogging.detect_time ? "   # clogging.detect_time" : "");
   append_line(s, "refill = {}", c.hopper.refill);
   if (c.obstacle.shape != ObstacleShape::none) {
     append_line(s, "\n[obstacle]");
@@ -683,6 +724,20 @@ std::string describe_resolved(const ResolvedCase& r) {
     if (c.obstacle.shape == ObstacleShape::disc) append_line(s, "diameter = {}", c.obstacle.diameter);
     else append_line(s, "length = {}", c.obstacle.length);
     append_line(s, "height = {}", c.obstacle.height);
+  }
+  if (c.clogging.unclog != Unclog::none) {
+    const CloggingDef& cl = c.clogging;
+    append_line(s, "\n[clogging]");
+    append_line(s, "unclog = \"{}\"", to_string(cl.unclog));
+    append_line(s, "avalanches = {}{}", cl.avalanches, cl.avalanches == 0 ? "   # until end_time" : "");
+    if (cl.unclog == Unclog::blow) {
+      append_line(s, "blow_acceleration = {}", cl.blow_acceleration);
+      append_line(s, "blow_duration = {}", cl.blow_duration);
+    } else {
+      append_line(s, "vibrate_amplitude = {}", cl.vibrate_amplitude);
+      append_line(s, "vibrate_frequency = {}", cl.vibrate_frequency);
+      append_line(s, "vibrate_duration = {}   # {} s of whole periods", cl.vibrate_duration, vibrate_time(cl));
+    }
   }
   append_line(s, "# estimated settled bed height {:.4f} m (solid fraction {})", r.bed_height, assumed_solid_fraction);
   append_line(s, "\n[output]");

@@ -133,6 +133,12 @@ void put_result(ByteWriter& w, const RunResult& r) {
   w.boolean(r.clogged);
   w.text(r.stop_reason);
   w.f64s(r.exit_times);
+  w.vec(r.avalanches, [&](const Avalanche& a) {
+    w.f64(a.start);
+    w.f64(a.end);
+    w.i32(a.size);
+    w.f64(a.clog_duration);
+  });
   w.f64(r.max_overlap_ds);
   w.f64(r.max_dzeta_ds);
   w.u64(r.fingerprint);
@@ -304,6 +310,14 @@ void get_result(ByteReader& r, RunResult& res) {
   res.clogged = r.boolean();
   res.stop_reason = r.text();
   res.exit_times = r.f64s();
+  res.avalanches = r.vec<Avalanche>(8 * 3 + 4, [&] {
+    Avalanche a;
+    a.start = r.f64();
+    a.end = r.f64();
+    a.size = r.i32();
+    a.clog_duration = r.f64();
+    return a;
+  });
   res.max_overlap_ds = r.f64();
   res.max_dzeta_ds = r.f64();
   res.fingerprint = r.u64();
@@ -469,6 +483,14 @@ uint64_t case_fingerprint(const ResolvedCase& c) {
   w.f64(d.obstacle.diameter);
   w.f64(d.obstacle.length);
   w.f64(d.obstacle.height);
+  w.u8(static_cast<uint8_t>(d.clogging.unclog));
+  w.f64(clog_detect_time(d));
+  w.i32(d.clogging.avalanches);
+  w.f64(d.clogging.blow_acceleration);
+  w.f64(d.clogging.blow_duration);
+  w.f64(d.clogging.vibrate_amplitude);
+  w.f64(d.clogging.vibrate_frequency);
+  w.f64(d.clogging.vibrate_duration);
   w.f64(d.output.series_interval);
   w.f64(d.output.frame_interval);
   return fnv1a64(w.bytes());

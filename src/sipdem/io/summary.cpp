@@ -5,6 +5,8 @@
 #include <fmt/format.h>
 
 #include "sipdem/measure/discharge.hpp"
+#include "sipdem/scenario/avalanche_stats.hpp"
+#include "sipdem/scenario/clogging.hpp"
 
 namespace sipdem {
 
@@ -55,6 +57,16 @@ nlohmann::json resolved_inputs_json(const ResolvedCase& r) {
   j["hopper"] = {{"width", c.hopper.width}, {"height", c.hopper.height}, {"base_angle", c.hopper.base_angle},
                  {"orifice", c.hopper.orifice}, {"clog_time", c.hopper.clog_time},
                  {"refill", c.hopper.refill}};
+  if (c.clogging.unclog != Unclog::none) {
+    const CloggingDef& cl = c.clogging;
+    j["clogging"] = {{"unclog", to_string(cl.unclog)}, {"detect_time", clog_detect_time(c)},
+                     {"avalanches", cl.avalanches}};
+    if (cl.unclog == Unclog::blow)
+      j["clogging"].update({{"blow_acceleration", cl.blow_acceleration}, {"blow_duration", cl.blow_duration}});
+    else
+      j["clogging"].update({{"vibrate_amplitude", cl.vibrate_amplitude}, {"vibrate_frequency", cl.vibrate_frequency},
+                            {"vibrate_duration", cl.vibrate_duration}, {"vibrate_time", vibrate_time(cl)}});
+  }
   if (c.obstacle.shape != ObstacleShape::none)
     j["obstacle"] = {{"shape", to_string(c.obstacle.shape)},
                      {c.obstacle.shape == ObstacleShape::disc ? "diameter" : "length",
@@ -64,6 +76,25 @@ nlohmann::json resolved_inputs_json(const ResolvedCase& r) {
                  {"frame_interval", c.output.frame_interval}};
   return j;
 }
+
+namespace {
+
+// The avalanche statistics (scenario/avalanche_stats.hpp); null where too few avalanches.
+nlohmann::json clogging_json(const std::vector<Avalanche>& avalanches) {
+  const AvalancheStats a = avalanche_stats(avalanches);
+  nlohmann::json fit;
+  if (a.fit) fit = {{"form", "fraction of avalanches of size >= s = exp(a - decay_constant s)"},
+                    {"decay_constant", a.fit->decay_constant}, {"r2", a.fit->r2}, {"points", a.fit->points}};
+  return {{"avalanches", a.count},
+          {"mean_avalanche_size", a.count > 0 ? nlohmann::json(a.mean_size) : nlohmann::json()},
+          {"mean_avalanche_size_standard_error", optional_number(a.size_standard_error)},
+          {"size_distribution_fit", fit},
+          {"flow_rate_during_avalanches_particles_per_second", optional_number(a.flow_rate)},
+          {"clogging_probability_per_particle", optional_number(a.clogging_probability)},
+          {"clogging_probability_estimate", "1 / mean_avalanche_size"}};
+}
+
+}  // namespace
 
 nlohmann::json summary_json(const ResolvedCase& r, const RunResult& res, const RunInfo& info) {
   nlohmann::json j;
@@ -136,6 +167,7 @@ nlohmann::json summary_json(const ResolvedCase& r, const RunResult& res, const R
                       {"explicit_limit", r.limits.restoring_limit}};
     j["max_dzeta_over_ds"] = res.max_dzeta_ds;
   }
+  if (r.def.clogging.unclog != Unclog::none) j["clogging"] = clogging_json(res.avalanches);
   j["dt_limited_by"] = r.limits.reason;
   return j;
 }

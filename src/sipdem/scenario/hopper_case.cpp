@@ -28,6 +28,12 @@ std::string to_string(ObstacleShape s) {
   return s == ObstacleShape::disc ? "disc" : s == ObstacleShape::segment ? "segment" : "none";
 }
 
+std::string to_string(Unclog u) {
+  return u == Unclog::blow ? "blow" : u == Unclog::vibrate ? "vibrate" : "none";
+}
+
+double clog_detect_time(const HopperCase& c) { return c.clogging.detect_time.value_or(c.hopper.clog_time); }
+
 ResolvedCase resolve(const HopperCase& c) {
   ResolvedCase r;
   r.def = c;

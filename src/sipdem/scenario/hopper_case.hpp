@@ -73,6 +73,21 @@ struct ObstacleDef {
   double height = 0.0;        // m, of its centre above the orifice plane
 };
 
+// The clogging protocol (docs/model.md): a clog is no exit for `detect_time`; it is broken
+// by an upward blow on the grains near the orifice or by a vertical shaking of the silo,
+// or ends the run (none). The run stops after `avalanches` avalanches (0: at end_time).
+enum class Unclog { none, blow, vibrate };
+struct CloggingDef {
+  Unclog unclog = Unclog::none;
+  std::optional<double> detect_time;  // s; empty = hopper.clog_time
+  int avalanches = 0;
+  double blow_acceleration = 100.0;   // m/s^2, upward, on the grains within D_o of the orifice centre
+  double blow_duration = 0.02;        // s
+  double vibrate_amplitude = 0.003;   // m, of the walls' displacement A (1 - cos 2 pi f t)
+  double vibrate_frequency = 30.0;    // Hz
+  double vibrate_duration = 0.1;      // s, rounded up to whole periods
+};
+
 // How snapshots fill the particles: by initial height layer (the paper's banded
 // discharge pictures) or by speed.
 enum class Colouring { layer, speed };
@@ -93,6 +108,7 @@ struct HopperCase {
   ContactDef contact;
   HopperDef hopper;
   ObstacleDef obstacle;
+  CloggingDef clogging;
   OutputDef output;
 };
 
@@ -154,5 +170,9 @@ std::string to_string(Model m);
 std::string to_string(Representation r);
 std::string to_string(RestoringIntegrator i);
 std::string to_string(ObstacleShape s);
+std::string to_string(Unclog u);
+
+// The time without an exit that means a clog: clogging.detect_time, or hopper.clog_time.
+double clog_detect_time(const HopperCase& c);
 
 }  // namespace sipdem

@@ -77,6 +77,7 @@ void at_series(RunState& st, const ResolvedCase& c, const BedState& bed, const S
     r.settle_rms_speed = bed.rms_speed;
     r.voidage_at_opening = row.voidage;
     sc.last_exit = w.time;
+    sc.clog.avalanche_start = w.time;
     assign_layers(w.hosts, bed.surface);
     w.walls[HopperGeometry::plug_wall].active = false;
     rebuild_neighbors(w, st.stepper);
@@ -135,16 +136,20 @@ void at_regroup(RunState& st, const ResolvedCase& c) {
   }
 }
 
+// Without a perturbation the first clog ends the run; with one, the clogging protocol
+// (clogging.hpp) breaks each clog and counts the avalanches.
 std::string stop_rule(RunState& st, const ResolvedCase& c) {
   const HopperCase& d = c.def;
-  const HopperScene& sc = std::any_cast<const HopperScene&>(st.scene);
+  HopperScene& sc = std::any_cast<HopperScene&>(st.scene);
   RunResult& r = st.result;
   const double t = st.world.time;
   if (st.phase == Phase::discharge && !d.hopper.refill && r.inserted - r.discharged == 0) return "empty";
-  if (st.phase == Phase::discharge && t - sc.last_exit > d.hopper.clog_time) {
+  if (st.phase == Phase::discharge && d.clogging.unclog == Unclog::none && t - sc.last_exit > clog_detect_time(d)) {
     r.clogged = true;
     return "clogged";
   }
+  if (st.phase == Phase::discharge && d.clogging.unclog != Unclog::none)
+    if (std::string why = drive_clogging(st, c, sc.clog, sc.last_exit); !why.empty()) return why;
   if (t >= d.simulation.end_time) return "end_time";
   return "";
 }
@@ -164,12 +169,14 @@ void put_scene(ByteWriter& w, const RunState& st) {
   const HopperScene& sc = std::any_cast<const HopperScene&>(st.scene);
   w.f64(sc.phase_start);
   w.f64(sc.last_exit);
+  put_clog_state(w, sc.clog);
 }
 
 void get_scene(ByteReader& r, RunState& st) {
   HopperScene sc;
   sc.phase_start = r.f64();
   sc.last_exit = r.f64();
+  sc.clog = get_clog_state(r);
   st.scene = sc;
 }
 

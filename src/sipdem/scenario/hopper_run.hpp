@@ -3,6 +3,7 @@
 // the case, then fill -> settle -> discharge, with its stop rules.
 #include <cstdint>
 
+#include "sipdem/scenario/clogging.hpp"
 #include "sipdem/scenario/run.hpp"
 
 namespace sipdem {
@@ -27,6 +28,7 @@ inline constexpr uint64_t refill_stream = 0x726566696c6cULL;
 struct HopperScene {
   double phase_start = 0.0;  // s, start of the current phase
   double last_exit = 0.0;    // s, time of the latest exit (or of opening)
+  ClogState clog;            // the clogging protocol (clogging.unclog other than "none")
 };
 
 extern const Scenario hopper_scenario;

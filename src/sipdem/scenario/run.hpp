@@ -54,6 +54,15 @@ struct ExitEvent {
   double fraction;    // discharged / particles in the bed at opening
 };
 
+// One avalanche of the clogging protocol: from the opening or the start of the
+// perturbation that broke the previous clog, to its last exit (or the perturbation's end
+// when no grain left), then clogged until the next perturbation. Times since opening.
+struct Avalanche {
+  double start, end;     // s
+  int size;              // exits
+  double clog_duration;  // s from `end` to the perturbation that broke the clog
+};
+
 struct Progress {
   Phase phase;
   double t;           // s since the start of filling
@@ -90,8 +99,9 @@ struct RunResult {
   double settle_rms_speed = 0.0; // m/s at opening
   double voidage_at_opening = 0.0;
   bool clogged = false;
-  std::string stop_reason;       // "empty", "clogged", "end_time"
+  std::string stop_reason;       // "empty", "clogged", "avalanches", "end_time"
   std::vector<double> exit_times;  // s since opening, ascending
+  std::vector<Avalanche> avalanches;  // those ended by a clog (clogging protocol)
   double max_overlap_ds = 0.0;   // over all series rows
   double max_dzeta_ds = 0.0;     // over all series rows (siphpm)
   uint64_t fingerprint = 0;      // of the exit times and the final state (measure/fingerprint.hpp)
@@ -139,7 +149,8 @@ struct Scenario {
   // At every regroup, after the exited hosts are dropped and before the neighbour list is
   // rebuilt: hosts the scenario adds (reinsertions).
   void (*at_regroup)(RunState& st, const ResolvedCase& c);
-  // Before every step: the reason to stop now ("" to go on); may set result.clogged.
+  // Before every step: the protocol's actions due now (a perturbation) and the reason to
+  // stop now ("" to go on); may set result.clogged.
   std::string (*stop_rule)(RunState& st, const ResolvedCase& c);
   // The scenario's fields of a series row (voidages).
   void (*series_fields)(const RunState& st, const ResolvedCase& c, const BedState& bed, SeriesRow& row);

@@ -1,0 +1,34 @@
+#pragma once
+// The clogging protocol of the silo (docs/model.md): a clog is detected when no grain has
+// left for the detect time; it is recorded as the end of an avalanche and broken by the
+// case's perturbation (an upward blow at the orifice, or a vertical shaking of the silo),
+// which starts the next avalanche.
+#include <string>
+
+#include "sipdem/io/byte_codec.hpp"
+#include "sipdem/scenario/run.hpp"
+
+namespace sipdem {
+
+// The protocol's state between steps; times since the start of filling.
+struct ClogState {
+  double avalanche_start = 0.0;  // s, opening or the start of the perturbation that began it
+  int discharged_at_start = 0;   // exits before the avalanche
+  double perturb_start = -1.0;   // s, the running perturbation's start (< 0: none running)
+  double perturb_end = -1.0;     // s, the latest perturbation's end (< 0: none yet)
+};
+
+// The shaking's duration: clogging.vibrate_duration rounded up to whole periods, so that
+// the walls end at rest where they started.
+double vibrate_time(const CloggingDef& p);
+
+// Before a discharge step: drives the running perturbation or ends it, and detects a clog
+// (no exit since max(last_exit, end of the latest perturbation) for the detect time),
+// which records the avalanche and starts the perturbation. Returns "avalanches" when the
+// case's number of avalanches is reached, else "".
+std::string drive_clogging(RunState& st, const ResolvedCase& c, ClogState& cs, double last_exit);
+
+void put_clog_state(ByteWriter& w, const ClogState& cs);
+ClogState get_clog_state(ByteReader& r);
+
+}  // namespace sipdem
