@@ -354,7 +354,7 @@ HopperCase read_case(Reader& rd) {
   cl.blow_duration = rd.number_or("clogging", "blow_duration", cl.blow_duration, positive, "a time in seconds > 0",
                                   "0.02");
   cl.vibrate_amplitude = rd.number_or("clogging", "vibrate_amplitude", cl.vibrate_amplitude, positive,
-                                      "a displacement amplitude in m > 0", "0.003");
+                                      "a displacement amplitude in m > 0", "0.001");
   cl.vibrate_frequency = rd.number_or("clogging", "vibrate_frequency", cl.vibrate_frequency, positive,
                                       "a frequency in Hz > 0", "30");
   cl.vibrate_duration = rd.number_or("clogging", "vibrate_duration", cl.vibrate_duration, positive,

@@ -83,7 +83,7 @@ struct CloggingDef {
   int avalanches = 0;
   double blow_acceleration = 100.0;   // m/s^2, upward, on the grains within D_o of the orifice centre
   double blow_duration = 0.02;        // s
-  double vibrate_amplitude = 0.003;   // m, of the walls' displacement A (1 - cos 2 pi f t)
+  double vibrate_amplitude = 0.001;   // m, of the walls' displacement A (1 - cos 2 pi f t)
   double vibrate_frequency = 30.0;    // Hz
   double vibrate_duration = 0.1;      // s, rounded up to whole periods
 };
