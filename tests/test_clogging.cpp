@@ -46,10 +46,14 @@ TEST(AvalancheStats, TooFewForTheFitAndTheError) {
   EXPECT_FALSE(avalanche_stats({}).clogging_probability);
 }
 
-// 150 discs refilled above an orifice of 3 d_eq (examples/silo_clogging.toml).
+// 150 discs refilled in a flat-bottomed silo above an orifice of 3 d_eq (the silo of
+// examples/silo_clogging.toml), clogs detected after 0.2 s.
 ResolvedCase narrow_silo(std::vector<std::string> sets) {
-  sets.push_back("simulation.end_time=3");
-  const LoadedCase lc = load_case(std::string(SIPDEM_EXAMPLES_DIR) + "/silo_clogging.toml", sets);
+  for (const char* s : {"particles.shape=\"circle\"", "particles.count=150", "hopper.width=0.05", "hopper.height=0.25",
+                        "hopper.base_angle=0", "hopper.orifice=0.00863", "hopper.refill=true",
+                        "clogging.detect_time=0.2", "simulation.end_time=3", "output.frame_interval=0"})
+    sets.push_back(s);
+  const LoadedCase lc = load_case(std::string(SIPDEM_EXAMPLES_DIR) + "/small_hopper.toml", sets);
   EXPECT_TRUE(lc.ok());
   return lc.resolved;
 }
@@ -75,7 +79,7 @@ void expect_unclogged(const ResolvedCase& c) {
   EXPECT_LE(exits, r.discharged);
 }
 
-TEST(Clogging, BlowBreaksTheClogAndTheSiloFlowsAgain) { expect_unclogged(narrow_silo({})); }
+TEST(Clogging, BlowBreaksTheClogAndTheSiloFlowsAgain) { expect_unclogged(narrow_silo({"clogging.unclog=\"blow\""})); }
 
 TEST(Clogging, VibrationBreaksTheClogAndTheSiloFlowsAgain) {
   expect_unclogged(narrow_silo({"clogging.unclog=\"vibrate\"", "clogging.avalanches=3"}));
