@@ -68,7 +68,7 @@ TEST(Obstacle, DiscIsOneDiscWallCentredAboveTheOrifice) {
 TEST(Obstacle, SegmentIsHorizontalOfItsLengthAtItsHeight) {
   ObstacleDef o{ObstacleShape::segment, 0.0, 0.04, 0.06};
   const HopperGeometry g(HopperDef{}, o);
-  const Wall& w = g.walls(0.5)[HopperGeometry::obstacle_wall];
+  const Wall w = g.walls(0.5)[HopperGeometry::obstacle_wall];
   EXPECT_EQ(w.a.x, -0.02);
   EXPECT_EQ(w.b.x, 0.02);
   EXPECT_EQ(w.a.y, 0.06);

@@ -144,6 +144,11 @@ int run_case(const std::string& path, const std::string& out_dir, const std::vec
       fmt::print("flow rate {:.1f} particles/s = {:.4g} kg/s per metre of depth (fit of the 20-80 % discharge)\n",
                  summary["flow_rate_particles_per_second"].get<double>(),
                  summary["flow_rate_kg_per_second_per_metre"].get<double>());
+    if (r.def.clogging.unclog != Unclog::none) {
+      const nlohmann::json& cl = summary["clogging"];
+      fmt::print("clogging: {} avalanches, mean size {} particles; {}/avalanches.csv\n", cl["avalanches"].get<int>(),
+                 cl["mean_avalanche_size"].dump(), dir);
+    }
     fmt::print("results: {}/summary.json, {}/discharge.csv, {}/series.csv\n", dir, dir, dir);
   } catch (const OutputError& e) {
     fmt::print(stderr, "error: {}\n", e.what());

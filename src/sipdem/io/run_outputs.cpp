@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "sipdem/io/avalanche_table.hpp"
+
 namespace sipdem {
 
 namespace {
@@ -65,7 +67,9 @@ nlohmann::json RunOutputs::finish(const ResolvedCase& r, const RunResult& res, c
   series_.close();
   discharge_.close();
   averaged = frame_interval_ > 0.0 ? frames_.finish() : 0;
-  nlohmann::json summary = summary_json(r, res, info);
+  if (r.def.clogging.unclog != Unclog::none)
+    write_file_atomically(dir_ + "/avalanches.csv", avalanches_csv(res.avalanches));
+  nlohmann::json summary = summary_json(r, res, info);  // last: a complete summary.json marks a finished run
   write_file_atomically(dir_ + "/summary.json", summary.dump(2) + "\n");
   return summary;
 }
