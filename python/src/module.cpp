@@ -77,6 +77,7 @@ py::dict series_columns(const std::vector<SeriesRow>& rows) {
   d["orifice_voidage"] = column(&SeriesRow::orifice_voidage);
   d["envelope_voidage"] = column(&SeriesRow::envelope_voidage);
   d["envelope_orifice_voidage"] = column(&SeriesRow::envelope_orifice_voidage);
+  d["reinserted"] = column(&SeriesRow::reinserted);
   return d;
 }
 

@@ -23,6 +23,9 @@ def test_same_fingerprint_and_discharge_bytes(case, tmp):
     # the in-memory tables are the files' rows (discharge.csv has the leading 0,0,0,0 row)
     d = sim.discharge
     assert len(d["t"]) == sim.discharged == len((tmp / "cli" / "discharge.csv").read_text().splitlines()) - 2
+    # ... and the in-memory series has every column of series.csv
+    header = (tmp / "cli" / "series.csv").read_text().splitlines()[0].split(",")
+    assert list(sim.series) == header
 
 
 def test_python_checkpoint_resumes_in_cli(case, tmp):
