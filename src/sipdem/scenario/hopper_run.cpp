@@ -118,6 +118,7 @@ void at_regroup(RunState& st, const ResolvedCase& c) {
   const HopperGeometry g(c.def.hopper, c.def.obstacle);
   World& w = st.world;
   RunResult& r = st.result;
+  if (r.reinserted == r.discharged) return;  // nothing left since the last regroup
   const double reach = c.decoration.max_reach;
   double top = 0.0;
   for (size_t i = 0; i < w.hosts.size(); ++i) top = std::max(top, w.hosts.y[i] + w.hosts.reach[i]);
