@@ -59,6 +59,7 @@ add_library(sipdem_core
   src/sipdem/scenario/pour.cpp
   src/sipdem/scenario/avalanche_stats.cpp
   src/sipdem/scenario/clogging.cpp
+  src/sipdem/scenario/silo_measures.cpp
   src/sipdem/scenario/hopper_run.cpp
   src/sipdem/scenario/run.cpp
   src/sipdem/scenario/scenarios.cpp
@@ -70,6 +71,8 @@ add_library(sipdem_core
   src/sipdem/measure/fields.cpp
   src/sipdem/measure/coordination.cpp
   src/sipdem/measure/fingerprint.cpp
+  src/sipdem/measure/outlet_profile.cpp
+  src/sipdem/measure/heap.cpp
 )
 target_include_directories(sipdem_core PUBLIC src)
 # GCC's SLP vectorizer packs the contact stage's scalar pair arithmetic into two-lane
@@ -85,6 +88,7 @@ target_link_libraries(sipdem_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt)
 add_library(sipdem_io
   src/sipdem/io/case_file.cpp
   src/sipdem/io/avalanche_table.cpp
+  src/sipdem/io/outlet_table.cpp
   src/sipdem/io/output_files.cpp
   src/sipdem/io/summary.cpp
   src/sipdem/io/progress.cpp

@@ -12,6 +12,7 @@ add_executable(sipdem_tests
   test_measures.cpp
   test_silo.cpp
   test_clogging.cpp
+  test_outlet.cpp
   test_case_file.cpp
   test_siphpm.cpp
   test_checkpoint.cpp

@@ -120,6 +120,12 @@ const std::vector<BadCase>& bad_cases() {
        "clogging.vibrate_duration", 3, "a time in seconds > 0"},
       {"vibrate_key_when_blowing", "[clogging]\nunclog = \"blow\"\nvibrate_frequency = 30\n",
        "clogging.vibrate_frequency", 3, "does not use vibrate_frequency; expected blow_acceleration"},
+      {"outlet_bins_too_few", "[outlet]\nbins = 2\n", "outlet.bins", 2, "expected a whole number from 3 to 200"},
+      {"outlet_bins_float", "[outlet]\n\nbins = 12.5\n", "outlet.bins", 3, "expected a whole number from 3 to 200"},
+      {"outlet_band_zero", "[outlet]\nband = 0\n", "outlet.band", 2, "expected a band height in units of d_eq in (0, 5]"},
+      {"outlet_band_too_high", "[outlet]\nband = 5.5\n", "outlet.band", 2, "in units of d_eq in (0, 5]"},
+      {"outlet_band_string", "[outlet]\nband = \"thin\"\n", "outlet.band", 2, "expected a band height"},
+      {"outlet_unknown_key", "[outlet]\nbin = 12\n", "outlet.bin", 2, "did you mean bins?"},
       {"obstacle_bad_shape", "[obstacle]\nshape = \"square\"\n", "obstacle.shape", 2,
        "expected one of \"none\", \"disc\", \"segment\""},
       {"obstacle_diameter_zero", "[obstacle]\nshape = \"disc\"\ndiameter = 0\nheight = 0.04\n", "obstacle.diameter", 3,
@@ -413,7 +419,9 @@ const std::vector<BadCase> cli_rows() {
       "obstacle_disc_with_length", "obstacle_wider_than_bin", "obstacle_disc_below_orifice",
       "unclog_unknown", "detect_time_zero", "detect_time_and_clog_time", "avalanches_negative",
       "avalanches_without_unclog", "blow_acceleration_zero", "blow_duration_string", "blow_key_when_vibrating",
-      "vibrate_amplitude_negative", "vibrate_frequency_zero", "vibrate_duration_zero", "vibrate_key_when_blowing"};
+      "vibrate_amplitude_negative", "vibrate_frequency_zero", "vibrate_duration_zero", "vibrate_key_when_blowing",
+      "outlet_bins_too_few", "outlet_bins_float", "outlet_band_zero", "outlet_band_too_high", "outlet_band_string",
+      "outlet_unknown_key"};
   std::vector<BadCase> rows;
   for (const auto& n : names)
     for (const auto& r : bad_cases())

@@ -74,6 +74,7 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& schema() {
       {"obstacle", {"shape", "diameter", "length", "height"}},
       {"clogging", {"unclog", "detect_time", "avalanches", "blow_acceleration", "blow_duration", "vibrate_amplitude",
                     "vibrate_frequency", "vibrate_duration"}},
+      {"outlet", {"bins", "band"}},
       {"output", {"dir", "series_interval", "frame_interval", "colour", "checkpoint_interval", "checkpoint_wall_interval"}},
   };
   return s;
@@ -491,6 +492,11 @@ HopperCase read_case(Reader& rd) {
                                       "a frequency in Hz > 0", "30");
   cl.vibrate_duration = rd.number_or("clogging", "vibrate_duration", cl.vibrate_duration, positive,
                                      "a time in seconds > 0", "0.1");
+
+  auto& ol = c.outlet;
+  ol.bins = static_cast<int>(rd.integer("outlet", "bins", ol.bins, 3, 200, "12"));
+  ol.band = rd.number_or("outlet", "band", ol.band, [](double v) { return v > 0.0 && v <= 5.0; },
+                         "a band height in units of d_eq in (0, 5]", "1.0");
 
   auto& o = c.output;
   o.dir = rd.text("output", "dir", o.dir);
@@ -919,6 +925,10 @@ std::string describe_resolved(const ResolvedCase& r) {
     }
   }
   append_line(s, "# estimated settled bed height {:.4f} m (solid fraction {})", r.bed_height, assumed_solid_fraction);
+  append_line(s, "\n[outlet]");
+  append_line(s, "bins = {}", c.outlet.bins);
+  append_line(s, "band = {}      # d_eq: |y| < {:.4g} m about the orifice plane", c.outlet.band,
+              0.5 * c.outlet.band * r.props.equivalent_diameter);
   append_line(s, "\n[output]");
   append_line(s, "dir = \"{}\"", c.output.dir);
   append_line(s, "series_interval = {}", c.output.series_interval);

@@ -119,6 +119,24 @@ void put_stepper(ByteWriter& w, const Stepper& s) {
   w.f64(s.max_deviation);
 }
 
+void put_outlet(ByteWriter& w, const OutletSums& s) {
+  w.i32(s.samples);
+  w.f64s(s.solid);
+  w.f64s(s.mass);
+  w.f64s(s.momentum);
+  w.i32s(s.occupied);
+}
+
+void put_heap_side(ByteWriter& w, const std::optional<HeapSide>& s) {
+  w.boolean(s.has_value());
+  if (!s) return;
+  w.f64(s->angle_deg);
+  w.f64(s->fit.slope);
+  w.f64(s->fit.intercept);
+  w.f64(s->fit.r2);
+  w.i32(s->fit.points);
+}
+
 void put_result(ByteWriter& w, const RunResult& r) {
   w.i32(r.inserted);
   w.i32(r.discharged);
@@ -140,6 +158,9 @@ void put_result(ByteWriter& w, const RunResult& r) {
     w.i32(a.size);
     w.f64(a.clog_duration);
   });
+  put_outlet(w, r.outlet);
+  put_heap_side(w, r.heap.left);
+  put_heap_side(w, r.heap.right);
   w.f64(r.max_overlap_ds);
   w.f64(r.max_dzeta_ds);
   w.u64(r.fingerprint);
@@ -297,6 +318,29 @@ void get_stepper(ByteReader& r, Stepper& s) {
   s.max_deviation = r.f64();
 }
 
+OutletSums get_outlet(ByteReader& r) {
+  OutletSums s;
+  s.samples = r.i32();
+  s.solid = r.f64s();
+  s.mass = r.f64s();
+  s.momentum = r.f64s();
+  s.occupied = r.i32s();
+  if (s.mass.size() != s.solid.size() || s.momentum.size() != s.solid.size() || s.occupied.size() != s.solid.size())
+    throw DecodeError("the outlet profile's bins do not agree in number: corrupt");
+  return s;
+}
+
+std::optional<HeapSide> get_heap_side(ByteReader& r) {
+  if (!r.boolean()) return std::nullopt;
+  HeapSide s;
+  s.angle_deg = r.f64();
+  s.fit.slope = r.f64();
+  s.fit.intercept = r.f64();
+  s.fit.r2 = r.f64();
+  s.fit.points = r.i32();
+  return s;
+}
+
 void get_result(ByteReader& r, RunResult& res) {
   res.inserted = r.i32();
   res.discharged = r.i32();
@@ -320,6 +364,9 @@ void get_result(ByteReader& r, RunResult& res) {
     a.clog_duration = r.f64();
     return a;
   });
+  res.outlet = get_outlet(r);
+  res.heap.left = get_heap_side(r);
+  res.heap.right = get_heap_side(r);
   res.max_overlap_ds = r.f64();
   res.max_dzeta_ds = r.f64();
   res.fingerprint = r.u64();
@@ -494,6 +541,8 @@ uint64_t case_fingerprint(const ResolvedCase& c) {
   w.f64(d.clogging.vibrate_amplitude);
   w.f64(d.clogging.vibrate_frequency);
   w.f64(d.clogging.vibrate_duration);
+  w.i32(d.outlet.bins);
+  w.f64(d.outlet.band);
   w.f64(d.output.series_interval);
   w.f64(d.output.frame_interval);
   return fnv1a64(w.bytes());

@@ -16,13 +16,11 @@
 
 #include "sipdem/io/snapshot.hpp"
 #include "sipdem/io/vtk_format.hpp"
+#include "sipdem/measure/discharge.hpp"
 #include "sipdem/measure/fields.hpp"
 #include "sipdem/scenario/hopper_run.hpp"
 
 namespace sipdem {
-
-// The steady discharge over which fields_mean.vti is averaged (fraction discharged).
-inline constexpr double steady_fraction_lo = 0.2, steady_fraction_hi = 0.8;
 
 class FrameOutput {
  public:

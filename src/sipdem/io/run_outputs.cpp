@@ -1,8 +1,12 @@
 #include "sipdem/io/run_outputs.hpp"
 
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include "sipdem/io/avalanche_table.hpp"
+#include "sipdem/io/outlet_table.hpp"
+#include "sipdem/scenario/silo_measures.hpp"
 
 namespace sipdem {
 
@@ -20,6 +24,18 @@ std::optional<uint64_t> mark_of(const std::vector<OutputMark>* marks, const std:
 const std::string& made(const std::string& dir) {
   make_output_dir(dir);
   return dir;
+}
+
+// outlet_profile.csv and its plot outlet_profile.svg.
+void write_outlet_profile(const std::string& dir, const ResolvedCase& r, const RunResult& res) {
+  const std::vector<OutletBin> profile = outlet_profile(res.outlet, outlet_band(r));
+  const auto fit = fit_outlet_profile(profile);
+  write_file_atomically(dir + "/outlet_profile.csv", outlet_profile_csv(profile, fit));
+  const std::string title =
+      fit ? fmt::format("outlet profile, {} samples: v0 = {:.3g} m/s = {:.3f} sqrt(gD), R^2 = {:.3f}",
+                        res.outlet.samples, fit->v0, fit->v0 / std::sqrt(r.gravity * r.def.hopper.orifice), fit->r2)
+          : fmt::format("outlet profile, {} samples: no fit", res.outlet.samples);
+  write_file_atomically(dir + "/outlet_profile.svg", outlet_profile_svg(profile, fit, title));
 }
 
 }  // namespace
@@ -69,6 +85,7 @@ nlohmann::json RunOutputs::finish(const ResolvedCase& r, const RunResult& res, c
   averaged = frame_interval_ > 0.0 ? frames_.finish() : 0;
   if (r.def.clogging.unclog != Unclog::none)
     write_file_atomically(dir_ + "/avalanches.csv", avalanches_csv(res.avalanches));
+  write_outlet_profile(dir_, r, res);
   nlohmann::json summary = summary_json(r, res, info);  // last: a complete summary.json marks a finished run
   write_file_atomically(dir_ + "/summary.json", summary.dump(2) + "\n");
   return summary;

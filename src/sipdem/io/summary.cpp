@@ -1,5 +1,6 @@
 #include "sipdem/io/summary.hpp"
 
+#include <cmath>
 #include <numbers>
 
 #include <fmt/format.h>
@@ -7,6 +8,7 @@
 #include "sipdem/measure/discharge.hpp"
 #include "sipdem/scenario/avalanche_stats.hpp"
 #include "sipdem/scenario/clogging.hpp"
+#include "sipdem/scenario/silo_measures.hpp"
 
 namespace sipdem {
 
@@ -57,6 +59,7 @@ nlohmann::json resolved_inputs_json(const ResolvedCase& r) {
   j["hopper"] = {{"width", c.hopper.width}, {"height", c.hopper.height}, {"base_angle", c.hopper.base_angle},
                  {"orifice", c.hopper.orifice}, {"clog_time", c.hopper.clog_time},
                  {"refill", c.hopper.refill}};
+  j["outlet"] = {{"bins", c.outlet.bins}, {"band", c.outlet.band}};
   if (c.clogging.unclog != Unclog::none) {
     const CloggingDef& cl = c.clogging;
     j["clogging"] = {{"unclog", to_string(cl.unclog)}, {"detect_time", clog_detect_time(c)},
@@ -92,6 +95,41 @@ nlohmann::json clogging_json(const std::vector<Avalanche>& avalanches) {
           {"flow_rate_during_avalanches_particles_per_second", optional_number(a.flow_rate)},
           {"clogging_probability_per_particle", optional_number(a.clogging_probability)},
           {"clogging_probability_estimate", "1 / mean_avalanche_size"}};
+}
+
+// The outlet profile's band, its samples and the fit of the self-similar form.
+nlohmann::json outlet_json(const ResolvedCase& r, const RunResult& res) {
+  const OutletBand band = outlet_band(r);
+  const auto fit = fit_outlet_profile(outlet_profile(res.outlet, band));
+  const double D = band.orifice;
+  return {{"form", "-v_y = v0 sqrt(1 - (2x/D)^2)"},
+          {"window", r.def.hopper.refill ? "first exit to the end" : "20-80 % discharged"},
+          {"band_height", band.height},
+          {"band_height_over_d_eq", r.def.outlet.band},
+          {"bins", band.bins},
+          {"samples", res.outlet.samples},
+          {"v0", fit ? nlohmann::json(fit->v0) : nlohmann::json()},
+          {"v0_over_sqrt_gD", fit ? nlohmann::json(fit->v0 / std::sqrt(r.gravity * D)) : nlohmann::json()},
+          {"r2", fit ? nlohmann::json(fit->r2) : nlohmann::json()},
+          {"fitted_bins", fit ? fit->bins : 0}};
+}
+
+// The residual heap's two sides (measure/heap.hpp) and their mean.
+nlohmann::json heap_json(const ResolvedCase& r, const ResidualHeap& h) {
+  const auto side = [](const std::optional<HeapSide>& s) {
+    return s ? nlohmann::json{{"angle_deg", s->angle_deg}, {"r2", s->fit.r2}, {"columns", s->fit.points}}
+             : nlohmann::json();
+  };
+  const double d = r.props.equivalent_diameter;
+  return {{"angle_left_deg", h.left ? nlohmann::json(h.left->angle_deg) : nlohmann::json()},
+          {"angle_right_deg", h.right ? nlohmann::json(h.right->angle_deg) : nlohmann::json()},
+          {"angle_mean_deg", h.left && h.right ? nlohmann::json(0.5 * (h.left->angle_deg + h.right->angle_deg))
+                                               : nlohmann::json()},
+          {"left", side(h.left)},
+          {"right", side(h.right)},
+          {"column_width", d},
+          {"fit_range", {0.5 * r.def.hopper.orifice + heap_orifice_margin * d,
+                         0.5 * r.def.hopper.width - heap_wall_margin * d}}};
 }
 
 }  // namespace
@@ -139,7 +177,7 @@ nlohmann::json summary_json(const ResolvedCase& r, const RunResult& res, const R
   // Mass per second per metre of depth: M / t per particle.
   j["flow_rate_kg_per_second_per_metre"] =
       fit ? nlohmann::json(fit->particles_per_second * r.mass / r.def.particles.thickness) : nlohmann::json();
-  j["flow_rate_fit"] = {{"from_fraction", 0.2}, {"to_fraction", 0.8}, {"points", fit ? fit->points : 0}};
+  j["flow_rate_fit"] = {{"from_fraction", steady_fraction_lo}, {"to_fraction", steady_fraction_hi}, {"points", fit ? fit->points : 0}};
   j["discharge_time"] = res.exit_times.empty() ? nlohmann::json() : nlohmann::json(res.exit_times.back());
   j["time_to_50_percent"] = optional_number(time_to_fraction(res.exit_times, total, 0.5));
   j["time_to_90_percent"] = optional_number(time_to_fraction(res.exit_times, total, 0.9));
@@ -171,6 +209,8 @@ nlohmann::json summary_json(const ResolvedCase& r, const RunResult& res, const R
     j["max_dzeta_over_ds"] = res.max_dzeta_ds;
   }
   if (r.def.clogging.unclog != Unclog::none) j["clogging"] = clogging_json(res.avalanches);
+  j["outlet"] = outlet_json(r, res);
+  if (measures_heap(r.def)) j["heap"] = heap_json(r, res.heap);
   j["dt_limited_by"] = r.limits.reason;
   return j;
 }

@@ -6,6 +6,10 @@
 
 namespace sipdem {
 
+// The steady discharge (fraction of the charge discharged) over which the flow rate is
+// fitted, and the mean fields and the outlet profile are averaged without refill.
+inline constexpr double steady_fraction_lo = 0.2, steady_fraction_hi = 0.8;
+
 struct FlowRateFit {
   double particles_per_second = 0.0;
   double intercept = 0.0;   // particles at t = 0 of the fit line
@@ -15,8 +19,8 @@ struct FlowRateFit {
 // exit_times: ascending times (s since opening) of the discharged particles; total: the
 // particles in the bed at opening. Fits count(t) on the exits with fraction in [lo, hi].
 // Empty if fewer than 3 exits fall in the window.
-std::optional<FlowRateFit> fit_flow_rate(const std::vector<double>& exit_times, int total, double lo = 0.2,
-                                         double hi = 0.8);
+std::optional<FlowRateFit> fit_flow_rate(const std::vector<double>& exit_times, int total,
+                                         double lo = steady_fraction_lo, double hi = steady_fraction_hi);
 
 // Time (s since opening) at which the discharged fraction first reaches f; empty if never.
 std::optional<double> time_to_fraction(const std::vector<double>& exit_times, int total, double f);

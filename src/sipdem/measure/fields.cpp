@@ -136,9 +136,7 @@ Fields coarse_grain(const World& w, const std::vector<size_t>& hosts, const Grid
 
 double box_voidage(const World& w, Vec2 lo, Vec2 hi, AreaBasis basis) {
   const auto body = shape_outlines(w, basis);
-  std::vector<double> extent(body.size(), 0.0);  // an envelope outline may stand beyond the reach
-  for (size_t k = 0; k < body.size(); ++k)
-    for (Vec2 v : body[k]) extent[k] = std::max(extent[k], norm(v));
+  const std::vector<double> extent = outline_extents(body);  // an envelope outline may stand beyond the reach
   std::vector<Vec2> outline, a, b;
   double solid = 0.0;
   for (size_t i = 0; i < w.hosts.size(); ++i) {

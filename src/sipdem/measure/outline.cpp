@@ -1,5 +1,6 @@
 #include "sipdem/measure/outline.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -24,6 +25,13 @@ std::vector<std::vector<Vec2>> shape_outlines(const World& w, AreaBasis basis) {
     }
   }
   return out;
+}
+
+std::vector<double> outline_extents(const std::vector<std::vector<Vec2>>& body) {
+  std::vector<double> extent(body.size(), 0.0);
+  for (size_t k = 0; k < body.size(); ++k)
+    for (Vec2 v : body[k]) extent[k] = std::max(extent[k], norm(v));
+  return extent;
 }
 
 void host_outline(const World& w, const std::vector<std::vector<Vec2>>& body, size_t i, std::vector<Vec2>& out) {

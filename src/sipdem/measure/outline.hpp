@@ -20,6 +20,10 @@ enum class AreaBasis { nominal, envelope };
 // Body-frame vertices (counter-clockwise) of each entry of World::shapes.
 std::vector<std::vector<Vec2>> shape_outlines(const World& w, AreaBasis basis = AreaBasis::nominal);
 
+// Per entry of `body`: the largest distance of a vertex from the centroid (an outline may
+// stand beyond the cover's reach, as a circle's 32-gon does).
+std::vector<double> outline_extents(const std::vector<std::vector<Vec2>>& body);
+
 // Appends the world-frame vertices of host i (counter-clockwise) to `out`.
 void host_outline(const World& w, const std::vector<std::vector<Vec2>>& body, size_t i, std::vector<Vec2>& out);
 

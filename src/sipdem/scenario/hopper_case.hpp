@@ -97,6 +97,13 @@ struct CloggingDef {
   double vibrate_duration = 0.1;      // s, rounded up to whole periods
 };
 
+// The outlet profile (measure/outlet_profile.hpp): bins across the orifice and the
+// height of the band centred on the orifice plane.
+struct OutletDef {
+  int bins = 12;       // equal bins across |x| < D_o / 2
+  double band = 1.0;   // band height in units of d_eq, (0, 5]
+};
+
 // How snapshots fill the particles: by initial height layer (the paper's banded
 // discharge pictures) or by speed.
 enum class Colouring { layer, speed };
@@ -118,6 +125,7 @@ struct HopperCase {
   HopperDef hopper;
   ObstacleDef obstacle;
   CloggingDef clogging;
+  OutletDef outlet;
   OutputDef output;
 };
 

@@ -9,6 +9,7 @@
 #include "sipdem/measure/fields.hpp"
 #include "sipdem/scenario/hopper_geometry.hpp"
 #include "sipdem/scenario/pour.hpp"
+#include "sipdem/scenario/silo_measures.hpp"
 
 namespace sipdem {
 
@@ -88,7 +89,8 @@ void at_series(RunState& st, const ResolvedCase& c, const BedState& bed, const S
   }
 }
 
-// A host whose centroid is below the exit line has left: its exit is recorded once.
+// A host whose centroid is below the exit line has left: its exit is recorded once. Then
+// the step's sample of the outlet profile.
 void after_step(RunState& st, const ResolvedCase& c, const RunCallbacks& cb) {
   if (st.phase != Phase::discharge) return;
   const double y_exit = HopperFrame(c).y_exit;
@@ -107,6 +109,7 @@ void after_step(RunState& st, const ResolvedCase& c, const RunCallbacks& cb) {
       cb.exit({w.time - r.t_open, r.discharged, r.discharged * c.mass,
                static_cast<double>(r.discharged) / r.inserted});
   }
+  sample_outlet_window(st, c);
 }
 
 // Refill: each exited particle (all dropped by now) comes back at rest, at a random x
@@ -139,7 +142,7 @@ void at_regroup(RunState& st, const ResolvedCase& c) {
 
 // Without a perturbation the first clog ends the run; with one, the clogging protocol
 // (clogging.hpp) breaks each clog and counts the avalanches.
-std::string stop_rule(RunState& st, const ResolvedCase& c) {
+std::string stop_reason(RunState& st, const ResolvedCase& c) {
   const HopperCase& d = c.def;
   HopperScene& sc = std::any_cast<HopperScene&>(st.scene);
   RunResult& r = st.result;
@@ -153,6 +156,13 @@ std::string stop_rule(RunState& st, const ResolvedCase& c) {
     if (std::string why = drive_clogging(st, c, sc.clog, sc.last_exit); !why.empty()) return why;
   if (t >= d.simulation.end_time) return "end_time";
   return "";
+}
+
+// The stop reason, and at the stop the residual heap (silo_measures.hpp).
+std::string stop_rule(RunState& st, const ResolvedCase& c) {
+  std::string why = stop_reason(st, c);
+  if (!why.empty()) measure_residual_heap(st, c);
+  return why;
 }
 
 // The voidage below the free surface and in the box above the orifice, on the nominal

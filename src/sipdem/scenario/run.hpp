@@ -14,6 +14,8 @@
 
 #include "sipdem/io/byte_codec.hpp"
 #include "sipdem/measure/bed.hpp"
+#include "sipdem/measure/heap.hpp"
+#include "sipdem/measure/outlet_profile.hpp"
 #include "sipdem/scenario/hopper_case.hpp"
 #include "sipdem/world/world.hpp"
 
@@ -102,6 +104,8 @@ struct RunResult {
   std::string stop_reason;       // "empty", "clogged", "avalanches", "end_time"
   std::vector<double> exit_times;  // s since opening, ascending
   std::vector<Avalanche> avalanches;  // those ended by a clog (clogging protocol)
+  OutletSums outlet;             // samples of the outlet profile (scenario/silo_measures.hpp)
+  ResidualHeap heap;             // at the stop of a flat-bottomed silo without refill
   double max_overlap_ds = 0.0;   // over all series rows
   double max_dzeta_ds = 0.0;     // over all series rows (siphpm)
   uint64_t fingerprint = 0;      // of the exit times and the final state (measure/fingerprint.hpp)

@@ -1,0 +1,25 @@
+#include "sipdem/scenario/silo_measures.hpp"
+
+namespace sipdem {
+
+OutletBand outlet_band(const ResolvedCase& c) {
+  return {c.def.hopper.orifice, c.def.outlet.band * c.props.equivalent_diameter, c.def.outlet.bins};
+}
+
+void sample_outlet_window(RunState& st, const ResolvedCase& c) {
+  const RunResult& r = st.result;
+  if (st.phase != Phase::discharge) return;
+  const double fraction = r.inserted > 0 ? static_cast<double>(r.discharged) / r.inserted : 0.0;
+  const bool steady = c.def.hopper.refill ? r.discharged > 0
+                                          : fraction >= steady_fraction_lo && fraction <= steady_fraction_hi;
+  if (steady) sample_outlet(st.world, outlet_band(c), st.result.outlet);
+}
+
+bool measures_heap(const HopperCase& d) { return d.hopper.base_angle == 0.0 && !d.hopper.refill; }
+
+void measure_residual_heap(RunState& st, const ResolvedCase& c) {
+  if (!measures_heap(c.def) || st.result.t_open < 0.0) return;
+  st.result.heap = residual_heap(st.world, c.def.hopper.width, c.def.hopper.orifice, c.props.equivalent_diameter);
+}
+
+}  // namespace sipdem
