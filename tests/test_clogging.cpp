@@ -59,7 +59,8 @@ ResolvedCase narrow_silo(std::vector<std::string> sets) {
 }
 
 // Clogs, is unclogged, flows again: grains leave after the first clog; the rows are whole
-// avalanches of positive duration, each ended by a clog of at least the detect time.
+// avalanches of positive duration and (after the first) positive size, each ended by a
+// clog of at least the detect time.
 void expect_unclogged(const ResolvedCase& c) {
   omp_set_num_threads(1);
   RunState st = start_run(c);
@@ -70,7 +71,9 @@ void expect_unclogged(const ResolvedCase& c) {
   int exits = 0;
   for (size_t k = 0; k < r.avalanches.size(); ++k) {
     const Avalanche& a = r.avalanches[k];
-    EXPECT_GE(a.size, 0);
+    if (k > 0) {
+      EXPECT_GT(a.size, 0) << "avalanche " << k << ": a perturbation that fails starts none";
+    }
     EXPECT_GT(a.end - a.start, 0.0) << "avalanche " << k;
     EXPECT_GE(a.clog_duration, clog_detect_time(c.def));
     exits += a.size;
@@ -83,6 +86,20 @@ TEST(Clogging, BlowBreaksTheClogAndTheSiloFlowsAgain) { expect_unclogged(narrow_
 
 TEST(Clogging, VibrationBreaksTheClogAndTheSiloFlowsAgain) {
   expect_unclogged(narrow_silo({"clogging.unclog=\"vibrate\"", "clogging.avalanches=3"}));
+}
+
+// A blow of 20 m/s^2 cannot break this silo's first arch: it is blown again and again,
+// and the one clog, growing, ends the only avalanche; no empty avalanche is recorded.
+TEST(Clogging, BlowThatLeavesTheArchStandingStartsNoAvalanche) {
+  const ResolvedCase c = narrow_silo({"clogging.unclog=\"blow\"", "clogging.blow_acceleration=20"});
+  omp_set_num_threads(1);
+  const RunResult r = run_to_end(c, {});
+  EXPECT_EQ(r.stop_reason, "end_time");
+  ASSERT_EQ(r.avalanches.size(), 1u);
+  EXPECT_GT(r.avalanches[0].size, 0);
+  EXPECT_EQ(r.discharged, r.avalanches[0].size);
+  const double blows = c.def.clogging.blow_duration + clog_detect_time(c.def);  // one failed try
+  EXPECT_GT(r.avalanches[0].clog_duration, clog_detect_time(c.def) + 5.0 * blows);
 }
 
 TEST(Clogging, StopsAfterTheNumberOfAvalanches) {

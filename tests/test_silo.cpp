@@ -154,6 +154,32 @@ TEST(Refill, BedPlusDischargedLessReinsertedIsTheCountAtEveryRow) {
   EXPECT_GE(ids.back(), 80) << "no reinserted particle in the world";
 }
 
+// The flat silo of examples/silo_clogging.toml with a wide orifice (7 d_eq) passes its
+// 150 discs four times over: every reinserted particle starts within two bounding
+// diameters of the highest point of the bed at opening, so none falls far enough to
+// strike the bed harder than the pour did.
+TEST(Refill, ReinsertedParticlesStartJustAboveTheBed) {
+  const LoadedCase lc = load_case(std::string(SIPDEM_EXAMPLES_DIR) + "/silo_clogging.toml",
+                                  {"hopper.orifice=0.02"});
+  ASSERT_TRUE(lc.ok()) << lc.errors.front().text();
+  const ResolvedCase& c = lc.resolved;
+  omp_set_num_threads(1);
+  RunState st = start_run(c);
+  while (!st.done && st.result.t_open < 0.0) advance_run(st, c, {}, 100);
+  const Hosts& h = st.world.hosts;
+  double bed_top = 0.0;
+  for (size_t i = 0; i < h.size(); ++i) bed_top = std::max(bed_top, h.y[i] + h.reach[i]);
+  const double reach = c.decoration.max_reach;
+  double highest = 0.0;
+  while (!st.done && st.result.discharged < 600) {
+    advance_run(st, c, {}, 200);
+    for (size_t i = 0; i < h.size(); ++i) highest = std::max(highest, h.y[i] + h.reach[i]);
+  }
+  EXPECT_FALSE(st.done) << st.result.stop_reason;
+  EXPECT_GE(st.result.reinserted, 450);
+  EXPECT_LT(highest, bed_top + 4.0 * reach) << "reinserted particles stack up above the bed";
+}
+
 // A checkpoint taken while particles are being reinserted continues to the same bytes as
 // the run it came from, and two threads reach the same state as one.
 TEST(Refill, CheckpointContinuesBitForBitAndThreadsAgree) {

@@ -146,8 +146,10 @@ int run_case(const std::string& path, const std::string& out_dir, const std::vec
                  summary["flow_rate_kg_per_second_per_metre"].get<double>());
     if (r.def.clogging.unclog != Unclog::none) {
       const nlohmann::json& cl = summary["clogging"];
-      fmt::print("clogging: {} avalanches, mean size {} particles; {}/avalanches.csv\n", cl["avalanches"].get<int>(),
-                 cl["mean_avalanche_size"].dump(), dir);
+      const std::string mean = cl["mean_avalanche_size"].is_null()
+                                   ? ""
+                                   : fmt::format(", mean size {:.4g} particles", cl["mean_avalanche_size"].get<double>());
+      fmt::print("clogging: {} avalanches{}; {}/avalanches.csv\n", cl["avalanches"].get<int>(), mean, dir);
     }
     fmt::print("results: {}/summary.json, {}/discharge.csv, {}/series.csv\n", dir, dir, dir);
   } catch (const OutputError& e) {

@@ -57,8 +57,14 @@ std::string drive_clogging(RunState& st, const ResolvedCase& c, ClogState& cs, d
   const double end = std::max(last_exit, cs.perturb_end);
   if (t - end <= clog_detect_time(c.def)) return "";
   r.clogged = true;
-  r.avalanches.push_back({cs.avalanche_start - r.t_open, end - r.t_open, r.discharged - cs.discharged_at_start, t - end});
-  if (p.avalanches > 0 && static_cast<int>(r.avalanches.size()) >= p.avalanches) return "avalanches";
+  const int size = r.discharged - cs.discharged_at_start;
+  if (size == 0 && !r.avalanches.empty()) {
+    // The perturbation left the arch standing: the same clog goes on, and is perturbed again.
+    r.avalanches.back().clog_duration = t - (r.avalanches.back().end + r.t_open);
+  } else {
+    r.avalanches.push_back({cs.avalanche_start - r.t_open, end - r.t_open, size, t - end});
+    if (p.avalanches > 0 && static_cast<int>(r.avalanches.size()) >= p.avalanches) return "avalanches";
+  }
   cs.avalanche_start = t;
   cs.discharged_at_start = r.discharged;
   cs.perturb_start = t;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <fmt/format.h>
@@ -79,6 +80,8 @@ void at_series(RunState& st, const ResolvedCase& c, const BedState& bed, const S
     sc.last_exit = w.time;
     sc.clog.avalanche_start = w.time;
     assign_layers(w.hosts, bed.surface);
+    for (size_t i = 0; i < w.hosts.size(); ++i)
+      sc.refill_level = std::max(sc.refill_level, w.hosts.y[i] + w.hosts.reach[i]);
     w.walls[HopperGeometry::plug_wall].active = false;
     rebuild_neighbors(w, st.stepper);
     if (cb.note)
@@ -109,30 +112,49 @@ void after_step(RunState& st, const ResolvedCase& c, const RunCallbacks& cb) {
   }
 }
 
-// Refill: each exited particle (all dropped by now) comes back at rest, at a random x
-// across the bin and a random orientation, stacked above the highest point of the bed
-// and of the obstacle. The q-th reinsertion draws from its own SplitMix64 stream of the
-// seed, so the pour is the same whenever the regroups fall and for any thread count.
+// The height a grain of bounding radius `reach` centred at x must clear: the top of every
+// host (settled or falling) and of the obstacle whose bounding disc it would touch.
+double column_top(const World& w, const ResolvedCase& c, double x, double reach) {
+  double top = 0.0;
+  for (size_t i = 0; i < w.hosts.size(); ++i)
+    if (std::abs(w.hosts.x[i] - x) < w.hosts.reach[i] + reach) top = std::max(top, w.hosts.y[i] + w.hosts.reach[i]);
+  if (c.def.obstacle.shape != ObstacleShape::none) {
+    const Wall& ob = w.walls[HopperGeometry::obstacle_wall];
+    if (x + reach > std::min(ob.a.x, ob.b.x) - ob.radius && x - reach < std::max(ob.a.x, ob.b.x) + ob.radius)
+      top = std::max(top, std::max(ob.a.y, ob.b.y) + ob.radius);
+  }
+  return top;
+}
+
+// Refill: each exited particle (all dropped by now) comes back at rest with a random
+// orientation, just above the bed in the lowest of a few random columns across the bin,
+// so it lands about as gently as the pour. A column whose top is at or above the bed's top
+// at opening is full; when every column tried is full the particle waits for the next
+// regroup, so the bed keeps its height and no rain piles up above it. Each try draws from
+// a SplitMix64 stream of the seed, the reinsertion's index and the step, so the refill is
+// the same for any thread count.
 void at_regroup(RunState& st, const ResolvedCase& c) {
   if (!c.def.hopper.refill) return;
   const HopperGeometry g(c.def.hopper, c.def.obstacle);
+  const HopperScene& sc = std::any_cast<const HopperScene&>(st.scene);
   World& w = st.world;
   RunResult& r = st.result;
-  if (r.reinserted == r.discharged) return;  // nothing left since the last regroup
   const double reach = c.decoration.max_reach;
-  double top = 0.0;
-  for (size_t i = 0; i < w.hosts.size(); ++i) top = std::max(top, w.hosts.y[i] + w.hosts.reach[i]);
-  if (c.def.obstacle.shape != ObstacleShape::none) {
-    const Wall& ob = w.walls[HopperGeometry::obstacle_wall];
-    top = std::max(top, std::max(ob.a.y, ob.b.y) + ob.radius);
-  }
   const double half = 0.5 * g.width - 1.05 * reach;  // clear of the side walls
-  for (int k = 0; r.reinserted < r.discharged; ++k) {
+  constexpr int columns_tried = 8;
+  while (r.reinserted < r.discharged) {
     SplitMix64 rng{SplitMix64{c.def.simulation.seed ^ refill_stream}.next() + static_cast<uint64_t>(r.reinserted)};
-    const double x = (2.0 * rng.uniform() - 1.0) * half;
+    rng = SplitMix64{rng.next() + static_cast<uint64_t>(r.steps)};
+    double x = 0.0, top = sc.refill_level;
+    for (int k = 0; k < columns_tried; ++k) {
+      const double xk = (2.0 * rng.uniform() - 1.0) * half;
+      const double tk = column_top(w, c, xk, reach);
+      if (tk < top) x = xk, top = tk;
+    }
+    if (top >= sc.refill_level) return;  // the bed is full where it was tried
     const double angle = 2.0 * std::numbers::pi * rng.uniform();
-    add_host(w, 0, {x, top + 1.1 * reach * (2 * k + 1)}, angle, 9);  // the top layer
-    w.hosts.id.back() = r.inserted + r.reinserted;  // a new identity, after all others
+    add_host(w, 0, {x, top + 1.05 * reach}, angle, 9);  // the top layer
+    w.hosts.id.back() = r.inserted + r.reinserted;      // a new identity, after all others
     ++r.reinserted;
   }
 }
@@ -170,6 +192,7 @@ void put_scene(ByteWriter& w, const RunState& st) {
   const HopperScene& sc = std::any_cast<const HopperScene&>(st.scene);
   w.f64(sc.phase_start);
   w.f64(sc.last_exit);
+  w.f64(sc.refill_level);
   put_clog_state(w, sc.clog);
 }
 
@@ -177,6 +200,7 @@ void get_scene(ByteReader& r, RunState& st) {
   HopperScene sc;
   sc.phase_start = r.f64();
   sc.last_exit = r.f64();
+  sc.refill_level = r.f64();
   sc.clog = get_clog_state(r);
   st.scene = sc;
 }

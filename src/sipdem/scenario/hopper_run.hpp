@@ -28,6 +28,7 @@ inline constexpr uint64_t refill_stream = 0x726566696c6cULL;
 struct HopperScene {
   double phase_start = 0.0;  // s, start of the current phase
   double last_exit = 0.0;    // s, time of the latest exit (or of opening)
+  double refill_level = 0.0; // m, the bed's top at opening: refill puts particles back below it
   ClogState clog;            // the clogging protocol (clogging.unclog other than "none")
 };
 
