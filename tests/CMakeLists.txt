@@ -36,7 +36,7 @@ add_dependencies(sipdem_tests sipdem)
 # spinning thread teams on two cores slow each other down a hundredfold.
 # The validations that take half a minute or more carry the label `long` instead
 # (`ctest -L long`); the quick start's test command and the sanitizer build leave them out.
-set(SIPDEM_LONG_UNIT_TESTS "ProbeConvergence.*")
+set(SIPDEM_LONG_UNIT_TESTS "ProbeConvergence.*:ResidualHeap.FlatSilo*")
 gtest_discover_tests(sipdem_tests TEST_FILTER "-${SIPDEM_LONG_UNIT_TESTS}" DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1)
 gtest_discover_tests(sipdem_tests TEST_FILTER "${SIPDEM_LONG_UNIT_TESTS}" DISCOVERY_TIMEOUT 60

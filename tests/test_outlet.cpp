@@ -148,45 +148,53 @@ ResolvedCase disc_silo(std::vector<std::string> more) {
   return lc.resolved;
 }
 
-// 300 discs through an outlet of 10.4 d_eq with refill, profiles from 1 s of flow: the
-// self-similar form holds (R^2 >= 0.95), and v0 / sqrt(g D) is of order one (Janda et al.
-// find 0.7-1 for discs and beads in 2D silos).
+// 600 discs through an outlet of 8.7 d_eq with refill, the bed 2.4 outlet widths deep,
+// profiles from 1 s of flow: the self-similar form holds (R^2 >= 0.95), and
+// v0 / sqrt(g D) is of order one (Janda et al. find v0 = sqrt(gamma g D), gamma of order 1).
 TEST(OutletProfile, DiscsThroughAWideOutletFollowTheSelfSimilarForm) {
-  const ResolvedCase c = disc_silo({"particles.count=300", "hopper.width=0.1", "hopper.height=0.2",
-                                    "hopper.orifice=0.03", "hopper.refill=true", "output.series_interval=0.05"});
+  const ResolvedCase c = disc_silo({"particles.count=600", "hopper.width=0.08", "hopper.height=0.25",
+                                    "hopper.orifice=0.025", "hopper.refill=true", "output.series_interval=0.05"});
   omp_set_num_threads(1);
   RunState st = start_run(c);
   while (!st.done && !(st.result.t_open >= 0.0 && st.world.time > st.result.t_open + 1.0)) advance_run(st, c, {}, 2000);
   ASSERT_GE(st.result.t_open, 0.0);
-  EXPECT_GT(st.result.reinserted, 300) << "the silo did not flow steadily";
+  EXPECT_GT(st.result.reinserted, 600) << "the silo did not flow steadily";
   const nlohmann::json j = summary_json(c, st.result, {});
   SCOPED_TRACE(j["outlet"].dump());
-  EXPECT_GT(j["outlet"]["samples"].get<int>(), 400);
+  EXPECT_GT(j["outlet"]["samples"].get<int>(), 50000);  // every step of the flow
   ASSERT_TRUE(j["outlet"]["r2"].is_number());
   EXPECT_GE(j["outlet"]["r2"].get<double>(), 0.95);
   const double v0 = j["outlet"]["v0"].get<double>();
-  EXPECT_NEAR(j["outlet"]["v0_over_sqrt_gD"].get<double>(), v0 / std::sqrt(standard_gravity * 0.03), 1e-12);
-  EXPECT_GT(v0 / std::sqrt(standard_gravity * 0.03), 0.4);
-  EXPECT_LT(v0 / std::sqrt(standard_gravity * 0.03), 1.5);
+  EXPECT_NEAR(j["outlet"]["v0_over_sqrt_gD"].get<double>(), v0 / std::sqrt(standard_gravity * 0.025), 1e-12);
+  EXPECT_GT(v0 / std::sqrt(standard_gravity * 0.025), 0.4);
+  EXPECT_LT(v0 / std::sqrt(standard_gravity * 0.025), 1.5);
 }
 
-// 300 discs with mu = 0.5 discharged from a flat-bottomed silo until the flow stops: a
-// heap on each side of the orifice whose angle lies in the range of frictional discs.
-TEST(ResidualHeap, FlatSiloOfDiscsLeavesAHeapAtAPhysicalAngle) {
-  const ResolvedCase c = disc_silo({"particles.count=300", "hopper.width=0.08", "hopper.height=0.15",
-                                    "hopper.orifice=0.02", "hopper.clog_time=0.5"});
+// 500 hexagons with mu = 0.5 discharged from a flat-bottomed silo through 12 d_eq until
+// the flow stops: a heap on each side of the orifice at an angle in the range of piles of
+// frictional polygons (25-40 deg in 2D), on a fair straight line.
+TEST(ResidualHeap, FlatSiloOfHexagonsLeavesAHeapAtAPhysicalAngle) {
+  const LoadedCase lc = load_case(std::string(SIPDEM_EXAMPLES_DIR) + "/small_hopper.toml",
+                                  {"particles.count=500", "hopper.base_angle=0", "hopper.width=0.12",
+                                   "hopper.height=0.15", "hopper.orifice=0.035", "hopper.clog_time=0.5",
+                                   "output.frame_interval=0"});
+  ASSERT_TRUE(lc.ok());
+  const ResolvedCase& c = lc.resolved;
   omp_set_num_threads(1);
   const RunResult r = run_to_end(c, {});
   ASSERT_EQ(r.stop_reason, "clogged");
-  EXPECT_GT(r.discharged, 30);
+  EXPECT_GT(r.discharged, 100);
   const nlohmann::json j = summary_json(c, r, {});
   SCOPED_TRACE(j["heap"].dump());
   for (const char* side : {"angle_left_deg", "angle_right_deg", "angle_mean_deg"}) {
     ASSERT_TRUE(j["heap"][side].is_number()) << side;
-    EXPECT_GT(j["heap"][side].get<double>(), 10.0) << side;
-    EXPECT_LT(j["heap"][side].get<double>(), 40.0) << side;
+    EXPECT_GT(j["heap"][side].get<double>(), 20.0) << side;
+    EXPECT_LT(j["heap"][side].get<double>(), 45.0) << side;
   }
-  EXPECT_GT(j["heap"]["left"]["r2"].get<double>(), 0.8);
+  for (const char* side : {"left", "right"}) {
+    EXPECT_GT(j["heap"][side]["r2"].get<double>(), 0.7) << side;
+    EXPECT_GE(j["heap"][side]["columns"].get<int>(), 8) << side;
+  }
 }
 
 }  // namespace
