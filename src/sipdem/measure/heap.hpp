@@ -1,8 +1,7 @@
 #pragma once
 // The residual heap of a flat-bottomed silo: what stays on the floor beside the orifice
 // once the discharge has stopped rests at the angle of repose (Nedderman, Statics and
-// Kinematics of Granular Materials, 1992, ch. 1; Zuriguel et al., PRE 75, 051303 (2007)
-// measure it in the 2D silo). The free surface is the highest outline point of the
+// Kinematics of Granular Materials, 1992). The free surface is the highest outline point of the
 // hosts whose centroid lies in each column of width d_eq across the bin; on each side of
 // the orifice a least-squares line through the column tops between the orifice edge
 // plus heap_orifice_margin d_eq and the wall less heap_wall_margin d_eq gives the angle.
