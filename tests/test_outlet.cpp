@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "sipdem/io/case_file.hpp"
+#include "sipdem/io/outlet_table.hpp"
 #include "sipdem/io/summary.hpp"
 #include "sipdem/measure/heap.hpp"
 #include "sipdem/measure/outlet_profile.hpp"
@@ -105,6 +106,22 @@ TEST(OutletProfile, SolidFractionAndVelocityOfSquaresInTheBand) {
   EXPECT_NEAR(p[2].solid_fraction, 0.25, 1e-9);
   EXPECT_NEAR(*p[2].v_y, -0.5, 1e-12);
   EXPECT_EQ(p[2].occupied, 1);
+}
+
+// The table has a row per bin with the fitted form beside it, an empty v_y where no solid
+// passed; the plot has a point per bin with a velocity, the fit and the solid fraction.
+TEST(OutletProfile, TableAndPlotOfAProfile) {
+  const std::vector<OutletBin> p = {{-0.25, -0.3, 0.5, 4}, {0.0, std::nullopt, 0.0, 0}, {0.25, -0.3, 0.5, 4}};
+  const SelfSimilarFit fit{0.4, 0.9, 2};
+  const std::string csv = outlet_profile_csv(p, fit);
+  EXPECT_EQ(csv, std::string(outlet_profile_header) + "\n-0.25,-0.3,0.5,4,-0.34641\n0,,0,0,-0.4\n0.25,-0.3,0.5,4,-0.34641\n");
+  const std::string svg = outlet_profile_svg(p, fit, "t");
+  size_t points = 0;
+  for (size_t at = svg.find("<circle"); at != std::string::npos; at = svg.find("<circle", at + 1)) ++points;
+  EXPECT_EQ(points, 2u);
+  EXPECT_NE(svg.find("id=\"fit\""), std::string::npos);
+  EXPECT_NE(svg.find("id=\"solid-fraction\""), std::string::npos);
+  EXPECT_EQ(outlet_profile_svg(p, std::nullopt, "t").find("id=\"fit\""), std::string::npos);
 }
 
 // One small square per column of width c, its top on y = tan(a) (|x| - x0) with 25 deg on
