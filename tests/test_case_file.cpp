@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "sipdem/io/case_file.hpp"
+#include "sipdem/io/checkpoint.hpp"
 
 namespace {
 
@@ -209,6 +210,21 @@ TEST(CaseFile, ExampleParsesCleanly) {
   EXPECT_EQ(c.def.particles.sides, 6);
   EXPECT_GT(c.resolved.dt, 0.0);
   EXPECT_GE(c.resolved.capacity, c.def.particles.count);
+}
+
+// A run's case.toml (the case text with the overrides applied and the vertices file
+// written in) loads to the same case: the same fingerprint, so a checkpoint accepts it.
+TEST(CaseFile, CaseTextLoadsToTheSameCase) {
+  const LoadedCase c = sipdem::load_case(std::string(SIPDEM_EXAMPLES_DIR) + "/hopper_grain.toml",
+                                         {"particles.count=300", "contact.friction=0.3"});
+  ASSERT_TRUE(c.ok()) << all_errors(c);
+  EXPECT_EQ(c.resolved.case_text.find("vertices_file"), std::string::npos);
+  const LoadedCase again = parse_case(c.resolved.case_text, "case.toml");
+  ASSERT_TRUE(again.ok()) << all_errors(again);
+  EXPECT_EQ(again.def.particles.count, 300);
+  EXPECT_EQ(again.def.contact.friction, 0.3);
+  EXPECT_EQ(sipdem::case_fingerprint(again.resolved), sipdem::case_fingerprint(c.resolved));
+  EXPECT_EQ(again.resolved.case_text, c.resolved.case_text);
 }
 
 TEST(CaseFile, LoadCaseReadsTheExample) {

@@ -104,11 +104,16 @@ class Simulation:
         self._callbacks = []
 
     @classmethod
-    def resume(cls, dir, case, threads=None):
+    def resume(cls, dir, case=None, threads=None):
         """Continues the run in `dir` (written by `sipdem run` or by a Simulation with out=)
         from its newest valid checkpoint, appending to its files there, bit for bit as the
         uninterrupted run. `case`: the case the run was started with (checked against the
-        checkpoint's fingerprint)."""
+        checkpoint's fingerprint); None reads it from the run's own case.toml."""
+        if case is None:
+            case = os.path.join(os.fspath(dir), "case.toml")
+            if not os.path.isfile(case):
+                raise FileNotFoundError(f"{case}: no case.toml in the run's directory; pass the case the run "
+                                        "was started with: Simulation.resume(dir, case)")
         case = case if isinstance(case, Case) else load_case(case)
         return cls(case, _core=_sipdem.Simulation.resume(case._r, os.fspath(dir), int(threads or 0)))
 

@@ -42,6 +42,16 @@ def test_python_checkpoint_resumes_in_cli(case, tmp):
     assert (tmp / "run" / "discharge.csv").read_bytes() == (tmp / "ref" / "discharge.csv").read_bytes()
 
 
+def test_resume_without_case_toml_names_the_remedy(tmp):
+    (tmp / "empty").mkdir()
+    try:
+        sipdem.Simulation.resume(tmp / "empty")
+    except FileNotFoundError as e:
+        assert "case.toml" in str(e) and "Simulation.resume(dir, case)" in str(e)
+    else:
+        raise AssertionError("resume of a directory without case.toml did not raise")
+
+
 def test_cli_checkpoint_resumes_in_python(tmp):
     sets = dict(SETS, **{"output.checkpoint_interval": 0.25})
     r = cli("run", CASE, "--out", tmp / "ref", "--threads", "1", *set_args(sets))
@@ -50,8 +60,19 @@ def test_cli_checkpoint_resumes_in_python(tmp):
     (tmp / "run" / "summary.json").unlink()
     checkpoints = sorted((tmp / "run").glob("checkpoint_*.sdck"))
     assert checkpoints  # the run wrote one at t = 0.25 s
-    sim = sipdem.Simulation.resume(tmp / "run", sipdem.load_case(CASE, overrides=sets), threads=1)
+    sim = sipdem.Simulation.resume(tmp / "run", threads=1)  # the case from the run's case.toml
+    assert sim.case.resolved() == sipdem.load_case(CASE, overrides=sets).resolved()
     assert 0.25 <= sim.time < 0.5
     sim.run()
     assert sim.fingerprint == summary(tmp / "ref")["fingerprint"]
     assert (tmp / "run" / "discharge.csv").read_bytes() == (tmp / "ref" / "discharge.csv").read_bytes()
+
+
+def test_resume_without_case_toml_names_the_remedy(tmp):
+    (tmp / "empty").mkdir()
+    try:
+        sipdem.Simulation.resume(tmp / "empty")
+    except FileNotFoundError as e:
+        assert "case.toml" in str(e) and "Simulation.resume(dir, case)" in str(e)
+    else:
+        raise AssertionError("resume of a directory without case.toml did not raise")

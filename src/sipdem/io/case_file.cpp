@@ -717,6 +717,21 @@ void apply_override(toml::table& root, const std::string& arg, std::map<std::str
   origin[section + "." + key] = where;
 }
 
+// The case as TOML with the overrides applied and a vertices file written out in place:
+// everything needed to load the case again, for a run's case.toml.
+std::string case_text(toml::table root, const HopperCase& d) {
+  if (!d.particles.vertices_file.empty()) {
+    toml::table& p = *root["particles"].as_table();
+    p.erase("vertices_file");
+    toml::array vertices;
+    for (const Vec2 v : d.particles.vertices) vertices.push_back(toml::array{v.x, v.y});
+    p.insert_or_assign("vertices", std::move(vertices));
+  }
+  std::ostringstream text;
+  text << root << "\n";
+  return text.str();
+}
+
 template <class... A>
 void append_line(std::string& s, fmt::format_string<A...> f, A&&... a) {
   s += fmt::format(f, std::forward<A>(a)...);
@@ -776,7 +791,10 @@ LoadedCase parse_case(const std::string& text, const std::string& source_name,
   rd.unknown_keys();
   out.def = read_case(rd);
   if (out.errors.empty()) check_consistency(rd, out.def, out.errors);
-  if (out.errors.empty()) out.resolved = resolve(out.def);
+  if (out.errors.empty()) {
+    out.resolved = resolve(out.def);
+    out.resolved.case_text = case_text(root, out.def);
+  }
   return out;
 }
 

@@ -45,6 +45,7 @@ RunOutputs::RunOutputs(const std::string& dir, const ResolvedCase& r, const std:
       discharge_(dir + "/discharge.csv", "t,discharged,discharged_mass,fraction", mark_of(resumed, "discharge.csv")),
       frames_(dir, r) {
   if (resumed == nullptr) discharge_.row("0,0,0,0");
+  if (resumed == nullptr && !r.case_text.empty()) write_file_atomically(dir + "/case.toml", r.case_text);
 }
 
 void RunOutputs::attach(RunCallbacks& cb) {

@@ -142,6 +142,7 @@ struct ResolvedCase {
   TimeStepLimits limits;
   double dt = 0.0;
   std::string dt_reason;
+  std::string case_text;   // the case as loaded, overrides applied (a run's case.toml); "" if not from a file
 };
 
 // "auto" restoring spring: k_r = this multiple of k_c. In the quasi-static limit the skin
