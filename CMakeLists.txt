@@ -66,6 +66,7 @@ add_library(sipdem_core
   src/sipdem/scenario/probe.cpp
   src/sipdem/measure/discharge.cpp
   src/sipdem/measure/bed.cpp
+  src/sipdem/measure/mixing.cpp
   src/sipdem/measure/outline.cpp
   src/sipdem/measure/fields.cpp
   src/sipdem/measure/coordination.cpp

@@ -1,6 +1,7 @@
 #include "sipdem/io/case_file.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -79,6 +80,17 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& schema() {
   return s;
 }
 
+// The keys of a [[species]] table: the shape and material keys of [particles], and its share.
+const std::vector<std::string>& species_keys() {
+  static const std::vector<std::string> k = {"name", "shape", "sides", "aspect_ratio", "vertices", "vertices_file",
+                                             "area", "density", "friction", "fraction", "count", "size_distribution",
+                                             "spread"};
+  return k;
+}
+// Those that [particles] loses to the [[species]] when a case has them.
+const std::vector<std::string> species_shape_keys = {"shape", "sides", "aspect_ratio", "vertices", "vertices_file",
+                                                     "area", "density"};
+
 class Reader {
  public:
   Reader(const toml::table& root, std::string file, const std::map<std::string, std::string>& set_origin,
@@ -123,9 +135,16 @@ class Reader {
   }
 
   const toml::node* find(const std::string& section, const std::string& key) const {
-    const toml::table* t = root_[section].as_table();
+    const toml::table* t = table(section);
     return t ? t->get(key) : nullptr;
   }
+  // A section's table: a [section] of the root, or one of the [[species]] ("species[2]").
+  const toml::table* table(const std::string& section) const {
+    if (auto it = tables_.find(section); it != tables_.end()) return it->second;
+    return root_[section].as_table();
+  }
+  void add_table(const std::string& section, const toml::table* t) { tables_[section] = t; }
+  const toml::array* species() const { return root_["species"].as_array(); }
   static std::string path(const std::string& section, const std::string& key) { return section + "." + key; }
 
   // A number with a range check. `auto_ok` allows the string "auto" (returns nullopt).
@@ -218,6 +237,10 @@ class Reader {
     for (auto&& [k, v] : root_) {
       const std::string name(k.str());
       auto it = std::find_if(schema().begin(), schema().end(), [&](auto& e) { return e.first == name; });
+      if (name == "species") {
+        unknown_species_keys(v);
+        continue;
+      }
       if (it == schema().end()) {
         if (!v.is_table()) {  // a key above the first [section] line
           std::string home = home_of(name, "");
@@ -250,6 +273,26 @@ class Reader {
   }
 
  private:
+  // [[species]]: an array of tables, each with the keys of species_keys().
+  void unknown_species_keys(const toml::node& v) {
+    const toml::array* a = v.as_array();
+    if (!a || !a->is_array_of_tables() || a->empty()) {
+      error("species", &v, fmt::format("found species = {}; expected [[species]] tables, each on its own [[species]] "
+                                       "line followed by its keys",
+                                       node_text(v)));
+      return;
+    }
+    for (size_t k = 0; k < a->size(); ++k)
+      for (auto&& [kk, vv] : *(*a)[k].as_table()) {
+        const std::string key(kk.str());
+        if (std::find(species_keys().begin(), species_keys().end(), key) != species_keys().end()) continue;
+        error(fmt::format("species[{}].{}", k + 1, key), &vv,
+              fmt::format("unknown key {}{}; expected one of the keys of [[species]]: {}; fix the spelling or remove "
+                          "the line",
+                          key, suggest(key, species_keys()), join(species_keys())));
+      }
+  }
+
   // " (did you mean X?)" for the nearest option within two edits (and fewer edits than the name has letters).
   static std::string suggest(const std::string& name, const std::vector<std::string>& options) {
     const std::string* best = nullptr;
@@ -270,6 +313,7 @@ class Reader {
   }
 
   const toml::table& root_;
+  std::map<std::string, const toml::table*> tables_;
   std::string file_;
   const std::map<std::string, std::string>& set_origin_;
   std::vector<CaseError>& errors_;
@@ -277,10 +321,13 @@ class Reader {
 
 auto positive = [](double v) { return v > 0.0; };
 
+// The largest [[species]] spread: d_eq stays positive under "uniform" (spread < 1/sqrt 3).
+constexpr double max_spread = 0.5;
+
 // One "x,y" per line of a vertices file; blank lines and lines starting with # are skipped.
-bool read_vertices_file(Reader& rd, ParticlesDef& p, const toml::node* n) {
+bool read_vertices_file(Reader& rd, const std::string& sec, ParticlesDef& p, const toml::node* n) {
   namespace fs = std::filesystem;
-  const std::string key = "particles.vertices_file";
+  const std::string key = Reader::path(sec, "vertices_file");
   const fs::path given(p.vertices_file);
   const fs::path path = given.is_absolute() ? given : fs::path(rd.file()).parent_path() / given;
   p.vertices_file = path.lexically_normal().string();
@@ -330,32 +377,33 @@ void outline_error(Reader& rd, const ParticlesDef& p, const std::string& key, co
                                          : advice));
 }
 
-// particles.vertices = [[x, y], ...] or particles.vertices_file, for shape = "vertices";
-// then the outline checks, each naming the vertex and its line.
-void read_outline(Reader& rd, ParticlesDef& p) {
-  const toml::node* inline_v = rd.find("particles", "vertices");
-  const toml::node* file_v = rd.find("particles", "vertices_file");
+// vertices = [[x, y], ...] or vertices_file of [particles] or a [[species]], for shape =
+// "vertices"; then the outline checks, each naming the vertex and its line.
+void read_outline(Reader& rd, const std::string& sec, ParticlesDef& p) {
+  const toml::node* inline_v = rd.find(sec, "vertices");
+  const toml::node* file_v = rd.find(sec, "vertices_file");
+  const std::string inline_key = Reader::path(sec, "vertices"), file_key = Reader::path(sec, "vertices_file");
   if (p.shape != ShapeKind::vertices) {
     if (inline_v || file_v)
-      rd.error(inline_v ? "particles.vertices" : "particles.vertices_file", inline_v ? inline_v : file_v,
+      rd.error(inline_v ? inline_key : file_key, inline_v ? inline_v : file_v,
                "is given but shape is not \"vertices\"; expected shape = \"vertices\" with an outline, or remove "
                "this line");
     return;
   }
   if (inline_v && file_v) {
-    rd.error("particles.vertices_file", file_v,
-             "is given together with particles.vertices; expected one of them: remove one");
+    rd.error(file_key, file_v, fmt::format("is given together with {}; expected one of them: remove one", inline_key));
     return;
   }
   if (!inline_v && !file_v) {
-    rd.error_near("particles.vertices", {{"particles", "shape"}},
-                  "shape = \"vertices\" needs an outline; expected vertices = [[x, y], ...] or vertices_file = "
-                  "\"grain.csv\" (one x,y per line) in [particles]");
+    rd.error_near(inline_key, {{sec.c_str(), "shape"}},
+                  fmt::format("shape = \"vertices\" needs an outline; expected vertices = [[x, y], ...] or "
+                              "vertices_file = \"grain.csv\" (one x,y per line) in [{}]",
+                              sec));
     return;
   }
-  std::string key = "particles.vertices";
+  std::string key = inline_key;
   if (file_v) {
-    key = "particles.vertices_file";
+    key = file_key;
     const toml::value<std::string>* name = file_v->as_string();
     if (!name || name->get().empty()) {
       rd.error(key, file_v, fmt::format("found {}; expected a file name, for example vertices_file = \"grain.csv\" "
@@ -364,7 +412,7 @@ void read_outline(Reader& rd, ParticlesDef& p) {
       return;
     }
     p.vertices_file = name->get();
-    if (!read_vertices_file(rd, p, file_v)) return;
+    if (!read_vertices_file(rd, sec, p, file_v)) return;
   } else {
     const toml::array* a = inline_v->as_array();
     if (!a) {
@@ -393,6 +441,147 @@ void read_outline(Reader& rd, ParticlesDef& p) {
   if (const auto f = outline_fault(p.vertices)) outline_error(rd, p, key, *f, "");
 }
 
+// The shape and material keys of [particles] or of one [[species]].
+void read_shape(Reader& rd, const std::string& sec, ParticlesDef& p) {
+  const std::string shape = rd.choice(sec, "shape", "polygon", {"polygon", "circle", "rectangle", "vertices"});
+  p.shape = shape == "circle"      ? ShapeKind::circle
+            : shape == "rectangle" ? ShapeKind::rectangle
+            : shape == "vertices"  ? ShapeKind::vertices
+                                   : ShapeKind::polygon;
+  p.sides = static_cast<int>(rd.integer(sec, "sides", p.sides, 3, 64, "6"));
+  p.aspect_ratio = rd.number_or(sec, "aspect_ratio", p.aspect_ratio, [](double v) { return v >= 1.0; },
+                                "a long side over short side >= 1", "3.0");
+  read_outline(rd, sec, p);
+  p.area = rd.number_or(sec, "area", p.area, positive, "an area in m^2 > 0", "6.5e-6");
+  p.density = rd.number_or(sec, "density", p.density, positive, "a density in kg/m^3 > 0", "2500.0");
+}
+
+// The [[species]] tables, "species[1]", "species[2]", ... to the Reader.
+void read_species(Reader& rd, HopperCase& c) {
+  const toml::array* a = rd.species();
+  if (!a || !a->is_array_of_tables()) return;
+  for (size_t k = 0; k < a->size(); ++k) {
+    const std::string sec = fmt::format("species[{}]", k + 1);
+    rd.add_table(sec, (*a)[k].as_table());
+    SpeciesDef s;
+    s.name = rd.text(sec, "name", fmt::format("species{}", k + 1));
+    read_shape(rd, sec, s.particles);
+    s.friction = rd.number_or(sec, "friction", c.contact.friction, [](double v) { return v >= 0.0; },
+                              "a friction coefficient >= 0", "0.5");
+    s.fraction = rd.number(sec, "fraction", std::nullopt, [](double v) { return v > 0.0 && v <= 1.0; },
+                           "a fraction by number in (0, 1]", "0.5");
+    s.count = static_cast<int>(rd.integer(sec, "count", 0, 1, 10000000, "1000"));
+    const std::string d = rd.choice(sec, "size_distribution", "none", {"none", "uniform", "lognormal"});
+    s.size_distribution = d == "uniform"     ? SizeDistribution::uniform
+                          : d == "lognormal" ? SizeDistribution::lognormal
+                                             : SizeDistribution::none;
+    s.spread = rd.number_or(sec, "spread", 0.0, [](double v) { return v > 0.0 && v <= max_spread; },
+                            fmt::format("a relative standard deviation of d_eq in (0, {}]", max_spread), "0.1");
+    c.species.push_back(std::move(s));
+  }
+  // Counts alone give the total.
+  int64_t total = 0;
+  for (const SpeciesDef& s : c.species) total = s.fraction ? -1 : total < 0 ? -1 : total + s.count;
+  if (total > 0 && !rd.find("particles", "count")) c.particles.count = static_cast<int>(std::min<int64_t>(total, INT32_MAX));
+}
+
+// [[species]]: [particles] without the shape keys; each species with a fraction or a
+// count, all alike; fractions summing to 1 and counts to particles.count; names unique
+// and fit for a column name; a spread exactly with a size distribution; and one shape
+// only under siphpm (one sub-sphere mass) and refill (a reinsertion of the same shape).
+void check_species(Reader& rd, const HopperCase& c) {
+  if (c.species.empty()) return;
+  for (const std::string& key : species_shape_keys)
+    if (const toml::node* n = rd.find("particles", key))
+      rd.error(Reader::path("particles", key), n,
+               fmt::format("the case has [[species]], each with its own {}; expected {} in each [[species]] table: "
+                           "move it there",
+                           key, key));
+  const bool by_fraction = rd.find("species[1]", "fraction") != nullptr;
+  double fractions = 0.0;
+  int64_t counts = 0;
+  bool sized = c.species.size() > 1;
+  std::vector<std::string> names;
+  for (size_t k = 0; k < c.species.size(); ++k) {
+    const SpeciesDef& s = c.species[k];
+    const std::string sec = fmt::format("species[{}]", k + 1);
+    const toml::node* f = rd.find(sec, "fraction");
+    const toml::node* n = rd.find(sec, "count");
+    if (f && n)
+      rd.error(Reader::path(sec, "count"), n, "is given together with fraction; expected one of them: remove one");
+    else if (!f && !n)
+      rd.error(Reader::path(sec, "fraction"), rd.table(sec),
+               "a species needs its share of the particles; expected fraction = 0.5 (by number) or count = 1000 in "
+               "this [[species]] table");
+    else if ((f != nullptr) != by_fraction)
+      rd.error(Reader::path(sec, f ? "fraction" : "count"), f ? f : n,
+               fmt::format("species[1] gives its share as a {}; expected every species to give a {}", by_fraction ? "fraction" : "count",
+                           by_fraction ? "fraction" : "count"));
+    fractions += s.fraction.value_or(0.0);
+    counts += s.fraction ? 0 : s.count;
+    const bool word = !s.name.empty() && std::all_of(s.name.begin(), s.name.end(), [](char ch) {
+      return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
+    });
+    if (const toml::node* nm = rd.find(sec, "name"); nm && !word)
+      rd.error(Reader::path(sec, "name"), nm,
+               fmt::format("found {}; expected letters, digits and _ only (it names output columns), for example "
+                           "name = \"small\"",
+                           node_text(*nm)));
+    else if (std::find(names.begin(), names.end(), s.name) != names.end())
+      rd.error_near(Reader::path(sec, "name"), {{sec.c_str(), "name"}, {sec.c_str(), "shape"}},
+                    fmt::format("another species is named \"{}\"; expected a name of its own for each species", s.name));
+    names.push_back(s.name);
+    const bool spread = rd.find(sec, "spread") != nullptr;
+    if (spread && s.size_distribution == SizeDistribution::none)
+      rd.error(Reader::path(sec, "spread"), rd.find(sec, "spread"),
+               "is given but size_distribution is \"none\"; expected size_distribution = \"uniform\" or \"lognormal\" "
+               "with it, or remove this line");
+    else if (!spread && s.size_distribution != SizeDistribution::none)
+      rd.error(Reader::path(sec, "size_distribution"), rd.find(sec, "size_distribution"),
+               fmt::format("size_distribution = \"{}\" needs its spread; expected spread = 0.1 (the relative standard "
+                           "deviation of d_eq) in this [[species]] table",
+                           to_string(s.size_distribution)));
+    sized = sized || s.size_distribution != SizeDistribution::none;
+  }
+  const std::string last = fmt::format("species[{}]", c.species.size());
+  if (by_fraction && std::abs(fractions - 1.0) > 1e-9)
+    rd.error_near(Reader::path(last, "fraction"), {{last.c_str(), "fraction"}},
+                  fmt::format("the fractions sum to {:.12g}; expected them to sum to 1 (by number, of particles.count)",
+                              fractions));
+  if (!by_fraction && counts != c.particles.count)
+    rd.error_near("particles.count", {{"particles", "count"}},
+                  fmt::format("count = {} but the species' counts sum to {}; expected them equal, or no "
+                              "particles.count (the sum is then the total)",
+                              c.particles.count, counts));
+  if (sized && c.subspheres.model == Model::siphpm && c.particles.representation == Representation::subspheres)
+    rd.error_near("subspheres.model", {{"subspheres", "model"}},
+                  "model = \"siphpm\" takes one particle shape and size (one sub-sphere mass); expected model = "
+                  "\"rigid\" with a mixture or a size distribution");
+  if (sized && c.hopper.refill)
+    rd.error_near("hopper.refill", {{"hopper", "refill"}},
+                  "refill takes one particle shape and size; expected refill = false with a mixture or a size "
+                  "distribution");
+}
+
+// The shapes to check: [particles], or each [[species]] at its area and, with a size
+// distribution, at the smallest area drawn.
+std::vector<std::pair<std::string, ParticlesDef>> shape_sections(const HopperCase& c) {
+  if (c.species.empty()) return {{"particles", c.particles}};
+  std::vector<std::pair<std::string, ParticlesDef>> out;
+  const std::vector<SpeciesDef> species = case_species(c);
+  for (size_t k = 0; k < species.size(); ++k) {
+    const std::string sec = fmt::format("species[{}]", k + 1);
+    out.push_back({sec, species[k].particles});
+    if (species[k].size_distribution == SizeDistribution::none) continue;
+    const std::vector<double> d = species_diameters(species[k], c.simulation.seed, static_cast<int>(k));
+    ParticlesDef smallest = species[k].particles;
+    const double d_min = *std::min_element(d.begin(), d.end());
+    smallest.area = 0.25 * std::numbers::pi * d_min * d_min;
+    out.push_back({sec, smallest});
+  }
+  return out;
+}
+
 HopperCase read_case(Reader& rd) {
   HopperCase c;
   auto& s = c.simulation;
@@ -402,18 +591,8 @@ HopperCase read_case(Reader& rd) {
   s.threads = static_cast<int>(rd.integer("simulation", "threads", 0, 0, 1024, "0"));
 
   auto& p = c.particles;
-  const std::string shape = rd.choice("particles", "shape", "polygon", {"polygon", "circle", "rectangle", "vertices"});
-  p.shape = shape == "circle"      ? ShapeKind::circle
-            : shape == "rectangle" ? ShapeKind::rectangle
-            : shape == "vertices"  ? ShapeKind::vertices
-                                   : ShapeKind::polygon;
-  p.sides = static_cast<int>(rd.integer("particles", "sides", p.sides, 3, 64, "6"));
-  p.aspect_ratio = rd.number_or("particles", "aspect_ratio", p.aspect_ratio, [](double v) { return v >= 1.0; },
-                                "a long side over short side >= 1", "3.0");
-  read_outline(rd, p);
-  p.area = rd.number_or("particles", "area", p.area, positive, "an area in m^2 > 0", "6.5e-6");
+  read_shape(rd, "particles", p);
   p.count = static_cast<int>(rd.integer("particles", "count", p.count, 1, 10000000, "2000"));
-  p.density = rd.number_or("particles", "density", p.density, positive, "a density in kg/m^3 > 0", "2500.0");
   p.thickness = rd.number_or("particles", "thickness", p.thickness, positive, "a thickness in m > 0", "2.877e-3");
   p.representation = rd.choice("particles", "representation", "subspheres", {"subspheres", "spheropolygon"}) ==
                              "spheropolygon"
@@ -454,6 +633,7 @@ HopperCase read_case(Reader& rd) {
                       "per_host_pair"
                   ? Damping::per_host_pair
                   : Damping::per_subsphere_pair;
+  read_species(rd, c);
 
   auto& h = c.hopper;
   h.width = rd.number_or("hopper", "width", h.width, positive, "a bin width in m > 0", "0.2");
@@ -563,6 +743,93 @@ void check_clogging(Reader& rd, const HopperCase& c) {
                   "only one of them");
 }
 
+// The checks of one particle shape, of [particles] or of a [[species]] `sec`, against the
+// cover or the spheropolygon core it will get.
+void check_particle_shape(Reader& rd, const HopperCase& c, const ParticlesDef& p, const std::string& sec,
+                          std::vector<CaseError>& errors) {
+  const char* s = sec.c_str();
+  const ShapeDef shape = case_shape(p);
+  const ShapeProperties props = shape_properties(shape);
+  const bool outline = !shape.outline.empty();
+  // An outline too thin for an inward offset by `depth` (the cover's d_s/2, a core's rounding).
+  const auto check_thickness = [&](double depth, const std::string& what, const std::string& advice) {
+    const auto f = offset_fault(shape.outline, depth);
+    if (!f) return;
+    if (p.shape == ShapeKind::vertices) {
+      // make_outline_shape keeps the given order unless it had to turn it counter-clockwise.
+      const size_t n = shape.outline.size();
+      const size_t given = polygon_area(p.vertices) < 0.0 ? n - 1 - f->vertex : f->vertex;
+      outline_error(rd, p, Reader::path(sec, p.vertices_file.empty() ? "vertices" : "vertices_file"),
+                    {given, fmt::format("{} for {}", f->what, what)}, advice);
+    } else {
+      rd.error_near(Reader::path(sec, "aspect_ratio"), {{s, "aspect_ratio"}, {"subspheres", "diameter"}},
+                    fmt::format("the {} is too thin for {}; {}", shape_name(p), what, advice));
+    }
+  };
+  if (c.particles.representation == Representation::spheropolygon) {
+    // The [subspheres] table is ignored but for d_s, the rounding's default: the core
+    // must exist, pi r^2 < A (a circle is a point core of radius d_eq / 2 whatever r).
+    const double r = case_rounding(c);
+    if (outline && !is_convex(shape.outline))
+      rd.error_near("particles.representation", {{"particles", "representation"}},
+                    fmt::format("the {} is concave; expected a convex shape under representation = "
+                                "\"spheropolygon\" (a core is one convex polygon): use representation = "
+                                "\"subspheres\", whose covers take concave outlines",
+                                shape_name(p)));
+    else if (outline && shape.outline.size() > static_cast<size_t>(kMaxCoreVertices))
+      rd.error_near("particles.representation", {{"particles", "representation"}},
+                    fmt::format("the {} has more vertices than a spheropolygon core may have; expected at most {}: "
+                                "simplify the outline or use representation = \"subspheres\"",
+                                shape_name(p), kMaxCoreVertices));
+    else if (outline)
+      check_thickness(r, fmt::format("the spheropolygon rounding {} m", r), "; use a smaller particles.rounding");
+    if (p.shape != ShapeKind::circle && !(M_PI * r * r < p.area))
+      rd.error_near(
+          "particles.rounding", {{"particles", "rounding"}, {"subspheres", "diameter"}, {s, "area"}},
+          fmt::format("rounding {} m leaves no core: expected pi r^2 < A = {} m^2, so r < {:.4g} m; use a smaller "
+                      "rounding, such as d_eq/16 = {:.3g} m",
+                      r, p.area, std::sqrt(p.area / M_PI), props.equivalent_diameter / 16));
+  }
+  const double d_s = c.subspheres.diameter;
+  const bool covered = c.particles.representation == Representation::subspheres;
+  const std::initializer_list<std::pair<const char*, const char*>> ds_at = {
+      {"subspheres", "diameter"}, {s, "area"}, {s, "sides"}};
+  // A ring circle is covered like a polygon: its inscribed diameter is d_eq; a disc circle is
+  // one disc of d_eq.
+  const bool ring_or_polygon = p.shape != ShapeKind::circle || c.subspheres.circle == CircleCover::ring;
+  const std::string particle = shape_name(p);
+  if (covered && outline)
+    check_thickness(0.5 * d_s, fmt::format("sub-spheres of d_s = {} m (the outline moved inward by d_s/2)", d_s),
+                    fmt::format("; expected every part of the outline wider than d_s: use a smaller "
+                                "subspheres.diameter, such as d_eq/8 = {:.3g} m, or a larger particles.area",
+                                props.equivalent_diameter / 8));
+  else if (covered && ring_or_polygon && d_s >= 2.0 * props.inradius)
+    rd.error_near(
+        "subspheres.diameter", ds_at,
+        fmt::format("d_s = {} m is not smaller than the particle: expected d_s < {:.4g} m (the inscribed "
+                    "diameter of the {} of area {} m^2); use a smaller diameter, such as d_eq/8 = {:.3g} m",
+                    d_s, 2.0 * props.inradius, particle, p.area, props.equivalent_diameter / 8));
+  // The decoration and the pour lattice are built while resolving: bound their sizes
+  // first, so that an absurd value is an error and not an exhausted memory.
+  constexpr double max_subspheres = 10000;
+  if (covered && ring_or_polygon && errors.empty()) {
+    const double max_spacing = c.subspheres.spacing * d_s;
+    double per_particle = p.shape == ShapeKind::circle ? std::ceil(props.perimeter / max_spacing) + 1.0
+                                                                 : p.sides * std::ceil(props.side / max_spacing);
+    if (outline) {
+      per_particle = 0.0;
+      for (size_t k = 0; k < shape.outline.size(); ++k)
+        per_particle += std::ceil(norm(shape.outline[(k + 1) % shape.outline.size()] - shape.outline[k]) / max_spacing);
+    }
+    if (per_particle > max_subspheres)
+      rd.error_near(
+          "subspheres.diameter", ds_at,
+          fmt::format("d_s = {} m gives {:.3g} sub-spheres per {} of perimeter {:.4g} m; expected at most {}: "
+                      "use a larger diameter, such as d_eq/8 = {:.3g} m",
+                      d_s, per_particle, particle, props.perimeter, max_subspheres, props.equivalent_diameter / 8));
+  }
+}
+
 // Checks between keys, and those that need the resolved case. An error is placed at the
 // first of its keys that the file (or a --set) gives, so that a clash with a default
 // still points at a line.
@@ -576,6 +843,7 @@ void check_consistency(Reader& rd, const HopperCase& c, std::vector<CaseError>& 
                     h.orifice, h.width));
   check_obstacle(rd, c);
   check_clogging(rd, c);
+  check_species(rd, c);
   if (!errors.empty()) return;
   const HopperGeometry g(h);
   if (g.y_shoulder >= h.height)
@@ -583,93 +851,16 @@ void check_consistency(Reader& rd, const HopperCase& c, std::vector<CaseError>& 
                   fmt::format("the inclined walls reach y = {:.4f} m, above the bin height {} m at base angle {} deg; "
                               "expected height > {:.4f} m: raise height or lower base_angle",
                               g.y_shoulder, h.height, h.base_angle, g.y_shoulder));
-  const ShapeDef shape = case_shape(c.particles);
-  const ShapeProperties props = shape_properties(shape);
-  const bool outline = !shape.outline.empty();
-  // An outline too thin for an inward offset by `depth` (the cover's d_s/2, a core's rounding).
-  const auto check_thickness = [&](double depth, const std::string& what, const std::string& advice) {
-    const auto f = offset_fault(shape.outline, depth);
-    if (!f) return;
-    if (c.particles.shape == ShapeKind::vertices) {
-      // make_outline_shape keeps the given order unless it had to turn it counter-clockwise.
-      const size_t n = shape.outline.size();
-      const size_t given = polygon_area(c.particles.vertices) < 0.0 ? n - 1 - f->vertex : f->vertex;
-      outline_error(rd, c.particles, c.particles.vertices_file.empty() ? "particles.vertices" : "particles.vertices_file",
-                    {given, fmt::format("{} for {}", f->what, what)}, advice);
-    } else {
-      rd.error_near("particles.aspect_ratio", {{"particles", "aspect_ratio"}, {"subspheres", "diameter"}},
-                    fmt::format("the {} is too thin for {}; {}", shape_name(c.particles), what, advice));
-    }
-  };
-  if (c.particles.representation == Representation::spheropolygon) {
-    // The [subspheres] table is ignored but for d_s, the rounding's default: the core
-    // must exist, pi r^2 < A (a circle is a point core of radius d_eq / 2 whatever r).
-    const double r = case_rounding(c);
-    if (outline && !is_convex(shape.outline))
-      rd.error_near("particles.representation", {{"particles", "representation"}},
-                    fmt::format("the {} is concave; expected a convex shape under representation = "
-                                "\"spheropolygon\" (a core is one convex polygon): use representation = "
-                                "\"subspheres\", whose covers take concave outlines",
-                                shape_name(c.particles)));
-    else if (outline && shape.outline.size() > static_cast<size_t>(kMaxCoreVertices))
-      rd.error_near("particles.representation", {{"particles", "representation"}},
-                    fmt::format("the {} has more vertices than a spheropolygon core may have; expected at most {}: "
-                                "simplify the outline or use representation = \"subspheres\"",
-                                shape_name(c.particles), kMaxCoreVertices));
-    else if (outline)
-      check_thickness(r, fmt::format("the spheropolygon rounding {} m", r), "; use a smaller particles.rounding");
-    if (c.particles.shape != ShapeKind::circle && !(M_PI * r * r < c.particles.area))
-      rd.error_near(
-          "particles.rounding", {{"particles", "rounding"}, {"subspheres", "diameter"}, {"particles", "area"}},
-          fmt::format("rounding {} m leaves no core: expected pi r^2 < A = {} m^2, so r < {:.4g} m; use a smaller "
-                      "rounding, such as d_eq/16 = {:.3g} m",
-                      r, c.particles.area, std::sqrt(c.particles.area / M_PI), props.equivalent_diameter / 16));
-  }
-  const double d_s = c.subspheres.diameter;
-  const bool covered = c.particles.representation == Representation::subspheres;
-  const std::initializer_list<std::pair<const char*, const char*>> ds_at = {
-      {"subspheres", "diameter"}, {"particles", "area"}, {"particles", "sides"}};
-  // A ring circle is covered like a polygon: its inscribed diameter is d_eq; a disc circle is
-  // one disc of d_eq.
-  const bool ring_or_polygon = c.particles.shape != ShapeKind::circle || c.subspheres.circle == CircleCover::ring;
-  const std::string particle = shape_name(c.particles);
-  if (covered && outline)
-    check_thickness(0.5 * d_s, fmt::format("sub-spheres of d_s = {} m (the outline moved inward by d_s/2)", d_s),
-                    fmt::format("; expected every part of the outline wider than d_s: use a smaller "
-                                "subspheres.diameter, such as d_eq/8 = {:.3g} m, or a larger particles.area",
-                                props.equivalent_diameter / 8));
-  else if (covered && ring_or_polygon && d_s >= 2.0 * props.inradius)
-    rd.error_near(
-        "subspheres.diameter", ds_at,
-        fmt::format("d_s = {} m is not smaller than the particle: expected d_s < {:.4g} m (the inscribed "
-                    "diameter of the {} of area {} m^2); use a smaller diameter, such as d_eq/8 = {:.3g} m",
-                    d_s, 2.0 * props.inradius, particle, c.particles.area, props.equivalent_diameter / 8));
-  // The decoration and the pour lattice are built while resolving: bound their sizes
-  // first, so that an absurd value is an error and not an exhausted memory.
-  constexpr double max_subspheres = 10000, max_sites = 1e7;
-  if (covered && ring_or_polygon && errors.empty()) {
-    const double max_spacing = c.subspheres.spacing * d_s;
-    double per_particle = c.particles.shape == ShapeKind::circle ? std::ceil(props.perimeter / max_spacing) + 1.0
-                                                                 : c.particles.sides * std::ceil(props.side / max_spacing);
-    if (outline) {
-      per_particle = 0.0;
-      for (size_t k = 0; k < shape.outline.size(); ++k)
-        per_particle += std::ceil(norm(shape.outline[(k + 1) % shape.outline.size()] - shape.outline[k]) / max_spacing);
-    }
-    if (per_particle > max_subspheres)
-      rd.error_near(
-          "subspheres.diameter", ds_at,
-          fmt::format("d_s = {} m gives {:.3g} sub-spheres per {} of perimeter {:.4g} m; expected at most {}: "
-                      "use a larger diameter, such as d_eq/8 = {:.3g} m",
-                      d_s, per_particle, particle, props.perimeter, max_subspheres, props.equivalent_diameter / 8));
-  }
+  for (const auto& [sec, p] : shape_sections(c)) check_particle_shape(rd, c, p, sec, errors);
+  const ShapeProperties props = shape_properties(case_shape(case_species(c).front().particles));
   const double spacing = 2.2 * props.circumradius;  // at most the pour lattice's spacing
   const double sites = (h.width / spacing + 1.0) * (h.height / spacing + 1.0);
+  constexpr double max_sites = 1e7;
   if (sites > max_sites)
     rd.error_near("", {{"hopper", "width"}, {"hopper", "height"}, {"particles", "area"}},
                   fmt::format("a bin of {} m x {} m holds about {:.3g} sites for particles of area {} m^2; expected at "
                               "most {:.0e}: make the hopper smaller or the particles larger",
-                              h.width, h.height, sites, c.particles.area, max_sites));
+                              h.width, h.height, sites, props.area, max_sites));
   if (!errors.empty()) return;
   const ResolvedCase r = resolve(c);
   if (c.particles.count > r.capacity)

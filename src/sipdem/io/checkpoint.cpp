@@ -63,6 +63,7 @@ void put_world(ByteWriter& w, const World& world) {
     w.f64(s.inertia);
     w.vec(s.spheropolygon.core, [&](Vec2 v) { put_vec2(w, v); });
     w.f64(s.spheropolygon.rounding);
+    w.i32(s.species);
   });
   put_vec2(w, world.gravity);
   w.f64(world.time);
@@ -106,6 +107,8 @@ void put_stepper(ByteWriter& w, const Stepper& s) {
   w.f64(s.contact.zeta_wall);
   w.f64(s.contact.mu);
   w.u8(static_cast<uint8_t>(s.contact.damping));
+  w.f64s(s.contact.pair_mu);
+  w.i32(s.contact.species);
   w.f64(s.siphpm.m_p);
   w.f64(s.siphpm.k_r);
   w.f64(s.siphpm.eta_r);
@@ -134,6 +137,8 @@ void put_result(ByteWriter& w, const RunResult& r) {
   w.boolean(r.clogged);
   w.text(r.stop_reason);
   w.f64s(r.exit_times);
+  w.vec(r.exit_species, [&](int32_t k) { w.i32(k); });
+  w.f64(r.discharged_mass);
   w.vec(r.avalanches, [&](const Avalanche& a) {
     w.f64(a.start);
     w.f64(a.end);
@@ -217,7 +222,7 @@ void get_world(ByteReader& r, World& world) {
     wl.radius = r.f64();
     return wl;
   });
-  world.shapes = r.vec<HostShape>(4 + 8 + 8 + 8 + 8 + 4 + 8 + 8 + 8 + 8, [&] {
+  world.shapes = r.vec<HostShape>(4 + 8 + 8 + 8 + 8 + 4 + 8 + 8 + 8 + 8 + 4, [&] {
     HostShape s;
     s.shape.sides = r.i32();
     s.shape.area = r.f64();
@@ -234,6 +239,7 @@ void get_world(ByteReader& r, World& world) {
     s.inertia = r.f64();
     s.spheropolygon.core = r.vec<Vec2>(16, [&] { return get_vec2(r); });
     s.spheropolygon.rounding = r.f64();
+    s.species = r.i32();
     if (s.spheropolygon.core.size() > static_cast<size_t>(kMaxCoreVertices))
       throw DecodeError(fmt::format("a spheropolygon core of {} vertices: corrupt", s.spheropolygon.core.size()));
     s.spheropolygon.normal = core_edge_normals(s.spheropolygon.core);  // derived, not saved
@@ -282,6 +288,8 @@ void get_stepper(ByteReader& r, Stepper& s) {
   s.contact.zeta_wall = r.f64();
   s.contact.mu = r.f64();
   s.contact.damping = get_enum<Damping>(r, static_cast<uint8_t>(Damping::per_host_pair), "the damping rule");
+  s.contact.pair_mu = r.f64s();
+  s.contact.species = r.i32();
   s.siphpm.m_p = r.f64();
   s.siphpm.k_r = r.f64();
   s.siphpm.eta_r = r.f64();
@@ -312,6 +320,8 @@ void get_result(ByteReader& r, RunResult& res) {
   res.clogged = r.boolean();
   res.stop_reason = r.text();
   res.exit_times = r.f64s();
+  res.exit_species = r.vec<int32_t>(4, [&] { return r.i32(); });
+  res.discharged_mass = r.f64();
   res.avalanches = r.vec<Avalanche>(8 * 3 + 4, [&] {
     Avalanche a;
     a.start = r.f64();
@@ -402,6 +412,13 @@ void validate(const RunState& st) {
               (b.free_state || ns == 0 || st.stepper.model == Model::rigid),
           "the sub-sphere arrays differ in length");
   require(all_below(h.shape, w.shapes.size()), "a host names a shape that does not exist");
+  const ContactModel& cm = st.stepper.contact;
+  const size_t species = static_cast<size_t>(std::max(cm.species, 0));
+  require(cm.species >= 1 && (cm.pair_mu.empty() ? cm.species == 1 : cm.pair_mu.size() == species * species),
+          "the pair friction table does not match the species");
+  bool known = true;
+  for (const HostShape& s : w.shapes) known = known && s.species >= 0 && static_cast<size_t>(s.species) < species;
+  require(known && all_below(st.result.exit_species, species), "a shape or an exit names a species that does not exist");
   require(all_below(b.host, nh), "a sub-sphere names a host that does not exist");
   size_t next = 0;  // the sub-spheres of the hosts are contiguous, in host order
   for (size_t i = 0; i < nh; ++i) {
@@ -437,7 +454,8 @@ void validate(const RunState& st) {
   require(res.inserted >= 0 && res.discharged >= 0 && res.reinserted >= 0 && res.reinserted <= res.discharged &&
               res.discharged <= res.inserted + res.reinserted &&
               static_cast<size_t>(res.inserted - res.discharged + res.reinserted) <= nh &&
-              res.exit_times.size() == static_cast<size_t>(res.discharged),
+              res.exit_times.size() == static_cast<size_t>(res.discharged) &&
+              res.exit_species.size() == res.exit_times.size(),
           "the counts do not add up");
 }
 
@@ -496,6 +514,19 @@ uint64_t case_fingerprint(const ResolvedCase& c) {
   w.f64(d.clogging.vibrate_duration);
   w.f64(d.output.series_interval);
   w.f64(d.output.frame_interval);
+  w.vec(c.species, [&](const SpeciesDef& s) {  // the charge: every species' shape, material and share
+    w.text(s.name);
+    w.u8(static_cast<uint8_t>(s.particles.shape));
+    w.i32(s.particles.sides);
+    w.f64(s.particles.aspect_ratio);
+    w.vec(s.particles.vertices, [&](Vec2 v) { put_vec2(w, v); });
+    w.f64(s.particles.area);
+    w.f64(s.particles.density);
+    w.f64(s.friction);
+    w.i32(s.count);
+    w.u8(static_cast<uint8_t>(s.size_distribution));
+    w.f64(s.spread);
+  });
   return fnv1a64(w.bytes());
 }
 

@@ -265,7 +265,7 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
           const double mj = a.mass[hj];
           double eta = two_zeta_sqrt_k * std::sqrt(mi * mj / (mi + mj));
           if constexpr (per_host_pair) eta *= counts.damping_scale(static_cast<int32_t>(hj));
-          const ContactCoefficients c{model.k_n, model.k_t, eta, eta, model.mu};
+          const ContactCoefficients c{model.k_n, model.k_t, eta, eta, pair_friction(model, w, hi, hj)};
           const ContactForce f = contact_force(c, nrm, overlap, v_rel, dt, a.history[sk]);
           const Vec2 point = xi + li;
           f_host += f.force;

@@ -30,7 +30,18 @@ struct ContactModel {
   double zeta_wall = 0.0;     // damping ratio of particle-wall contacts
   double mu = 0.5;            // particle-particle friction
   Damping damping = Damping::per_subsphere_pair;
+  // Mixtures: the friction of each pair of species (HostShape::species), row-major over
+  // `species` of them; empty: mu for every pair.
+  std::vector<double> pair_mu;
+  int32_t species = 1;
 };
+
+// The friction of a pair of hosts: mu, or their species pair's.
+inline double pair_friction(const ContactModel& m, const World& w, size_t hi, size_t hj) {
+  if (m.pair_mu.empty()) return m.mu;
+  const auto species = [&](size_t h) { return static_cast<size_t>(w.shapes[static_cast<size_t>(w.hosts.shape[h])].species); };
+  return m.pair_mu[species(hi) * static_cast<size_t>(m.species) + species(hj)];
+}
 
 
 // Reactions on the j side of each pair, from the last contact stage.

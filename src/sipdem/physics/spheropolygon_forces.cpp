@@ -150,7 +150,7 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
       const double eta = two_zeta_sqrt_k / std::sqrt(h.inv_mass[hi] + h.inv_mass[hj]);
       const size_t a = i_is_a ? hi : hj, b = i_is_a ? hj : hi;
       const PairResult r =
-          manifold_forces(h, m, a, static_cast<long>(b), model.k_n, model.k_t, eta, model.mu, dt, rec);
+          manifold_forces(h, m, a, static_cast<long>(b), model.k_n, model.k_t, eta, pair_friction(model, w, hi, hj), dt, rec);
       keep_springs(rec, r.rec);
       const Vec2 f_i = i_is_a ? r.force : r.force * -1.0;
       f_host += f_i;

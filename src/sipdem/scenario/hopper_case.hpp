@@ -12,6 +12,7 @@
 #include "sipdem/geometry/polygon.hpp"
 #include "sipdem/integrate/stepper.hpp"
 #include "sipdem/integrate/time_step.hpp"
+#include "sipdem/world/world.hpp"
 
 namespace sipdem {
 
@@ -39,6 +40,24 @@ struct ParticlesDef {
   double thickness = 2.877e-3;  // m, out of plane: M = rho A t
   Representation representation = Representation::subspheres;
   std::optional<double> rounding;  // spheropolygon rounding, m; empty = d_s / 2 (ignored for circles)
+};
+
+// [[species]] size_distribution: every particle of the species' `area`, or equivalent
+// diameters drawn uniform or lognormal with the mean of `area`'s d_eq and relative standard
+// deviation `spread` (docs/case-file.md); each particle's area is then pi d^2 / 4.
+enum class SizeDistribution { none, uniform, lognormal };
+
+// One kind of particle of a mixture ([[species]]): its shape and material (the shape keys,
+// area and density of `particles`; count, thickness and representation are the case's),
+// its friction, and its share of particles.count, by `fraction` or as a `count`.
+struct SpeciesDef {
+  std::string name;
+  ParticlesDef particles;
+  double friction = 0.5;            // mu against every particle of this species
+  std::optional<double> fraction;   // by number; empty: `count`
+  int count = 0;
+  SizeDistribution size_distribution = SizeDistribution::none;
+  double spread = 0.0;              // relative standard deviation of d_eq
 };
 
 struct SubspheresDef {
@@ -99,7 +118,7 @@ struct CloggingDef {
 
 // How snapshots fill the particles: by initial height layer (the paper's banded
 // discharge pictures) or by speed.
-enum class Colouring { layer, speed };
+enum class Colouring { layer, speed, species };
 
 struct OutputDef {
   std::string dir = "out/hopper";
@@ -113,6 +132,7 @@ struct OutputDef {
 struct HopperCase {
   SimulationDef simulation;
   ParticlesDef particles;
+  std::vector<SpeciesDef> species;  // [[species]]; empty: the one species of `particles`
   SubspheresDef subspheres;
   ContactDef contact;
   HopperDef hopper;
@@ -123,6 +143,18 @@ struct HopperCase {
 
 struct ResolvedCase {
   HopperCase def;
+  // The species (case_species) with their counts, the World's shape table (one shape per
+  // species, or per particle of a species with a size distribution; HostShape::species
+  // says whose) and the shape of each poured particle in pour order.
+  std::vector<SpeciesDef> species;
+  std::vector<HostShape> shapes;
+  std::vector<int32_t> charge;
+  // The extremes over every shape, for what one number must cover: the pour lattice and
+  // exit line (largest), the filling drag (heaviest).
+  double largest_reach = 0.0;              // m
+  double largest_equivalent_diameter = 0.0;  // m
+  double heaviest_mass = 0.0;              // kg
+  // Below: the first species' particle at its nominal area (the only one without [[species]]).
   ShapeDef shape;
   ShapeProperties props;
   Decoration decoration;   // under spheropolygon: the one proxy sub-sphere (world.hpp)
@@ -158,6 +190,27 @@ ShapeDef case_shape(const ParticlesDef& p);
 // Its name in words: "circle", "6-gon", "3:1 rectangle", "12-vertex outline".
 std::string shape_name(const ParticlesDef& p);
 std::string to_string(ShapeKind k);
+
+// The case's species: its [[species]], or the one species of [particles] with
+// contact.friction. Counts as given, or from the fractions by the largest remainder:
+// floor(fraction N) each, then one more to the species of the largest remainders (the
+// first listed of equal ones) until they sum to particles.count.
+std::vector<SpeciesDef> case_species(const HopperCase& c);
+// More than one species: the mixture outputs and the per-pair friction are on.
+bool is_mixture(const HopperCase& c);
+std::string to_string(SizeDistribution d);
+
+// The equivalent diameters of `count` particles of a species, drawn from its own stream
+// of the seed (docs/case-file.md); all d_eq of `area` without a size distribution.
+std::vector<double> species_diameters(const SpeciesDef& s, uint64_t seed, int index);
+
+// Pair friction of two species: the geometric mean sqrt(mu_a mu_b), as Box2D's
+// b2MixFriction and LAMMPS's pair granular mix their friction coefficients.
+double mixed_friction(double mu_a, double mu_b);
+
+// Salts of the seed for the species' size draws and for the mixing of the charge.
+inline constexpr uint64_t size_stream = 0x73697a6573ULL;
+inline constexpr uint64_t mix_stream = 0x6d6978ULL;
 
 // Computes every derived quantity; assumes the definition passed validation.
 ResolvedCase resolve(const HopperCase& c);

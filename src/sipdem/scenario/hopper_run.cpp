@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "sipdem/measure/fields.hpp"
+#include "sipdem/measure/mixing.hpp"
 #include "sipdem/scenario/hopper_geometry.hpp"
 #include "sipdem/scenario/pour.hpp"
 
@@ -22,8 +23,8 @@ struct HopperFrame {
 
   explicit HopperFrame(const ResolvedCase& c)
       : geometry(c.def.hopper, c.def.obstacle),
-        y_exit(-exit_depth_diameters * c.props.equivalent_diameter),
-        v_rest(rest_speed_fraction * std::sqrt(c.gravity * c.props.equivalent_diameter)) {}
+        y_exit(-exit_depth_diameters * c.largest_equivalent_diameter),
+        v_rest(rest_speed_fraction * std::sqrt(c.gravity * c.largest_equivalent_diameter)) {}
 };
 
 // Initial height layers for colouring: ten bands of equal height over the settled bed.
@@ -37,15 +38,16 @@ void set_up(RunState& st, const ResolvedCase& c) {
   const HopperFrame f(c);
   World& w = st.world;
   w.gravity = {0.0, -c.gravity};
-  w.shapes.push_back({c.shape, c.decoration, c.mass, c.inertia, c.spheropolygon});
+  w.shapes = c.shapes;
   w.walls = f.geometry.walls(d.contact.wall_friction);
-  for (const PourSite& site : pour_sites(f.geometry, c.decoration.max_reach, d.simulation.seed, d.particles.count))
-    add_host(w, 0, site.position, site.angle, 0);
+  size_t k = 0;
+  for (const PourSite& site : pour_sites(f.geometry, c.largest_reach, d.simulation.seed, d.particles.count))
+    add_host(w, c.charge[k++], site.position, site.angle, 0);
 
   Stepper& s = st.stepper;
   s = case_stepper(c);
-  s.drag = c.mass * c.gravity / fill_terminal_speed;
-  const double margin = 4.0 * c.decoration.max_reach;
+  s.drag = c.heaviest_mass * c.gravity / fill_terminal_speed;
+  const double margin = 4.0 * c.largest_reach;
   s.neighbor.lo = {-0.5 * f.geometry.width - margin, f.y_exit - margin};
   s.neighbor.hi = {0.5 * f.geometry.width + margin, f.geometry.height + margin};
   st.scene = HopperScene{};
@@ -102,10 +104,14 @@ void after_step(RunState& st, const ResolvedCase& c, const RunCallbacks& cb) {
     ++r.discharged;
     sc.last_exit = w.time;
     r.exit_times.push_back(w.time - r.t_open);
+    r.exit_species.push_back(w.shapes[static_cast<size_t>(w.hosts.shape[i])].species);
+    r.discharged_mass += w.hosts.mass[i];
     if (st.pending_since < 0) st.pending_since = r.steps;
-    if (cb.exit)
-      cb.exit({w.time - r.t_open, r.discharged, r.discharged * c.mass,
-               static_cast<double>(r.discharged) / r.inserted});
+    if (!cb.exit) continue;
+    ExitEvent e{w.time - r.t_open, r.discharged, c.shapes.size() > 1 ? r.discharged_mass : r.discharged * c.mass,
+                static_cast<double>(r.discharged) / r.inserted, {}};
+    if (is_mixture(c.def)) e.species_discharged = species_counts(r.exit_species, c.species.size());
+    cb.exit(e);
   }
 }
 
@@ -160,9 +166,13 @@ std::string stop_rule(RunState& st, const ResolvedCase& c) {
 void series_fields(const RunState& st, const ResolvedCase& c, const BedState& bed, SeriesRow& row) {
   const HopperGeometry g(c.def.hopper);
   const double area = g.interior_area_below(bed.surface);
-  row.voidage = area > 0.0 ? 1.0 - bed.hosts * c.def.particles.area / area : 1.0;
+  const bool one_shape = c.shapes.size() == 1;
+  const double solid = one_shape ? bed.hosts * c.def.particles.area : bed_area(st.world, 0.0, AreaBasis::nominal);
+  row.voidage = area > 0.0 ? 1.0 - solid / area : 1.0;
   row.orifice_voidage = orifice_voidage(st.world, c.def.hopper.orifice);
-  row.envelope_voidage = area > 0.0 ? 1.0 - bed.hosts * c.cover.envelope_area / area : 1.0;
+  const double envelope = one_shape ? bed.hosts * c.cover.envelope_area : bed_area(st.world, 0.0, AreaBasis::envelope);
+  row.envelope_voidage = area > 0.0 ? 1.0 - envelope / area : 1.0;
+  if (is_mixture(c.def)) row.mixing_index = lacey_index(st.world, mixing_cell_diameters * c.largest_equivalent_diameter);
   row.envelope_orifice_voidage = orifice_voidage(st.world, c.def.hopper.orifice, AreaBasis::envelope);
 }
 

@@ -8,6 +8,7 @@
 #include <any>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -45,6 +46,8 @@ struct SeriesRow {
   double envelope_voidage = 1.0;
   double envelope_orifice_voidage = 1.0;
   int reinserted = 0;    // particles put back on top of the bed so far (refill)
+  // Mixtures only: the Lacey index of the bed (measure/mixing.hpp; NaN where undefined).
+  std::optional<double> mixing_index;
 };
 
 struct ExitEvent {
@@ -52,6 +55,7 @@ struct ExitEvent {
   int discharged;     // count so far
   double mass;        // kg so far
   double fraction;    // discharged / particles in the bed at opening
+  std::vector<int> species_discharged;  // mixtures only: the count so far of each species
 };
 
 // One avalanche of the clogging protocol: from the opening or the start of the
@@ -101,6 +105,8 @@ struct RunResult {
   bool clogged = false;
   std::string stop_reason;       // "empty", "clogged", "avalanches", "end_time"
   std::vector<double> exit_times;  // s since opening, ascending
+  std::vector<int32_t> exit_species;  // the species of each exit, in the same order
+  double discharged_mass = 0.0;    // kg, of the exits so far
   std::vector<Avalanche> avalanches;  // those ended by a clog (clogging protocol)
   double max_overlap_ds = 0.0;   // over all series rows
   double max_dzeta_ds = 0.0;     // over all series rows (siphpm)

@@ -120,6 +120,7 @@ struct HostShape {
   // decoration is then one proxy sub-sphere at the centroid whose radius is the reach,
   // so the broad phase lists host pairs. Empty core under the sub-sphere representation.
   Spheropolygon spheropolygon;
+  int32_t species = 0;    // the mixture's species of this shape (0 without [[species]])
 };
 
 // A host shape of the given material: decoration, M = rho A t, I = rho t J (J the polar
