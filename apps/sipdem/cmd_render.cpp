@@ -58,7 +58,7 @@ bool encode(const std::string& dir, int fps, const std::string& out, const std::
 int render(const std::string& dir, const std::string& colour, bool movie, int fps) {
   int n = 0;
   try {
-    n = render_snapshots(dir, colour == "speed" ? Colouring::speed : Colouring::layer);
+    n = render_snapshots(dir, colour == "speed" ? Colouring::speed : colour == "species" ? Colouring::species : Colouring::layer);
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n(render reads DIR/walls.vtp and DIR/frames/*.vtp written by `sipdem run` with "
                        "output.frame_interval > 0)\n", e.what());
@@ -91,8 +91,8 @@ void add_render_command(CLI::App& app, int& rc) {
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("render", "re-render the snapshots of a run from its frames, optionally as a movie");
   cmd->add_option("dir", o->dir, "output directory of a run")->required()->check(CLI::ExistingDirectory);
-  cmd->add_option("--colour", o->colour, "fill by initial height layer or by speed")
-      ->check(CLI::IsMember({"layer", "speed"}));
+  cmd->add_option("--colour", o->colour, "fill by initial height layer, by speed or by species (mixtures)")
+      ->check(CLI::IsMember({"layer", "speed", "species"}));
   cmd->add_flag("--movie", o->movie, "also write movie.mp4 and movie.gif (ffmpeg)");
   cmd->add_option("--fps", o->fps, "frames per second of the movie")->check(CLI::PositiveNumber);
   cmd->callback([o, &rc] { rc = render(o->dir, o->colour, o->movie, o->fps); });

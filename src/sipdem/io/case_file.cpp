@@ -677,7 +677,8 @@ HopperCase read_case(Reader& rd) {
   o.series_interval = rd.number_or("output", "series_interval", o.series_interval, positive, "a time in seconds > 0", "0.01");
   o.frame_interval = rd.number_or("output", "frame_interval", o.frame_interval, [](double v) { return v >= 0.0; },
                                   "a time in seconds >= 0 (0 = no frames)", "0.1");
-  o.colour = rd.choice("output", "colour", "layer", {"layer", "speed"}) == "speed" ? Colouring::speed : Colouring::layer;
+  const std::string colour = rd.choice("output", "colour", "layer", {"layer", "speed", "species"});
+  o.colour = colour == "speed" ? Colouring::speed : colour == "species" ? Colouring::species : Colouring::layer;
   o.checkpoint_interval = rd.number_or("output", "checkpoint_interval", o.checkpoint_interval,
                                        [](double v) { return v >= 0.0; },
                                        "a simulated time in seconds >= 0 (0 = no checkpoints)", "1.0");
@@ -1114,7 +1115,7 @@ std::string describe_resolved(const ResolvedCase& r) {
   append_line(s, "dir = \"{}\"", c.output.dir);
   append_line(s, "series_interval = {}", c.output.series_interval);
   append_line(s, "frame_interval = {}", c.output.frame_interval);
-  append_line(s, "colour = \"{}\"", c.output.colour == Colouring::speed ? "speed" : "layer");
+  append_line(s, "colour = \"{}\"", to_string(c.output.colour));
   append_line(s, "checkpoint_interval = {}", c.output.checkpoint_interval);
   append_line(s, "checkpoint_wall_interval = {}", c.output.checkpoint_wall_interval);
   return s;

@@ -40,7 +40,7 @@ VtkPolyData host_frame(const World& w, const std::vector<size_t>& bed, const Fra
   const auto body = shape_outlines(w);
   const std::vector<int32_t> z_all = coordination_numbers(w);
   VtkPolyData p;
-  std::vector<int32_t> id, sides, layer, z;
+  std::vector<int32_t> id, sides, layer, z, species;
   std::vector<double> vel, omega, speed;
   std::vector<Vec2> outline;
   for (size_t i : bed) {
@@ -54,6 +54,7 @@ VtkPolyData host_frame(const World& w, const std::vector<size_t>& bed, const Fra
     id.push_back(h.id[i]);
     sides.push_back(w.shapes[static_cast<size_t>(h.shape[i])].shape.sides);
     layer.push_back(h.layer[i]);
+    species.push_back(w.shapes[static_cast<size_t>(h.shape[i])].species);
     z.push_back(z_all[i]);
     vel.insert(vel.end(), {h.vx[i], h.vy[i], 0.0});
     omega.push_back(h.omega[i]);
@@ -62,6 +63,9 @@ VtkPolyData host_frame(const World& w, const std::vector<size_t>& bed, const Fra
   p.cell_data = {vtk_array("id", id),          vtk_array("sides", sides),        vtk_array("layer", layer),
                  vtk_array("velocity", vel, 3), vtk_array("angular_velocity", omega), vtk_array("speed", speed),
                  vtk_array("coordination", z)};
+  // a mixture's species (HostShape::species), for colour = "species"
+  if (std::any_of(w.shapes.begin(), w.shapes.end(), [](const HostShape& s) { return s.species != 0; }))
+    p.cell_data.push_back(vtk_array("species", species));
   const double since_open = f.t_open < 0.0 ? -1.0 : f.t - f.t_open;
   p.field_data = {vtk_array("TimeValue", std::vector<double>{f.t}),
                   vtk_array("time_since_opening", std::vector<double>{since_open}),
@@ -272,6 +276,8 @@ SnapshotScene scene_from_frame(const VtkPolyData& frame, const VtkPolyData& wall
   s.ends = frame.offsets;
   for (double v : cell_array(frame, "layer").as_double()) s.layer.push_back(static_cast<int32_t>(v));
   s.speed = cell_array(frame, "speed").as_double();
+  if (const VtkArray* a = frame.find(frame.cell_data, "species"))
+    for (double v : a->as_double()) s.species.push_back(static_cast<int32_t>(v));
   s.speed_scale = field_value(frame, "speed_scale");
   const double t = field_value(frame, "TimeValue"), since = field_value(frame, "time_since_opening");
   const double inserted = field_value(frame, "inserted"), discharged = field_value(frame, "discharged");

@@ -28,23 +28,46 @@ std::string series_csv_row(const SeriesRow& s) {
   return fmt::format("{:.6f},{},{:.9g},{},{},{:.6g},{:.6f},{},{},{:.6g},{:.6g},{:.6f},{:.6f},{:.6f},{}", s.t,
                      to_string(s.phase), s.kinetic_energy, s.contacts, s.wall_contacts, s.max_overlap_ds, s.voidage,
                      s.in_bed, s.discharged, s.max_dzeta_ds, s.mean_dzeta_ds, s.orifice_voidage, s.envelope_voidage,
-                     s.envelope_orifice_voidage, s.reinserted);
+                     s.envelope_orifice_voidage, s.reinserted) +
+         (s.mixing_index ? fmt::format(",{:.6f}", *s.mixing_index) : "");
 }
 
 std::string discharge_csv_row(const ExitEvent& e) {
-  return fmt::format("{:.6f},{},{:.9g},{:.6f}", e.t, e.discharged, e.mass, e.fraction);
+  std::string row = fmt::format("{:.6f},{},{:.9g},{:.6f}", e.t, e.discharged, e.mass, e.fraction);
+  for (int n : e.species_discharged) row += fmt::format(",{}", n);
+  return row;
 }
+
+namespace {
+// A mixture's columns of discharge.csv: one per species, named after it, and their zeros.
+std::string species_columns(const ResolvedCase& r, const std::string& prefix) {
+  std::string s;
+  if (is_mixture(r.def))
+    for (const SpeciesDef& sp : r.species) s += "," + prefix + sp.name;
+  return s;
+}
+std::string species_zeros(const ResolvedCase& r) {
+  std::string s;
+  if (is_mixture(r.def))
+    for (size_t k = 0; k < r.species.size(); ++k) s += ",0";
+  return s;
+}
+}  // namespace
 
 RunOutputs::RunOutputs(const std::string& dir, const ResolvedCase& r, const std::vector<OutputMark>* resumed)
     : dir_(made(dir)),
       frame_interval_(r.def.output.frame_interval),
       series_(dir + "/series.csv",
               "t,phase,kinetic_energy,contacts,wall_contacts,max_overlap_over_ds,voidage,in_bed,discharged,"
-              "max_dzeta_over_ds,mean_dzeta_over_ds,orifice_voidage,envelope_voidage,envelope_orifice_voidage,reinserted",
+              "max_dzeta_over_ds,mean_dzeta_over_ds,orifice_voidage,envelope_voidage,envelope_orifice_voidage,reinserted" +
+                  std::string(is_mixture(r.def) ? ",mixing_index" : ""),
               mark_of(resumed, "series.csv")),
-      discharge_(dir + "/discharge.csv", "t,discharged,discharged_mass,fraction", mark_of(resumed, "discharge.csv")),
+      discharge_(dir + "/discharge.csv", "t,discharged,discharged_mass,fraction" + species_columns(r, "discharged_"),
+                 mark_of(resumed, "discharge.csv")),
       frames_(dir, r) {
-  if (resumed == nullptr) discharge_.row("0,0,0,0");
+  if (resumed == nullptr) {
+    discharge_.row("0,0,0,0" + species_zeros(r));
+  }
 }
 
 void RunOutputs::attach(RunCallbacks& cb) {

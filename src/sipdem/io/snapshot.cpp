@@ -176,8 +176,10 @@ std::string snapshot_png(const SnapshotScene& sc, Colouring colour) {
     }
     cairo_close_path(cr);
     begin = sc.ends[i];
-    const Rgb c = colour == Colouring::layer
-                      ? layer_colours[static_cast<size_t>(std::clamp(sc.layer[i], 0, 9))]
+    // species: the first layer colours in turn, contrasting neighbours
+    const Rgb c = colour == Colouring::layer ? layer_colours[static_cast<size_t>(std::clamp(sc.layer[i], 0, 9))]
+                  : colour == Colouring::species
+                      ? layer_colours[sc.species.empty() ? 0 : static_cast<size_t>(sc.species[i]) % layer_colours.size()]
                       : scale_colour(sc.speed[i] / sc.speed_scale);
     cairo_set_source_rgb(cr, c.r, c.g, c.b);
     cairo_fill_preserve(cr);

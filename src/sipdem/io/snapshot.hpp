@@ -21,6 +21,7 @@ struct SnapshotScene {
   std::vector<Vec2> vertices;        // outlines of all particles, one after another
   std::vector<int64_t> ends;         // end of each particle's outline in `vertices`
   std::vector<int32_t> layer;        // per particle, 0..9
+  std::vector<int32_t> species;      // per particle, a mixture's species (empty: all of one)
   std::vector<double> speed;         // per particle, m/s
   double speed_scale = 1.0;          // speed shown as the top of the colour scale, m/s
   std::string caption;

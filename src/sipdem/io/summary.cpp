@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "sipdem/measure/discharge.hpp"
+#include "sipdem/measure/mixing.hpp"
 #include "sipdem/scenario/avalanche_stats.hpp"
 #include "sipdem/scenario/clogging.hpp"
 
@@ -94,6 +95,31 @@ nlohmann::json clogging_json(const std::vector<Avalanche>& avalanches) {
           {"clogging_probability_estimate", "1 / mean_avalanche_size"}};
 }
 
+// Each species of a mixture: its definition, counts and flow rate (species_flow_rates).
+nlohmann::json species_json(const ResolvedCase& r, const RunResult& res) {
+  const size_t n = r.species.size();
+  const std::vector<int> discharged = species_counts(res.exit_species, n);
+  const std::vector<double> rate = species_flow_rates(res.exit_times, res.exit_species, n, res.inserted);
+  std::vector<int> poured(n, 0);
+  for (size_t k = 0; k < static_cast<size_t>(res.inserted) && k < r.charge.size(); ++k)
+    ++poured[static_cast<size_t>(r.shapes[static_cast<size_t>(r.charge[k])].species)];
+  nlohmann::json out = nlohmann::json::array();
+  for (size_t k = 0; k < n; ++k) {
+    const SpeciesDef& s = r.species[k];
+    out.push_back({{"name", s.name},
+                   {"shape", shape_name(s.particles)},
+                   {"area", s.particles.area},
+                   {"density", s.particles.density},
+                   {"friction", s.friction},
+                   {"size_distribution", to_string(s.size_distribution)},
+                   {"spread", s.spread},
+                   {"inserted", poured[k]},
+                   {"discharged", discharged[k]},
+                   {"flow_rate_particles_per_second", rate.empty() ? nlohmann::json() : nlohmann::json(rate[k])}});
+  }
+  return out;
+}
+
 }  // namespace
 
 nlohmann::json summary_json(const ResolvedCase& r, const RunResult& res, const RunInfo& info) {
@@ -171,6 +197,7 @@ nlohmann::json summary_json(const ResolvedCase& r, const RunResult& res, const R
     j["max_dzeta_over_ds"] = res.max_dzeta_ds;
   }
   if (r.def.clogging.unclog != Unclog::none) j["clogging"] = clogging_json(res.avalanches);
+  if (is_mixture(r.def)) j["species"] = species_json(r, res);
   j["dt_limited_by"] = r.limits.reason;
   return j;
 }

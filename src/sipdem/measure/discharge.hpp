@@ -1,6 +1,7 @@
 #pragma once
 // The discharge curve (exit time of every discharged particle) and the flow rate as the
 // slope of a least-squares line through the steady part of it.
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -17,6 +18,13 @@ struct FlowRateFit {
 // Empty if fewer than 3 exits fall in the window.
 std::optional<FlowRateFit> fit_flow_rate(const std::vector<double>& exit_times, int total, double lo = 0.2,
                                          double hi = 0.8);
+
+// The flow rate of each species of a mixture: the least-squares slope of the species' own
+// cumulative exits against time over the exits that fit_flow_rate fits, so that the
+// species' rates sum to the total's (the slope is linear in the counts). `species` holds
+// the species (0 .. n-1) of each exit. Empty where fit_flow_rate is.
+std::vector<double> species_flow_rates(const std::vector<double>& exit_times, const std::vector<int32_t>& species,
+                                       size_t n, int total, double lo = 0.2, double hi = 0.8);
 
 // Time (s since opening) at which the discharged fraction first reaches f; empty if never.
 std::optional<double> time_to_fraction(const std::vector<double>& exit_times, int total, double f);

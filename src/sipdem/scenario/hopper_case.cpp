@@ -60,6 +60,10 @@ std::string to_string(Unclog u) {
   return u == Unclog::blow ? "blow" : u == Unclog::vibrate ? "vibrate" : "none";
 }
 
+std::string to_string(Colouring c) {
+  return c == Colouring::speed ? "speed" : c == Colouring::species ? "species" : "layer";
+}
+
 double clog_detect_time(const HopperCase& c) { return c.clogging.detect_time.value_or(c.hopper.clog_time); }
 
 std::string to_string(SizeDistribution d) {

@@ -240,6 +240,7 @@ std::string to_string(Representation r);
 std::string to_string(RestoringIntegrator i);
 std::string to_string(ObstacleShape s);
 std::string to_string(Unclog u);
+std::string to_string(Colouring c);
 
 // The time without an exit that means a clog: clogging.detect_time, or hopper.clog_time.
 double clog_detect_time(const HopperCase& c);
