@@ -1025,19 +1025,31 @@ std::string describe_resolved(const ResolvedCase& r) {
   append_line(s, "dt = {:.6g}            # {}", r.dt, r.dt_reason);
   append_line(s, "end_time = {}", c.simulation.end_time);
   append_line(s, "threads = {}", c.simulation.threads);
-  append_line(s, "\n[particles]");
-  append_line(s, "shape = \"{}\"", to_string(c.particles.shape));
-  if (c.particles.shape == ShapeKind::polygon) append_line(s, "sides = {}", c.particles.sides);
-  if (c.particles.shape == ShapeKind::rectangle) append_line(s, "aspect_ratio = {}", c.particles.aspect_ratio);
-  if (c.particles.shape == ShapeKind::vertices) {
-    append_line(s, "vertices = [              # {}, scaled to the area about its centroid{}", shape_name(c.particles),
-                c.particles.vertices_file.empty() ? "" : ", from " + c.particles.vertices_file);
+  for (const SpeciesDef& sp : r.species) {
+    if (c.species.empty()) break;
+    append_line(s, "\n[[species]]");
+    append_line(s, "name = \"{}\"          # {}", sp.name, shape_name(sp.particles));
+    append_line(s, "area = {:.6g}", sp.particles.area);
+    append_line(s, "density = {}", sp.particles.density);
+    append_line(s, "friction = {}", sp.friction);
+    append_line(s, "count = {}{}", sp.count, sp.fraction ? fmt::format("            # fraction {}", *sp.fraction) : "");
+    append_line(s, "size_distribution = \"{}\"", to_string(sp.size_distribution));
+    if (sp.size_distribution != SizeDistribution::none) append_line(s, "spread = {}", sp.spread);
+  }
+  append_line(s, "\n[particles]{}", c.species.empty() ? "" : "   # the shape below: the first species at its area");
+  const ParticlesDef& p = r.species.front().particles;
+  append_line(s, "shape = \"{}\"", to_string(p.shape));
+  if (p.shape == ShapeKind::polygon) append_line(s, "sides = {}", p.sides);
+  if (p.shape == ShapeKind::rectangle) append_line(s, "aspect_ratio = {}", p.aspect_ratio);
+  if (p.shape == ShapeKind::vertices) {
+    append_line(s, "vertices = [              # {}, scaled to the area about its centroid{}", shape_name(p),
+                p.vertices_file.empty() ? "" : ", from " + p.vertices_file);
     for (Vec2 v : r.shape.outline) append_line(s, "  [{:.9g}, {:.9g}],", v.x, v.y);
     append_line(s, "]");
   }
-  append_line(s, "area = {:.6g}", c.particles.area);
+  append_line(s, "area = {:.6g}", p.area);
   append_line(s, "count = {}            # the pour lattice holds {}", c.particles.count, r.capacity);
-  append_line(s, "density = {}", c.particles.density);
+  append_line(s, "density = {}", p.density);
   append_line(s, "thickness = {:.6g}", c.particles.thickness);
   append_line(s, "# mass M = {:.6g} kg, moment of inertia I = {:.6g} kg m^2", r.mass, r.inertia);
   append_line(s, "# circumradius {:.6g} m, side {:.6g} m, perimeter {:.6g} m, d_eq {:.6g} m, D_h {:.6g} m, roundness {:.6f}",

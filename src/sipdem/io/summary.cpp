@@ -95,6 +95,29 @@ nlohmann::json clogging_json(const std::vector<Avalanche>& avalanches) {
           {"clogging_probability_estimate", "1 / mean_avalanche_size"}};
 }
 
+// The mean particle mass of each species over the charge.
+std::vector<double> species_mean_masses(const ResolvedCase& r) {
+  std::vector<double> sum(r.species.size(), 0.0), n(r.species.size(), 0.0);
+  for (int32_t k : r.charge) {
+    const HostShape& s = r.shapes[static_cast<size_t>(k)];
+    sum[static_cast<size_t>(s.species)] += s.mass;
+    n[static_cast<size_t>(s.species)] += 1.0;
+  }
+  for (size_t k = 0; k < sum.size(); ++k) sum[k] = n[k] > 0.0 ? sum[k] / n[k] : 0.0;
+  return sum;
+}
+
+// Mass per second of a discharge of `rate` particles per second: M rate for one shape, else
+// each species' rate (species_flow_rates) times its mean particle mass.
+double mass_flow_rate(const ResolvedCase& r, const RunResult& res, double rate) {
+  if (r.shapes.size() == 1) return rate * r.mass;
+  const std::vector<double> m = species_mean_masses(r);
+  const std::vector<double> each = species_flow_rates(res.exit_times, res.exit_species, m.size(), res.inserted);
+  double sum = 0.0;
+  for (size_t k = 0; k < each.size(); ++k) sum += each[k] * m[k];
+  return sum;
+}
+
 // Each species of a mixture: its definition, counts and flow rate (species_flow_rates).
 nlohmann::json species_json(const ResolvedCase& r, const RunResult& res) {
   const size_t n = r.species.size();
@@ -164,7 +187,8 @@ nlohmann::json summary_json(const ResolvedCase& r, const RunResult& res, const R
   j["flow_rate_particles_per_second"] = fit ? nlohmann::json(fit->particles_per_second) : nlohmann::json();
   // Mass per second per metre of depth: M / t per particle.
   j["flow_rate_kg_per_second_per_metre"] =
-      fit ? nlohmann::json(fit->particles_per_second * r.mass / r.def.particles.thickness) : nlohmann::json();
+      fit ? nlohmann::json(mass_flow_rate(r, res, fit->particles_per_second) / r.def.particles.thickness)
+          : nlohmann::json();
   j["flow_rate_fit"] = {{"from_fraction", 0.2}, {"to_fraction", 0.8}, {"points", fit ? fit->points : 0}};
   j["discharge_time"] = res.exit_times.empty() ? nlohmann::json() : nlohmann::json(res.exit_times.back());
   j["time_to_50_percent"] = optional_number(time_to_fraction(res.exit_times, total, 0.5));

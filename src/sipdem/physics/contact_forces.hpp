@@ -32,7 +32,7 @@ struct ContactModel {
   Damping damping = Damping::per_subsphere_pair;
   // Mixtures: the friction of each pair of species (HostShape::species), row-major over
   // `species` of them; empty: mu for every pair.
-  std::vector<double> pair_mu;
+  std::vector<double> pair_mu{};
   int32_t species = 1;
 };
 
