@@ -54,8 +54,8 @@ std::vector<fs::path> checkpoints(const fs::path& dir) {
 }
 
 // Starts `sipdem run CASE --out dir <run_args> <extra>` with stdout and stderr in dir.log.
-pid_t start(const fs::path& dir, const std::vector<std::string>& extra) {
-  std::vector<std::string> args = {SIPDEM_BINARY, "run", case_path, "--out", dir.string()};
+pid_t start(const fs::path& dir, const std::vector<std::string>& extra, const std::string& case_file = case_path) {
+  std::vector<std::string> args = {SIPDEM_BINARY, "run", case_file, "--out", dir.string()};
   args.insert(args.end(), run_args.begin(), run_args.end());
   args.insert(args.end(), extra.begin(), extra.end());
   const std::string log = dir.string() + ".log";
@@ -78,7 +78,9 @@ int wait_for(pid_t pid) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + WTERMSIG(status);
 }
 
-int run(const fs::path& dir, const std::vector<std::string>& extra = {}) { return wait_for(start(dir, extra)); }
+int run(const fs::path& dir, const std::vector<std::string>& extra = {}, const std::string& case_file = case_path) {
+  return wait_for(start(dir, extra, case_file));
+}
 
 std::string log_of(const fs::path& dir) { return read_text(dir.string() + ".log"); }
 
@@ -143,6 +145,26 @@ TEST(KillAndResume, RefilledRunResumesToTheSameBytes) {
   resume.push_back("--resume");
   ASSERT_EQ(run(dir, resume), 0) << log_of(dir);
   EXPECT_NE(log_of(dir).find("resuming from"), std::string::npos);
+  expect_same_results(dir, ref);
+}
+
+// The circle-hexagon mixture of the examples (200 grains), killed at about 60 %:
+// the resumed run ends in the bytes of one never interrupted (species columns, mixing
+// index and per-species summary included), so the checkpoint holds each host's shape.
+TEST(KillAndResume, MixtureResumesToTheSameBytes) {
+  const std::string mixture = std::string(SIPDEM_EXAMPLES_DIR) + "/hopper_circle_hexagon.toml";
+  const std::vector<std::string> small = {"--set", "particles.count=200", "--set", "output.frame_interval=0"};
+  const fs::path ref = fresh("mixture_reference"), dir = fresh("mixture_sigkill");
+  ASSERT_EQ(run(ref, small, mixture), 0) << log_of(ref);
+  const pid_t pid = start(dir, small, mixture);
+  signal_when(pid, SIGKILL, [&] { return line_count(dir / "discharge.csv") >= 122 && !checkpoints(dir).empty(); });
+  ASSERT_EQ(wait_for(pid), 1000 + SIGKILL);
+  ASSERT_FALSE(fs::exists(dir / "summary.json")) << "the run finished before the kill";
+  std::vector<std::string> resume = small;
+  resume.push_back("--resume");
+  ASSERT_EQ(run(dir, resume, mixture), 0) << log_of(dir);
+  EXPECT_NE(log_of(dir).find("resuming from"), std::string::npos);
+  EXPECT_NE(read_text(dir / "series.csv").find(",mixing_index\n"), std::string::npos);
   expect_same_results(dir, ref);
 }
 

@@ -1037,7 +1037,7 @@ std::string describe_resolved(const ResolvedCase& r) {
     if (sp.size_distribution != SizeDistribution::none) append_line(s, "spread = {}", sp.spread);
   }
   append_line(s, "\n[particles]{}", c.species.empty() ? "" : "   # the shape below: the first species at its area");
-  const ParticlesDef& p = r.species.front().particles;
+  const ParticlesDef& p = r.species.empty() ? c.particles : r.species.front().particles;
   append_line(s, "shape = \"{}\"", to_string(p.shape));
   if (p.shape == ShapeKind::polygon) append_line(s, "sides = {}", p.sides);
   if (p.shape == ShapeKind::rectangle) append_line(s, "aspect_ratio = {}", p.aspect_ratio);

@@ -47,7 +47,7 @@ struct SeriesRow {
   double envelope_orifice_voidage = 1.0;
   int reinserted = 0;    // particles put back on top of the bed so far (refill)
   // Mixtures only: the Lacey index of the bed (measure/mixing.hpp; NaN where undefined).
-  std::optional<double> mixing_index;
+  std::optional<double> mixing_index{};
 };
 
 struct ExitEvent {
