@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "sipdem/measure/discharge.hpp"
+#include "sipdem/measure/mixing.hpp"
 #include "sipdem/scenario/avalanche_stats.hpp"
 #include "sipdem/scenario/clogging.hpp"
 #include "sipdem/scenario/silo_measures.hpp"
@@ -132,6 +133,54 @@ nlohmann::json heap_json(const ResolvedCase& r, const ResidualHeap& h) {
                          0.5 * r.def.hopper.width - heap_wall_margin * d}}};
 }
 
+// The mean particle mass of each species over the charge.
+std::vector<double> species_mean_masses(const ResolvedCase& r) {
+  std::vector<double> sum(r.species.size(), 0.0), n(r.species.size(), 0.0);
+  for (int32_t k : r.charge) {
+    const HostShape& s = r.shapes[static_cast<size_t>(k)];
+    sum[static_cast<size_t>(s.species)] += s.mass;
+    n[static_cast<size_t>(s.species)] += 1.0;
+  }
+  for (size_t k = 0; k < sum.size(); ++k) sum[k] = n[k] > 0.0 ? sum[k] / n[k] : 0.0;
+  return sum;
+}
+
+// Mass per second of a discharge of `rate` particles per second: M rate for one shape, else
+// each species' rate (species_flow_rates) times its mean particle mass.
+double mass_flow_rate(const ResolvedCase& r, const RunResult& res, double rate) {
+  if (r.shapes.size() == 1) return rate * r.mass;
+  const std::vector<double> m = species_mean_masses(r);
+  const std::vector<double> each = species_flow_rates(res.exit_times, res.exit_species, m.size(), res.inserted);
+  double sum = 0.0;
+  for (size_t k = 0; k < each.size(); ++k) sum += each[k] * m[k];
+  return sum;
+}
+
+// Each species of a mixture: its definition, counts and flow rate (species_flow_rates).
+nlohmann::json species_json(const ResolvedCase& r, const RunResult& res) {
+  const size_t n = r.species.size();
+  const std::vector<int> discharged = species_counts(res.exit_species, n);
+  const std::vector<double> rate = species_flow_rates(res.exit_times, res.exit_species, n, res.inserted);
+  std::vector<int> poured(n, 0);
+  for (size_t k = 0; k < static_cast<size_t>(res.inserted) && k < r.charge.size(); ++k)
+    ++poured[static_cast<size_t>(r.shapes[static_cast<size_t>(r.charge[k])].species)];
+  nlohmann::json out = nlohmann::json::array();
+  for (size_t k = 0; k < n; ++k) {
+    const SpeciesDef& s = r.species[k];
+    out.push_back({{"name", s.name},
+                   {"shape", shape_name(s.particles)},
+                   {"area", s.particles.area},
+                   {"density", s.particles.density},
+                   {"friction", s.friction},
+                   {"size_distribution", to_string(s.size_distribution)},
+                   {"spread", s.spread},
+                   {"inserted", poured[k]},
+                   {"discharged", discharged[k]},
+                   {"flow_rate_particles_per_second", rate.empty() ? nlohmann::json() : nlohmann::json(rate[k])}});
+  }
+  return out;
+}
+
 }  // namespace
 
 nlohmann::json summary_json(const ResolvedCase& r, const RunResult& res, const RunInfo& info) {
@@ -176,7 +225,8 @@ nlohmann::json summary_json(const ResolvedCase& r, const RunResult& res, const R
   j["flow_rate_particles_per_second"] = fit ? nlohmann::json(fit->particles_per_second) : nlohmann::json();
   // Mass per second per metre of depth: M / t per particle.
   j["flow_rate_kg_per_second_per_metre"] =
-      fit ? nlohmann::json(fit->particles_per_second * r.mass / r.def.particles.thickness) : nlohmann::json();
+      fit ? nlohmann::json(mass_flow_rate(r, res, fit->particles_per_second) / r.def.particles.thickness)
+          : nlohmann::json();
   j["flow_rate_fit"] = {{"from_fraction", steady_fraction_lo}, {"to_fraction", steady_fraction_hi}, {"points", fit ? fit->points : 0}};
   j["discharge_time"] = res.exit_times.empty() ? nlohmann::json() : nlohmann::json(res.exit_times.back());
   j["time_to_50_percent"] = optional_number(time_to_fraction(res.exit_times, total, 0.5));
@@ -211,6 +261,7 @@ nlohmann::json summary_json(const ResolvedCase& r, const RunResult& res, const R
   if (r.def.clogging.unclog != Unclog::none) j["clogging"] = clogging_json(res.avalanches);
   j["outlet"] = outlet_json(r, res);
   if (measures_heap(r.def)) j["heap"] = heap_json(r, res.heap);
+  if (is_mixture(r.def)) j["species"] = species_json(r, res);
   j["dt_limited_by"] = r.limits.reason;
   return j;
 }
