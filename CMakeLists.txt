@@ -58,6 +58,7 @@ add_library(sipdem_core
   src/sipdem/scenario/hopper_geometry.cpp
   src/sipdem/scenario/pour.cpp
   src/sipdem/scenario/avalanche_stats.cpp
+  src/sipdem/scenario/arch.cpp
   src/sipdem/scenario/clogging.cpp
   src/sipdem/scenario/hopper_run.cpp
   src/sipdem/scenario/run.cpp
@@ -69,6 +70,7 @@ add_library(sipdem_core
   src/sipdem/measure/outline.cpp
   src/sipdem/measure/fields.cpp
   src/sipdem/measure/coordination.cpp
+  src/sipdem/measure/contact_network.cpp
   src/sipdem/measure/fingerprint.cpp
 )
 target_include_directories(sipdem_core PUBLIC src)
@@ -85,6 +87,8 @@ target_link_libraries(sipdem_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt)
 add_library(sipdem_io
   src/sipdem/io/case_file.cpp
   src/sipdem/io/avalanche_table.cpp
+  src/sipdem/io/avalanche_plots.cpp
+  src/sipdem/io/svg_plot.cpp
   src/sipdem/io/output_files.cpp
   src/sipdem/io/summary.cpp
   src/sipdem/io/progress.cpp

@@ -6,6 +6,7 @@
 #include <pybind11/numpy.h>
 
 #include "sipdem/integrate/stepper.hpp"
+#include "sipdem/measure/contact_network.hpp"
 
 namespace py = pybind11;
 
@@ -99,35 +100,28 @@ py::dict contacts(Simulation& s) {
   if (c.def.particles.representation == Representation::spheropolygon)
     throw py::value_error("contacts(): the spheropolygon representation has no sub-sphere pairs; its contacts are "
                           "between cores");
-  // The forces at the current configuration: a contact stage on a copy of the state
-  // (the last step's forces may belong to a list renumbered since).
-  World w = s.core->state().world;
-  Stepper st = s.core->state().stepper;
-  prepare(w, st);
-  const NeighborList& list = st.list;
-  const PairForces& pf = st.pair_forces;
-  const SubSpheres& b = w.subs;
+  const ContactStage stage = contact_stage_now(s.core->state().world, s.core->state().stepper);
+  const PairForces& pf = stage.stepper.pair_forces;
+  const SubSpheres& b = stage.world.subs;
   std::vector<int32_t> i_sub, j_sub, i_host, j_host;
   std::vector<double> fn, ft, fx, fy, px, py_, overlap;
-  for (size_t i = 0; i + 1 < list.row_begin.size(); ++i)
-    for (int32_t k = list.row_begin[i]; k < list.row_begin[i + 1]; ++k) {
-      if (!pf.active[static_cast<size_t>(k)]) continue;
-      const size_t j = static_cast<size_t>(list.partner[static_cast<size_t>(k)]);
-      const double dx = b.x[j] - b.x[i], dy = b.y[j] - b.y[i], d = std::hypot(dx, dy);
-      const double nx = dx / d, ny = dy / d, delta = b.radius[i] + b.radius[j] - d;
-      const double gx = pf.fx[static_cast<size_t>(k)], gy = pf.fy[static_cast<size_t>(k)];  // on j
-      i_sub.push_back(static_cast<int32_t>(i));
-      j_sub.push_back(static_cast<int32_t>(j));
-      i_host.push_back(b.host[i]);
-      j_host.push_back(b.host[j]);
-      fx.push_back(gx);
-      fy.push_back(gy);
-      fn.push_back(gx * nx + gy * ny);
-      ft.push_back(-gx * ny + gy * nx);
-      px.push_back(b.x[i] + nx * (b.radius[i] - 0.5 * delta));
-      py_.push_back(b.y[i] + ny * (b.radius[i] - 0.5 * delta));
-      overlap.push_back(delta);
-    }
+  for (const TouchingPair& p : touching_pairs(stage.stepper.list, pf)) {
+    const size_t i = static_cast<size_t>(p.i), j = static_cast<size_t>(p.j), k = static_cast<size_t>(p.slot);
+    const double dx = b.x[j] - b.x[i], dy = b.y[j] - b.y[i], d = std::hypot(dx, dy);
+    const double nx = dx / d, ny = dy / d, delta = b.radius[i] + b.radius[j] - d;
+    const double gx = pf.fx[k], gy = pf.fy[k];  // on j
+    i_sub.push_back(p.i);
+    j_sub.push_back(p.j);
+    i_host.push_back(b.host[i]);
+    j_host.push_back(b.host[j]);
+    fx.push_back(gx);
+    fy.push_back(gy);
+    fn.push_back(gx * nx + gy * ny);
+    ft.push_back(-gx * ny + gy * nx);
+    px.push_back(b.x[i] + nx * (b.radius[i] - 0.5 * delta));
+    py_.push_back(b.y[i] + ny * (b.radius[i] - 0.5 * delta));
+    overlap.push_back(delta);
+  }
   py::dict out;
   out["i"] = copy_of(i_sub);
   out["j"] = copy_of(j_sub);

@@ -73,7 +73,7 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& schema() {
       {"hopper", {"width", "height", "base_angle", "orifice", "clog_time", "refill"}},
       {"obstacle", {"shape", "diameter", "length", "height"}},
       {"clogging", {"unclog", "detect_time", "avalanches", "blow_acceleration", "blow_duration", "vibrate_amplitude",
-                    "vibrate_frequency", "vibrate_duration"}},
+                    "vibrate_frequency", "vibrate_duration", "kinetic_energy_threshold"}},
       {"output", {"dir", "series_interval", "frame_interval", "colour", "checkpoint_interval", "checkpoint_wall_interval"}},
   };
   return s;
@@ -491,6 +491,9 @@ HopperCase read_case(Reader& rd) {
                                       "a frequency in Hz > 0", "30");
   cl.vibrate_duration = rd.number_or("clogging", "vibrate_duration", cl.vibrate_duration, positive,
                                      "a time in seconds > 0", "0.1");
+  cl.kinetic_energy_threshold = rd.number_or(
+      "clogging", "kinetic_energy_threshold", cl.kinetic_energy_threshold, [](double v) { return v >= 0.0 && v < 1.0; },
+      "a fraction >= 0 and < 1 of the bed's M g d_eq below which its kinetic energy means a clog (0 = off)", "1e-4");
 
   auto& o = c.output;
   o.dir = rd.text("output", "dir", o.dir);
@@ -896,6 +899,9 @@ std::string describe_resolved(const ResolvedCase& r) {
   append_line(s, "base_angle = {}", c.hopper.base_angle);
   append_line(s, "orifice = {}", c.hopper.orifice);
   append_line(s, "clog_time = {}{}", clog_detect_time(c), c.clogging.detect_time ? "   # clogging.detect_time" : "");
+  if (c.clogging.kinetic_energy_threshold > 0.0)
+    append_line(s, "# or a bed whose kinetic energy is below {} M g d_eq (clogging.kinetic_energy_threshold)",
+                c.clogging.kinetic_energy_threshold);
   append_line(s, "refill = {}", c.hopper.refill);
   if (c.obstacle.shape != ObstacleShape::none) {
     append_line(s, "\n[obstacle]");

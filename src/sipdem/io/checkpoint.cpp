@@ -139,6 +139,12 @@ void put_result(ByteWriter& w, const RunResult& r) {
     w.f64(a.end);
     w.i32(a.size);
     w.f64(a.clog_duration);
+    w.vec(a.arch, [&](const ArchGrain& g) {
+      w.i32(g.id);
+      w.f64(g.x);
+      w.f64(g.y);
+      w.f64(g.angle);
+    });
   });
   w.f64(r.max_overlap_ds);
   w.f64(r.max_dzeta_ds);
@@ -312,12 +318,20 @@ void get_result(ByteReader& r, RunResult& res) {
   res.clogged = r.boolean();
   res.stop_reason = r.text();
   res.exit_times = r.f64s();
-  res.avalanches = r.vec<Avalanche>(8 * 3 + 4, [&] {
+  res.avalanches = r.vec<Avalanche>(8 * 3 + 4 + 8, [&] {
     Avalanche a;
     a.start = r.f64();
     a.end = r.f64();
     a.size = r.i32();
     a.clog_duration = r.f64();
+    a.arch = r.vec<ArchGrain>(4 + 8 * 3, [&] {
+      ArchGrain g;
+      g.id = r.i32();
+      g.x = r.f64();
+      g.y = r.f64();
+      g.angle = r.f64();
+      return g;
+    });
     return a;
   });
   res.max_overlap_ds = r.f64();
@@ -494,6 +508,7 @@ uint64_t case_fingerprint(const ResolvedCase& c) {
   w.f64(d.clogging.vibrate_amplitude);
   w.f64(d.clogging.vibrate_frequency);
   w.f64(d.clogging.vibrate_duration);
+  w.f64(d.clogging.kinetic_energy_threshold);
   w.f64(d.output.series_interval);
   w.f64(d.output.frame_interval);
   return fnv1a64(w.bytes());

@@ -67,8 +67,7 @@ nlohmann::json RunOutputs::finish(const ResolvedCase& r, const RunResult& res, c
   series_.close();
   discharge_.close();
   averaged = frame_interval_ > 0.0 ? frames_.finish() : 0;
-  if (r.def.clogging.unclog != Unclog::none)
-    write_file_atomically(dir_ + "/avalanches.csv", avalanches_csv(res.avalanches));
+  if (r.def.clogging.unclog != Unclog::none) write_clogging_outputs(dir_, res);
   nlohmann::json summary = summary_json(r, res, info);  // last: a complete summary.json marks a finished run
   write_file_atomically(dir_ + "/summary.json", summary.dump(2) + "\n");
   return summary;

@@ -60,7 +60,7 @@ nlohmann::json resolved_inputs_json(const ResolvedCase& r) {
   if (c.clogging.unclog != Unclog::none) {
     const CloggingDef& cl = c.clogging;
     j["clogging"] = {{"unclog", to_string(cl.unclog)}, {"detect_time", clog_detect_time(c)},
-                     {"avalanches", cl.avalanches}};
+                     {"avalanches", cl.avalanches}, {"kinetic_energy_threshold", cl.kinetic_energy_threshold}};
     if (cl.unclog == Unclog::blow)
       j["clogging"].update({{"blow_acceleration", cl.blow_acceleration}, {"blow_duration", cl.blow_duration}});
     else
@@ -84,14 +84,21 @@ nlohmann::json clogging_json(const std::vector<Avalanche>& avalanches) {
   const AvalancheStats a = avalanche_stats(avalanches);
   nlohmann::json fit;
   if (a.fit) fit = {{"form", "fraction of avalanches of size >= s = exp(a - decay_constant s)"},
-                    {"decay_constant", a.fit->decay_constant}, {"r2", a.fit->r2}, {"points", a.fit->points}};
+                    {"decay_constant", a.fit->decay_constant}, {"a", a.fit->intercept}, {"r2", a.fit->r2},
+                    {"points", a.fit->points}};
+  int arches = 0;
+  double grains = 0.0;
+  for (const Avalanche& v : avalanches)
+    if (!v.arch.empty()) ++arches, grains += static_cast<double>(v.arch.size());
   return {{"avalanches", a.count},
           {"mean_avalanche_size", a.count > 0 ? nlohmann::json(a.mean_size) : nlohmann::json()},
           {"mean_avalanche_size_standard_error", optional_number(a.size_standard_error)},
           {"size_distribution_fit", fit},
           {"flow_rate_during_avalanches_particles_per_second", optional_number(a.flow_rate)},
           {"clogging_probability_per_particle", optional_number(a.clogging_probability)},
-          {"clogging_probability_estimate", "1 / mean_avalanche_size"}};
+          {"clogging_probability_estimate", "1 / mean_avalanche_size"},
+          {"arches_found", arches},
+          {"mean_arch_size", arches > 0 ? nlohmann::json(grains / arches) : nlohmann::json()}};
 }
 
 }  // namespace

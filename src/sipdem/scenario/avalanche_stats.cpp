@@ -7,15 +7,11 @@ namespace sipdem {
 
 namespace {
 
-std::optional<ExponentialFit> fit_survival(std::vector<int> sizes) {
-  std::sort(sizes.begin(), sizes.end());
-  const double n = static_cast<double>(sizes.size());
-  std::vector<double> x, y;
-  for (size_t i = 0; i < sizes.size(); ++i)
-    if (i == 0 || sizes[i] != sizes[i - 1]) {
-      x.push_back(sizes[i]);
-      y.push_back(std::log((n - static_cast<double>(i)) / n));
-    }
+std::optional<ExponentialFit> fit_survival(const std::vector<int>& sizes) {
+  const Survival sv = survival_function(sizes);
+  const std::vector<double>& x = sv.size;
+  std::vector<double> y;
+  for (double f : sv.fraction) y.push_back(std::log(f));
   const size_t k = x.size();
   if (k < 3) return std::nullopt;
   double mx = 0.0, my = 0.0;
@@ -27,10 +23,22 @@ std::optional<ExponentialFit> fit_survival(std::vector<int> sizes) {
     syy += (y[i] - my) * (y[i] - my);
   }
   const double slope = sxy / sxx;
-  return ExponentialFit{-slope, syy > 0.0 ? slope * sxy / syy : 1.0, static_cast<int>(k)};
+  return ExponentialFit{-slope, my - slope * mx, syy > 0.0 ? slope * sxy / syy : 1.0, static_cast<int>(k)};
 }
 
 }  // namespace
+
+Survival survival_function(std::vector<int> sizes) {
+  std::sort(sizes.begin(), sizes.end());
+  const double n = static_cast<double>(sizes.size());
+  Survival sv;
+  for (size_t i = 0; i < sizes.size(); ++i)
+    if (i == 0 || sizes[i] != sizes[i - 1]) {
+      sv.size.push_back(sizes[i]);
+      sv.fraction.push_back((n - static_cast<double>(i)) / n);
+    }
+  return sv;
+}
 
 AvalancheStats avalanche_stats(const std::vector<Avalanche>& avalanches) {
   AvalancheStats s;

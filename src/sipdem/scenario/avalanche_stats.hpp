@@ -14,9 +14,16 @@ namespace sipdem {
 // distribution is a straight line of slope -lambda.
 struct ExponentialFit {
   double decay_constant;  // lambda, 1/particles
+  double intercept;       // a
   double r2;              // of the straight line
   int points;             // distinct sizes
 };
+
+// The survival function at each distinct size, ascending: S(s) = fraction of sizes >= s.
+struct Survival {
+  std::vector<double> size, fraction;
+};
+Survival survival_function(std::vector<int> sizes);
 
 struct AvalancheStats {
   int count = 0;

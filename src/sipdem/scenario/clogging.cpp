@@ -4,6 +4,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "sipdem/measure/bed.hpp"
+#include "sipdem/scenario/arch.hpp"
+
 namespace sipdem {
 
 namespace {
@@ -37,6 +40,16 @@ void perturb(RunState& st, const ResolvedCase& c, const ClogState& cs) {
 
 }  // namespace
 
+bool clog_detected(const World& w, const ResolvedCase& c, double since) {
+  const double elapsed = w.time - since;
+  if (elapsed > clog_detect_time(c.def)) return true;
+  const double eps = c.def.clogging.kinetic_energy_threshold, d = c.props.equivalent_diameter;
+  if (eps <= 0.0 || elapsed < std::sqrt(2.0 * d / c.gravity)) return false;
+  // KE < eps M g d_eq, with KE = M v_rms^2 / 2
+  const BedState bed = bed_state(w.hosts, 0.0);
+  return bed.hosts > 0 && bed.rms_speed * bed.rms_speed < 2.0 * eps * c.gravity * d;
+}
+
 double vibrate_time(const CloggingDef& p) {
   return std::ceil(p.vibrate_duration * p.vibrate_frequency - 1e-9) / p.vibrate_frequency;
 }
@@ -55,9 +68,10 @@ std::string drive_clogging(RunState& st, const ResolvedCase& c, ClogState& cs, d
     cs.perturb_start = -1.0;
   }
   const double end = std::max(last_exit, cs.perturb_end);
-  if (t - end <= clog_detect_time(c.def)) return "";
+  if (!clog_detected(w, c, end)) return "";
   r.clogged = true;
-  r.avalanches.push_back({cs.avalanche_start - r.t_open, end - r.t_open, r.discharged - cs.discharged_at_start, t - end});
+  r.avalanches.push_back({cs.avalanche_start - r.t_open, end - r.t_open, r.discharged - cs.discharged_at_start, t - end,
+                          find_arch(w, st.stepper)});
   if (p.avalanches > 0 && static_cast<int>(r.avalanches.size()) >= p.avalanches) return "avalanches";
   cs.avalanche_start = t;
   cs.discharged_at_start = r.discharged;

@@ -82,7 +82,8 @@ struct ObstacleDef {
   double height = 0.0;        // m, of its centre above the orifice plane
 };
 
-// The clogging protocol (docs/model.md): a clog is no exit for `detect_time`; it is broken
+// The clogging protocol (docs/model.md): a clog is no exit for `detect_time` (or a bed at
+// rest, kinetic_energy_threshold); it is broken
 // by an upward blow on the grains near the orifice or by a vertical shaking of the silo,
 // or ends the run (none). The run stops after `avalanches` avalanches (0: at end_time).
 enum class Unclog { none, blow, vibrate };
@@ -95,6 +96,8 @@ struct CloggingDef {
   double vibrate_amplitude = 0.001;   // m, of the walls' displacement A (1 - cos 2 pi f t)
   double vibrate_frequency = 30.0;    // Hz
   double vibrate_duration = 0.1;      // s, rounded up to whole periods
+  // eps: a clog is also a bed whose kinetic energy is below eps M g d_eq (0: off)
+  double kinetic_energy_threshold = 0.0;
 };
 
 // How snapshots fill the particles: by initial height layer (the paper's banded

@@ -33,6 +33,7 @@ struct HopperGeometry {
   // Walls: 0 left incline, 1 right incline, 2 left side, 3 right side, 4 plug, 5 the
   // obstacle (if any).
   std::vector<Wall> walls(double wall_friction) const;
+  static constexpr int left_bottom_wall = 0, right_bottom_wall = 1;
   static constexpr int plug_wall = 4;
   static constexpr int obstacle_wall = 5;
 };

@@ -145,7 +145,7 @@ std::string stop_rule(RunState& st, const ResolvedCase& c) {
   RunResult& r = st.result;
   const double t = st.world.time;
   if (st.phase == Phase::discharge && !d.hopper.refill && r.inserted - r.discharged == 0) return "empty";
-  if (st.phase == Phase::discharge && d.clogging.unclog == Unclog::none && t - sc.last_exit > clog_detect_time(d)) {
+  if (st.phase == Phase::discharge && d.clogging.unclog == Unclog::none && clog_detected(st.world, c, sc.last_exit)) {
     r.clogged = true;
     return "clogged";
   }

@@ -54,6 +54,13 @@ struct ExitEvent {
   double fraction;    // discharged / particles in the bed at opening
 };
 
+// A grain of the arch that ended an avalanche (scenario/arch.hpp), at the clog's detection.
+struct ArchGrain {
+  int32_t id;         // host id (insertion index)
+  double x, y;        // centroid, m
+  double angle;       // rad
+};
+
 // One avalanche of the clogging protocol: from the opening or the start of the
 // perturbation that broke the previous clog, to its last exit (or the perturbation's end
 // when no grain left), then clogged until the next perturbation. Times since opening.
@@ -61,6 +68,7 @@ struct Avalanche {
   double start, end;     // s
   int size;              // exits
   double clog_duration;  // s from `end` to the perturbation that broke the clog
+  std::vector<ArchGrain> arch = {};  // left end to right end; empty where no chain spans the orifice
 };
 
 struct Progress {

@@ -1,0 +1,32 @@
+#pragma once
+// A small SVG line and scatter plot for the figures a run writes (no plotting library):
+// linear x, linear or logarithmic y, labelled ticks, a legend, and vertical marks. Each
+// series is a group whose id names it, so a reader or a test can find it.
+#include <string>
+#include <vector>
+
+namespace sipdem {
+
+enum class PlotStyle { line, points };
+
+struct PlotSeries {
+  std::string id;      // SVG group id, "series-..." by convention
+  std::string label;   // legend entry
+  std::vector<double> x, y;
+  PlotStyle style = PlotStyle::line;
+  std::string colour = "#1f77b4";
+};
+
+struct Plot {
+  std::string title, x_label, y_label;
+  bool log_y = false;             // base 10; points with y <= 0 are left out
+  std::vector<PlotSeries> series;
+  std::vector<double> x_marks;    // dashed vertical lines across the plot
+  std::string marks_label;        // their legend entry
+  bool legend_left = false;       // the legend in the top-left corner (else top-right)
+};
+
+// The whole SVG document.
+std::string svg_plot(const Plot& p);
+
+}  // namespace sipdem
