@@ -89,7 +89,8 @@ ResolvedCase narrow_silo(const std::vector<std::string>& extra) {
 }
 
 // Clogs, is unclogged, flows again: grains leave after the first clog; the rows are whole
-// avalanches of positive duration, each ended by a clog of at least the detect time.
+// avalanches of positive duration and (after the first) positive size, each ended by a
+// clog of at least the detect time.
 void expect_unclogged(const ResolvedCase& c) {
   omp_set_num_threads(1);
   RunState st = start_run(c);
@@ -100,7 +101,9 @@ void expect_unclogged(const ResolvedCase& c) {
   int exits = 0;
   for (size_t k = 0; k < r.avalanches.size(); ++k) {
     const Avalanche& a = r.avalanches[k];
-    EXPECT_GE(a.size, 0);
+    if (k > 0) {
+      EXPECT_GT(a.size, 0) << "avalanche " << k << ": a perturbation that fails starts none";
+    }
     EXPECT_GT(a.end - a.start, 0.0) << "avalanche " << k;
     EXPECT_GE(a.clog_duration, clog_detect_time(c.def));
     exits += a.size;
@@ -113,6 +116,20 @@ TEST(Clogging, BlowBreaksTheClogAndTheSiloFlowsAgain) { expect_unclogged(narrow_
 
 TEST(Clogging, VibrationBreaksTheClogAndTheSiloFlowsAgain) {
   expect_unclogged(narrow_silo({"clogging.unclog=\"vibrate\"", "clogging.avalanches=3"}));
+}
+
+// A blow of 20 m/s^2 cannot break this silo's first arch: it is blown again and again,
+// and the one clog, growing, ends the only avalanche; no empty avalanche is recorded.
+TEST(Clogging, BlowThatLeavesTheArchStandingStartsNoAvalanche) {
+  const ResolvedCase c = narrow_silo({"clogging.unclog=\"blow\"", "clogging.blow_acceleration=20"});
+  omp_set_num_threads(1);
+  const RunResult r = run_to_end(c, {});
+  EXPECT_EQ(r.stop_reason, "end_time");
+  ASSERT_EQ(r.avalanches.size(), 1u);
+  EXPECT_GT(r.avalanches[0].size, 0);
+  EXPECT_EQ(r.discharged, r.avalanches[0].size);
+  const double blows = c.def.clogging.blow_duration + clog_detect_time(c.def);  // one failed try
+  EXPECT_GT(r.avalanches[0].clog_duration, clog_detect_time(c.def) + 5.0 * blows);
 }
 
 TEST(Clogging, StopsAfterTheNumberOfAvalanches) {
@@ -237,17 +254,16 @@ TEST(Clogging, KineticEnergyDetectsABedAtRestAndNotAFlowingOne) {
   }
 }
 
-// In a run the threshold ends each avalanche long before the detect time would.
+// In a run the threshold detects the clogs: the detect time (50 s) is beyond end_time, so
+// no clog could be found without it.
 TEST(Clogging, KineticEnergyThresholdDetectsTheClogsOfARun) {
   const ResolvedCase c = narrow_silo({"clogging.unclog=\"blow\"", "clogging.avalanches=2",
                                       "clogging.kinetic_energy_threshold=1e-4", "clogging.detect_time=50"});
   omp_set_num_threads(1);
   const RunResult r = run_to_end(c, {});
   ASSERT_GE(r.avalanches.size(), 1u) << r.stop_reason;
-  for (const Avalanche& a : r.avalanches) {
-    EXPECT_LT(a.clog_duration, 1.0);
+  for (const Avalanche& a : r.avalanches)
     EXPECT_GE(a.clog_duration, std::sqrt(2.0 * c.props.equivalent_diameter / c.gravity));
-  }
   expect_arches_span(c, r);
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // The clogging protocol of the silo (docs/model.md): a clog is detected when no grain has
-// left for the detect time, or when the bed has come to rest; it is recorded as the end of an avalanche and broken by the
-// case's perturbation (an upward blow at the orifice, or a vertical shaking of the silo),
+// left for the detect time, or when the bed has come to rest; it is recorded as the end
+// of an avalanche with its arch and broken by the case's perturbation (an upward blow at the orifice, or a vertical shaking of the silo),
 // which starts the next avalanche.
 #include <string>
 
@@ -30,8 +30,8 @@ double vibrate_time(const CloggingDef& p);
 
 // Before a discharge step: drives the running perturbation or ends it, and detects a clog
 // (clog_detected since max(last_exit, end of the latest perturbation)), which records the
-// avalanche with its arch (arch.hpp) and starts the perturbation. Returns "avalanches" when the
-// case's number of avalanches is reached, else "".
+// avalanche with its arch (arch.hpp) and starts the perturbation. Returns "avalanches"
+// when the case's number of avalanches is reached, else "".
 std::string drive_clogging(RunState& st, const ResolvedCase& c, ClogState& cs, double last_exit);
 
 void put_clog_state(ByteWriter& w, const ClogState& cs);
