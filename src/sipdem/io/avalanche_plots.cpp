@@ -32,10 +32,11 @@ std::string avalanche_sizes_svg(const std::vector<Avalanche>& avalanches) {
                     PlotStyle::line,
                     "#ff7f0e"};
     const double lo = sv.size.front(), hi = sv.size.back();
-    for (int k = 0; k <= 50; ++k) {
-      const double s = lo + (hi - lo) * k / 50.0;
+    for (int k = 0; k <= 50; ++k) {  // drawn where it is a fraction, <= 1
+      const double s = lo + (hi - lo) * k / 50.0, f = std::exp(fit->intercept - fit->decay_constant * s);
+      if (f > 1.0) continue;
       line.x.push_back(s);
-      line.y.push_back(std::exp(fit->intercept - fit->decay_constant * s));
+      line.y.push_back(f);
     }
     p.series.push_back(line);
   }
