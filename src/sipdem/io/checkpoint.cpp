@@ -324,14 +324,8 @@ void get_result(ByteReader& r, RunResult& res) {
     a.end = r.f64();
     a.size = r.i32();
     a.clog_duration = r.f64();
-    a.arch = r.vec<ArchGrain>(4 + 8 * 3, [&] {
-      ArchGrain g;
-      g.id = r.i32();
-      g.x = r.f64();
-      g.y = r.f64();
-      g.angle = r.f64();
-      return g;
-    });
+    // a braced list is read left to right: id, x, y, angle
+    a.arch = r.vec<ArchGrain>(4 + 8 * 3, [&] { return ArchGrain{r.i32(), r.f64(), r.f64(), r.f64()}; });
     return a;
   });
   res.max_overlap_ds = r.f64();
