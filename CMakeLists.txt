@@ -58,6 +58,7 @@ add_library(sipdem_core
   src/sipdem/scenario/hopper_geometry.cpp
   src/sipdem/scenario/pour.cpp
   src/sipdem/scenario/avalanche_stats.cpp
+  src/sipdem/scenario/arch.cpp
   src/sipdem/scenario/clogging.cpp
   src/sipdem/scenario/silo_measures.cpp
   src/sipdem/scenario/hopper_run.cpp
@@ -71,6 +72,7 @@ add_library(sipdem_core
   src/sipdem/measure/outline.cpp
   src/sipdem/measure/fields.cpp
   src/sipdem/measure/coordination.cpp
+  src/sipdem/measure/contact_network.cpp
   src/sipdem/measure/fingerprint.cpp
   src/sipdem/measure/outlet_profile.cpp
   src/sipdem/measure/heap.cpp
@@ -89,6 +91,8 @@ target_link_libraries(sipdem_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt)
 add_library(sipdem_io
   src/sipdem/io/case_file.cpp
   src/sipdem/io/avalanche_table.cpp
+  src/sipdem/io/avalanche_plots.cpp
+  src/sipdem/io/svg_plot.cpp
   src/sipdem/io/outlet_table.cpp
   src/sipdem/io/output_files.cpp
   src/sipdem/io/summary.cpp

@@ -162,6 +162,12 @@ void put_result(ByteWriter& w, const RunResult& r) {
     w.f64(a.end);
     w.i32(a.size);
     w.f64(a.clog_duration);
+    w.vec(a.arch, [&](const ArchGrain& g) {
+      w.i32(g.id);
+      w.f64(g.x);
+      w.f64(g.y);
+      w.f64(g.angle);
+    });
   });
   put_outlet(w, r.outlet);
   put_heap_side(w, r.heap.left);
@@ -366,12 +372,14 @@ void get_result(ByteReader& r, RunResult& res) {
   res.exit_times = r.f64s();
   res.exit_species = r.vec<int32_t>(4, [&] { return r.i32(); });
   res.discharged_mass = r.f64();
-  res.avalanches = r.vec<Avalanche>(8 * 3 + 4, [&] {
+  res.avalanches = r.vec<Avalanche>(8 * 3 + 4 + 8, [&] {
     Avalanche a;
     a.start = r.f64();
     a.end = r.f64();
     a.size = r.i32();
     a.clog_duration = r.f64();
+    // a braced list is read left to right: id, x, y, angle
+    a.arch = r.vec<ArchGrain>(4 + 8 * 3, [&] { return ArchGrain{r.i32(), r.f64(), r.f64(), r.f64()}; });
     return a;
   });
   res.outlet = get_outlet(r);
@@ -561,6 +569,7 @@ uint64_t case_fingerprint(const ResolvedCase& c) {
   w.f64(d.clogging.vibrate_duration);
   w.i32(d.outlet.bins);
   w.f64(d.outlet.band);
+  w.f64(d.clogging.kinetic_energy_threshold);
   w.f64(d.output.series_interval);
   w.f64(d.output.frame_interval);
   w.vec(c.species, [&](const SpeciesDef& s) {  // the charge: every species' shape, material and share
