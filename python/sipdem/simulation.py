@@ -139,7 +139,8 @@ class Simulation:
     @property
     def particles(self):
         """Per host: x, y (centroid, m), angle (rad), vx, vy (m/s), omega (rad/s), id (stable
-        insertion index), layer (initial height band, 0..9), species (shape index)."""
+        insertion index), layer (initial height band, 0..9), shape (index into the world's
+        shapes: one per species, or per drawn size), species (index of [[species]], 0 without)."""
         return Arrays(self._core.hosts())
 
     @property
@@ -148,9 +149,12 @@ class Simulation:
         return Arrays(self._core.subspheres())
 
     def contacts(self):
-        """The touching sub-sphere pairs at the current state: i, j (sub-spheres), host_i,
+        """The touching pairs at the current state: i, j (sub-spheres; under the spheropolygon
+        representation the hosts' proxies, one per host, so a row is a host pair), host_i,
         host_j (particle indices), normal_force and tangential_force on j (N; normal > 0
-        pushes j away from i), fx, fy (the force on j), px, py (contact point, m), overlap (m)."""
+        pushes j away from i), fx, fy (the force on j), px, py (contact point, m; for cores
+        the mean of the manifold's points), overlap (m; the deepest point's), points (1, or
+        the 1 or 2 points of a core manifold)."""
         return table(self._core.contacts())
 
     @property

@@ -6,7 +6,9 @@
 #include <pybind11/numpy.h>
 
 #include "sipdem/integrate/stepper.hpp"
+#include "sipdem/geometry/spheropolygon.hpp"
 #include "sipdem/measure/contact_network.hpp"
+#include "sipdem/physics/spheropolygon_forces.hpp"
 
 namespace py = pybind11;
 
@@ -84,8 +86,16 @@ py::array copy_of(const std::vector<T>& v) {
 
 py::dict host_views(const std::shared_ptr<Simulation>& s) {
   Hosts& h = s->core->state().world.hosts;
-  return views(s, {{"x", &h.x}, {"y", &h.y}, {"angle", &h.angle}, {"vx", &h.vx}, {"vy", &h.vy}, {"omega", &h.omega}},
-               {{"id", &h.id}, {"layer", &h.layer}, {"species", &h.shape}});
+  py::dict d = views(s, {{"x", &h.x}, {"y", &h.y}, {"angle", &h.angle}, {"vx", &h.vx}, {"vy", &h.vy}, {"omega", &h.omega}},
+                     {{"id", &h.id}, {"layer", &h.layer}, {"shape", &h.shape}});
+  // the species of each host's shape: a copy, as no array holds it per host
+  const std::vector<HostShape>& shapes = s->core->state().world.shapes;
+  std::vector<int32_t> species(h.size());
+  for (size_t i = 0; i < h.size(); ++i) species[i] = shapes[static_cast<size_t>(h.shape[i])].species;
+  py::array a = copy_of(species);
+  a.attr("flags").attr("writeable") = false;
+  d["species"] = a;
+  return d;
 }
 
 py::dict subsphere_views(const std::shared_ptr<Simulation>& s) {
@@ -94,33 +104,67 @@ py::dict subsphere_views(const std::shared_ptr<Simulation>& s) {
                {{"host", &b.host}});
 }
 
+namespace {
+
+// A touching pair's geometry: the unit normal from i towards j, the contact point, the
+// overlap and the number of contact points (1 for two sub-spheres).
+struct PairGeometry {
+  Vec2 normal, point;
+  double overlap = 0.0;
+  int points = 0;
+};
+
+PairGeometry subsphere_pair(const SubSpheres& b, size_t i, size_t j) {
+  const Vec2 d{b.x[j] - b.x[i], b.y[j] - b.y[i]};
+  const Vec2 n = d * (1.0 / norm(d));
+  const double delta = b.radius[i] + b.radius[j] - norm(d);
+  return {n, Vec2{b.x[i], b.y[i]} + n * (b.radius[i] - 0.5 * delta), delta, 1};
+}
+
+// Hosts hi and hj's cores collided as the contact stage does (A the host of the smaller id):
+// the mean of the manifold's points and its deepest overlap.
+PairGeometry core_pair(const ContactStage& st, size_t hi, size_t hj) {
+  const Hosts& h = st.world.hosts;
+  const WorldCores& cores = st.stepper.cores;
+  const bool i_is_a = h.id[hi] < h.id[hj];
+  const Manifold m = i_is_a ? collide_spheropolygons(placed_core(cores, hi), placed_core(cores, hj))
+                            : collide_spheropolygons(placed_core(cores, hj), placed_core(cores, hi));
+  PairGeometry g{i_is_a ? m.normal * -1.0 : m.normal, {}, 0.0, m.count};  // the manifold's normal points from B to A
+  for (int q = 0; q < m.count; ++q) {
+    g.point += m.points[q].point * (1.0 / m.count);
+    g.overlap = std::max(g.overlap, m.points[q].overlap);
+  }
+  return g;
+}
+
+}  // namespace
+
 py::dict contacts(Simulation& s) {
   s.check_idle();
-  const ResolvedCase& c = s.core->resolved();
-  if (c.def.particles.representation == Representation::spheropolygon)
-    throw py::value_error("contacts(): the spheropolygon representation has no sub-sphere pairs; its contacts are "
-                          "between cores");
+  const bool cores = s.core->resolved().def.particles.representation == Representation::spheropolygon;
   const ContactStage stage = contact_stage_now(s.core->state().world, s.core->state().stepper);
   const PairForces& pf = stage.stepper.pair_forces;
   const SubSpheres& b = stage.world.subs;
-  std::vector<int32_t> i_sub, j_sub, i_host, j_host;
+  std::vector<int32_t> i_sub, j_sub, i_host, j_host, points;
   std::vector<double> fn, ft, fx, fy, px, py_, overlap;
   for (const TouchingPair& p : touching_pairs(stage.stepper.list, pf)) {
     const size_t i = static_cast<size_t>(p.i), j = static_cast<size_t>(p.j), k = static_cast<size_t>(p.slot);
-    const double dx = b.x[j] - b.x[i], dy = b.y[j] - b.y[i], d = std::hypot(dx, dy);
-    const double nx = dx / d, ny = dy / d, delta = b.radius[i] + b.radius[j] - d;
-    const double gx = pf.fx[k], gy = pf.fy[k];  // on j
+    const PairGeometry g = cores ? core_pair(stage, static_cast<size_t>(b.host[i]), static_cast<size_t>(b.host[j]))
+                                 : subsphere_pair(b, i, j);
+    if (g.points == 0) continue;
+    const Vec2 f{pf.fx[k], pf.fy[k]};  // on j
     i_sub.push_back(p.i);
     j_sub.push_back(p.j);
     i_host.push_back(b.host[i]);
     j_host.push_back(b.host[j]);
-    fx.push_back(gx);
-    fy.push_back(gy);
-    fn.push_back(gx * nx + gy * ny);
-    ft.push_back(-gx * ny + gy * nx);
-    px.push_back(b.x[i] + nx * (b.radius[i] - 0.5 * delta));
-    py_.push_back(b.y[i] + ny * (b.radius[i] - 0.5 * delta));
-    overlap.push_back(delta);
+    fx.push_back(f.x);
+    fy.push_back(f.y);
+    fn.push_back(dot(f, g.normal));
+    ft.push_back(cross(g.normal, f));
+    px.push_back(g.point.x);
+    py_.push_back(g.point.y);
+    overlap.push_back(g.overlap);
+    points.push_back(g.points);
   }
   py::dict out;
   out["i"] = copy_of(i_sub);
@@ -134,6 +178,7 @@ py::dict contacts(Simulation& s) {
   out["px"] = copy_of(px);
   out["py"] = copy_of(py_);
   out["overlap"] = copy_of(overlap);
+  out["points"] = copy_of(points);
   return out;
 }
 

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import sipdem
+from conftest import CASE, SETS
 
 
 def test_arrays_reflect_state_after_step(case):
@@ -72,6 +73,31 @@ def test_contacts_after_settling(case):
     assert np.all(c["normal_force"] > 0)
     assert np.all(c["normal_force"] <= k_c * c["overlap"] * 1.5)
     assert np.all(c["host_i"] != c["host_j"])
+
+
+def test_contacts_between_cores(case):
+    """Under the spheropolygon representation a row is a host pair with its 1 or 2 manifold
+    points: repulsive, at most k_c per point per overlap, Coulomb-bounded, and its contact
+    point between the two centroids along the normal."""
+    sim = sipdem.Simulation(sipdem.load_case(CASE, overrides=dict(SETS, **{"particles.representation": "spheropolygon"})),
+                            threads=1)
+    sim.advance_to(0.15)
+    c = sim.contacts()
+    p = sim.particles
+    assert len(c["i"]) > 0
+    assert set(np.unique(c["points"])) <= {1, 2} and 2 in c["points"]
+    assert np.all(c["overlap"] > 0) and np.all(c["host_i"] != c["host_j"])
+    k_c, mu = sim.summary["stiffness"], sim.case.resolved()["inputs"]["contact"]["friction"]
+    assert np.all(c["normal_force"] > 0)
+    assert np.all(c["normal_force"] <= c["points"] * k_c * c["overlap"] * 1.5)
+    assert np.all(np.abs(c["tangential_force"]) <= mu * c["normal_force"] * (1 + 1e-9) + 1e-12)
+    # the normal from i to j: the contact point lies beyond i's centroid and short of j's
+    n = np.stack([c["fx"], c["fy"]], axis=1)
+    n = n / np.linalg.norm(n, axis=1)[:, None]  # nearly along the normal: |f_t| <= mu f_n
+    pt = np.stack([c["px"], c["py"]], axis=1)
+    xi = np.stack([p.x[c["host_i"]], p.y[c["host_i"]]], axis=1)
+    xj = np.stack([p.x[c["host_j"]], p.y[c["host_j"]]], axis=1)
+    assert np.all(np.sum((pt - xi) * n, axis=1) > 0) and np.all(np.sum((xj - pt) * n, axis=1) > 0)
 
 
 def test_render_is_png(case):

@@ -109,12 +109,6 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
   const double two_zeta_sqrt_k = 2.0 * model.zeta * std::sqrt(model.k_n);
   const double two_zeta_wall_sqrt_k = 2.0 * model.zeta_wall * std::sqrt(model.k_n);
   const long n_hosts = static_cast<long>(h.size());
-  const Vec2* vertex = cores.vertex.data();
-  const Vec2* normal = cores.normal.data();
-  const int32_t* begin = cores.begin.data();
-  auto placed_core = [&](size_t i) {
-    return PlacedCore{vertex + begin[i], normal + begin[i], begin[i + 1] - begin[i], cores.rounding[i], cores.inradius[i]};
-  };
 
   int64_t contacts = 0, wall_contacts = 0;
   double max_overlap = 0.0;
@@ -123,7 +117,7 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
     const size_t hi = static_cast<size_t>(il);
     const size_t si = static_cast<size_t>(h.sub_begin[hi]);  // the proxy
     const Vec2 Xi{h.x[hi], h.y[hi]};
-    const PlacedCore core_i = placed_core(hi);
+    const PlacedCore core_i = placed_core(cores, hi);
     Vec2 f_host;
     double t_host = 0.0;
     for (int32_t k = list.row_begin[si]; k < list.row_begin[si + 1]; ++k) {
@@ -136,7 +130,7 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
       Manifold m;
       const bool i_is_a = h.id[hi] < h.id[hj];
       if (dot(d, d) < reach * reach) {
-        const PlacedCore core_j = placed_core(hj);
+        const PlacedCore core_j = placed_core(cores, hj);
         m = i_is_a ? collide_spheropolygons(core_i, core_j, rec.axis) : collide_spheropolygons(core_j, core_i, rec.axis);
       }
       if (m.count == 0) {

@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "sipdem/geometry/spheropolygon.hpp"
 #include "sipdem/neighbor/neighbor_list.hpp"
 #include "sipdem/physics/contact_forces.hpp"
 #include "sipdem/world/world.hpp"
@@ -34,6 +35,12 @@ struct WorldCores {
   std::vector<double> rounding;  // per host, m
   std::vector<double> inradius;  // per host, m (Spheropolygon::inradius)
 };
+
+// Host i's placed core, as the collision takes it.
+inline PlacedCore placed_core(const WorldCores& c, size_t i) {
+  return PlacedCore{c.vertex.data() + c.begin[i], c.normal.data() + c.begin[i], c.begin[i + 1] - c.begin[i],
+                    c.rounding[i], c.inradius[i]};
+}
 
 // Places every host's core at X_i + R(phi_i) v and turns its edge normals by R(phi_i) (`rot`
 // the rotations of the current angles).
