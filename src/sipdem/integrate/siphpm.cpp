@@ -4,7 +4,7 @@
 #include <array>
 #include <cmath>
 
-#include "sipdem/geometry/lanes.hpp"
+#include "sipdem/geometry/packed_vec2.hpp"
 
 namespace sipdem {
 
@@ -16,12 +16,12 @@ constexpr int max_touching = 8;  // the drive is linearised for 0..8 touching co
 // and the exact propagator of m_p y'' + eta_r y' + K y = 0 over dt, each coefficient in
 // both lanes: a sub-sphere looks them up by its n and uses them as they are.
 struct Linearised {
-  Lanes a, b, c, d;  // the propagator (OscillatorStep)
-  Lanes inv_k;       // 1 / K: no division per sub-sphere
-  Lanes k_lin;       // n k_c
+  PackedVec2 a, b, c, d;  // the propagator (OscillatorStep)
+  PackedVec2 inv_k;       // 1 / K: no division per sub-sphere
+  PackedVec2 k_lin;       // n k_c
   // advance_one's step as a linear map of (F_{i,m}, dzeta, dzeta_dot) (ForcedMaps):
-  Lanes e, beta;     // (1 - a) / K, e n k_c + a: dzeta' = e (F + ...) + beta dzeta + b dzeta_dot
-  Lanes mu, gamma;   // -c / K, c + mu n k_c:    dzeta_dot' = mu (F + ...) + gamma dzeta + d dzeta_dot
+  PackedVec2 e, beta;     // (1 - a) / K, e n k_c + a: dzeta' = e (F + ...) + beta dzeta + b dzeta_dot
+  PackedVec2 mu, gamma;   // -c / K, c + mu n k_c:    dzeta_dot' = mu (F + ...) + gamma dzeta + d dzeta_dot
 };
 struct Propagators {
   std::array<Linearised, max_touching + 1> by_touching;
@@ -44,28 +44,28 @@ Propagators make_propagators(const SiphpmParams& p, double dt) {
 // One host as its sub-spheres' anchors see it: pose at t + dt, velocities at the half
 // step, accelerations from the forces of the previous step.
 struct AnchorFrame {
-  Lanes V, A;
+  PackedVec2 V, A;
   double om, alpha, c, s;
 };
 
 // Eq. 7 in the anchor frame for sub-sphere m, any force on it, either integrator:
 // m_p dzeta'' = F_{i,m} + R + m_p (g - a_anchor), with R by eq. 4. `r` is its lever
-// R(phi_i) s_m. In Lanes: x and y at once, the same bits as the Vec2 form. The exact
+// R(phi_i) s_m. In PackedVec2: x and y at once, the same bits as the Vec2 form. The exact
 // integrator without the reaction takes the same step written out as a linear map per
 // host (ForcedMaps); this form serves the explicit integrator and the reaction, which
 // need the rate and lever of each sub-sphere.
-struct LaneDeviation {
-  Lanes z, zv;
+struct PackedDeviation {
+  PackedVec2 z, zv;
 };
-[[gnu::always_inline]] inline LaneDeviation advance_one(const AnchorFrame& f, Lanes f_c, int32_t touching, Lanes z,
-                                                        Lanes zv, Lanes r, Vec2 g, const SiphpmParams& p,
-                                                        const Propagators& t, double dt) {
-  const Lanes a_anchor = f.A + swapped(r) * perp_factor(f.alpha) - r * (f.om * f.om);
-  const Lanes drive = f_c + (lanes(g) - a_anchor) * p.m_p;
+[[gnu::always_inline]] inline PackedDeviation advance_one(const AnchorFrame& f, PackedVec2 f_c, int32_t touching,
+                                                          PackedVec2 z, PackedVec2 zv, PackedVec2 r, Vec2 g,
+                                                          const SiphpmParams& p, const Propagators& t, double dt) {
+  const PackedVec2 a_anchor = f.A + swapped(r) * perp_factor(f.alpha) - r * (f.om * f.om);
+  const PackedVec2 drive = f_c + (packed(g) - a_anchor) * p.m_p;
   if (p.integrator == RestoringIntegrator::exact) {
     const Linearised& st = t.by_touching[static_cast<size_t>(std::min(touching, max_touching))];
-    const Lanes z_eq = (drive + z * st.k_lin) * st.inv_k;
-    const Lanes y0 = z - z_eq;
+    const PackedVec2 z_eq = (drive + z * st.k_lin) * st.inv_k;
+    const PackedVec2 y0 = z - z_eq;
     return {z_eq + y0 * st.a + zv * st.b, y0 * st.c + zv * st.d};
   }
   zv += (drive + restoring_force(p.k_r, p.eta_r, z, zv)) * (dt / p.m_p);
@@ -83,23 +83,23 @@ struct LaneDeviation {
 // are scalars, so the s.y columns of the map stay the s.x columns turned (from zero, and
 // rounding is symmetric in sign, so to the bit): they are not advanced, nor stored
 // (maps_of forms them).
-// In Lanes, as advance_one (the same bits as the Vec2 form).
+// In PackedVec2, as advance_one (the same bits as the Vec2 form).
 void advance_free_response(FreeResponse& h, const AnchorFrame& f, Vec2 g, const SiphpmParams& p, const Propagators& t) {
   const Linearised& st = t.by_touching[0];  // no contact: K = k_r
   const double q = p.m_p * st.inv_k[0];
   const double w = q * f.om * f.om, a = q * f.alpha;
   const double P = w * f.c + a * f.s, Q = a * f.c - w * f.s;
-  const auto advance = [&](Vec2& z, Vec2& v, Lanes z_eq) {
-    const Lanes z_old = lanes(z), v_old = lanes(v);
+  const auto advance = [&](Vec2& z, Vec2& v, PackedVec2 z_eq) {
+    const PackedVec2 z_old = packed(z), v_old = packed(v);
     store(z, z_eq * (1.0 - st.a) + z_old * st.a + v_old * st.b);
     store(v, z_eq * -st.c + z_old * st.c + v_old * st.d);
   };
-  advance(h.z0, h.v0, (lanes(g) - f.A) * q);
-  advance(h.z_sx, h.v_sx, lanes(P, -Q));
+  advance(h.z0, h.v0, (packed(g) - f.A) * q);
+  advance(h.z_sx, h.v_sx, packed(P, -Q));
 }
 
 // The arrays the update reads and writes, as raw pointers held in registers: reached
-// through the vectors, every store of a Vec2 (a memcpy, lanes.hpp, which may alias
+// through the vectors, every store of a Vec2 (a memcpy, packed_vec2.hpp, which may alias
 // anything) would reload each data pointer.
 struct UpdateArrays {
   const double *x, *y, *vx, *vy, *fx, *fy, *omega, *torque, *inv_mass, *inv_inertia, *reach, *cos, *sin;
@@ -127,17 +127,17 @@ struct UpdateArrays {
 // A free response's maps with their s.y columns formed (perp of the s.x columns: exact,
 // as the negation), once per host, for the sub-spheres that evaluate it at their s.
 struct ResponseMaps {
-  Lanes z0, z_sx, z_sy, v0, v_sx, v_sy;
+  PackedVec2 z0, z_sx, z_sy, v0, v_sx, v_sy;
 };
-[[gnu::always_inline]] inline Lanes turned(Lanes column) { return swapped(column) * perp_factor(1.0); }
-[[gnu::always_inline]] inline Lanes turned(Vec2 column) { return turned(lanes(column)); }
+[[gnu::always_inline]] inline PackedVec2 turned(PackedVec2 column) { return swapped(column) * perp_factor(1.0); }
+[[gnu::always_inline]] inline PackedVec2 turned(Vec2 column) { return turned(packed(column)); }
 [[gnu::always_inline]] inline ResponseMaps maps_of(const FreeResponse& r) {
-  return {lanes(r.z0), lanes(r.z_sx), turned(r.z_sx), lanes(r.v0), lanes(r.v_sx), turned(r.v_sx)};
+  return {packed(r.z0), packed(r.z_sx), turned(r.z_sx), packed(r.v0), packed(r.v_sx), turned(r.v_sx)};
 }
-[[gnu::always_inline]] inline Lanes response_z(const ResponseMaps& h, Lanes s) {
+[[gnu::always_inline]] inline PackedVec2 response_z(const ResponseMaps& h, PackedVec2 s) {
   return h.z0 + h.z_sx * s[0] + h.z_sy * s[1];
 }
-[[gnu::always_inline]] inline Lanes response_zv(const ResponseMaps& h, Lanes s) {
+[[gnu::always_inline]] inline PackedVec2 response_zv(const ResponseMaps& h, PackedVec2 s) {
   return h.v0 + h.v_sx * s[0] + h.v_sy * s[1];
 }
 
@@ -157,12 +157,12 @@ struct StepContext {
   const AnchorFrame& f;
   ResponseMaps before;  // the free response at the start of the step
   ResponseMaps after;   // and at its end
-  Lanes inv_rotation_c, inv_rotation_s;  // R'^-1 of the frame at the end, as rotated() factors
+  PackedVec2 inv_rotation_c, inv_rotation_s;  // R'^-1 of the frame at the end, as rotated() factors
   double vc, vs;                         // the frame's velocity map
   bool keep_all;               // never dropped, always by the whole deviation (steps_every_subsphere)
   // advance_one's drive without the contact force, m_p (g - a_anchor(s)) = g_part + s_part s,
   // s_part a column (as z_sx): m_p (g - A) and -m_p (-Omega^2 + i alpha) (c + i s)
-  Lanes g_part, s_part;
+  PackedVec2 g_part, s_part;
 };
 
 // The exact step of a sub-sphere with a force on it (advance_one with the free response
@@ -176,14 +176,14 @@ struct StepContext {
 // A host's forced sub-spheres share a few touching counts, so the maps are formed once
 // per count met (ForcedMapCache) and each forced sub-sphere costs twelve products.
 struct ForcedMaps {
-  Lanes e, beta, b, mu, gamma, d;  // n's (Linearised), copied beside the host's: the
+  PackedVec2 e, beta, b, mu, gamma, d;  // n's (Linearised), copied beside the host's: the
                                    // sub-sphere's step then reads one record
-  Lanes p0, p1, p1_turned, q0, q1, q1_turned;
+  PackedVec2 p0, p1, p1_turned, q0, q1, q1_turned;
 };
 ForcedMaps forced_maps(const Linearised& st, const StepContext& x) {
   const ResponseMaps &b = x.before, &a = x.after;
-  const Lanes p1 = x.s_part * st.e + b.z_sx * st.beta + b.v_sx * st.b - a.z_sx;
-  const Lanes q1 = x.s_part * st.mu + b.z_sx * st.gamma + b.v_sx * st.d - a.v_sx;
+  const PackedVec2 p1 = x.s_part * st.e + b.z_sx * st.beta + b.v_sx * st.b - a.z_sx;
+  const PackedVec2 q1 = x.s_part * st.mu + b.z_sx * st.gamma + b.v_sx * st.d - a.v_sx;
   return {st.e,
           st.beta,
           st.b,
@@ -226,14 +226,14 @@ template <bool Linear>
                                                   ForcedMapCache& maps, Vec2 g, const SiphpmParams& p,
                                                   const Propagators& t, double dt, double inv_w2,
                                                   RestoringReaction& reaction, double& forced_sq, double& offset_sq) {
-  const Lanes s = lanes(b.ox[m], b.oy[m]);
+  const PackedVec2 s = packed(b.ox[m], b.oy[m]);
   OwnState& o = b.own[m];
-  const Lanes f_c = lanes(o.force);
+  const PackedVec2 f_c = packed(o.force);
   const int32_t touching = b.touching[m];
-  Lanes y = lanes(o.dzeta), yv = lanes(o.dzeta_rate);
+  PackedVec2 y = packed(o.dzeta), yv = packed(o.dzeta_rate);
   if (!x.keep_all && touching == 0 && f_c[0] == 0.0 && f_c[1] == 0.0) {
     const Linearised& phi = t.by_touching[0];
-    const Lanes y1 = y * phi.a + yv * phi.b;
+    const PackedVec2 y1 = y * phi.a + yv * phi.b;
     yv = y * phi.c + yv * phi.d;
     y = y1;
     const double r_s = b.radius[m];  // below 1e-24 d_s: (1e-24 d_s)^2 = 4e-48 r_s^2
@@ -247,17 +247,17 @@ template <bool Linear>
   } else if constexpr (Linear) {
     const size_t n = static_cast<size_t>(std::min(touching, max_touching));
     const ForcedMaps& fm = maps.get(n, t.by_touching[n], x);
-    const Lanes y1 = f_c * fm.e + y * fm.beta + yv * fm.b + fm.p0 + fm.p1 * s[0] + fm.p1_turned * s[1];
+    const PackedVec2 y1 = f_c * fm.e + y * fm.beta + yv * fm.b + fm.p0 + fm.p1 * s[0] + fm.p1_turned * s[1];
     yv = f_c * fm.mu + y * fm.gamma + yv * fm.d + fm.q0 + fm.q1 * s[0] + fm.q1_turned * s[1];
     y = y1;
     offset_sq = std::max(offset_sq, dot(y, y));  // its |dzeta| within the free response's bound plus |y|
   } else {
-    const Lanes r = rotated(s, x.f.c, x.f.s);
-    const LaneDeviation d = advance_one(x.f, f_c, touching, response_z(x.before, s) + y,
+    const PackedVec2 r = rotated(s, x.f.c, x.f.s);
+    const PackedDeviation d = advance_one(x.f, f_c, touching, response_z(x.before, s) + y,
                                         response_zv(x.before, s) + yv, r, g, p, t, dt);
     if (p.reaction) {  // the R of the step that balances m_p dv = (F + R + m_p g) dt
-      const Lanes v = x.f.V + swapped(r) * perp_factor(x.f.om) + d.zv;
-      const Vec2 R = vec2((v - lanes(b.prev_v[m])) * (p.m_p / dt) - f_c - lanes(g) * p.m_p);
+      const PackedVec2 v = x.f.V + swapped(r) * perp_factor(x.f.om) + d.zv;
+      const Vec2 R = vec2((v - packed(b.prev_v[m])) * (p.m_p / dt) - f_c - packed(g) * p.m_p);
       store(b.prev_v[m], v);
       reaction.fx[i] += R.x;
       reaction.fy[i] += R.y;
@@ -271,7 +271,7 @@ template <bool Linear>
   b.touching[m] = 0;
   store(o.dzeta, y);
   store(o.dzeta_rate, yv);
-  const Lanes q = y * x.inv_rotation_c + swapped(y) * x.inv_rotation_s;  // R'^-1 y
+  const PackedVec2 q = y * x.inv_rotation_c + swapped(y) * x.inv_rotation_s;  // R'^-1 y
   store(b.placed[m], s + q);
   store(o.placed_rate, yv - rotated(q, x.vc, x.vs));
   return true;
@@ -319,8 +319,8 @@ double advance_all_hosts(World& w, FreeMotion& free, const HostRotations& rot, c
     for (long il = 0; il < nh; ++il) {
       const size_t i = static_cast<size_t>(il);
       const double inv_m = a.inv_mass[i];
-      const AnchorFrame f{.V = lanes(a.vx[i], a.vy[i]),
-                          .A = lanes(a.fx[i], a.fy[i]) * inv_m,
+      const AnchorFrame f{.V = packed(a.vx[i], a.vy[i]),
+                          .A = packed(a.fx[i], a.fy[i]) * inv_m,
                           .om = a.omega[i],
                           .alpha = a.torque[i] * a.inv_inertia[i],
                           .c = a.cos[i],
@@ -345,8 +345,8 @@ double advance_all_hosts(World& w, FreeMotion& free, const HostRotations& rot, c
                           ff.vc,
                           ff.vs,
                           keep_all,
-                          (lanes(g) - f.A) * p.m_p,
-                          lanes(om2 * f.c + f.alpha * f.s, om2 * f.s - f.alpha * f.c) * p.m_p};
+                          (packed(g) - f.A) * p.m_p,
+                          packed(om2 * f.c + f.alpha * f.s, om2 * f.s - f.alpha * f.c) * p.m_p};
       ForcedMapCache maps;
       int32_t kept = 0;
       double host_forced_sq = 0.0, host_offset_sq = 0.0;  // in registers, not the reduction's memory
@@ -403,9 +403,9 @@ void compute_free_frames(const World& w, const HostRotations& rot, FreeFrames& o
 Deviation deviation_of(const World& w, size_t m) {
   const SubSpheres& b = w.subs;
   const FreeResponse& fr = w.hosts.free_response[static_cast<size_t>(b.host[m])];
-  const Lanes s = lanes(b.ox[m], b.oy[m]);
+  const PackedVec2 s = packed(b.ox[m], b.oy[m]);
   const ResponseMaps maps = maps_of(fr);
-  return {vec2(response_z(maps, s) + lanes(b.own[m].dzeta)), vec2(response_zv(maps, s) + lanes(b.own[m].dzeta_rate))};
+  return {vec2(response_z(maps, s) + packed(b.own[m].dzeta)), vec2(response_zv(maps, s) + packed(b.own[m].dzeta_rate))};
 }
 
 void place_subspheres_siphpm(World& w) {

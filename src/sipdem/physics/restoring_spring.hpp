@@ -38,7 +38,7 @@ struct RestoringReaction {
   std::vector<double> torque;  // N m
 };
 
-// Eq. 4, for a Vec2 or Lanes (lanes.hpp) deviation.
+// Eq. 4, for a Vec2 or PackedVec2 (packed_vec2.hpp) deviation.
 template <class V>
 V restoring_force(double k_r, double eta_r, V dzeta, V dzeta_dot) {
   return dzeta * -k_r - dzeta_dot * eta_r;

@@ -83,7 +83,7 @@ struct SubSpheres {
   std::vector<int32_t> host;          // owner i
   // The free-motion state, siphpm only: empty under `rigid` (a slaved sub-sphere has no
   // state of its own), sized by allocate_free_state. (Each Vec2 holds x and y side by
-  // side, so the update loads and stores it in one instruction, lanes.hpp.)
+  // side, so the update loads and stores it in one instruction, packed_vec2.hpp.)
   std::vector<OwnState> own;          // force sums, offset and rate, placed rate (above)
   // (two bytes each, so that a host's fit in one cache line: the contact stage, the
   // gather and the update each touch them at random, for the sub-spheres that touch)
