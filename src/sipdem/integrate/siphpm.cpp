@@ -19,7 +19,7 @@ struct Linearised {
   PackedVec2 a, b, c, d;  // the propagator (OscillatorStep)
   PackedVec2 inv_k;       // 1 / K: no division per sub-sphere
   PackedVec2 k_lin;       // n k_c
-  // advance_one's step as a linear map of (F_{i,m}, dzeta, dzeta_dot) (ForcedMaps):
+  // advance_one's step as a linear map of (F_{i,m}, dzeta, dzeta_dot) (ForcedStepMap):
   PackedVec2 e, beta;     // (1 - a) / K, e n k_c + a: dzeta' = e (F + ...) + beta dzeta + b dzeta_dot
   PackedVec2 mu, gamma;   // -c / K, c + mu n k_c:    dzeta_dot' = mu (F + ...) + gamma dzeta + d dzeta_dot
 };
@@ -52,7 +52,7 @@ struct AnchorFrame {
 // m_p dzeta'' = F_{i,m} + R + m_p (g - a_anchor), with R by eq. 4. `r` is its lever
 // R(phi_i) s_m. In PackedVec2: x and y at once, the same bits as the Vec2 form. The exact
 // integrator without the reaction takes the same step written out as a linear map per
-// host (ForcedMaps); this form serves the explicit integrator and the reaction, which
+// host (ForcedStepMap); this form serves the explicit integrator and the reaction, which
 // need the rate and lever of each sub-sphere.
 struct PackedDeviation {
   PackedVec2 z, zv;
@@ -165,8 +165,9 @@ struct StepContext {
   PackedVec2 g_part, s_part;
 };
 
-// The exact step of a sub-sphere with a force on it (advance_one with the free response
-// before and after it), written out: with Z = dzeta_free(s) + y, the drive and z_eq
+// ForcedStepMap: the exact step of one host's sub-spheres with a force on them, for one
+// touching count, as a linear map. It is advance_one with the free response before and
+// after it, written out: with Z = dzeta_free(s) + y, the drive and z_eq
 // affine in s and Z, the new offset is linear in (F_{i,m}, y, y', 1, s),
 //     y'  = e F + beta y + b y' + p0 + p1 s,   y_dot' = mu F + gamma y + d y' + q0 + q1 s,
 // with e, beta, b, mu, gamma, d of the touching count n alone (Linearised) and p, q of
@@ -174,13 +175,13 @@ struct StepContext {
 // b v_sx - z_sx', and q likewise with (mu, gamma, d) and v0', v_sx' (primes: the free
 // response at the end of the step; a column times s is s.x column + s.y turned column).
 // A host's forced sub-spheres share a few touching counts, so the maps are formed once
-// per count met (ForcedMapCache) and each forced sub-sphere costs twelve products.
-struct ForcedMaps {
-  PackedVec2 e, beta, b, mu, gamma, d;  // n's (Linearised), copied beside the host's: the
-                                   // sub-sphere's step then reads one record
+// per count met (ForcedStepMapCache) and each forced sub-sphere costs twelve products.
+struct ForcedStepMap {
+  // n's (Linearised), copied beside the host's: the sub-sphere's step then reads one record
+  PackedVec2 e, beta, b, mu, gamma, d;
   PackedVec2 p0, p1, p1_turned, q0, q1, q1_turned;
 };
-ForcedMaps forced_maps(const Linearised& st, const StepContext& x) {
+ForcedStepMap forced_step_map(const Linearised& st, const StepContext& x) {
   const ResponseMaps &b = x.before, &a = x.after;
   const PackedVec2 p1 = x.s_part * st.e + b.z_sx * st.beta + b.v_sx * st.b - a.z_sx;
   const PackedVec2 q1 = x.s_part * st.mu + b.z_sx * st.gamma + b.v_sx * st.d - a.v_sx;
@@ -197,14 +198,14 @@ ForcedMaps forced_maps(const Linearised& st, const StepContext& x) {
           q1,
           turned(q1)};
 }
-// One host's forced maps, by touching count, formed when first needed.
-struct ForcedMapCache {
-  std::array<ForcedMaps, max_touching + 1> by_touching;
+// One host's forced-step maps, by touching count, formed when first needed.
+struct ForcedStepMapCache {
+  std::array<ForcedStepMap, max_touching + 1> by_touching;
   uint32_t formed = 0;  // bit n: by_touching[n] is this host's
 
-  const ForcedMaps& get(size_t n, const Linearised& st, const StepContext& x) {
+  const ForcedStepMap& get(size_t n, const Linearised& st, const StepContext& x) {
     if (!(formed >> n & 1u)) {
-      by_touching[n] = forced_maps(st, x);
+      by_touching[n] = forced_step_map(st, x);
       formed |= 1u << n;
     }
     return by_touching[n];
@@ -219,11 +220,11 @@ struct ForcedMapCache {
 // step's drive, are cleared for the contact stage to fill. Returns false if it is to be
 // dropped (its offset has died out: then it is set to zero, and m placed at s); updates
 // the maxima of |dzeta|^2 (advance_one, which forms dzeta) and |y|^2 (the others).
-// `Linear`: the exact integrator without the reaction (uses_free_response), by ForcedMaps;
+// `Linear`: the exact integrator without the reaction (uses_free_response), by ForcedStepMap;
 // otherwise by advance_one.
 template <bool Linear>
 [[gnu::always_inline]] inline bool step_subsphere(const UpdateArrays& b, size_t m, size_t i, const StepContext& x,
-                                                  ForcedMapCache& maps, Vec2 g, const SiphpmParams& p,
+                                                  ForcedStepMapCache& step_maps, Vec2 g, const SiphpmParams& p,
                                                   const Propagators& t, double dt, double inv_w2,
                                                   RestoringReaction& reaction, double& forced_sq, double& offset_sq) {
   const PackedVec2 s = packed(b.ox[m], b.oy[m]);
@@ -246,7 +247,7 @@ template <bool Linear>
     offset_sq = std::max(offset_sq, dot(y, y));
   } else if constexpr (Linear) {
     const size_t n = static_cast<size_t>(std::min(touching, max_touching));
-    const ForcedMaps& fm = maps.get(n, t.by_touching[n], x);
+    const ForcedStepMap& fm = step_maps.get(n, t.by_touching[n], x);
     const PackedVec2 y1 = f_c * fm.e + y * fm.beta + yv * fm.b + fm.p0 + fm.p1 * s[0] + fm.p1_turned * s[1];
     yv = f_c * fm.mu + y * fm.gamma + yv * fm.d + fm.q0 + fm.q1 * s[0] + fm.q1_turned * s[1];
     y = y1;
@@ -347,12 +348,12 @@ double advance_all_hosts(World& w, FreeMotion& free, const HostRotations& rot, c
                           keep_all,
                           (packed(g) - f.A) * p.m_p,
                           packed(om2 * f.c + f.alpha * f.s, om2 * f.s - f.alpha * f.c) * p.m_p};
-      ForcedMapCache maps;
+      ForcedStepMapCache step_maps;
       int32_t kept = 0;
       double host_forced_sq = 0.0, host_offset_sq = 0.0;  // in registers, not the reduction's memory
       for (int32_t k = 0; k < n; ++k) {
         const size_t m = static_cast<size_t>(list[k]);
-        if (!step_subsphere<Linear>(a, m, i, x, maps, g, p, t, dt, inv_w2, reaction, host_forced_sq, host_offset_sq))
+        if (!step_subsphere<Linear>(a, m, i, x, step_maps, g, p, t, dt, inv_w2, reaction, host_forced_sq, host_offset_sq))
           continue;
         if (kept != k) list[kept] = list[k];
         ++kept;
