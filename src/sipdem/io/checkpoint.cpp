@@ -529,7 +529,7 @@ Checkpoint decode_checkpoint_payload(std::string_view payload) {
   });
   if (r.left() != 0) throw DecodeError(fmt::format("{} bytes follow the state: corrupt", r.left()));
   validate(cp.state);
-  index_near_subspheres(cp.state.world.hosts, cp.state.stepper.list);  // derived, not saved
+  index_listed_subspheres(cp.state.world.hosts, cp.state.stepper.list);  // derived, not saved
   require_stepped_set(cp.state);
   if (cp.state.stepper.model == Model::siphpm) {
     allocate_free_state(cp.state.world);

@@ -287,7 +287,7 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
     }
   });
 
-  index_near_subspheres(h, list);
+  index_listed_subspheres(h, list);
   list.x_ref = h.x;
   list.y_ref = h.y;
   list.angle_ref = h.angle;
@@ -319,11 +319,11 @@ void index_subspheres(const Hosts& h, Keep keep, std::vector<int32_t>& begin, st
 }
 }  // namespace
 
-void index_near_subspheres(const Hosts& h, NeighborList& list) {
-  auto near = [&](size_t m) {
+void index_listed_subspheres(const Hosts& h, NeighborList& list) {
+  auto listed = [&](size_t m) {
     return list.row_begin[m + 1] > list.row_begin[m] || list.wall_begin[m + 1] > list.wall_begin[m];
   };
-  index_subspheres(h, near, list.near_begin, list.near_sub);
+  index_subspheres(h, listed, list.listed_sub_begin, list.listed_sub);
 }
 
 double list_staleness(const World& w, const NeighborList& list, double deviation) {

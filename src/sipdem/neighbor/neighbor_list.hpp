@@ -53,8 +53,10 @@ struct NeighborList {
   std::vector<double> wall_history; // tangential spring of each sub-sphere-wall pair, m
   // with manifold_history: one record per pair and per wall pair (else empty)
   std::vector<ManifoldHistory> manifold_history, wall_manifold_history;
-  std::vector<int32_t> near_begin;  // size n_host + 1: each host's range of near_sub
-  std::vector<int32_t> near_sub;    // sub-spheres with a listed pair or wall, by host, ascending
+  // The listed sub-spheres, those with a row of pairs (as the i side) or a wall, by host:
+  // the ones the contact stage visits.
+  std::vector<int32_t> listed_sub_begin;  // size n_host + 1: each host's range of listed_sub
+  std::vector<int32_t> listed_sub;        // sub-sphere indices, ascending
   std::vector<double> x_ref, y_ref, angle_ref;  // host poses at the build
   double skin = 0.0;
   double deviation_ref = 0.0;       // largest |dzeta| at the build (siphpm), m
@@ -69,11 +71,11 @@ struct NeighborList {
 void build_neighbor_list(const World& w, const NeighborSettings& s, const NeighborList& old, NeighborList& out,
                          const std::vector<int32_t>* sub_map = nullptr);
 
-// Fills near_begin and near_sub from the rows and wall lists: the sub-spheres the
+// Fills listed_sub_begin and listed_sub from the rows and wall lists: the sub-spheres the
 // contact stage visits, those with a row of pairs or a wall (one that is only ever the
 // j side gets its share through the gather). Part of every build; derived, so a
 // checkpoint does not store it.
-void index_near_subspheres(const Hosts& h, NeighborList& list);
+void index_listed_subspheres(const Hosts& h, NeighborList& list);
 
 // How far the list is towards a rebuild: the largest displacement any sub-sphere may
 // have made since the last build, over skin/2 (0 just after a build; above 1, a pair may

@@ -30,7 +30,7 @@ struct StageArrays {
   OwnState* own;
   int16_t *touching, *stepped;
   double *host_fx, *host_fy, *host_torque;
-  const int32_t *near_begin, *near_sub, *row_begin, *partner, *wall_begin, *wall;
+  const int32_t *listed_sub_begin, *listed_sub, *row_begin, *partner, *wall_begin, *wall;
   double *history, *wall_history;
   uint8_t* active;
   double *pair_fx, *pair_fy, *pair_t_host;
@@ -42,8 +42,8 @@ struct StageArrays {
         frames(free ? free->frames.data() : nullptr), placed(w.subs.placed.data()),
         own(w.subs.own.data()), touching(w.subs.touching.data()),
         stepped(w.subs.stepped.data()), host_fx(w.hosts.fx.data()), host_fy(w.hosts.fy.data()),
-        host_torque(w.hosts.torque.data()), near_begin(list.near_begin.data()), near_sub(list.near_sub.data()),
-        row_begin(list.row_begin.data()), partner(list.partner.data()), wall_begin(list.wall_begin.data()),
+        host_torque(w.hosts.torque.data()), listed_sub_begin(list.listed_sub_begin.data()),
+        listed_sub(list.listed_sub.data()), row_begin(list.row_begin.data()), partner(list.partner.data()), wall_begin(list.wall_begin.data()),
         wall(list.wall.data()), history(list.history.data()), wall_history(list.wall_history.data()),
         active(out.active.data()), pair_fx(out.fx.data()), pair_fy(out.fy.data()), pair_t_host(out.t_host.data()) {}
 };
@@ -54,7 +54,7 @@ struct StageArrays {
 // free ones (siphpm) from its free frame at their placement offsets (free_motion.hpp), as
 // place_subspheres_siphpm places them. A free frame is copied once per host for the
 // host's own sub-spheres: the stage's stores (the own sums, of doubles) may alias it,
-// and every near sub-sphere would read it again. The slaved pose is read where it is
+// and every listed sub-sphere would read it again. The slaved pose is read where it is
 // used: held in registers, it crowds the pair loop.
 template <SubSphereMotion Motion>
 struct HostFrame;
@@ -164,8 +164,8 @@ template <SubSphereMotion Motion>
 void count_host_pairs(const World& w, const StageArrays& a, size_t hi, const HostFrame<Motion>& fi,
                       HostPairCounts& counts) {
   counts.partners.clear();
-  for (int32_t n = a.near_begin[hi]; n < a.near_begin[hi + 1]; ++n) {
-    const size_t si = static_cast<size_t>(a.near_sub[static_cast<size_t>(n)]);
+  for (int32_t n = a.listed_sub_begin[hi]; n < a.listed_sub_begin[hi + 1]; ++n) {
+    const size_t si = static_cast<size_t>(a.listed_sub[static_cast<size_t>(n)]);
     const Vec2 xi = subsphere_position<Motion>(a, si, fi);
     const double ri = a.radius[si];
     for (int32_t k = a.row_begin[si]; k < a.row_begin[si + 1]; ++k) {
@@ -212,8 +212,8 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
       double t_host = 0.0;
       // Only the host's sub-spheres with a listed pair or wall: most of a clump's are
       // inside the bed's skin of other clumps' reach, never near anything.
-      for (int32_t n = a.near_begin[hi]; n < a.near_begin[hi + 1]; ++n) {
-        const size_t si = static_cast<size_t>(a.near_sub[static_cast<size_t>(n)]);
+      for (int32_t n = a.listed_sub_begin[hi]; n < a.listed_sub_begin[hi + 1]; ++n) {
+        const size_t si = static_cast<size_t>(a.listed_sub[static_cast<size_t>(n)]);
         const int32_t k0 = a.row_begin[si], k1 = a.row_begin[si + 1];
         const int32_t w0 = a.wall_begin[si], w1 = a.wall_begin[si + 1];
         const Vec2 xi = subsphere_position<Motion>(a, si, fi);
@@ -222,7 +222,7 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
         const double ri = a.radius[si];
         // Its own sums (free only): the i side, from the pairs and walls where it
         // overlaps, added where it overlaps (the gather adds the j side). They enter at
-        // zero, as the update leaves them, so most near sub-spheres, which touch nothing,
+        // zero, as the update leaves them, so most listed sub-spheres, which touch nothing,
         // keep the zero and their lines unwritten; one that overlaps is stepped, with a
         // zero force once and then dropped, its offset still zero. The record is the one
         // vi() read its placed_rate from. Its touching count and its flag are written
