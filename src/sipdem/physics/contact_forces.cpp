@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 #include <utility>
 
 #include "sipdem/physics/contact_law.hpp"
@@ -52,22 +53,20 @@ struct StageArrays {
 // (rigid) from its pose (X_i, phi_i) at their body-frame offsets s_m, as
 // place_subspheres_rigidly places them, so a rigid step writes no per-sub-sphere state;
 // free ones (siphpm) from its free frame at their placement offsets (free_motion.hpp), as
-// place_subspheres_siphpm places them. A free frame is copied once per host for the
-// host's own sub-spheres: the stage's stores (the own sums, of doubles) may alias it,
-// and every listed sub-sphere would read it again. The slaved pose is read where it is
-// used: held in registers, it crowds the pair loop.
-template <SubSphereMotion Motion>
-struct HostFrame;
-template <>
-struct HostFrame<SubSphereMotion::slaved> {
-  size_t i;
+// place_subspheres_siphpm places them. HostPlacement<Motion> is what the stage holds per
+// host for that: SlavedHost, the host's index, its pose read where it is used (held in
+// registers, it crowds the pair loop); FreeHost, a copy of its free frame, taken once
+// per host since the stage's stores (the sub-spheres' sums, of doubles) may alias it.
+struct SlavedHost {
+  size_t index;
 };
-template <>
-struct HostFrame<SubSphereMotion::free> {
-  FreeFrame f;
+struct FreeHost {
+  FreeFrame frame;
 };
 template <SubSphereMotion Motion>
-[[gnu::always_inline]] inline HostFrame<Motion> host_frame(const StageArrays& a, size_t i) {
+using HostPlacement = std::conditional_t<Motion == SubSphereMotion::free, FreeHost, SlavedHost>;
+template <SubSphereMotion Motion>
+[[gnu::always_inline]] inline HostPlacement<Motion> host_placement(const StageArrays& a, size_t i) {
   if constexpr (Motion == SubSphereMotion::free) {
     return {a.frames[i]};
   } else {
@@ -75,14 +74,14 @@ template <SubSphereMotion Motion>
   }
 }
 
-// Where sub-sphere m of the host of frame f stands: X_i + rotate(o_m, c_i, s_i).
+// Where sub-sphere m of host h stands: X_i + rotate(o_m, c_i, s_i).
 template <SubSphereMotion Motion>
-[[gnu::always_inline]] inline Vec2 subsphere_position(const StageArrays& a, size_t m, const HostFrame<Motion>& f) {
+[[gnu::always_inline]] inline Vec2 subsphere_position(const StageArrays& a, size_t m, const HostPlacement<Motion>& h) {
   if constexpr (Motion == SubSphereMotion::free) {
-    return frame_position(f.f, a.placed[m]);
+    return frame_position(h.frame, a.placed[m]);
   } else {
-    const Vec2 r = rotate(Vec2{a.ox[m], a.oy[m]}, a.cos[f.i], a.sin[f.i]);
-    return {a.hx[f.i] + r.x, a.hy[f.i] + r.y};
+    const Vec2 r = rotate(Vec2{a.ox[m], a.oy[m]}, a.cos[h.index], a.sin[h.index]);
+    return {a.hx[h.index] + r.x, a.hy[h.index] + r.y};
   }
 }
 
@@ -91,12 +90,13 @@ template <SubSphereMotion Motion>
 // (free_motion.hpp). No velocity is stored: only touching pairs need one, so it is
 // formed here, for them alone.
 template <SubSphereMotion Motion>
-[[gnu::always_inline]] inline Vec2 subsphere_velocity(const StageArrays& a, size_t m, const HostFrame<Motion>& f,
+[[gnu::always_inline]] inline Vec2 subsphere_velocity(const StageArrays& a, size_t m, const HostPlacement<Motion>& h,
                                                       Vec2 x) {
   if constexpr (Motion == SubSphereMotion::free) {
-    return frame_velocity(f.f, a.placed[m], a.own[m].placed_rate);
+    return frame_velocity(h.frame, a.placed[m], a.own[m].placed_rate);
   } else {
-    return Vec2{a.hvx[f.i], a.hvy[f.i]} + cross(a.omega[f.i], x - Vec2{a.hx[f.i], a.hy[f.i]});
+    const size_t i = h.index;
+    return Vec2{a.hvx[i], a.hvy[i]} + cross(a.omega[i], x - Vec2{a.hx[i], a.hy[i]});
   }
 }
 
@@ -161,17 +161,17 @@ struct HostPairCounts {
 
 // Counts host hi's touching pairs, by the same tests as the contact stage's.
 template <SubSphereMotion Motion>
-void count_host_pairs(const World& w, const StageArrays& a, size_t hi, const HostFrame<Motion>& fi,
+void count_host_pairs(const World& w, const StageArrays& a, size_t hi, const HostPlacement<Motion>& host_i,
                       HostPairCounts& counts) {
   counts.partners.clear();
   for (int32_t n = a.listed_sub_begin[hi]; n < a.listed_sub_begin[hi + 1]; ++n) {
     const size_t si = static_cast<size_t>(a.listed_sub[static_cast<size_t>(n)]);
-    const Vec2 xi = subsphere_position<Motion>(a, si, fi);
+    const Vec2 xi = subsphere_position<Motion>(a, si, host_i);
     const double ri = a.radius[si];
     for (int32_t k = a.row_begin[si]; k < a.row_begin[si + 1]; ++k) {
       const size_t j = static_cast<size_t>(a.partner[static_cast<size_t>(k)]);
       const size_t hj = static_cast<size_t>(a.host[j]);
-      const Vec2 d = xi - subsphere_position<Motion>(a, j, host_frame<Motion>(a, hj));
+      const Vec2 d = xi - subsphere_position<Motion>(a, j, host_placement<Motion>(a, hj));
       if (Gap{d, dot(d, d)}.touches(ri + a.radius[j])) counts.add(static_cast<int32_t>(hj));
     }
     for (int32_t k = a.wall_begin[si]; k < a.wall_begin[si + 1]; ++k) {
@@ -203,8 +203,8 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
 #pragma omp for schedule(static, 16)
     for (long il = 0; il < n_hosts; ++il) {
       const size_t hi = static_cast<size_t>(il);
-      const HostFrame<Motion> fi = host_frame<Motion>(a, hi);
-      if constexpr (per_host_pair) count_host_pairs<Motion>(w, a, hi, fi, counts);
+      const HostPlacement<Motion> host_i = host_placement<Motion>(a, hi);
+      if constexpr (per_host_pair) count_host_pairs<Motion>(w, a, hi, host_i, counts);
       const Vec2 Xi{a.hx[hi], a.hy[hi]};
       const double om_i = a.omega[hi];
       const double mi = a.mass[hi];
@@ -216,9 +216,9 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
         const size_t si = static_cast<size_t>(a.listed_sub[static_cast<size_t>(n)]);
         const int32_t k0 = a.row_begin[si], k1 = a.row_begin[si + 1];
         const int32_t w0 = a.wall_begin[si], w1 = a.wall_begin[si + 1];
-        const Vec2 xi = subsphere_position<Motion>(a, si, fi);
+        const Vec2 xi = subsphere_position<Motion>(a, si, host_i);
         // its velocity, for touching pairs only (most listed ones do not touch)
-        const auto vi = [&] { return subsphere_velocity<Motion>(a, si, fi, xi); };
+        const auto vi = [&] { return subsphere_velocity<Motion>(a, si, host_i, xi); };
         const double ri = a.radius[si];
         // Its own sums (free only): the i side, from the pairs and walls where it
         // overlaps, added where it overlaps (the gather adds the j side). They enter at
@@ -243,7 +243,7 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
           // j's frame is taken where each use needs it, not held: held, all of a free frame
           // is loaded for every listed pair (the siphpm stage's 6.8G instructions over
           // 1501 settled-bed steps become 7.2G), where most need only its position.
-          const Vec2 xj = subsphere_position<Motion>(a, j, host_frame<Motion>(a, hj));
+          const Vec2 xj = subsphere_position<Motion>(a, j, host_placement<Motion>(a, hj));
           const Vec2 d = xi - xj;
           const double rj = a.radius[j];
           const double rsum = ri + rj;
@@ -260,7 +260,7 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
           max_overlap = std::max(max_overlap, overlap);
           const Vec2 Xj{a.hx[hj], a.hy[hj]};
           const Vec2 lj = nrm * (rj - 0.5 * overlap);  // the lever from j's centre
-          const Vec2 vj = subsphere_velocity<Motion>(a, j, host_frame<Motion>(a, hj), xj);
+          const Vec2 vj = subsphere_velocity<Motion>(a, j, host_placement<Motion>(a, hj), xj);
           const Vec2 v_rel = (vi() + cross(om_i, li)) - (vj + cross(a.omega[hj], lj));
           const double mj = a.mass[hj];
           double eta = two_zeta_sqrt_k * std::sqrt(mi * mj / (mi + mj));
