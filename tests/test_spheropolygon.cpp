@@ -27,7 +27,8 @@ constexpr double pi = std::numbers::pi;
 using grain::kArea;
 constexpr double kRounding = grain::kDs / 2.0;  // the default rounding d_s / 2
 
-std::vector<Vec2> placed(const std::vector<Vec2>& body, double angle, Vec2 at) {
+// Body-frame points in the world frame of a body at pose (at, angle).
+std::vector<Vec2> in_world_frame(const std::vector<Vec2>& body, double angle, Vec2 at) {
   std::vector<Vec2> w;
   for (const Vec2& v : body) w.push_back(at + rotate(v, angle));
   return w;
@@ -45,7 +46,7 @@ struct Placed {
 };
 Placed placed_core(const std::vector<Vec2>& body, double angle, Vec2 at) {
   const std::vector<Vec2> normal = core_edge_normals(body);
-  return {placed(body, angle, at), placed(normal, angle, {0.0, 0.0}), core_inradius(body, normal)};
+  return {in_world_frame(body, angle, at), in_world_frame(normal, angle, {0.0, 0.0}), core_inradius(body, normal)};
 }
 
 // The engine's path.
@@ -219,7 +220,7 @@ TEST(SpheropolygonManifold, DeepestPointMatchesBruteForceClosestPair) {
     const std::vector<Vec2> b_body = pb.vertex;
     const double gap = r * (1e-3 + 1.3 * unit(rng));
     const Vec2 centre_b = centre_a + u * (support(a, u) - dot(centre_a, u) + support(b_body, -u) + gap);
-    pb.vertex = placed(b_body, 0.0, centre_b);
+    pb.vertex = in_world_frame(b_body, 0.0, centre_b);
     const std::vector<Vec2>& b = pb.vertex;
 
     const ClosestPair exact = brute_closest(a, b);
@@ -271,7 +272,7 @@ TEST(SpheropolygonManifold, DeepestPointMatchesBruteForceClosestPair) {
     // B moved by a tiny step: the same features touch. Skipped where a point is within the
     // step of leaving (overlap near 0) or the closest pair is within it of changing type.
     const Vec2 step{0.7e-9, -0.4e-9};
-    const Manifold t = collide(pa, ra, {placed(b, 0.0, step), pb.normal, pb.inradius}, rb);
+    const Manifold t = collide(pa, ra, {in_world_frame(b, 0.0, step), pb.normal, pb.inradius}, rb);
     bool marginal = false;
     for (int k = 0; k < m.count; ++k) marginal |= m.points[k].overlap < 1e-4 * r;
     if (!marginal && t.count == m.count) {
@@ -301,8 +302,8 @@ TEST(SpheropolygonManifold, FaceOnFaceGivesTwoEqualContactsAtTheFaceEnds) {
   const Vec2 at{0.02, -0.01};
   for (double shift : {0.0, 0.3 * q.side, -0.45 * q.side}) {
     // A on top of B, faces parallel, overlapping by depth < 2 r along y.
-    const std::vector<Vec2> b = placed(q.s.core, 0.0, at);
-    const std::vector<Vec2> a = placed(q.s.core, 0.0, at + Vec2{shift, 2.0 * q.half + 2.0 * r - depth});
+    const std::vector<Vec2> b = in_world_frame(q.s.core, 0.0, at);
+    const std::vector<Vec2> a = in_world_frame(q.s.core, 0.0, at + Vec2{shift, 2.0 * q.half + 2.0 * r - depth});
     const Manifold m = collide(a, r, b, r);
     ASSERT_EQ(m.count, 2) << "shift " << shift;
     EXPECT_LT(norm(m.normal - Vec2{0.0, 1.0}), 1e-15);
@@ -321,7 +322,8 @@ TEST(SpheropolygonManifold, FaceOnFaceGivesTwoEqualContactsAtTheFaceEnds) {
     EXPECT_LT(std::abs(xs[1] - hi), 1e-12 * q.side) << "shift " << shift;
     // Exactly parallel faces: A's edge stays the reference, also after a rigid move of both.
     EXPECT_EQ(m.points[0].feature & kReferenceOnBBit, 0);
-    const Manifold moved = collide(placed(a, 0.0, {3e-9, 1e-10}), r, placed(b, 0.0, {2.9e-9, 1e-10}), r);
+    const Manifold moved =
+        collide(in_world_frame(a, 0.0, {3e-9, 1e-10}), r, in_world_frame(b, 0.0, {2.9e-9, 1e-10}), r);
     ASSERT_EQ(moved.count, 2);
     for (int k = 0; k < 2; ++k) EXPECT_EQ(moved.points[k].feature, m.points[k].feature);
     // Swapped: the opposite normal.
@@ -335,8 +337,8 @@ TEST(SpheropolygonManifold, InterpenetratingCoresKeepTheFaceNormal) {
   // Overlap beyond 2 r (the cores themselves overlap by 0.5 r): still the two face contacts.
   const Square q;
   const double r = q.s.rounding, depth = 2.5 * r;
-  const std::vector<Vec2> b = placed(q.s.core, 0.0, {0.0, 0.0});
-  const std::vector<Vec2> a = placed(q.s.core, 0.0, {0.1 * q.side, 2.0 * q.half + 2.0 * r - depth});
+  const std::vector<Vec2> b = in_world_frame(q.s.core, 0.0, {0.0, 0.0});
+  const std::vector<Vec2> a = in_world_frame(q.s.core, 0.0, {0.1 * q.side, 2.0 * q.half + 2.0 * r - depth});
   const Manifold m = collide(a, r, b, r);
   ASSERT_EQ(m.count, 2);
   EXPECT_LT(norm(m.normal - Vec2{0.0, 1.0}), 1e-15);
@@ -348,8 +350,8 @@ TEST(SpheropolygonManifold, FacesOfDifferentLengthsMeetAtTheShorterFaceEnds) {
   const Spheropolygon small = spheropolygon_of({4, kArea / 4.0}, kRounding);
   const double small_half = 0.5 * norm(small.core[1] - small.core[0]);
   const double r = kRounding, depth = 0.25 * r, shift = 0.2 * big.side;
-  const std::vector<Vec2> b = placed(big.s.core, 0.0, {0.0, 0.0});
-  const std::vector<Vec2> a = placed(small.core, 0.0, {shift, big.half + small_half + 2.0 * r - depth});
+  const std::vector<Vec2> b = in_world_frame(big.s.core, 0.0, {0.0, 0.0});
+  const std::vector<Vec2> a = in_world_frame(small.core, 0.0, {shift, big.half + small_half + 2.0 * r - depth});
   for (bool swap : {false, true}) {
     const Manifold m = swap ? collide(b, r, a, r) : collide(a, r, b, r);
     ASSERT_EQ(m.count, 2);
@@ -366,15 +368,15 @@ TEST(SpheropolygonManifold, CornerOnFaceGivesOneContact) {
   const Square q;
   const double r = q.s.rounding, gap = 0.6 * r;  // core corner to face, below 2 r
   const double diagonal = q.half * std::sqrt(2.0);
-  const std::vector<Vec2> b = placed(q.s.core, 0.0, {0.0, 0.0});
-  const std::vector<Vec2> a = placed(q.s.core, pi / 4.0, {0.1 * q.side, q.half + gap + diagonal});
+  const std::vector<Vec2> b = in_world_frame(q.s.core, 0.0, {0.0, 0.0});
+  const std::vector<Vec2> a = in_world_frame(q.s.core, pi / 4.0, {0.1 * q.side, q.half + gap + diagonal});
   const Manifold m = collide(a, r, b, r);
   ASSERT_EQ(m.count, 1);
   EXPECT_LT(norm(m.normal - Vec2{0.0, 1.0}), 1e-15);
   EXPECT_LT(std::abs(m.points[0].overlap - (2.0 * r - gap)), 1e-12 * r);
   EXPECT_LT(norm(m.points[0].point - Vec2{0.1 * q.side, q.half + 0.5 * gap}), 1e-12 * q.side);
   EXPECT_EQ(m.points[0].feature & kVertexVertexFeatureBit, 0);
-  const Manifold moved = collide(placed(a, 0.0, {1e-9, -1e-10}), r, b, r);
+  const Manifold moved = collide(in_world_frame(a, 0.0, {1e-9, -1e-10}), r, b, r);
   ASSERT_EQ(moved.count, 1);
   EXPECT_EQ(moved.points[0].feature, m.points[0].feature);
 }
@@ -382,9 +384,9 @@ TEST(SpheropolygonManifold, CornerOnFaceGivesOneContact) {
 TEST(SpheropolygonManifold, CornerOnCornerGivesOneDiagonalContact) {
   const Square q;
   const double r = q.s.rounding, gap = 1.5 * r;  // corner to corner, below 2 r
-  const std::vector<Vec2> b = placed(q.s.core, 0.0, {0.0, 0.0});
+  const std::vector<Vec2> b = in_world_frame(q.s.core, 0.0, {0.0, 0.0});
   const double c = 2.0 * q.half + gap / std::sqrt(2.0);
-  const std::vector<Vec2> a = placed(q.s.core, 0.0, {c, c});
+  const std::vector<Vec2> a = in_world_frame(q.s.core, 0.0, {c, c});
   const Manifold m = collide(a, r, b, r);
   ASSERT_EQ(m.count, 1);
   EXPECT_LT(norm(m.normal - Vec2{1.0, 1.0} * (1.0 / std::sqrt(2.0))), 1e-12);
@@ -393,12 +395,12 @@ TEST(SpheropolygonManifold, CornerOnCornerGivesOneDiagonalContact) {
             1e-12 * q.side);
   // B's top-right corner is vertex 2 (counter-clockwise from the bottom-left), A's bottom-left 0.
   EXPECT_EQ(m.points[0].feature, vertex_vertex_feature(0, 2));
-  const Manifold moved = collide(placed(a, 0.0, {1e-9, -2e-9}), r, b, r);
+  const Manifold moved = collide(in_world_frame(a, 0.0, {1e-9, -2e-9}), r, b, r);
   ASSERT_EQ(moved.count, 1);
   EXPECT_EQ(moved.points[0].feature, m.points[0].feature);
   // Apart by more than 2 r along the diagonal though within 2 r on each axis: no contact.
   const double far = 2.0 * q.half + 2.1 * r / std::sqrt(2.0);
-  EXPECT_EQ(collide(placed(q.s.core, 0.0, {far, far}), r, b, r).count, 0);
+  EXPECT_EQ(collide(in_world_frame(q.s.core, 0.0, {far, far}), r, b, r).count, 0);
 }
 
 // --- walls (segment cores of rounding 0) and discs -------------------------------------------
@@ -411,7 +413,7 @@ TEST(SpheropolygonManifold, HexagonOnWall) {
   const double apothem = -h.core[0].y, circumradius = norm(h.core[0]);
   for (bool wall_first : {false, true}) {
     // Face down: two contacts at the face's ends, each with the full depth.
-    const std::vector<Vec2> face = placed(h.core, 0.0, {0.003, apothem + r - depth});
+    const std::vector<Vec2> face = in_world_frame(h.core, 0.0, {0.003, apothem + r - depth});
     Manifold m = wall_first ? collide(kWall, 0.0, face, r) : collide(face, r, kWall, 0.0);
     ASSERT_EQ(m.count, 2) << "wall first " << wall_first;
     EXPECT_LT(norm(m.normal - Vec2{0.0, wall_first ? -1.0 : 1.0}), 1e-15);
@@ -421,7 +423,7 @@ TEST(SpheropolygonManifold, HexagonOnWall) {
     }
     EXPECT_LT(std::abs(std::abs(m.points[0].point.x - m.points[1].point.x) - norm(h.core[1] - h.core[0])), 1e-12 * r);
     // Corner down: one.
-    const std::vector<Vec2> corner = placed(h.core, pi / 6.0, {0.003, circumradius + r - depth});
+    const std::vector<Vec2> corner = in_world_frame(h.core, pi / 6.0, {0.003, circumradius + r - depth});
     m = wall_first ? collide(kWall, 0.0, corner, r) : collide(corner, r, kWall, 0.0);
     ASSERT_EQ(m.count, 1) << "wall first " << wall_first;
     EXPECT_LT(std::abs(m.points[0].overlap - depth), 1e-12 * r);
@@ -432,7 +434,7 @@ TEST(SpheropolygonManifold, HexagonOnWall) {
 TEST(SpheropolygonManifold, DiscOnWallAndAtItsEnd) {
   const Spheropolygon d = spheropolygon_of({0, kArea}, kRounding);
   const double r = d.rounding, depth = 0.1 * r;
-  const std::vector<Vec2> above = placed(d.core, 0.0, {0.01, r - depth});
+  const std::vector<Vec2> above = in_world_frame(d.core, 0.0, {0.01, r - depth});
   Manifold m = collide(above, r, kWall, 0.0);
   ASSERT_EQ(m.count, 1);
   EXPECT_LT(norm(m.normal - Vec2{0.0, 1.0}), 1e-15);
@@ -440,14 +442,14 @@ TEST(SpheropolygonManifold, DiscOnWallAndAtItsEnd) {
   EXPECT_LT(norm(m.points[0].point - Vec2{0.01, -0.5 * depth}), 1e-12 * r);
   // Beyond the wall's end the disc meets its end point, along the line between them.
   const Vec2 dir = Vec2{3.0, 4.0} * 0.2;
-  const std::vector<Vec2> past = placed(d.core, 0.0, kWall[1] + dir * (r - depth));
+  const std::vector<Vec2> past = in_world_frame(d.core, 0.0, kWall[1] + dir * (r - depth));
   m = collide(past, r, kWall, 0.0);
   ASSERT_EQ(m.count, 1);
   EXPECT_LT(norm(m.normal - dir), 1e-12);
   EXPECT_LT(std::abs(m.points[0].overlap - depth), 1e-12 * r);
   EXPECT_EQ(m.points[0].feature, vertex_vertex_feature(0, 1));
   // Below the wall: the contact is on the other side.
-  m = collide(placed(d.core, 0.0, {0.01, -(r - depth)}), r, kWall, 0.0);
+  m = collide(in_world_frame(d.core, 0.0, {0.01, -(r - depth)}), r, kWall, 0.0);
   ASSERT_EQ(m.count, 1);
   EXPECT_LT(norm(m.normal - Vec2{0.0, -1.0}), 1e-15);
 }
@@ -469,7 +471,7 @@ TEST(SpheropolygonManifold, DiscOnDisc) {
 TEST(SpheropolygonManifold, DiscOnPolygonFaceAndCorner) {
   const Square q;
   const double r = q.s.rounding, rd = 1.0e-3, depth = 0.3 * r;
-  const std::vector<Vec2> b = placed(q.s.core, 0.0, {0.0, 0.0});
+  const std::vector<Vec2> b = in_world_frame(q.s.core, 0.0, {0.0, 0.0});
   Manifold m = collide({{0.2 * q.half, q.half + r + rd - depth}}, rd, b, r);
   ASSERT_EQ(m.count, 1);
   EXPECT_LT(norm(m.normal - Vec2{0.0, 1.0}), 1e-15);

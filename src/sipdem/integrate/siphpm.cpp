@@ -110,7 +110,7 @@ struct UpdateArrays {
   const double *ox, *oy, *radius;
   OwnState* own;
   int16_t *touching, *stepped;
-  Vec2 *prev_v, *placed;
+  Vec2 *prev_v, *placement_offset;
 
   UpdateArrays(World& w, FreeMotion& free, const HostRotations& rot)
       : x(w.hosts.x.data()), y(w.hosts.y.data()), vx(w.hosts.vx.data()), vy(w.hosts.vy.data()),
@@ -121,7 +121,7 @@ struct UpdateArrays {
         stepped_count(free.stepped.count.data()), stepped_list(free.stepped.sub.data()), ox(w.subs.ox.data()),
         oy(w.subs.oy.data()), radius(w.subs.radius.data()), own(w.subs.own.data()),
         touching(w.subs.touching.data()), stepped(w.subs.stepped.data()), prev_v(w.subs.prev_v.data()),
-        placed(w.subs.placed.data()) {}
+        placement_offset(w.subs.placement_offset.data()) {}
 };
 
 // A free response's maps with their s.y columns formed (perp of the s.x columns: exact,
@@ -240,7 +240,7 @@ template <bool Linear>
     const double r_s = b.radius[m];  // below 1e-24 d_s: (1e-24 d_s)^2 = 4e-48 r_s^2
     if (dot(y, y) + dot(yv, yv) * inv_w2 < 4e-48 * r_s * r_s) {
       o = {};
-      b.placed[m] = {b.ox[m], b.oy[m]};
+      b.placement_offset[m] = {b.ox[m], b.oy[m]};
       b.stepped[m] = 0;
       return false;
     }
@@ -273,8 +273,8 @@ template <bool Linear>
   store(o.dzeta, y);
   store(o.dzeta_rate, yv);
   const PackedVec2 q = y * x.inv_rotation_c + swapped(y) * x.inv_rotation_s;  // R'^-1 y
-  store(b.placed[m], s + q);
-  store(o.placed_rate, yv - rotated(q, x.vc, x.vs));
+  store(b.placement_offset[m], s + q);
+  store(o.placement_velocity, yv - rotated(q, x.vc, x.vs));
   return true;
 }
 
@@ -353,7 +353,8 @@ double advance_all_hosts(World& w, FreeMotion& free, const HostRotations& rot, c
       double host_forced_sq = 0.0, host_offset_sq = 0.0;  // in registers, not the reduction's memory
       for (int32_t k = 0; k < n; ++k) {
         const size_t m = static_cast<size_t>(list[k]);
-        if (!step_subsphere<Linear>(a, m, i, x, step_maps, g, p, t, dt, inv_w2, reaction, host_forced_sq, host_offset_sq))
+        if (!step_subsphere<Linear>(a, m, i, x, step_maps, g, p, t, dt, inv_w2, reaction, host_forced_sq,
+                                    host_offset_sq))
           continue;
         if (kept != k) list[kept] = list[k];
         ++kept;
@@ -420,8 +421,8 @@ void place_subspheres_siphpm(World& w) {
     const FreeFrame f = free_frame(h, i, std::cos(h.angle[i]), std::sin(h.angle[i]));
     for (int32_t mi = h.sub_begin[i]; mi < h.sub_begin[i] + h.sub_count[i]; ++mi) {
       const size_t m = static_cast<size_t>(mi);
-      const Vec2 x = frame_position(f, b.placed[m]);
-      const Vec2 v = frame_velocity(f, b.placed[m], b.own[m].placed_rate);
+      const Vec2 x = frame_position(f, b.placement_offset[m]);
+      const Vec2 v = frame_velocity(f, b.placement_offset[m], b.own[m].placement_velocity);
       b.x[m] = x.x;
       b.y[m] = x.y;
       b.vx[m] = v.x;

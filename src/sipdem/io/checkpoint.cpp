@@ -384,7 +384,8 @@ void require_stepped_set(const RunState& st) {
   bool ok = true;
   for (size_t m = 0; m < b.size() && ok; ++m) {
     if (b.stepped[m] == 1) continue;
-    ok = !all && b.stepped[m] == 0 && b.placed[m].x == b.ox[m] && b.placed[m].y == b.oy[m] && b.touching[m] == 0;
+    ok = !all && b.stepped[m] == 0 && b.placement_offset[m].x == b.ox[m] && b.placement_offset[m].y == b.oy[m] &&
+         b.touching[m] == 0;
     for (auto f : own_fields) ok = ok && (b.own[m].*f).x == 0.0 && (b.own[m].*f).y == 0.0;
   }
   require(ok, "a sub-sphere that is not stepped holds an offset or a force of its own");

@@ -27,7 +27,7 @@ struct StageArrays {
   const double *ox, *oy, *radius;
   const int32_t* host;
   const FreeFrame* frames;
-  const Vec2* placed;
+  const Vec2* placement_offset;
   OwnState* own;
   int16_t *touching, *stepped;
   double *host_fx, *host_fy, *host_torque;
@@ -40,12 +40,13 @@ struct StageArrays {
       : hx(w.hosts.x.data()), hy(w.hosts.y.data()), hvx(w.hosts.vx.data()), hvy(w.hosts.vy.data()),
         omega(w.hosts.omega.data()), mass(w.hosts.mass.data()), cos(rot.cos.data()), sin(rot.sin.data()),
         ox(w.subs.ox.data()), oy(w.subs.oy.data()), radius(w.subs.radius.data()), host(w.subs.host.data()),
-        frames(free ? free->frames.data() : nullptr), placed(w.subs.placed.data()),
+        frames(free ? free->frames.data() : nullptr), placement_offset(w.subs.placement_offset.data()),
         own(w.subs.own.data()), touching(w.subs.touching.data()),
         stepped(w.subs.stepped.data()), host_fx(w.hosts.fx.data()), host_fy(w.hosts.fy.data()),
         host_torque(w.hosts.torque.data()), listed_sub_begin(list.listed_sub_begin.data()),
-        listed_sub(list.listed_sub.data()), row_begin(list.row_begin.data()), partner(list.partner.data()), wall_begin(list.wall_begin.data()),
-        wall(list.wall.data()), history(list.history.data()), wall_history(list.wall_history.data()),
+        listed_sub(list.listed_sub.data()), row_begin(list.row_begin.data()), partner(list.partner.data()),
+        wall_begin(list.wall_begin.data()), wall(list.wall.data()), history(list.history.data()),
+        wall_history(list.wall_history.data()),
         active(out.active.data()), pair_fx(out.fx.data()), pair_fy(out.fy.data()), pair_t_host(out.t_host.data()) {}
 };
 
@@ -78,7 +79,7 @@ template <SubSphereMotion Motion>
 template <SubSphereMotion Motion>
 [[gnu::always_inline]] inline Vec2 subsphere_position(const StageArrays& a, size_t m, const HostPlacement<Motion>& h) {
   if constexpr (Motion == SubSphereMotion::free) {
-    return frame_position(h.frame, a.placed[m]);
+    return frame_position(h.frame, a.placement_offset[m]);
   } else {
     const Vec2 r = rotate(Vec2{a.ox[m], a.oy[m]}, a.cos[h.index], a.sin[h.index]);
     return {a.hx[h.index] + r.x, a.hy[h.index] + r.y};
@@ -86,14 +87,14 @@ template <SubSphereMotion Motion>
 }
 
 // Its velocity, for position x: V_i + Omega_i x (x - X_i) if slaved; eq. 7's v_m = u_m +
-// dzeta_dot if free, V' + rotate(placed, vc, vs) + placed_rate from the free frame
+// dzeta_dot if free, V' + rotate(placement offset, vc, vs) + placement_velocity from the free frame
 // (free_motion.hpp). No velocity is stored: only touching pairs need one, so it is
 // formed here, for them alone.
 template <SubSphereMotion Motion>
 [[gnu::always_inline]] inline Vec2 subsphere_velocity(const StageArrays& a, size_t m, const HostPlacement<Motion>& h,
                                                       Vec2 x) {
   if constexpr (Motion == SubSphereMotion::free) {
-    return frame_velocity(h.frame, a.placed[m], a.own[m].placed_rate);
+    return frame_velocity(h.frame, a.placement_offset[m], a.own[m].placement_velocity);
   } else {
     const size_t i = h.index;
     return Vec2{a.hvx[i], a.hvy[i]} + cross(a.omega[i], x - Vec2{a.hx[i], a.hy[i]});
@@ -225,9 +226,9 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
         // zero, as the update leaves them, so most listed sub-spheres, which touch nothing,
         // keep the zero and their lines unwritten; one that overlaps is stepped, with a
         // zero force once and then dropped, its offset still zero. The record is the one
-        // vi() read its placed_rate from. Its touching count and its flag are written
-        // once, after its pairs and walls: the pair loop then holds two counts, not three
-        // more arrays.
+        // vi() read its placement_velocity from. Its touching count and its flag are
+        // written once, after its pairs and walls: the pair loop then holds two counts,
+        // not three more arrays.
         int32_t overlaps = 0, touches = 0;
         const auto add_to_own = [&](const ContactForce& f) {
           if constexpr (free_subs) {

@@ -15,9 +15,9 @@
 // host's free frame alone, exactly as a rigid one is placed from its host's pose. One
 // with an offset stands at X' + rotate(s + q, c', s'), with q = R'^-1 y, R' the frame's
 // rotation: the update stores s + q as the sub-sphere's placement offset
-// (SubSpheres::placed; s itself where y = 0), so the contact stage places every
+// (SubSpheres::placement_offset; s itself where y = 0), so the contact stage places every
 // sub-sphere the same way, with no test of which kind it is. Its velocity is then
-// V' + rotate(s + q, vc, vs) + w with w = y' - rotate(q, vc, vs) (SubSpheres::placed_rate,
+// V' + rotate(s + q, vc, vs) + w with w = y' - rotate(q, vc, vs) (OwnState::placement_velocity,
 // zero where y = 0): the touching pairs read the placement offset they already hold and
 // one more Vec2.
 #include <cstdint>
@@ -37,16 +37,16 @@ struct alignas(64) FreeFrame {
 };
 using FreeFrames = std::vector<FreeFrame>;
 
-// Where a sub-sphere at placement offset `placed` stands, and how fast it moves (`rate`
-// its placed_rate), by its host's free frame: the one arithmetic of the contact stage
+// Where a sub-sphere at placement offset `offset` stands, and how fast it moves (`rate`
+// its placement_velocity), by its host's free frame: the one arithmetic of the contact stage
 // and of place_subspheres_siphpm, so that a build bins the sub-spheres exactly where the
 // contact stage sees them.
-inline Vec2 frame_position(const FreeFrame& f, Vec2 placed) {
-  const Vec2 r = rotate(placed, f.c, f.s);
+inline Vec2 frame_position(const FreeFrame& f, Vec2 offset) {
+  const Vec2 r = rotate(offset, f.c, f.s);
   return {f.x + r.x, f.y + r.y};
 }
-inline Vec2 frame_velocity(const FreeFrame& f, Vec2 placed, Vec2 rate) {
-  return Vec2{f.vx, f.vy} + rotate(placed, f.vc, f.vs) + rate;
+inline Vec2 frame_velocity(const FreeFrame& f, Vec2 offset, Vec2 rate) {
+  return Vec2{f.vx, f.vy} + rotate(offset, f.vc, f.vs) + rate;
 }
 
 // Each host's stepped sub-spheres (those with an offset y of their own, or a contact

@@ -28,7 +28,8 @@ struct SubSphereCheck {
   double sum = 0.0, excess = 0.0;
   void add(const SubSpheres& b, size_t m) {
     const OwnState& o = b.own[m];
-    sum += o.dzeta.x + o.dzeta.y + o.dzeta_rate.x + o.dzeta_rate.y + b.placed[m].x + b.placed[m].y;
+    const Vec2 q = b.placement_offset[m];
+    sum += o.dzeta.x + o.dzeta.y + o.dzeta_rate.x + o.dzeta_rate.y + q.x + q.y;
     excess = std::max(excess, dot(o.dzeta, o.dzeta) - 4.0 * b.radius[m] * b.radius[m]);
   }
   bool ok() const { return std::isfinite(sum) && excess <= 0.0; }

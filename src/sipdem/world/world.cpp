@@ -67,7 +67,7 @@ void add_host(World& w, int32_t shape, Vec2 position, double angle, int32_t laye
 
 void allocate_free_state(World& w) {
   SubSpheres& b = w.subs;
-  for (size_t m = b.placed.size(); m < b.size(); ++m) b.placed.push_back({b.ox[m], b.oy[m]});
+  for (size_t m = b.placement_offset.size(); m < b.size(); ++m) b.placement_offset.push_back({b.ox[m], b.oy[m]});
   for (auto* v : free_vec2s(b)) v->resize(b.size(), Vec2{});
   b.own.resize(b.size(), OwnState{});
   for (auto* v : free_ints(b)) v->resize(b.size(), 0);

@@ -45,7 +45,7 @@ struct alignas(64) OwnState {
   Vec2 dzeta_rate;   // y', m/s
   // What it adds to its host's free-frame velocity at its placement offset,
   // y' - rotate(R'^-1 y, vc, vs) (free_motion.hpp).
-  Vec2 placed_rate;  // m/s
+  Vec2 placement_velocity;  // m/s
 };
 
 struct Hosts {
@@ -84,7 +84,7 @@ struct SubSpheres {
   // The free-motion state, siphpm only: empty under `rigid` (a slaved sub-sphere has no
   // state of its own), sized by allocate_free_state. (Each Vec2 holds x and y side by
   // side, so the update loads and stores it in one instruction, packed_vec2.hpp.)
-  std::vector<OwnState> own;          // force sums, offset and rate, placed rate (above)
+  std::vector<OwnState> own;          // force sums, offset and rate, placement velocity (above)
   // (two bytes each, so that a host's fit in one cache line: the contact stage, the
   // gather and the update each touch them at random, for the sub-spheres that touch)
   std::vector<int16_t> touching;      // touching contacts of the last contact stage (as own.force)
@@ -92,7 +92,7 @@ struct SubSpheres {
   // where the contact stage places it from its host's free frame: s + R'^-1 y
   // (free_motion.hpp), the body-frame offset s itself where y = 0. Every listed pair
   // reads it, touching or not, so it is an array of its own.
-  std::vector<Vec2> placed;           // m
+  std::vector<Vec2> placement_offset;  // m
   // its velocity v_m = u_m + dzeta_dot at the last sub-sphere update, m/s: with
   // restoring_reaction the host's reaction is the R that balances the change of m_p v_m
   // over a step, so the previous value is state (written only with the reaction on).
@@ -165,7 +165,7 @@ auto base_ints(B& b) {
 }
 template <class B>
 auto free_vec2s(B& b) {
-  return std::array{&b.prev_v, &b.placed};
+  return std::array{&b.prev_v, &b.placement_offset};
 }
 template <class B>
 auto free_ints(B& b) {
@@ -173,7 +173,7 @@ auto free_ints(B& b) {
 }
 // The four vectors of a sub-sphere's own state (OwnState), in checkpoint order.
 inline constexpr std::array own_fields{&OwnState::force, &OwnState::dzeta, &OwnState::dzeta_rate,
-                                       &OwnState::placed_rate};
+                                       &OwnState::placement_velocity};
 // The four vectors of a free response's two affine maps (as above; the argument may be const).
 template <class R>
 auto response_maps(R& r) {
