@@ -59,24 +59,24 @@ void BM_ContactStage(benchmark::State& state) {
 BENCHMARK(BM_ContactStage)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
 // The siphpm sub-sphere update (eq. 4, 7), one step's worth: every host's free response
-// and every stepped sub-sphere. The contact stage runs between the timed updates, as in
-// a step, so the forces and the stepped set stay those of a bed (the hosts do not move,
+// and every perturbed sub-sphere. The contact stage runs between the timed updates, as in
+// a step, so the forces and the perturbed set stay those of a bed (the hosts do not move,
 // and the offsets settle towards their static values).
 void BM_SiphpmUpdate(benchmark::State& state) {
   RunState& st = bed(Model::siphpm);
   omp_set_num_threads(static_cast<int>(state.range(0)));
   Stepper& s = st.stepper;
   compute_host_rotations(st.world.hosts, s.rotations);
-  int64_t stepped = 0;
+  int64_t perturbed = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(advance_subspheres_siphpm(st.world, s.free, s.rotations, s.siphpm, s.dt, s.reaction));
     state.PauseTiming();
-    for (int32_t n : s.free.stepped.count) stepped += n;
+    for (int32_t n : s.free.perturbed.count) perturbed += n;
     compute_contact_forces(st.world, s.list, s.rotations, s.contact, s.dt, 0.0, &s.free, nullptr, s.pair_forces);
     state.ResumeTiming();
   }
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(st.world.subs.size()));
-  state.counters["stepped"] = static_cast<double>(stepped) / static_cast<double>(state.iterations());
+  state.counters["perturbed"] = static_cast<double>(perturbed) / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_SiphpmUpdate)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 

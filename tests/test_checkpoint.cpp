@@ -148,7 +148,7 @@ TEST(Checkpoint, RefusesInconsistentState) {
   EXPECT_THROW(decode_checkpoint(encode_checkpoint(0, g.st, {}), 0), DecodeError);
 }
 
-// siphpm keeps each sub-sphere's touching count and stepped flag in two bytes and stores
+// siphpm keeps each sub-sphere's touching count and perturbed flag in two bytes and stores
 // them in four (format 6): a stored value outside int16 is refused, not cut short. The
 // payload is changed between the header and the checksum, as the fuzzer feeds it, so
 // that the checksum does not refuse it first.
@@ -180,11 +180,11 @@ TEST(Checkpoint, RefusesASubSphereCountOutsideTwoBytes) {
 
 TEST(StateGuard, NamesTheHostAndTheCause) {
   Fixture f = small("rigid");
-  EXPECT_NO_THROW(check_state(f.st.world, f.st.stepper.free.stepped, 300, f.c));
+  EXPECT_NO_THROW(check_state(f.st.world, f.st.stepper.free.perturbed, 300, f.c));
   Hosts& h = f.st.world.hosts;
   h.vy[7] = std::numeric_limits<double>::quiet_NaN();
   try {
-    check_state(f.st.world, f.st.stepper.free.stepped, 300, f.c);
+    check_state(f.st.world, f.st.stepper.free.perturbed, 300, f.c);
     ADD_FAILURE() << "a NaN velocity passed the guard";
   } catch (const NumericalFailure& e) {
     const std::string m = e.what();
@@ -195,18 +195,18 @@ TEST(StateGuard, NamesTheHostAndTheCause) {
   }
   h.vy[7] = 0.0;
   h.vx[3] = 1e3;  // finite, but no grain falls that fast in a 0.65 m bin
-  EXPECT_THROW(check_state(f.st.world, f.st.stepper.free.stepped, 300, f.c), NumericalFailure);
+  EXPECT_THROW(check_state(f.st.world, f.st.stepper.free.perturbed, 300, f.c), NumericalFailure);
   h.vx[3] = 0.0;
-  EXPECT_NO_THROW(check_state(f.st.world, f.st.stepper.free.stepped, 300, f.c));
+  EXPECT_NO_THROW(check_state(f.st.world, f.st.stepper.free.perturbed, 300, f.c));
   // Under siphpm a sub-sphere's own state is its deviation from the anchor.
   Fixture g = small("siphpm");
-  const SteppedSubSpheres& stepped = g.st.stepper.free.stepped;
-  EXPECT_NO_THROW(check_state(g.st.world, stepped, 300, g.c));
-  // only a stepped one has an offset of its own to go wrong
-  g.st.world.subs.stepped[11] = 1;
-  index_stepped_subspheres(g.st.world, g.st.stepper.siphpm, g.st.stepper.free.stepped);
+  const PerturbedSubSpheres& perturbed = g.st.stepper.free.perturbed;
+  EXPECT_NO_THROW(check_state(g.st.world, perturbed, 300, g.c));
+  // only a perturbed one has an offset of its own to go wrong
+  g.st.world.subs.perturbed[11] = 1;
+  index_stepped_subspheres(g.st.world, g.st.stepper.siphpm, g.st.stepper.free.perturbed);
   g.st.world.subs.own[11].dzeta_rate.x = std::numeric_limits<double>::infinity();
-  EXPECT_THROW(check_state(g.st.world, stepped, 300, g.c), NumericalFailure);
+  EXPECT_THROW(check_state(g.st.world, perturbed, 300, g.c), NumericalFailure);
 }
 
 }  // namespace

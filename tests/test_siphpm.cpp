@@ -197,12 +197,12 @@ TEST(Siphpm, FreeResponseGivesWhatSteppingEverySubSphereGives) {
   World wa, wb;
   Stepper sa = pile(false, wa), sb = pile(true, wb);
   double host_error = 0.0, deviation_error = 0.0, deviation_max = 0.0;
-  size_t most_stepped = 0;
+  size_t most_perturbed = 0;
   for (int n = 0; n < 12000; ++n) {  // 0.1 s: the pile falls, bounces and settles
     step(wa, sa);
     step(wb, sb);
-    const auto stepped_now = std::count(wa.subs.stepped.begin(), wa.subs.stepped.end(), 1);
-    most_stepped = std::max(most_stepped, static_cast<size_t>(stepped_now));
+    const auto perturbed_now = std::count(wa.subs.perturbed.begin(), wa.subs.perturbed.end(), 1);
+    most_perturbed = std::max(most_perturbed, static_cast<size_t>(perturbed_now));
     for (size_t i = 0; i < wa.hosts.size(); ++i)
       host_error = std::max(host_error, std::hypot(wa.hosts.x[i] - wb.hosts.x[i], wa.hosts.y[i] - wb.hosts.y[i]) +
                                             std::abs(wa.hosts.angle[i] - wb.hosts.angle[i]) * wa.hosts.reach[i]);
@@ -212,12 +212,12 @@ TEST(Siphpm, FreeResponseGivesWhatSteppingEverySubSphereGives) {
       deviation_max = std::max(deviation_max, norm(deviation_of(wb, m).z));
     }
   }
-  std::printf("  %zu sub-spheres, at most %zu of them stepped at once; %lld builds; host poses within %.2e d_s, "
+  std::printf("  %zu sub-spheres, at most %zu of them perturbed at once; %lld builds; host poses within %.2e d_s, "
               "deviations within %.2e of the largest (%.2e d_s)\n",
-              wa.subs.size(), most_stepped, static_cast<long long>(sa.list.builds), host_error / d_s,
+              wa.subs.size(), most_perturbed, static_cast<long long>(sa.list.builds), host_error / d_s,
               deviation_error / deviation_max, deviation_max / d_s);
-  EXPECT_GT(sa.list.builds, 20);  // the stepped lists are rebuilt from their flags at every build
-  EXPECT_LT(most_stepped, wa.subs.size() / 2);  // most sub-spheres followed their free response
+  EXPECT_GT(sa.list.builds, 20);  // the perturbed lists are rebuilt from their flags at every build
+  EXPECT_LT(most_perturbed, wa.subs.size() / 2);  // most sub-spheres followed their free response
   EXPECT_GT(sa.contacts.contacts, 10);            // a pile in contact
   EXPECT_LT(host_error / d_s, 1e-9);
   EXPECT_LT(deviation_error / deviation_max, 1e-9);

@@ -106,10 +106,10 @@ struct UpdateArrays {
   const int32_t* sub_begin;
   FreeResponse* response;
   FreeFrame* frames;
-  int32_t *stepped_count, *stepped_list;
+  int32_t *perturbed_count, *perturbed_list;
   const double *ox, *oy, *radius;
   OwnState* own;
-  int16_t *touching, *stepped;
+  int16_t *touching, *perturbed;
   Vec2 *prev_v, *placement_offset;
 
   UpdateArrays(World& w, FreeMotion& free, const HostRotations& rot)
@@ -118,9 +118,9 @@ struct UpdateArrays {
         inv_mass(w.hosts.inv_mass.data()), inv_inertia(w.hosts.inv_inertia.data()), reach(w.hosts.reach.data()),
         cos(rot.cos.data()), sin(rot.sin.data()), sub_begin(w.hosts.sub_begin.data()),
         response(w.hosts.free_response.data()), frames(free.frames.data()),
-        stepped_count(free.stepped.count.data()), stepped_list(free.stepped.sub.data()), ox(w.subs.ox.data()),
+        perturbed_count(free.perturbed.count.data()), perturbed_list(free.perturbed.sub.data()), ox(w.subs.ox.data()),
         oy(w.subs.oy.data()), radius(w.subs.radius.data()), own(w.subs.own.data()),
-        touching(w.subs.touching.data()), stepped(w.subs.stepped.data()), prev_v(w.subs.prev_v.data()),
+        touching(w.subs.touching.data()), perturbed(w.subs.perturbed.data()), prev_v(w.subs.prev_v.data()),
         placement_offset(w.subs.placement_offset.data()) {}
 };
 
@@ -152,7 +152,7 @@ struct ResponseMaps {
   return free_frame(h.free_response[i], {h.x[i], h.y[i]}, {h.vx[i], h.vy[i]}, h.omega[i], c, s);
 }
 
-// How the update treats one host's stepped sub-spheres.
+// How the update treats one host's perturbed sub-spheres.
 struct StepContext {
   const AnchorFrame& f;
   ResponseMaps before;  // the free response at the start of the step
@@ -241,7 +241,7 @@ template <bool Linear>
     if (dot(y, y) + dot(yv, yv) * inv_w2 < 4e-48 * r_s * r_s) {
       o = {};
       b.placement_offset[m] = {b.ox[m], b.oy[m]};
-      b.stepped[m] = 0;
+      b.perturbed[m] = 0;
       return false;
     }
     offset_sq = std::max(offset_sq, dot(y, y));
@@ -280,7 +280,7 @@ template <bool Linear>
 
 // A bound on the largest |dzeta| the update leaves, from maxima of squares rooted once
 // at the end (a root per host or sub-sphere would sit in the loop's chain): the largest
-// |dzeta|^2 of a sub-sphere stepped by advance_one, and over the hosts, the largest
+// |dzeta|^2 of a sub-sphere advanced by advance_one, and over the hosts, the largest
 // |z0|^2 and reach^2 |z_sx|^2, and the largest |y|^2 of the others. Any other sub-sphere
 // is within |z0| + reach (|z_sx| + |z_sy|) + |y| of its anchor (s within reach; z_sy =
 // perp(z_sx)), so within the sum of the largest of each term. (The forced sub-spheres of
@@ -313,7 +313,7 @@ double advance_all_hosts(World& w, FreeMotion& free, const HostRotations& rot, c
 #pragma omp parallel reduction(max : forced_sq, z0_sq, slope_sq, offset_sq)
   {
     const UpdateArrays a(w, free, rot);
-    // The stepped sub-spheres crowd into the bed's host range: interleaved chunks of 16
+    // The perturbed sub-spheres crowd into the bed's host range: interleaved chunks of 16
     // keep the loads even, and they are the contact stage's own split. (Each host's work
     // is its own and the reductions are maxima, so the split changes no bit.)
 #pragma omp for schedule(static, 16)
@@ -333,8 +333,8 @@ double advance_all_hosts(World& w, FreeMotion& free, const HostRotations& rot, c
       a.frames[i] = ff;
       z0_sq = std::max(z0_sq, dot(fr.z0, fr.z0));
       slope_sq = std::max(slope_sq, a.reach[i] * a.reach[i] * dot(fr.z_sx, fr.z_sx));
-      int32_t* list = a.stepped_list + a.sub_begin[i];
-      const int32_t n = a.stepped_count[i];
+      int32_t* list = a.perturbed_list + a.sub_begin[i];
+      const int32_t n = a.perturbed_count[i];
       if (n == 0) continue;
       const double inv_det = 1.0 / (ff.c * ff.c + ff.s * ff.s);
       const double om2 = f.om * f.om;
@@ -362,7 +362,7 @@ double advance_all_hosts(World& w, FreeMotion& free, const HostRotations& rot, c
       // The list and its count are written only where one dropped out: the lines at the
       // ends of a chunk's hosts are shared with the next chunk's, which the other thread
       // writes.
-      if (kept != n) a.stepped_count[i] = kept;
+      if (kept != n) a.perturbed_count[i] = kept;
       forced_sq = std::max(forced_sq, host_forced_sq);
       offset_sq = std::max(offset_sq, host_offset_sq);
     }
@@ -384,16 +384,16 @@ double advance_subspheres_siphpm(World& w, FreeMotion& free, const HostRotations
   return advance_all_hosts<false>(w, free, rot, p, dt, reaction);
 }
 
-void index_stepped_subspheres(World& w, const SiphpmParams& p, SteppedSubSpheres& out) {
+void index_stepped_subspheres(World& w, const SiphpmParams& p, PerturbedSubSpheres& out) {
   const Hosts& h = w.hosts;
   SubSpheres& b = w.subs;
-  if (steps_every_subsphere(p)) std::fill(b.stepped.begin(), b.stepped.end(), 1);
+  if (steps_every_subsphere(p)) std::fill(b.perturbed.begin(), b.perturbed.end(), 1);
   out.count.assign(h.size(), 0);
   out.sub.resize(b.size());
   for (size_t i = 0; i < h.size(); ++i) {
     int32_t* list = out.sub.data() + h.sub_begin[i];
     for (int32_t m = h.sub_begin[i]; m < h.sub_begin[i] + h.sub_count[i]; ++m)
-      if (b.stepped[static_cast<size_t>(m)]) list[out.count[i]++] = m;
+      if (b.perturbed[static_cast<size_t>(m)]) list[out.count[i]++] = m;
   }
 }
 

@@ -18,18 +18,18 @@
 // offset y that obeys the unforced oscillator: y(t + dt) = Phi(dt) y(t), Phi the exact
 // propagator, which the restoring damping drives to zero within a few steps (by a
 // factor of about 200 a step at the auto parameters: w_r dt = 6, critical damping).
-// Only the sub-spheres with an offset, the stepped ones, are updated one by one: a
-// sub-sphere becomes stepped in the contact stage that first gives it a force, with
+// Only the sub-spheres with an offset, the perturbed ones, are updated one by one: a
+// sub-sphere becomes perturbed in the contact stage that first gives it a force, with
 // y = 0 (its deviation is then exactly the free response), and leaves once its force is
 // gone and its offset has died below 1e-24 of its diameter (then set to zero: the one
 // change to what stepping every sub-sphere would give, eight orders of magnitude below
 // the round-off of any position). The others are
 // placed from their host's free frame (physics/free_motion.hpp) as rigid sub-spheres are
 // from their host's pose. Most sub-spheres of a bed touch nothing; a step costs one map
-// per host plus an update per stepped sub-sphere. This needs the exact integrator and no
+// per host plus an update per perturbed sub-sphere. This needs the exact integrator and no
 // reaction (with restoring_reaction the host feels every sub-sphere's R, and with the
 // explicit integrator the propagator is not Phi): otherwise the free response stays
-// zero, y is the deviation itself, and every sub-sphere is stepped.
+// zero, y is the deviation itself, and every sub-sphere is perturbed.
 #include "sipdem/physics/free_motion.hpp"
 #include "sipdem/physics/restoring_spring.hpp"
 #include "sipdem/world/world.hpp"
@@ -55,15 +55,15 @@ struct SiphpmParams {
 // Whether the hosts' free responses are advanced (the exact integrator without the
 // reaction); otherwise they stay zero and each offset y is the whole deviation.
 bool uses_free_response(const SiphpmParams& p);
-// Whether every sub-sphere is stepped, every step (no free response, or step_all).
+// Whether every sub-sphere is treated as perturbed, every step (no free response, or step_all).
 bool steps_every_subsphere(const SiphpmParams& p);
 
-// Advances every host's free response and the offset of every stepped sub-sphere over
+// Advances every host's free response and the offset of every perturbed sub-sphere over
 // dt, stores their placement offsets, and fills `free.frames` for the contact stage.
 // Call after the hosts drifted (poses at t + dt, `rot` their rotations, velocities at
 // the half step); uses the contact forces of the sub-spheres and the forces of the hosts
 // from the end of the previous step as the frozen drive, and clears the sub-sphere sums
-// it read (the contact stage refills them from zero). Drops from `free.stepped` the
+// it read (the contact stage refills them from zero). Drops from `free.perturbed` the
 // sub-spheres whose offset has died out. With the reaction on, fills `reaction` (and the
 // sub-spheres' prev_vx, prev_vy). Returns a bound on the largest |dzeta| (the largest
 // itself over the sub-spheres that advance_one steps, the explicit integrator's and the
@@ -71,10 +71,10 @@ bool steps_every_subsphere(const SiphpmParams& p);
 double advance_subspheres_siphpm(World& w, FreeMotion& free, const HostRotations& rot, const SiphpmParams& p,
                                  double dt, RestoringReaction& reaction);
 
-// Lists each host's stepped sub-spheres from their flags (all of them flagged first where
+// Lists each host's perturbed sub-spheres from their flags (all of them flagged first where
 // steps_every_subsphere): at every neighbour-list build, after which sub-spheres may
 // have been renumbered, and after a checkpoint is read.
-void index_stepped_subspheres(World& w, const SiphpmParams& p, SteppedSubSpheres& out);
+void index_stepped_subspheres(World& w, const SiphpmParams& p, PerturbedSubSpheres& out);
 
 // Every host's free frame from its current pose, velocities and free response.
 void compute_free_frames(const World& w, const HostRotations& rot, FreeFrames& out);

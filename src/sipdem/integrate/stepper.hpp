@@ -10,7 +10,7 @@
 //
 // A step writes no sub-sphere positions or velocities (w.subs.x, y, vx, vy): the contact
 // stage computes the ones it needs, under `rigid` from their host's pose, under siphpm
-// from their host's free frame (free_motion.hpp) and, for the few stepped ones, the
+// from their host's free frame (free_motion.hpp) and, for the few perturbed ones, the
 // placement offsets the update stores. All are brought up to date at a neighbour-list
 // rebuild and by sync_subspheres. Writing 60000 sub-sphere states every step cost a
 // quarter of a rigid step.
@@ -42,7 +42,7 @@ struct Stepper {
   PairForces pair_forces;
   WorldCores cores;          // spheropolygon: the cores at the step's poses (derived, not saved)
   RestoringReaction reaction;  // siphpm with restoring_reaction: R of the step per host
-  FreeMotion free;           // siphpm: the free frames and the stepped sub-spheres (derived, not saved)
+  FreeMotion free;           // siphpm: the free frames and the perturbed sub-spheres (derived, not saved)
   ContactStats contacts;     // touching pairs and largest overlap at the last contact stage
   double max_deviation = 0.0;  // largest |dzeta| after the last step (siphpm), m
   double staleness = 0.0;      // list_staleness at the end of the last step (derived, not saved)

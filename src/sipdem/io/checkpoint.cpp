@@ -374,8 +374,8 @@ bool all_below(const std::vector<int32_t>& v, size_t n) {
   return true;
 }
 
-// siphpm: a sub-sphere that is not stepped follows its host's free response exactly (no
-// offset, placed at its body-frame offset, no force sums), and all are stepped where
+// siphpm: a sub-sphere that is not perturbed follows its host's free response exactly (no
+// offset, placed at its body-frame offset, no force sums), and all are perturbed where
 // the free response is not used; else the offsets would be lost or misread.
 void require_stepped_set(const RunState& st) {
   const SubSpheres& b = st.world.subs;
@@ -383,12 +383,12 @@ void require_stepped_set(const RunState& st) {
   const bool all = steps_every_subsphere(st.stepper.siphpm);
   bool ok = true;
   for (size_t m = 0; m < b.size() && ok; ++m) {
-    if (b.stepped[m] == 1) continue;
-    ok = !all && b.stepped[m] == 0 && b.placement_offset[m].x == b.ox[m] && b.placement_offset[m].y == b.oy[m] &&
+    if (b.perturbed[m] == 1) continue;
+    ok = !all && b.perturbed[m] == 0 && b.placement_offset[m].x == b.ox[m] && b.placement_offset[m].y == b.oy[m] &&
          b.touching[m] == 0;
     for (auto f : own_fields) ok = ok && (b.own[m].*f).x == 0.0 && (b.own[m].*f).y == 0.0;
   }
-  require(ok, "a sub-sphere that is not stepped holds an offset or a force of its own");
+  require(ok, "a sub-sphere that is not perturbed holds an offset or a force of its own");
 }
 
 void validate(const RunState& st) {
@@ -534,7 +534,7 @@ Checkpoint decode_checkpoint_payload(std::string_view payload) {
   require_stepped_set(cp.state);
   if (cp.state.stepper.model == Model::siphpm) {
     allocate_free_state(cp.state.world);
-    index_stepped_subspheres(cp.state.world, cp.state.stepper.siphpm, cp.state.stepper.free.stepped);  // derived
+    index_stepped_subspheres(cp.state.world, cp.state.stepper.siphpm, cp.state.stepper.free.perturbed);  // derived
   }
   return cp;
 }

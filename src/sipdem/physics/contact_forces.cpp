@@ -29,7 +29,7 @@ struct StageArrays {
   const FreeFrame* frames;
   const Vec2* placement_offset;
   OwnState* own;
-  int16_t *touching, *stepped;
+  int16_t *touching, *perturbed;
   double *host_fx, *host_fy, *host_torque;
   const int32_t *listed_sub_begin, *listed_sub, *row_begin, *partner, *wall_begin, *wall;
   double *history, *wall_history;
@@ -42,7 +42,7 @@ struct StageArrays {
         ox(w.subs.ox.data()), oy(w.subs.oy.data()), radius(w.subs.radius.data()), host(w.subs.host.data()),
         frames(free ? free->frames.data() : nullptr), placement_offset(w.subs.placement_offset.data()),
         own(w.subs.own.data()), touching(w.subs.touching.data()),
-        stepped(w.subs.stepped.data()), host_fx(w.hosts.fx.data()), host_fy(w.hosts.fy.data()),
+        perturbed(w.subs.perturbed.data()), host_fx(w.hosts.fx.data()), host_fy(w.hosts.fy.data()),
         host_torque(w.hosts.torque.data()), listed_sub_begin(list.listed_sub_begin.data()),
         listed_sub(list.listed_sub.data()), row_begin(list.row_begin.data()), partner(list.partner.data()),
         wall_begin(list.wall_begin.data()), wall(list.wall.data()), history(list.history.data()),
@@ -101,12 +101,12 @@ template <SubSphereMotion Motion>
   }
 }
 
-// A free sub-sphere given its first force joins its host's stepped ones (free_motion.hpp).
+// A free sub-sphere given its first force joins its host's perturbed ones (free_motion.hpp).
 // Called only by the thread that owns host i, and no other reads the flag in the stage.
-[[gnu::always_inline]] inline void mark_stepped(int16_t* stepped, SteppedSubSpheres& st, const Hosts& h, size_t m,
+[[gnu::always_inline]] inline void mark_perturbed(int16_t* perturbed, PerturbedSubSpheres& st, const Hosts& h, size_t m,
                                                 size_t i) {
-  if (stepped[m]) return;
-  stepped[m] = 1;
+  if (perturbed[m]) return;
+  perturbed[m] = 1;
   st.sub[static_cast<size_t>(h.sub_begin[i] + st.count[i]++)] = static_cast<int32_t>(m);
 }
 
@@ -224,7 +224,7 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
         // Its own sums (free only): the i side, from the pairs and walls where it
         // overlaps, added where it overlaps (the gather adds the j side). They enter at
         // zero, as the update leaves them, so most listed sub-spheres, which touch nothing,
-        // keep the zero and their lines unwritten; one that overlaps is stepped, with a
+        // keep the zero and their lines unwritten; one that overlaps is perturbed, with a
         // zero force once and then dropped, its offset still zero. The record is the one
         // vi() read its placement_velocity from. Its touching count and its flag are
         // written once, after its pairs and walls: the pair loop then holds two counts,
@@ -301,7 +301,7 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
         if constexpr (free_subs) {
           if (overlaps > 0) {
             a.touching[si] = static_cast<int16_t>(a.touching[si] + touches);
-            mark_stepped(a.stepped, free->stepped, w.hosts, si, hi);
+            mark_perturbed(a.perturbed, free->perturbed, w.hosts, si, hi);
           }
         }
       }
@@ -321,7 +321,7 @@ struct GatherArrays {
   const uint8_t* active;
   const double *pair_fx, *pair_fy, *pair_t_host;
   OwnState* own;
-  int16_t *touching, *stepped;
+  int16_t *touching, *perturbed;
 
   GatherArrays(World& w, const NeighborList& list, const PairForces& pf)
       : vx(w.hosts.vx.data()), vy(w.hosts.vy.data()), omega(w.hosts.omega.data()), mass(w.hosts.mass.data()),
@@ -329,13 +329,13 @@ struct GatherArrays {
         torque(w.hosts.torque.data()), sub_begin(w.hosts.sub_begin.data()), sub_count(w.hosts.sub_count.data()),
         col_begin(list.col_begin.data()), col_pair(list.col_pair.data()), partner(list.partner.data()),
         active(pf.active.data()), pair_fx(pf.fx.data()), pair_fy(pf.fy.data()), pair_t_host(pf.t_host.data()),
-        own(w.subs.own.data()), touching(w.subs.touching.data()), stepped(w.subs.stepped.data()) {}
+        own(w.subs.own.data()), touching(w.subs.touching.data()), perturbed(w.subs.perturbed.data()) {}
 };
 
 // Adds the reactions where the host's sub-spheres are the j side (their slots are
 // contiguous: the transpose is ordered by sub-sphere, and a host's sub-spheres are
 // contiguous), the body forces, and the restoring reaction; free sub-spheres receive
-// their j-side shares too, in the same fixed order, and join the stepped ones.
+// their j-side shares too, in the same fixed order, and join the perturbed ones.
 template <SubSphereMotion Motion>
 void gather(World& w, const NeighborList& list, const PairForces& pf, double drag, FreeMotion* free,
             const RestoringReaction* reaction) {
@@ -363,7 +363,7 @@ void gather(World& w, const NeighborList& list, const PairForces& pf, double dra
           const size_t m = static_cast<size_t>(a.partner[k]);
           a.own[m].force += Vec2{a.pair_fx[k], a.pair_fy[k]};
           ++a.touching[m];
-          mark_stepped(a.stepped, free->stepped, w.hosts, m, i);
+          mark_perturbed(a.perturbed, free->perturbed, w.hosts, m, i);
         }
       }
       if (reaction) {  // -R of the step at the anchors (siphpm)

@@ -55,7 +55,7 @@ struct ContactStats {
 // r x F about the centroid with the lever to the contact point (eq. 2), plus M g, and
 // `drag` (-c V, -c (I/M) Omega; filling only). The force sums of free sub-spheres must
 // be zero on entry, as the siphpm update leaves them, and are filled here; a free
-// sub-sphere given its first force is flagged stepped and added to free->stepped.
+// sub-sphere given its first force is flagged perturbed and added to free->perturbed.
 // The slip velocity at a contact is the sub-sphere's velocity plus the host spin times
 // the lever from the sub-sphere centre, never a free sub-sphere spin (that would make
 // the sub-spheres ball bearings, and friction would vanish). With a `reaction` (siphpm,

@@ -11,7 +11,7 @@
 // and the same for the velocity, u_m + dzeta_dot_free(s) = V' + rotate(s, vc, vs) with
 //     V' = V_i + v0,  vc = -Omega_i sin phi_i + v_sx.x,  vs = Omega_i cos phi_i + v_sx.y.
 // That is a host's free frame. A sub-sphere with y = 0 (most of them: only those a
-// contact force has reached lately carry one, the stepped ones) is placed from its
+// contact force has reached lately carry one, the perturbed ones) is placed from its
 // host's free frame alone, exactly as a rigid one is placed from its host's pose. One
 // with an offset stands at X' + rotate(s + q, c', s'), with q = R'^-1 y, R' the frame's
 // rotation: the update stores s + q as the sub-sphere's placement offset
@@ -49,13 +49,13 @@ inline Vec2 frame_velocity(const FreeFrame& f, Vec2 offset, Vec2 rate) {
   return Vec2{f.vx, f.vy} + rotate(offset, f.vc, f.vs) + rate;
 }
 
-// Each host's stepped sub-spheres (those with an offset y of their own, or a contact
-// force; SubSpheres::stepped flags them): host i's are sub[sub_begin[i] ..
+// Each host's perturbed sub-spheres (those with an offset y of their own, or a contact
+// force; SubSpheres::perturbed flags them): host i's are sub[sub_begin[i] ..
 // sub_begin[i] + count[i]), in no particular order (each one's update is its own). The
 // contact stage and the gather add the ones they give a first force, host by host; the
 // update drops the ones whose offset has died out. Derived from the flags at every
 // neighbour-list build (siphpm.hpp), so it is not saved.
-struct SteppedSubSpheres {
+struct PerturbedSubSpheres {
   std::vector<int32_t> count;  // per host
   std::vector<int32_t> sub;    // per sub-sphere slot
 };
@@ -63,7 +63,7 @@ struct SteppedSubSpheres {
 // What the contact stage needs of the free sub-spheres.
 struct FreeMotion {
   FreeFrames frames;
-  SteppedSubSpheres stepped;
+  PerturbedSubSpheres perturbed;
 };
 
 }  // namespace sipdem

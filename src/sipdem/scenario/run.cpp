@@ -123,7 +123,7 @@ void advance_run(RunState& st, const ResolvedCase& c, const RunCallbacks& cb, in
     ++r.steps;
     r.subsphere_steps += static_cast<int64_t>(w.subs.size());
     // Before the exit count: a NaN centroid would otherwise count as an exit.
-    if (r.steps % guard_interval == 0) check_state(w, s.free.stepped, r.steps, c);
+    if (r.steps % guard_interval == 0) check_state(w, s.free.perturbed, r.steps, c);
     sc.after_step(st, c, cb);
 
     // Exited hosts keep falling freely below the exit line, out of reach of the bed, and
@@ -144,7 +144,7 @@ void advance_run(RunState& st, const ResolvedCase& c, const RunCallbacks& cb, in
   }
   // The caller may read or checkpoint this state: make sure it is whole and a good one.
   sync_subspheres(w, s);
-  if (!st.done) check_state(w, s.free.stepped, r.steps, c);
+  if (!st.done) check_state(w, s.free.perturbed, r.steps, c);
 }
 
 RunResult run_to_end(const ResolvedCase& c, const RunCallbacks& cb) {

@@ -42,10 +42,10 @@ bool subs_ok(const SubSpheres& b, size_t m0, size_t m1) {
   return c.ok();
 }
 
-// The fast pass reads only the stepped sub-spheres: the others hold no offset, force or
+// The fast pass reads only the perturbed sub-spheres: the others hold no offset, force or
 // placement of their own (y = 0, placed at s; a checkpoint read checks it), so they can
 // go wrong only with their host's free response, which is checked on its own.
-bool stepped_ok(const World& w, const SteppedSubSpheres& st) {
+bool perturbed_ok(const World& w, const PerturbedSubSpheres& st) {
   if (!w.subs.free_state || st.count.empty()) return true;
   SubSphereCheck c;
   for (size_t i = 0; i < w.hosts.size(); ++i) {
@@ -83,7 +83,7 @@ std::string causes(const ResolvedCase& c) {
 
 }  // namespace
 
-void check_state(const World& w, const SteppedSubSpheres& stepped, int64_t step, const ResolvedCase& c) {
+void check_state(const World& w, const PerturbedSubSpheres& perturbed, int64_t step, const ResolvedCase& c) {
   const Hosts& h = w.hosts;
   const double v_max = speed_limit(c);
   // Fast pass: one sum and one maximum; a NaN or inf anywhere makes the sum non-finite.
@@ -93,7 +93,7 @@ void check_state(const World& w, const SteppedSubSpheres& stepped, int64_t step,
     v2_max = std::max(v2_max, h.vx[i] * h.vx[i] + h.vy[i] * h.vy[i]);
   }
   if (std::isfinite(sum) && std::isfinite(v2_max) && v2_max <= v_max * v_max &&
-      std::all_of(h.free_response.begin(), h.free_response.end(), free_response_ok) && stepped_ok(w, stepped))
+      std::all_of(h.free_response.begin(), h.free_response.end(), free_response_ok) && perturbed_ok(w, perturbed))
     return;
   for (size_t i = 0; i < h.size(); ++i) {
     if (host_ok(h, i, v_max) && subs_ok(w, i)) continue;

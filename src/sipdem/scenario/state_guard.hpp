@@ -22,9 +22,9 @@ inline constexpr double blowup_speed_factor = 20.0;
 // Throws NumericalFailure (hopper_run.hpp) naming the first host (by its id) whose
 // pose or velocity is not finite, whose speed exceeds the bound, or (siphpm) one of whose
 // sub-spheres is not finite or farther from its anchor than its own diameter, with the
-// likely causes for this case and what to change. Under siphpm `stepped` lists the
+// likely causes for this case and what to change. Under siphpm `perturbed` lists the
 // sub-spheres with an offset of their own (Stepper::free), the only ones whose own state
 // can go wrong; empty under rigid.
-void check_state(const World& w, const SteppedSubSpheres& stepped, int64_t step, const ResolvedCase& c);
+void check_state(const World& w, const PerturbedSubSpheres& perturbed, int64_t step, const ResolvedCase& c);
 
 }  // namespace sipdem

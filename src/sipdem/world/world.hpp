@@ -27,11 +27,11 @@ struct alignas(64) FreeResponse {
   Vec2 v0, v_sx;  // m/s, and m/s per m
 };
 
-// siphpm: what a sub-sphere's own update reads and writes while it is stepped, and what
+// siphpm: what a sub-sphere's own update reads and writes while it is perturbed, and what
 // the contact stage reads and writes for it where it touches, as one cache line: most
-// sub-spheres are not stepped, so the update and the contact stage touch one line per
-// stepped or touching sub-sphere, not a line in each of four arrays that every step
-// streams whole. Zero for every sub-sphere that is not stepped.
+// sub-spheres are not perturbed, so the update and the contact stage touch one line per
+// perturbed or touching sub-sphere, not a line in each of four arrays that every step
+// streams whole. Zero for every sub-sphere that is not perturbed.
 struct alignas(64) OwnState {
   // The sums of the last contact stage on the sub-sphere (F_{i,m} of eq. 7), zero
   // between the update, which reads and clears them, and the contact stage, which
@@ -39,7 +39,7 @@ struct alignas(64) OwnState {
   Vec2 force;        // N
   // Its deviation from the anchor on the border and its rate (eq. 4), the state eq. 7
   // advances, as the offset y from its host's free response: dzeta = dzeta_free(s) + y
-  // (siphpm.hpp). y is exactly zero unless the sub-sphere is stepped, which it is from
+  // (siphpm.hpp). y is exactly zero unless the sub-sphere is perturbed, which it is from
   // the contact stage that first gives it a force until its offset has died out.
   Vec2 dzeta;        // y, m
   Vec2 dzeta_rate;   // y', m/s
@@ -88,7 +88,9 @@ struct SubSpheres {
   // (two bytes each, so that a host's fit in one cache line: the contact stage, the
   // gather and the update each touch them at random, for the sub-spheres that touch)
   std::vector<int16_t> touching;      // touching contacts of the last contact stage (as own.force)
-  std::vector<int16_t> stepped;       // 1: advanced every step; 0: y = 0, follows the free response
+  // perturbed: a contact force has reached it lately, so it carries an offset y of its
+  // own and is advanced one by one (1); else y = 0 and it follows the free response (0)
+  std::vector<int16_t> perturbed;
   // where the contact stage places it from its host's free frame: s + R'^-1 y
   // (free_motion.hpp), the body-frame offset s itself where y = 0. Every listed pair
   // reads it, touching or not, so it is an array of its own.
@@ -169,7 +171,7 @@ auto free_vec2s(B& b) {
 }
 template <class B>
 auto free_ints(B& b) {
-  return std::array{&b.touching, &b.stepped};
+  return std::array{&b.touching, &b.perturbed};
 }
 // The four vectors of a sub-sphere's own state (OwnState), in checkpoint order.
 inline constexpr std::array own_fields{&OwnState::force, &OwnState::dzeta, &OwnState::dzeta_rate,
@@ -181,7 +183,7 @@ auto response_maps(R& r) {
 }
 
 // Sizes the free-motion arrays to every sub-sphere and the free responses to every host:
-// at rest on their anchors, none stepped, placed at their body-frame offsets (siphpm;
+// at rest on their anchors, none perturbed, placed at their body-frame offsets (siphpm;
 // idempotent).
 void allocate_free_state(World& w);
 
