@@ -67,10 +67,10 @@ int run_ratio_case(const std::string& path, const std::vector<std::string>& sets
                    bool representations) {
   const std::array<Side, 2> models = compared_sides(representations);
   for (const std::string& s : sets)
-    for (const std::string& own : models[0].sets)
-      if (s.rfind(own.substr(0, own.find('=')), 0) == 0) {
+    for (const std::string& side_set : models[0].sets)
+      if (s.rfind(side_set.substr(0, side_set.find('=')), 0) == 0) {
         fmt::print(stderr, "error: --set {}: --ratio-case sets {} on each side itself; drop that --set\nnothing "
-                           "was written.\n", s, own.substr(0, own.find('=')));
+                           "was written.\n", s, side_set.substr(0, side_set.find('=')));
         return exit_bad_input;
       }
   std::array<ResolvedCase, 2> c;

@@ -108,7 +108,7 @@ struct UpdateArrays {
   FreeFrame* frames;
   int32_t *perturbed_count, *perturbed_list;
   const double *ox, *oy, *radius;
-  OwnState* own;
+  FreeSubSphereState* free_sub_state;
   int16_t *touching, *perturbed;
   Vec2 *prev_v, *placement_offset;
 
@@ -119,7 +119,8 @@ struct UpdateArrays {
         cos(rot.cos.data()), sin(rot.sin.data()), sub_begin(w.hosts.sub_begin.data()),
         response(w.hosts.free_response.data()), frames(free.frames.data()),
         perturbed_count(free.perturbed.count.data()), perturbed_list(free.perturbed.sub.data()), ox(w.subs.ox.data()),
-        oy(w.subs.oy.data()), radius(w.subs.radius.data()), own(w.subs.own.data()),
+        oy(w.subs.oy.data()), radius(w.subs.radius.data()),
+        free_sub_state(w.subs.free_sub_state.data()),
         touching(w.subs.touching.data()), perturbed(w.subs.perturbed.data()), prev_v(w.subs.prev_v.data()),
         placement_offset(w.subs.placement_offset.data()) {}
 };
@@ -228,7 +229,7 @@ template <bool Linear>
                                                   const Propagators& t, double dt, double inv_w2,
                                                   RestoringReaction& reaction, double& forced_sq, double& offset_sq) {
   const PackedVec2 s = packed(b.ox[m], b.oy[m]);
-  OwnState& o = b.own[m];
+  FreeSubSphereState& o = b.free_sub_state[m];
   const PackedVec2 f_c = packed(o.force);
   const int32_t touching = b.touching[m];
   PackedVec2 y = packed(o.dzeta), yv = packed(o.dzeta_rate);
@@ -407,7 +408,8 @@ Deviation deviation_of(const World& w, size_t m) {
   const FreeResponse& fr = w.hosts.free_response[static_cast<size_t>(b.host[m])];
   const PackedVec2 s = packed(b.ox[m], b.oy[m]);
   const ResponseMaps maps = maps_of(fr);
-  return {vec2(response_z(maps, s) + packed(b.own[m].dzeta)), vec2(response_zv(maps, s) + packed(b.own[m].dzeta_rate))};
+  const FreeSubSphereState& o = b.free_sub_state[m];
+  return {vec2(response_z(maps, s) + packed(o.dzeta)), vec2(response_zv(maps, s) + packed(o.dzeta_rate))};
 }
 
 void place_subspheres_siphpm(World& w) {
@@ -422,7 +424,7 @@ void place_subspheres_siphpm(World& w) {
     for (int32_t mi = h.sub_begin[i]; mi < h.sub_begin[i] + h.sub_count[i]; ++mi) {
       const size_t m = static_cast<size_t>(mi);
       const Vec2 x = frame_position(f, b.placement_offset[m]);
-      const Vec2 v = frame_velocity(f, b.placement_offset[m], b.own[m].placement_velocity);
+      const Vec2 v = frame_velocity(f, b.placement_offset[m], b.free_sub_state[m].placement_velocity);
       b.x[m] = x.x;
       b.y[m] = x.y;
       b.vx[m] = v.x;

@@ -48,7 +48,7 @@ void prepare(World& w, Stepper& s) {
   if (s.model == Model::siphpm) {  // each sub-sphere starts with its anchor's velocity, no restoring impulse yet
     for (size_t m = 0; m < w.subs.size(); ++m) w.subs.prev_v[m] = {w.subs.vx[m], w.subs.vy[m]};
     // the contact stage fills the force sums from zero (in a step the update clears them)
-    for (OwnState& o : w.subs.own) o.force = {};
+    for (FreeSubSphereState& o : w.subs.free_sub_state) o.force = {};
     std::fill(w.subs.touching.begin(), w.subs.touching.end(), 0);
     for (auto* v : {&s.reaction.fx, &s.reaction.fy, &s.reaction.torque}) v->assign(w.hosts.size(), 0.0);
     compute_free_frames(w, s.rotations, s.free.frames);  // in a step the update fills them

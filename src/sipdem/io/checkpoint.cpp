@@ -32,8 +32,8 @@ void put_hosts(ByteWriter& w, const Hosts& h) {
 void put_subs(ByteWriter& w, const SubSpheres& b) {
   for (const auto* v : base_doubles(b)) w.f64s(*v);
   for (const auto* v : free_vec2s(b)) w.vec(*v, [&](Vec2 p) { put_vec2(w, p); });
-  w.vec(b.own, [&](const OwnState& o) {
-    for (auto f : own_fields) put_vec2(w, o.*f);
+  w.vec(b.free_sub_state, [&](const FreeSubSphereState& o) {
+    for (auto f : free_sub_state_fields) put_vec2(w, o.*f);
   });
   for (const auto* v : base_ints(b)) w.i32s(*v);
   for (const auto* v : free_ints(b)) w.vec(*v, [&](int16_t x) { w.i32(x); });  // as int32, format 6
@@ -195,14 +195,14 @@ void get_hosts(ByteReader& r, Hosts& h) {
 void get_subs(ByteReader& r, SubSpheres& b) {
   for (auto* v : base_doubles(b)) *v = r.f64s();
   for (auto* v : free_vec2s(b)) *v = r.vec<Vec2>(16, [&] { return get_vec2(r); });
-  b.own = r.vec<OwnState>(sizeof(Vec2) * own_fields.size(), [&] {
-    OwnState o;
-    for (auto f : own_fields) o.*f = get_vec2(r);
+  b.free_sub_state = r.vec<FreeSubSphereState>(sizeof(Vec2) * free_sub_state_fields.size(), [&] {
+    FreeSubSphereState o;
+    for (auto f : free_sub_state_fields) o.*f = get_vec2(r);
     return o;
   });
   for (auto* v : base_ints(b)) *v = r.i32s();
   for (auto* v : free_ints(b)) *v = r.vec<int16_t>(4, [&] { return get_i16(r); });
-  b.free_state = !b.own.empty();
+  b.free_state = !b.free_sub_state.empty();
 }
 
 void get_world(ByteReader& r, World& world) {
@@ -386,7 +386,8 @@ void require_stepped_set(const RunState& st) {
     if (b.perturbed[m] == 1) continue;
     ok = !all && b.perturbed[m] == 0 && b.placement_offset[m].x == b.ox[m] && b.placement_offset[m].y == b.oy[m] &&
          b.touching[m] == 0;
-    for (auto f : own_fields) ok = ok && (b.own[m].*f).x == 0.0 && (b.own[m].*f).y == 0.0;
+    for (auto f : free_sub_state_fields)
+      ok = ok && (b.free_sub_state[m].*f).x == 0.0 && (b.free_sub_state[m].*f).y == 0.0;
   }
   require(ok, "a sub-sphere that is not perturbed holds an offset or a force of its own");
 }
@@ -399,7 +400,8 @@ void validate(const RunState& st) {
   require(all_sized(host_doubles(h), nh) && all_sized(host_ints(h), nh), "the host arrays differ in length");
   const size_t nf = b.free_state ? ns : 0;  // the free-motion arrays: all sub-spheres or none
   require(all_sized(base_doubles(b), ns) && all_sized(base_ints(b), ns) && all_sized(free_vec2s(b), nf) &&
-              b.own.size() == nf && all_sized(free_ints(b), nf) && h.free_response.size() == (b.free_state ? nh : 0) &&
+              b.free_sub_state.size() == nf && all_sized(free_ints(b), nf) &&
+              h.free_response.size() == (b.free_state ? nh : 0) &&
               (b.free_state || ns == 0 || st.stepper.model == Model::rigid),
           "the sub-sphere arrays differ in length");
   require(all_below(h.shape, w.shapes.size()), "a host names a shape that does not exist");

@@ -15,7 +15,7 @@ namespace {
 // sub-spheres (rigid) sit at their anchors X + R(phi) s_m with the velocity V + Omega x
 // r, and need no force sums of their own; free sub-spheres (siphpm) sit at anchor +
 // dzeta with velocity u_m + dzeta_dot, and receive their own F_{i,m} and touching counts
-// (subs.own[m].force, touching).
+// (subs.free_sub_state[m].force, touching).
 enum class SubSphereMotion { slaved, free };
 
 // The arrays the contact stage reads and writes, as raw pointers taken once per thread
@@ -28,7 +28,7 @@ struct StageArrays {
   const int32_t* host;
   const FreeFrame* frames;
   const Vec2* placement_offset;
-  OwnState* own;
+  FreeSubSphereState* free_sub_state;
   int16_t *touching, *perturbed;
   double *host_fx, *host_fy, *host_torque;
   const int32_t *listed_sub_begin, *listed_sub, *row_begin, *partner, *wall_begin, *wall;
@@ -41,7 +41,7 @@ struct StageArrays {
         omega(w.hosts.omega.data()), mass(w.hosts.mass.data()), cos(rot.cos.data()), sin(rot.sin.data()),
         ox(w.subs.ox.data()), oy(w.subs.oy.data()), radius(w.subs.radius.data()), host(w.subs.host.data()),
         frames(free ? free->frames.data() : nullptr), placement_offset(w.subs.placement_offset.data()),
-        own(w.subs.own.data()), touching(w.subs.touching.data()),
+        free_sub_state(w.subs.free_sub_state.data()), touching(w.subs.touching.data()),
         perturbed(w.subs.perturbed.data()), host_fx(w.hosts.fx.data()), host_fy(w.hosts.fy.data()),
         host_torque(w.hosts.torque.data()), listed_sub_begin(list.listed_sub_begin.data()),
         listed_sub(list.listed_sub.data()), row_begin(list.row_begin.data()), partner(list.partner.data()),
@@ -94,7 +94,7 @@ template <SubSphereMotion Motion>
 [[gnu::always_inline]] inline Vec2 subsphere_velocity(const StageArrays& a, size_t m, const HostPlacement<Motion>& h,
                                                       Vec2 x) {
   if constexpr (Motion == SubSphereMotion::free) {
-    return frame_velocity(h.frame, a.placement_offset[m], a.own[m].placement_velocity);
+    return frame_velocity(h.frame, a.placement_offset[m], a.free_sub_state[m].placement_velocity);
   } else {
     const size_t i = h.index;
     return Vec2{a.hvx[i], a.hvy[i]} + cross(a.omega[i], x - Vec2{a.hx[i], a.hy[i]});
@@ -230,9 +230,9 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
         // written once, after its pairs and walls: the pair loop then holds two counts,
         // not three more arrays.
         int32_t overlaps = 0, touches = 0;
-        const auto add_to_own = [&](const ContactForce& f) {
+        const auto add_to_subsphere_force = [&](const ContactForce& f) {
           if constexpr (free_subs) {
-            a.own[si].force += f.force;
+            a.free_sub_state[si].force += f.force;
             ++overlaps;
             touches += f.normal > 0.0;
           }
@@ -275,7 +275,7 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
           a.pair_fx[sk] = -f.force.x;
           a.pair_fy[sk] = -f.force.y;
           a.pair_t_host[sk] = cross(point - Xj, -f.force);
-          add_to_own(f);
+          add_to_subsphere_force(f);
         }
         for (int32_t k = w0; k < w1; ++k) {
           const size_t sk = static_cast<size_t>(k);
@@ -296,7 +296,7 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
           const ContactForce f = contact_force(c, nrm, overlap, v_rel, dt, a.wall_history[sk]);
           f_host += f.force;
           t_host += cross(xi + li - Xi, f.force);
-          add_to_own(f);
+          add_to_subsphere_force(f);
         }
         if constexpr (free_subs) {
           if (overlaps > 0) {
@@ -320,7 +320,7 @@ struct GatherArrays {
   const int32_t *sub_begin, *sub_count, *col_begin, *col_pair, *partner;
   const uint8_t* active;
   const double *pair_fx, *pair_fy, *pair_t_host;
-  OwnState* own;
+  FreeSubSphereState* free_sub_state;
   int16_t *touching, *perturbed;
 
   GatherArrays(World& w, const NeighborList& list, const PairForces& pf)
@@ -329,7 +329,8 @@ struct GatherArrays {
         torque(w.hosts.torque.data()), sub_begin(w.hosts.sub_begin.data()), sub_count(w.hosts.sub_count.data()),
         col_begin(list.col_begin.data()), col_pair(list.col_pair.data()), partner(list.partner.data()),
         active(pf.active.data()), pair_fx(pf.fx.data()), pair_fy(pf.fy.data()), pair_t_host(pf.t_host.data()),
-        own(w.subs.own.data()), touching(w.subs.touching.data()), perturbed(w.subs.perturbed.data()) {}
+        free_sub_state(w.subs.free_sub_state.data()), touching(w.subs.touching.data()),
+        perturbed(w.subs.perturbed.data()) {}
 };
 
 // Adds the reactions where the host's sub-spheres are the j side (their slots are
@@ -361,7 +362,7 @@ void gather(World& w, const NeighborList& list, const PairForces& pf, double dra
         t += a.pair_t_host[k];
         if constexpr (free_subs) {  // onto the i-side sum of the contact stage (or zero)
           const size_t m = static_cast<size_t>(a.partner[k]);
-          a.own[m].force += Vec2{a.pair_fx[k], a.pair_fy[k]};
+          a.free_sub_state[m].force += Vec2{a.pair_fx[k], a.pair_fy[k]};
           ++a.touching[m];
           mark_perturbed(a.perturbed, free->perturbed, w.hosts, m, i);
         }

@@ -17,9 +17,9 @@
 // rotation: the update stores s + q as the sub-sphere's placement offset
 // (SubSpheres::placement_offset; s itself where y = 0), so the contact stage places every
 // sub-sphere the same way, with no test of which kind it is. Its velocity is then
-// V' + rotate(s + q, vc, vs) + w with w = y' - rotate(q, vc, vs) (OwnState::placement_velocity,
-// zero where y = 0): the touching pairs read the placement offset they already hold and
-// one more Vec2.
+// V' + rotate(s + q, vc, vs) + w with w = y' - rotate(q, vc, vs)
+// (FreeSubSphereState::placement_velocity, zero where y = 0): the touching pairs read the
+// placement offset they already hold and one more Vec2.
 #include <cstdint>
 #include <vector>
 

@@ -27,7 +27,7 @@ bool host_ok(const Hosts& h, size_t i, double v_max) {
 struct SubSphereCheck {
   double sum = 0.0, excess = 0.0;
   void add(const SubSpheres& b, size_t m) {
-    const OwnState& o = b.own[m];
+    const FreeSubSphereState& o = b.free_sub_state[m];
     const Vec2 q = b.placement_offset[m];
     sum += o.dzeta.x + o.dzeta.y + o.dzeta_rate.x + o.dzeta_rate.y + q.x + q.y;
     excess = std::max(excess, dot(o.dzeta, o.dzeta) - 4.0 * b.radius[m] * b.radius[m]);

@@ -69,7 +69,7 @@ void allocate_free_state(World& w) {
   SubSpheres& b = w.subs;
   for (size_t m = b.placement_offset.size(); m < b.size(); ++m) b.placement_offset.push_back({b.ox[m], b.oy[m]});
   for (auto* v : free_vec2s(b)) v->resize(b.size(), Vec2{});
-  b.own.resize(b.size(), OwnState{});
+  b.free_sub_state.resize(b.size(), FreeSubSphereState{});
   for (auto* v : free_ints(b)) v->resize(b.size(), 0);
   w.hosts.free_response.resize(w.hosts.size());
   b.free_state = true;
@@ -130,8 +130,8 @@ void reorder_hosts(World& w, const std::vector<int32_t>& order, std::vector<int3
   for (auto* v : base_doubles(b)) renumber(*v, sub_map, n_subs, scratch_d);
   std::vector<Vec2> scratch_v;
   for (auto* v : free_vec2s(b)) renumber(*v, sub_map, n_subs, scratch_v);
-  std::vector<OwnState> scratch_o;
-  renumber(b.own, sub_map, n_subs, scratch_o);
+  std::vector<FreeSubSphereState> scratch_o;
+  renumber(b.free_sub_state, sub_map, n_subs, scratch_o);
   for (auto* v : base_ints(b)) renumber(*v, sub_map, n_subs, scratch_i);
   std::vector<int16_t> scratch_s;
   for (auto* v : free_ints(b)) renumber(*v, sub_map, n_subs, scratch_s);

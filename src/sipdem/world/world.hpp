@@ -27,12 +27,12 @@ struct alignas(64) FreeResponse {
   Vec2 v0, v_sx;  // m/s, and m/s per m
 };
 
-// siphpm: what a sub-sphere's own update reads and writes while it is perturbed, and what
-// the contact stage reads and writes for it where it touches, as one cache line: most
-// sub-spheres are not perturbed, so the update and the contact stage touch one line per
-// perturbed or touching sub-sphere, not a line in each of four arrays that every step
-// streams whole. Zero for every sub-sphere that is not perturbed.
-struct alignas(64) OwnState {
+// FreeSubSphereState (siphpm): what a free sub-sphere's update reads and writes while it
+// is perturbed, and what the contact stage reads and writes for it where it touches, as
+// one cache line: most sub-spheres are not perturbed, so the update and the contact
+// stage touch one line per perturbed or touching sub-sphere, not a line in each of four
+// arrays that every step streams whole. Zero for every sub-sphere that is not perturbed.
+struct alignas(64) FreeSubSphereState {
   // The sums of the last contact stage on the sub-sphere (F_{i,m} of eq. 7), zero
   // between the update, which reads and clears them, and the contact stage, which
   // refills them.
@@ -84,7 +84,7 @@ struct SubSpheres {
   // The free-motion state, siphpm only: empty under `rigid` (a slaved sub-sphere has no
   // state of its own), sized by allocate_free_state. (Each Vec2 holds x and y side by
   // side, so the update loads and stores it in one instruction, packed_vec2.hpp.)
-  std::vector<OwnState> own;          // force sums, offset and rate, placement velocity (above)
+  std::vector<FreeSubSphereState> free_sub_state;  // force sums, offset and rate, placement velocity
   // (two bytes each, so that a host's fit in one cache line: the contact stage, the
   // gather and the update each touch them at random, for the sub-spheres that touch)
   std::vector<int16_t> touching;      // touching contacts of the last contact stage (as own.force)
@@ -146,8 +146,8 @@ struct World {
 // Every per-host and per-sub-sphere array in one fixed order, for code that treats them
 // alike (renumbering, checkpoints and their checks); the argument may be const. The base
 // arrays of the sub-spheres hold one entry per sub-sphere, the free-motion ones (siphpm)
-// one each or none, and so does SubSpheres::own, whose fields own_fields lists. A new
-// field goes into one of these lists and nowhere else.
+// one each or none, and so does SubSpheres::free_sub_state, whose fields
+// free_sub_state_fields lists. A new field goes into one of these lists and nowhere else.
 template <class H>
 auto host_doubles(H& h) {
   return std::array{&h.x,  &h.y,      &h.angle,    &h.vx,          &h.vy,   &h.omega, &h.fx,
@@ -173,9 +173,10 @@ template <class B>
 auto free_ints(B& b) {
   return std::array{&b.touching, &b.perturbed};
 }
-// The four vectors of a sub-sphere's own state (OwnState), in checkpoint order.
-inline constexpr std::array own_fields{&OwnState::force, &OwnState::dzeta, &OwnState::dzeta_rate,
-                                       &OwnState::placement_velocity};
+// The four vectors of a sub-sphere's own state (FreeSubSphereState), in checkpoint order.
+inline constexpr std::array free_sub_state_fields{&FreeSubSphereState::force, &FreeSubSphereState::dzeta,
+                                                  &FreeSubSphereState::dzeta_rate,
+                                                  &FreeSubSphereState::placement_velocity};
 // The four vectors of a free response's two affine maps (as above; the argument may be const).
 template <class R>
 auto response_maps(R& r) {
