@@ -204,7 +204,7 @@ TEST(StateGuard, NamesTheHostAndTheCause) {
   EXPECT_NO_THROW(check_state(g.st.world, perturbed, 300, g.c));
   // only a perturbed one has an offset of its own to go wrong
   g.st.world.subs.perturbed[11] = 1;
-  index_stepped_subspheres(g.st.world, g.st.stepper.siphpm, g.st.stepper.free.perturbed);
+  index_perturbed_subspheres(g.st.world, g.st.stepper.siphpm, g.st.stepper.free.perturbed);
   g.st.world.subs.free_sub_state[11].dzeta_rate.x = std::numeric_limits<double>::infinity();
   EXPECT_THROW(check_state(g.st.world, perturbed, 300, g.c), NumericalFailure);
 }

@@ -385,7 +385,7 @@ double advance_subspheres_siphpm(World& w, FreeMotion& free, const HostRotations
   return advance_all_hosts<false>(w, free, rot, p, dt, reaction);
 }
 
-void index_stepped_subspheres(World& w, const SiphpmParams& p, PerturbedSubSpheres& out) {
+void index_perturbed_subspheres(World& w, const SiphpmParams& p, PerturbedSubSpheres& out) {
   const Hosts& h = w.hosts;
   SubSpheres& b = w.subs;
   if (steps_every_subsphere(p)) std::fill(b.perturbed.begin(), b.perturbed.end(), 1);

@@ -74,7 +74,7 @@ double advance_subspheres_siphpm(World& w, FreeMotion& free, const HostRotations
 // Lists each host's perturbed sub-spheres from their flags (all of them flagged first where
 // steps_every_subsphere): at every neighbour-list build, after which sub-spheres may
 // have been renumbered, and after a checkpoint is read.
-void index_stepped_subspheres(World& w, const SiphpmParams& p, PerturbedSubSpheres& out);
+void index_perturbed_subspheres(World& w, const SiphpmParams& p, PerturbedSubSpheres& out);
 
 // Every host's free frame from its current pose, velocities and free response.
 void compute_free_frames(const World& w, const HostRotations& rot, FreeFrames& out);

@@ -37,7 +37,7 @@ void rebuild_neighbors(World& w, Stepper& s, const std::vector<int32_t>* sub_map
   std::swap(s.list, s.spare);
   build_neighbor_list(w, s.neighbor, s.spare, s.list, sub_map);
   s.list.deviation_ref = s.max_deviation;
-  if (s.model == Model::siphpm) index_stepped_subspheres(w, s.siphpm, s.free.perturbed);  // sub_map may renumber
+  if (s.model == Model::siphpm) index_perturbed_subspheres(w, s.siphpm, s.free.perturbed);  // sub_map may renumber
 }
 
 void prepare(World& w, Stepper& s) {

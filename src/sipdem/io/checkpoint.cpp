@@ -377,7 +377,7 @@ bool all_below(const std::vector<int32_t>& v, size_t n) {
 // siphpm: a sub-sphere that is not perturbed follows its host's free response exactly (no
 // offset, placed at its body-frame offset, no force sums), and all are perturbed where
 // the free response is not used; else the offsets would be lost or misread.
-void require_stepped_set(const RunState& st) {
+void require_perturbed_set(const RunState& st) {
   const SubSpheres& b = st.world.subs;
   if (!b.free_state) return;
   const bool all = steps_every_subsphere(st.stepper.siphpm);
@@ -533,10 +533,10 @@ Checkpoint decode_checkpoint_payload(std::string_view payload) {
   if (r.left() != 0) throw DecodeError(fmt::format("{} bytes follow the state: corrupt", r.left()));
   validate(cp.state);
   index_listed_subspheres(cp.state.world.hosts, cp.state.stepper.list);  // derived, not saved
-  require_stepped_set(cp.state);
+  require_perturbed_set(cp.state);
   if (cp.state.stepper.model == Model::siphpm) {
     allocate_free_state(cp.state.world);
-    index_stepped_subspheres(cp.state.world, cp.state.stepper.siphpm, cp.state.stepper.free.perturbed);  // derived
+    index_perturbed_subspheres(cp.state.world, cp.state.stepper.siphpm, cp.state.stepper.free.perturbed);  // derived
   }
   return cp;
 }
