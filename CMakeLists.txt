@@ -54,6 +54,7 @@ add_library(sipdem_core
   src/sipdem/integrate/host_integration.cpp
   src/sipdem/integrate/stepper.cpp
   src/sipdem/integrate/siphpm.cpp
+  src/sipdem/integrate/siphpm_reference.cpp
   src/sipdem/scenario/hopper_case.cpp
   src/sipdem/scenario/hopper_geometry.cpp
   src/sipdem/scenario/pour.cpp

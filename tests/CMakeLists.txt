@@ -14,6 +14,7 @@ add_executable(sipdem_tests
   test_clogging.cpp
   test_case_file.cpp
   test_siphpm.cpp
+  test_siphpm_reference.cpp
   test_checkpoint.cpp
   test_fields.cpp
   test_frame_output.cpp

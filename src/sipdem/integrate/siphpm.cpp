@@ -10,8 +10,6 @@ namespace sipdem {
 
 namespace {
 
-constexpr int max_touching = 8;  // the drive is linearised for 0..8 touching contacts
-
 // For n touching contacts, K = k_r + n k_c (the linearised drive, restoring_spring.hpp)
 // and the exact propagator of m_p y'' + eta_r y' + K y = 0 over dt, each coefficient in
 // both lanes: a sub-sphere looks them up by its n and uses them as they are.
@@ -24,12 +22,12 @@ struct Linearised {
   PackedVec2 mu, gamma;   // -c / K, c + mu n k_c:    dzeta_dot' = mu (F + ...) + gamma dzeta + d dzeta_dot
 };
 struct Propagators {
-  std::array<Linearised, max_touching + 1> by_touching;
+  std::array<Linearised, max_linearised_touching + 1> by_touching;
 };
 
 Propagators make_propagators(const SiphpmParams& p, double dt) {
   Propagators t;
-  for (int n = 0; n <= max_touching; ++n) {
+  for (int n = 0; n <= max_linearised_touching; ++n) {
     const double k = p.k_r + n * p.k_c;
     const OscillatorStep st = OscillatorStep::make(k / p.m_p, 0.5 * p.eta_r / p.m_p, dt);
     const double e = (1.0 - st.a) / k, mu = -st.c / k;
@@ -63,7 +61,7 @@ struct PackedDeviation {
   const PackedVec2 a_anchor = f.A + swapped(r) * perp_factor(f.alpha) - r * (f.om * f.om);
   const PackedVec2 drive = f_c + (packed(g) - a_anchor) * p.m_p;
   if (p.integrator == RestoringIntegrator::exact) {
-    const Linearised& st = t.by_touching[static_cast<size_t>(std::min(touching, max_touching))];
+    const Linearised& st = t.by_touching[static_cast<size_t>(std::min(touching, max_linearised_touching))];
     const PackedVec2 z_eq = (drive + z * st.k_lin) * st.inv_k;
     const PackedVec2 y0 = z - z_eq;
     return {z_eq + y0 * st.a + zv * st.b, y0 * st.c + zv * st.d};
@@ -201,7 +199,7 @@ ForcedStepMap forced_step_map(const Linearised& st, const StepContext& x) {
 }
 // One host's forced-step maps, by touching count, formed when first needed.
 struct ForcedStepMapCache {
-  std::array<ForcedStepMap, max_touching + 1> by_touching;
+  std::array<ForcedStepMap, max_linearised_touching + 1> by_touching;
   uint32_t formed = 0;  // bit n: by_touching[n] is this host's
 
   const ForcedStepMap& get(size_t n, const Linearised& st, const StepContext& x) {
@@ -247,7 +245,7 @@ template <bool Linear>
     }
     offset_sq = std::max(offset_sq, dot(y, y));
   } else if constexpr (Linear) {
-    const size_t n = static_cast<size_t>(std::min(touching, max_touching));
+    const size_t n = static_cast<size_t>(std::min(touching, max_linearised_touching));
     const ForcedStepMap& fm = step_maps.get(n, t.by_touching[n], x);
     const PackedVec2 y1 = f_c * fm.e + y * fm.beta + yv * fm.b + fm.p0 + fm.p1 * s[0] + fm.p1_turned * s[1];
     yv = f_c * fm.mu + y * fm.gamma + yv * fm.d + fm.q0 + fm.q1 * s[0] + fm.q1_turned * s[1];

@@ -4,6 +4,10 @@
 // Hosts still move by eq. 5-6 with the contact forces on their sub-spheres (the contact
 // and gather stages are shared with `rigid`).
 //
+// This update, in integrate/siphpm.cpp, is the optimised form of eq. 4 and 7 (free
+// responses, ForcedStepMap, PackedVec2); integrate/siphpm_reference.hpp is the plain form
+// for one sub-sphere that tests/test_siphpm_reference.cpp checks it against.
+//
 // Eq. 8 (the sub-sphere spin) is not integrated: by design the tangential slip at a
 // contact is taken from the host spin plus the sub-sphere's deviation rate, never from
 // a free sub-sphere spin (free spins would act as ball bearings and friction would
@@ -40,6 +44,10 @@ enum class RestoringIntegrator {
   exact,     // exact damped-oscillator solution over the step (stable at any dt)
   explicit_, // symplectic Euler of eq. 7 (reference; needs dt well below 2 / w_r)
 };
+
+// The contact force on a sub-sphere is linearised for up to this many touching contacts
+// (K = k_r + n k_c); more count as this many.
+inline constexpr int max_linearised_touching = 8;
 
 struct SiphpmParams {
   double m_p = 0.0;      // sub-sphere mass, kg
