@@ -75,8 +75,7 @@ add_library(sipdem_core
 target_include_directories(sipdem_core PUBLIC src)
 # GCC's SLP vectorizer packs the contact stage's scalar pair arithmetic into two-lane
 # operations with shuffles and keeps scalar copies of the same loads for the touching
-# branch: under siphpm 49 instructions per listed pair instead of 42. With it the stage
-# runs 10 % (rigid) and 18 % (siphpm) more instructions (callgrind); same bits without.
+# branch, so the stage does more work with it; the results are the same bits without.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(src/sipdem/physics/contact_forces.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-slp-vectorize)
 endif()

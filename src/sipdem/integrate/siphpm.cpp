@@ -283,9 +283,9 @@ template <bool Linear>
 // |z0|^2 and reach^2 |z_sx|^2, and the largest |y|^2 of the others. Any other sub-sphere
 // is within |z0| + reach (|z_sx| + |z_sy|) + |y| of its anchor (s within reach; z_sy =
 // perp(z_sx)), so within the sum of the largest of each term. (The forced sub-spheres of
-// the linear step count by |y| too: forming dzeta itself cost them about four
-// instructions of their hundred, and the bound exceeds their largest |dzeta| by at most
-// the free response's part, which list_staleness only needs bounded.)
+// the linear step count by |y| too, so that step need not form dzeta: the bound exceeds
+// their largest |dzeta| by at most the free response's part, and list_staleness only
+// needs a bound.)
 double deviation_bound(double forced_sq, double z0_sq, double slope_sq, double offset_sq) {
   return std::max(std::sqrt(forced_sq), std::sqrt(z0_sq) + 2.0 * std::sqrt(slope_sq) + std::sqrt(offset_sq));
 }

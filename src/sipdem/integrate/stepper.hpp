@@ -12,8 +12,8 @@
 // stage computes the ones it needs, under `rigid` from their host's pose, under siphpm
 // from their host's free frame (free_motion.hpp) and, for the few perturbed ones, the
 // placement offsets the update stores. All are brought up to date at a neighbour-list
-// rebuild and by sync_subspheres. Writing 60000 sub-sphere states every step cost a
-// quarter of a rigid step.
+// rebuild and by sync_subspheres, so a step streams no per-sub-sphere arrays it does
+// not need.
 #include "sipdem/integrate/siphpm.hpp"
 #include "sipdem/neighbor/neighbor_list.hpp"
 #include "sipdem/physics/contact_forces.hpp"

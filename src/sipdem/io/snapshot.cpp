@@ -64,9 +64,9 @@ void append_png(png_structp png, png_bytep data, png_size_t length) {
   static_cast<std::string*>(png_get_io_ptr(png))->append(reinterpret_cast<const char*>(data), length);
 }
 
-// The RGB24 surface as a PNG, by libpng at zlib level 1 with the Sub filter. Cairo's own
-// writer uses the default level and adaptive filters: a third of a frame's output
-// time, for files about 10 % smaller.
+// The RGB24 surface as a PNG, by libpng at zlib level 1 with the Sub filter: Cairo's own
+// writer (default level, adaptive filters) compresses a little harder at a far higher
+// cost per frame.
 bool encode_png(cairo_surface_t* surface, std::string& out) {
   const int w = cairo_image_surface_get_width(surface), h = cairo_image_surface_get_height(surface);
   const int stride = cairo_image_surface_get_stride(surface);

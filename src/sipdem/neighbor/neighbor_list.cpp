@@ -67,8 +67,8 @@ std::vector<double> host_bounds(const World& w) {
     const size_t i = static_cast<size_t>(il);
     const size_t m0 = static_cast<size_t>(h.sub_begin[i]), m1 = m0 + static_cast<size_t>(h.sub_count[i]);
     double r = 0.0;
-    // sqrt, not hypot: the lengths are far from overflow, and hypot's care cost a
-    // quarter of the build.
+    // sqrt, not hypot: the lengths are far from overflow, and hypot's extra care is
+    // not needed in this hot loop.
     for (size_t m = m0; m < m1; ++m) {
       const double dx = b.x[m] - h.x[i], dy = b.y[m] - h.y[i];
       r = std::max(r, std::sqrt(dx * dx + dy * dy) + b.radius[m]);

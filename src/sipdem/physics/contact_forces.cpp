@@ -241,9 +241,8 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
           const size_t sk = static_cast<size_t>(k);
           const size_t j = static_cast<size_t>(a.partner[sk]);
           const size_t hj = static_cast<size_t>(a.host[j]);
-          // j's frame is taken where each use needs it, not held: held, all of a free frame
-          // is loaded for every listed pair (the siphpm stage's 6.8G instructions over
-          // 1501 settled-bed steps become 7.2G), where most need only its position.
+          // j's placement is taken where each use needs it, not held: held, all of a free
+          // frame would be loaded for every listed pair, where most need only its position.
           const Vec2 xj = subsphere_position<Motion>(a, j, host_placement<Motion>(a, hj));
           const Vec2 d = xi - xj;
           const double rj = a.radius[j];

@@ -10,8 +10,8 @@
 
 namespace sipdem {
 
-// Steps between two guard checks: a scan of the host arrays costs about 1 % of a step,
-// so every 10 steps is negligible, and it stops a blow-up before the runaway grains,
+// Steps between two guard checks: a scan of the host arrays is cheap next to a step, so
+// every 10 steps costs little, and it stops a blow-up before the runaway grains,
 // clamped to the rim of the cell grid, make the neighbour search quadratic.
 inline constexpr int64_t guard_interval = 10;
 
