@@ -15,6 +15,7 @@ add_executable(sipdem_tests
   test_outlet.cpp
   test_case_file.cpp
   test_siphpm.cpp
+  test_siphpm_reference.cpp
   test_checkpoint.cpp
   test_fields.cpp
   test_frame_output.cpp

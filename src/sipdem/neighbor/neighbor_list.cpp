@@ -67,8 +67,8 @@ std::vector<double> host_bounds(const World& w) {
     const size_t i = static_cast<size_t>(il);
     const size_t m0 = static_cast<size_t>(h.sub_begin[i]), m1 = m0 + static_cast<size_t>(h.sub_count[i]);
     double r = 0.0;
-    // sqrt, not hypot: the lengths are far from overflow, and hypot's care cost a
-    // quarter of the build.
+    // sqrt, not hypot: the lengths are far from overflow, and hypot's extra care is
+    // not needed in this hot loop.
     for (size_t m = m0; m < m1; ++m) {
       const double dx = b.x[m] - h.x[i], dy = b.y[m] - h.y[i];
       r = std::max(r, std::sqrt(dx * dx + dy * dy) + b.radius[m]);
@@ -287,7 +287,7 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
     }
   });
 
-  index_near_subspheres(h, list);
+  index_listed_subspheres(h, list);
   list.x_ref = h.x;
   list.y_ref = h.y;
   list.angle_ref = h.angle;
@@ -319,11 +319,11 @@ void index_subspheres(const Hosts& h, Keep keep, std::vector<int32_t>& begin, st
 }
 }  // namespace
 
-void index_near_subspheres(const Hosts& h, NeighborList& list) {
-  auto near = [&](size_t m) {
+void index_listed_subspheres(const Hosts& h, NeighborList& list) {
+  auto listed = [&](size_t m) {
     return list.row_begin[m + 1] > list.row_begin[m] || list.wall_begin[m + 1] > list.wall_begin[m];
   };
-  index_subspheres(h, near, list.near_begin, list.near_sub);
+  index_subspheres(h, listed, list.listed_sub_begin, list.listed_sub);
 }
 
 double list_staleness(const World& w, const NeighborList& list, double deviation) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 #include <utility>
 
 #include "sipdem/physics/contact_law.hpp"
@@ -14,7 +15,7 @@ namespace {
 // sub-spheres (rigid) sit at their anchors X + R(phi) s_m with the velocity V + Omega x
 // r, and need no force sums of their own; free sub-spheres (siphpm) sit at anchor +
 // dzeta with velocity u_m + dzeta_dot, and receive their own F_{i,m} and touching counts
-// (subs.own[m].force, touching).
+// (subs.free_sub_state[m].force, touching).
 enum class SubSphereMotion { slaved, free };
 
 // The arrays the contact stage reads and writes, as raw pointers taken once per thread
@@ -26,11 +27,11 @@ struct StageArrays {
   const double *ox, *oy, *radius;
   const int32_t* host;
   const FreeFrame* frames;
-  const Vec2* placed;
-  OwnState* own;
-  int16_t *touching, *stepped;
+  const Vec2* placement_offset;
+  FreeSubSphereState* free_sub_state;
+  int16_t *touching, *perturbed;
   double *host_fx, *host_fy, *host_torque;
-  const int32_t *near_begin, *near_sub, *row_begin, *partner, *wall_begin, *wall;
+  const int32_t *listed_sub_begin, *listed_sub, *row_begin, *partner, *wall_begin, *wall;
   double *history, *wall_history;
   uint8_t* active;
   double *pair_fx, *pair_fy, *pair_t_host;
@@ -39,12 +40,13 @@ struct StageArrays {
       : hx(w.hosts.x.data()), hy(w.hosts.y.data()), hvx(w.hosts.vx.data()), hvy(w.hosts.vy.data()),
         omega(w.hosts.omega.data()), mass(w.hosts.mass.data()), cos(rot.cos.data()), sin(rot.sin.data()),
         ox(w.subs.ox.data()), oy(w.subs.oy.data()), radius(w.subs.radius.data()), host(w.subs.host.data()),
-        frames(free ? free->frames.data() : nullptr), placed(w.subs.placed.data()),
-        own(w.subs.own.data()), touching(w.subs.touching.data()),
-        stepped(w.subs.stepped.data()), host_fx(w.hosts.fx.data()), host_fy(w.hosts.fy.data()),
-        host_torque(w.hosts.torque.data()), near_begin(list.near_begin.data()), near_sub(list.near_sub.data()),
-        row_begin(list.row_begin.data()), partner(list.partner.data()), wall_begin(list.wall_begin.data()),
-        wall(list.wall.data()), history(list.history.data()), wall_history(list.wall_history.data()),
+        frames(free ? free->frames.data() : nullptr), placement_offset(w.subs.placement_offset.data()),
+        free_sub_state(w.subs.free_sub_state.data()), touching(w.subs.touching.data()),
+        perturbed(w.subs.perturbed.data()), host_fx(w.hosts.fx.data()), host_fy(w.hosts.fy.data()),
+        host_torque(w.hosts.torque.data()), listed_sub_begin(list.listed_sub_begin.data()),
+        listed_sub(list.listed_sub.data()), row_begin(list.row_begin.data()), partner(list.partner.data()),
+        wall_begin(list.wall_begin.data()), wall(list.wall.data()), history(list.history.data()),
+        wall_history(list.wall_history.data()),
         active(out.active.data()), pair_fx(out.fx.data()), pair_fy(out.fy.data()), pair_t_host(out.t_host.data()) {}
 };
 
@@ -52,22 +54,20 @@ struct StageArrays {
 // (rigid) from its pose (X_i, phi_i) at their body-frame offsets s_m, as
 // place_subspheres_rigidly places them, so a rigid step writes no per-sub-sphere state;
 // free ones (siphpm) from its free frame at their placement offsets (free_motion.hpp), as
-// place_subspheres_siphpm places them. A free frame is copied once per host for the
-// host's own sub-spheres: the stage's stores (the own sums, of doubles) may alias it,
-// and every near sub-sphere would read it again. The slaved pose is read where it is
-// used: held in registers, it crowds the pair loop.
-template <SubSphereMotion Motion>
-struct HostFrame;
-template <>
-struct HostFrame<SubSphereMotion::slaved> {
-  size_t i;
+// place_subspheres_siphpm places them. HostPlacement<Motion> is what the stage holds per
+// host for that: SlavedHost, the host's index, its pose read where it is used (held in
+// registers, it crowds the pair loop); FreeHost, a copy of its free frame, taken once
+// per host since the stage's stores (the sub-spheres' sums, of doubles) may alias it.
+struct SlavedHost {
+  size_t index;
 };
-template <>
-struct HostFrame<SubSphereMotion::free> {
-  FreeFrame f;
+struct FreeHost {
+  FreeFrame frame;
 };
 template <SubSphereMotion Motion>
-[[gnu::always_inline]] inline HostFrame<Motion> host_frame(const StageArrays& a, size_t i) {
+using HostPlacement = std::conditional_t<Motion == SubSphereMotion::free, FreeHost, SlavedHost>;
+template <SubSphereMotion Motion>
+[[gnu::always_inline]] inline HostPlacement<Motion> host_placement(const StageArrays& a, size_t i) {
   if constexpr (Motion == SubSphereMotion::free) {
     return {a.frames[i]};
   } else {
@@ -75,37 +75,38 @@ template <SubSphereMotion Motion>
   }
 }
 
-// Where sub-sphere m of the host of frame f stands: X_i + rotate(o_m, c_i, s_i).
+// Where sub-sphere m of host h stands: X_i + rotate(o_m, c_i, s_i).
 template <SubSphereMotion Motion>
-[[gnu::always_inline]] inline Vec2 subsphere_position(const StageArrays& a, size_t m, const HostFrame<Motion>& f) {
+[[gnu::always_inline]] inline Vec2 subsphere_position(const StageArrays& a, size_t m, const HostPlacement<Motion>& h) {
   if constexpr (Motion == SubSphereMotion::free) {
-    return frame_position(f.f, a.placed[m]);
+    return frame_position(h.frame, a.placement_offset[m]);
   } else {
-    const Vec2 r = rotate(Vec2{a.ox[m], a.oy[m]}, a.cos[f.i], a.sin[f.i]);
-    return {a.hx[f.i] + r.x, a.hy[f.i] + r.y};
+    const Vec2 r = rotate(Vec2{a.ox[m], a.oy[m]}, a.cos[h.index], a.sin[h.index]);
+    return {a.hx[h.index] + r.x, a.hy[h.index] + r.y};
   }
 }
 
 // Its velocity, for position x: V_i + Omega_i x (x - X_i) if slaved; eq. 7's v_m = u_m +
-// dzeta_dot if free, V' + rotate(placed, vc, vs) + placed_rate from the free frame
+// dzeta_dot if free, V' + rotate(placement offset, vc, vs) + placement_velocity from the free frame
 // (free_motion.hpp). No velocity is stored: only touching pairs need one, so it is
 // formed here, for them alone.
 template <SubSphereMotion Motion>
-[[gnu::always_inline]] inline Vec2 subsphere_velocity(const StageArrays& a, size_t m, const HostFrame<Motion>& f,
+[[gnu::always_inline]] inline Vec2 subsphere_velocity(const StageArrays& a, size_t m, const HostPlacement<Motion>& h,
                                                       Vec2 x) {
   if constexpr (Motion == SubSphereMotion::free) {
-    return frame_velocity(f.f, a.placed[m], a.own[m].placed_rate);
+    return frame_velocity(h.frame, a.placement_offset[m], a.free_sub_state[m].placement_velocity);
   } else {
-    return Vec2{a.hvx[f.i], a.hvy[f.i]} + cross(a.omega[f.i], x - Vec2{a.hx[f.i], a.hy[f.i]});
+    const size_t i = h.index;
+    return Vec2{a.hvx[i], a.hvy[i]} + cross(a.omega[i], x - Vec2{a.hx[i], a.hy[i]});
   }
 }
 
-// A free sub-sphere given its first force joins its host's stepped ones (free_motion.hpp).
+// A free sub-sphere given its first force joins its host's perturbed ones (free_motion.hpp).
 // Called only by the thread that owns host i, and no other reads the flag in the stage.
-[[gnu::always_inline]] inline void mark_stepped(int16_t* stepped, SteppedSubSpheres& st, const Hosts& h, size_t m,
+[[gnu::always_inline]] inline void mark_perturbed(int16_t* perturbed, PerturbedSubSpheres& st, const Hosts& h, size_t m,
                                                 size_t i) {
-  if (stepped[m]) return;
-  stepped[m] = 1;
+  if (perturbed[m]) return;
+  perturbed[m] = 1;
   st.sub[static_cast<size_t>(h.sub_begin[i] + st.count[i]++)] = static_cast<int32_t>(m);
 }
 
@@ -161,17 +162,17 @@ struct HostPairCounts {
 
 // Counts host hi's touching pairs, by the same tests as the contact stage's.
 template <SubSphereMotion Motion>
-void count_host_pairs(const World& w, const StageArrays& a, size_t hi, const HostFrame<Motion>& fi,
+void count_host_pairs(const World& w, const StageArrays& a, size_t hi, const HostPlacement<Motion>& host_i,
                       HostPairCounts& counts) {
   counts.partners.clear();
-  for (int32_t n = a.near_begin[hi]; n < a.near_begin[hi + 1]; ++n) {
-    const size_t si = static_cast<size_t>(a.near_sub[static_cast<size_t>(n)]);
-    const Vec2 xi = subsphere_position<Motion>(a, si, fi);
+  for (int32_t n = a.listed_sub_begin[hi]; n < a.listed_sub_begin[hi + 1]; ++n) {
+    const size_t si = static_cast<size_t>(a.listed_sub[static_cast<size_t>(n)]);
+    const Vec2 xi = subsphere_position<Motion>(a, si, host_i);
     const double ri = a.radius[si];
     for (int32_t k = a.row_begin[si]; k < a.row_begin[si + 1]; ++k) {
       const size_t j = static_cast<size_t>(a.partner[static_cast<size_t>(k)]);
       const size_t hj = static_cast<size_t>(a.host[j]);
-      const Vec2 d = xi - subsphere_position<Motion>(a, j, host_frame<Motion>(a, hj));
+      const Vec2 d = xi - subsphere_position<Motion>(a, j, host_placement<Motion>(a, hj));
       if (Gap{d, dot(d, d)}.touches(ri + a.radius[j])) counts.add(static_cast<int32_t>(hj));
     }
     for (int32_t k = a.wall_begin[si]; k < a.wall_begin[si + 1]; ++k) {
@@ -203,8 +204,8 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
 #pragma omp for schedule(static, 16)
     for (long il = 0; il < n_hosts; ++il) {
       const size_t hi = static_cast<size_t>(il);
-      const HostFrame<Motion> fi = host_frame<Motion>(a, hi);
-      if constexpr (per_host_pair) count_host_pairs<Motion>(w, a, hi, fi, counts);
+      const HostPlacement<Motion> host_i = host_placement<Motion>(a, hi);
+      if constexpr (per_host_pair) count_host_pairs<Motion>(w, a, hi, host_i, counts);
       const Vec2 Xi{a.hx[hi], a.hy[hi]};
       const double om_i = a.omega[hi];
       const double mi = a.mass[hi];
@@ -212,26 +213,26 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
       double t_host = 0.0;
       // Only the host's sub-spheres with a listed pair or wall: most of a clump's are
       // inside the bed's skin of other clumps' reach, never near anything.
-      for (int32_t n = a.near_begin[hi]; n < a.near_begin[hi + 1]; ++n) {
-        const size_t si = static_cast<size_t>(a.near_sub[static_cast<size_t>(n)]);
+      for (int32_t n = a.listed_sub_begin[hi]; n < a.listed_sub_begin[hi + 1]; ++n) {
+        const size_t si = static_cast<size_t>(a.listed_sub[static_cast<size_t>(n)]);
         const int32_t k0 = a.row_begin[si], k1 = a.row_begin[si + 1];
         const int32_t w0 = a.wall_begin[si], w1 = a.wall_begin[si + 1];
-        const Vec2 xi = subsphere_position<Motion>(a, si, fi);
+        const Vec2 xi = subsphere_position<Motion>(a, si, host_i);
         // its velocity, for touching pairs only (most listed ones do not touch)
-        const auto vi = [&] { return subsphere_velocity<Motion>(a, si, fi, xi); };
+        const auto vi = [&] { return subsphere_velocity<Motion>(a, si, host_i, xi); };
         const double ri = a.radius[si];
         // Its own sums (free only): the i side, from the pairs and walls where it
         // overlaps, added where it overlaps (the gather adds the j side). They enter at
-        // zero, as the update leaves them, so most near sub-spheres, which touch nothing,
-        // keep the zero and their lines unwritten; one that overlaps is stepped, with a
+        // zero, as the update leaves them, so most listed sub-spheres, which touch nothing,
+        // keep the zero and their lines unwritten; one that overlaps is perturbed, with a
         // zero force once and then dropped, its offset still zero. The record is the one
-        // vi() read its placed_rate from. Its touching count and its flag are written
-        // once, after its pairs and walls: the pair loop then holds two counts, not three
-        // more arrays.
+        // vi() read its placement_velocity from. Its touching count and its flag are
+        // written once, after its pairs and walls: the pair loop then holds two counts,
+        // not three more arrays.
         int32_t overlaps = 0, touches = 0;
-        const auto add_to_own = [&](const ContactForce& f) {
+        const auto add_to_subsphere_force = [&](const ContactForce& f) {
           if constexpr (free_subs) {
-            a.own[si].force += f.force;
+            a.free_sub_state[si].force += f.force;
             ++overlaps;
             touches += f.normal > 0.0;
           }
@@ -240,10 +241,9 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
           const size_t sk = static_cast<size_t>(k);
           const size_t j = static_cast<size_t>(a.partner[sk]);
           const size_t hj = static_cast<size_t>(a.host[j]);
-          // j's frame is taken where each use needs it, not held: held, all of a free frame
-          // is loaded for every listed pair (the siphpm stage's 6.8G instructions over
-          // 1501 settled-bed steps become 7.2G), where most need only its position.
-          const Vec2 xj = subsphere_position<Motion>(a, j, host_frame<Motion>(a, hj));
+          // j's placement is taken where each use needs it, not held: held, all of a free
+          // frame would be loaded for every listed pair, where most need only its position.
+          const Vec2 xj = subsphere_position<Motion>(a, j, host_placement<Motion>(a, hj));
           const Vec2 d = xi - xj;
           const double rj = a.radius[j];
           const double rsum = ri + rj;
@@ -260,7 +260,7 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
           max_overlap = std::max(max_overlap, overlap);
           const Vec2 Xj{a.hx[hj], a.hy[hj]};
           const Vec2 lj = nrm * (rj - 0.5 * overlap);  // the lever from j's centre
-          const Vec2 vj = subsphere_velocity<Motion>(a, j, host_frame<Motion>(a, hj), xj);
+          const Vec2 vj = subsphere_velocity<Motion>(a, j, host_placement<Motion>(a, hj), xj);
           const Vec2 v_rel = (vi() + cross(om_i, li)) - (vj + cross(a.omega[hj], lj));
           const double mj = a.mass[hj];
           double eta = two_zeta_sqrt_k * std::sqrt(mi * mj / (mi + mj));
@@ -274,7 +274,7 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
           a.pair_fx[sk] = -f.force.x;
           a.pair_fy[sk] = -f.force.y;
           a.pair_t_host[sk] = cross(point - Xj, -f.force);
-          add_to_own(f);
+          add_to_subsphere_force(f);
         }
         for (int32_t k = w0; k < w1; ++k) {
           const size_t sk = static_cast<size_t>(k);
@@ -295,12 +295,12 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
           const ContactForce f = contact_force(c, nrm, overlap, v_rel, dt, a.wall_history[sk]);
           f_host += f.force;
           t_host += cross(xi + li - Xi, f.force);
-          add_to_own(f);
+          add_to_subsphere_force(f);
         }
         if constexpr (free_subs) {
           if (overlaps > 0) {
             a.touching[si] = static_cast<int16_t>(a.touching[si] + touches);
-            mark_stepped(a.stepped, free->stepped, w.hosts, si, hi);
+            mark_perturbed(a.perturbed, free->perturbed, w.hosts, si, hi);
           }
         }
       }
@@ -319,8 +319,8 @@ struct GatherArrays {
   const int32_t *sub_begin, *sub_count, *col_begin, *col_pair, *partner;
   const uint8_t* active;
   const double *pair_fx, *pair_fy, *pair_t_host;
-  OwnState* own;
-  int16_t *touching, *stepped;
+  FreeSubSphereState* free_sub_state;
+  int16_t *touching, *perturbed;
 
   GatherArrays(World& w, const NeighborList& list, const PairForces& pf)
       : vx(w.hosts.vx.data()), vy(w.hosts.vy.data()), omega(w.hosts.omega.data()), mass(w.hosts.mass.data()),
@@ -328,13 +328,14 @@ struct GatherArrays {
         torque(w.hosts.torque.data()), sub_begin(w.hosts.sub_begin.data()), sub_count(w.hosts.sub_count.data()),
         col_begin(list.col_begin.data()), col_pair(list.col_pair.data()), partner(list.partner.data()),
         active(pf.active.data()), pair_fx(pf.fx.data()), pair_fy(pf.fy.data()), pair_t_host(pf.t_host.data()),
-        own(w.subs.own.data()), touching(w.subs.touching.data()), stepped(w.subs.stepped.data()) {}
+        free_sub_state(w.subs.free_sub_state.data()), touching(w.subs.touching.data()),
+        perturbed(w.subs.perturbed.data()) {}
 };
 
 // Adds the reactions where the host's sub-spheres are the j side (their slots are
 // contiguous: the transpose is ordered by sub-sphere, and a host's sub-spheres are
 // contiguous), the body forces, and the restoring reaction; free sub-spheres receive
-// their j-side shares too, in the same fixed order, and join the stepped ones.
+// their j-side shares too, in the same fixed order, and join the perturbed ones.
 template <SubSphereMotion Motion>
 void gather(World& w, const NeighborList& list, const PairForces& pf, double drag, FreeMotion* free,
             const RestoringReaction* reaction) {
@@ -360,9 +361,9 @@ void gather(World& w, const NeighborList& list, const PairForces& pf, double dra
         t += a.pair_t_host[k];
         if constexpr (free_subs) {  // onto the i-side sum of the contact stage (or zero)
           const size_t m = static_cast<size_t>(a.partner[k]);
-          a.own[m].force += Vec2{a.pair_fx[k], a.pair_fy[k]};
+          a.free_sub_state[m].force += Vec2{a.pair_fx[k], a.pair_fy[k]};
           ++a.touching[m];
-          mark_stepped(a.stepped, free->stepped, w.hosts, m, i);
+          mark_perturbed(a.perturbed, free->perturbed, w.hosts, m, i);
         }
       }
       if (reaction) {  // -R of the step at the anchors (siphpm)

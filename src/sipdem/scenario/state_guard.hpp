@@ -10,8 +10,8 @@
 
 namespace sipdem {
 
-// Steps between two guard checks: a scan of the host arrays costs about 1 % of a step,
-// so every 10 steps is negligible, and it stops a blow-up before the runaway grains,
+// Steps between two guard checks: a scan of the host arrays is cheap next to a step, so
+// every 10 steps costs little, and it stops a blow-up before the runaway grains,
 // clamped to the rim of the cell grid, make the neighbour search quadratic.
 inline constexpr int64_t guard_interval = 10;
 
@@ -22,9 +22,9 @@ inline constexpr double blowup_speed_factor = 20.0;
 // Throws NumericalFailure (hopper_run.hpp) naming the first host (by its id) whose
 // pose or velocity is not finite, whose speed exceeds the bound, or (siphpm) one of whose
 // sub-spheres is not finite or farther from its anchor than its own diameter, with the
-// likely causes for this case and what to change. Under siphpm `stepped` lists the
+// likely causes for this case and what to change. Under siphpm `perturbed` lists the
 // sub-spheres with an offset of their own (Stepper::free), the only ones whose own state
 // can go wrong; empty under rigid.
-void check_state(const World& w, const SteppedSubSpheres& stepped, int64_t step, const ResolvedCase& c);
+void check_state(const World& w, const PerturbedSubSpheres& perturbed, int64_t step, const ResolvedCase& c);
 
 }  // namespace sipdem

@@ -27,25 +27,25 @@ struct alignas(64) FreeResponse {
   Vec2 v0, v_sx;  // m/s, and m/s per m
 };
 
-// siphpm: what a sub-sphere's own update reads and writes while it is stepped, and what
-// the contact stage reads and writes for it where it touches, as one cache line: most
-// sub-spheres are not stepped, so the update and the contact stage touch one line per
-// stepped or touching sub-sphere, not a line in each of four arrays that every step
-// streams whole. Zero for every sub-sphere that is not stepped.
-struct alignas(64) OwnState {
+// FreeSubSphereState (siphpm): what a free sub-sphere's update reads and writes while it
+// is perturbed, and what the contact stage reads and writes for it where it touches, as
+// one cache line: most sub-spheres are not perturbed, so the update and the contact
+// stage touch one line per perturbed or touching sub-sphere, not a line in each of four
+// arrays that every step streams whole. Zero for every sub-sphere that is not perturbed.
+struct alignas(64) FreeSubSphereState {
   // The sums of the last contact stage on the sub-sphere (F_{i,m} of eq. 7), zero
   // between the update, which reads and clears them, and the contact stage, which
   // refills them.
   Vec2 force;        // N
   // Its deviation from the anchor on the border and its rate (eq. 4), the state eq. 7
   // advances, as the offset y from its host's free response: dzeta = dzeta_free(s) + y
-  // (siphpm.hpp). y is exactly zero unless the sub-sphere is stepped, which it is from
+  // (siphpm.hpp). y is exactly zero unless the sub-sphere is perturbed, which it is from
   // the contact stage that first gives it a force until its offset has died out.
   Vec2 dzeta;        // y, m
   Vec2 dzeta_rate;   // y', m/s
   // What it adds to its host's free-frame velocity at its placement offset,
   // y' - rotate(R'^-1 y, vc, vs) (free_motion.hpp).
-  Vec2 placed_rate;  // m/s
+  Vec2 placement_velocity;  // m/s
 };
 
 struct Hosts {
@@ -83,16 +83,18 @@ struct SubSpheres {
   std::vector<int32_t> host;          // owner i
   // The free-motion state, siphpm only: empty under `rigid` (a slaved sub-sphere has no
   // state of its own), sized by allocate_free_state. (Each Vec2 holds x and y side by
-  // side, so the update loads and stores it in one instruction, lanes.hpp.)
-  std::vector<OwnState> own;          // force sums, offset and rate, placed rate (above)
+  // side, so the update loads and stores it in one instruction, packed_vec2.hpp.)
+  std::vector<FreeSubSphereState> free_sub_state;  // force sums, offset and rate, placement velocity
   // (two bytes each, so that a host's fit in one cache line: the contact stage, the
   // gather and the update each touch them at random, for the sub-spheres that touch)
   std::vector<int16_t> touching;      // touching contacts of the last contact stage (as own.force)
-  std::vector<int16_t> stepped;       // 1: advanced every step; 0: y = 0, follows the free response
+  // perturbed: a contact force has reached it lately, so it carries an offset y of its
+  // own and is advanced one by one (1); else y = 0 and it follows the free response (0)
+  std::vector<int16_t> perturbed;
   // where the contact stage places it from its host's free frame: s + R'^-1 y
   // (free_motion.hpp), the body-frame offset s itself where y = 0. Every listed pair
   // reads it, touching or not, so it is an array of its own.
-  std::vector<Vec2> placed;           // m
+  std::vector<Vec2> placement_offset;  // m
   // its velocity v_m = u_m + dzeta_dot at the last sub-sphere update, m/s: with
   // restoring_reaction the host's reaction is the R that balances the change of m_p v_m
   // over a step, so the previous value is state (written only with the reaction on).
@@ -145,8 +147,8 @@ struct World {
 // Every per-host and per-sub-sphere array in one fixed order, for code that treats them
 // alike (renumbering, checkpoints and their checks); the argument may be const. The base
 // arrays of the sub-spheres hold one entry per sub-sphere, the free-motion ones (siphpm)
-// one each or none, and so does SubSpheres::own, whose fields own_fields lists. A new
-// field goes into one of these lists and nowhere else.
+// one each or none, and so does SubSpheres::free_sub_state, whose fields
+// free_sub_state_fields lists. A new field goes into one of these lists and nowhere else.
 template <class H>
 auto host_doubles(H& h) {
   return std::array{&h.x,  &h.y,      &h.angle,    &h.vx,          &h.vy,   &h.omega, &h.fx,
@@ -166,15 +168,16 @@ auto base_ints(B& b) {
 }
 template <class B>
 auto free_vec2s(B& b) {
-  return std::array{&b.prev_v, &b.placed};
+  return std::array{&b.prev_v, &b.placement_offset};
 }
 template <class B>
 auto free_ints(B& b) {
-  return std::array{&b.touching, &b.stepped};
+  return std::array{&b.touching, &b.perturbed};
 }
-// The four vectors of a sub-sphere's own state (OwnState), in checkpoint order.
-inline constexpr std::array own_fields{&OwnState::force, &OwnState::dzeta, &OwnState::dzeta_rate,
-                                       &OwnState::placed_rate};
+// The four vectors of a sub-sphere's own state (FreeSubSphereState), in checkpoint order.
+inline constexpr std::array free_sub_state_fields{&FreeSubSphereState::force, &FreeSubSphereState::dzeta,
+                                                  &FreeSubSphereState::dzeta_rate,
+                                                  &FreeSubSphereState::placement_velocity};
 // The four vectors of a free response's two affine maps (as above; the argument may be const).
 template <class R>
 auto response_maps(R& r) {
@@ -182,7 +185,7 @@ auto response_maps(R& r) {
 }
 
 // Sizes the free-motion arrays to every sub-sphere and the free responses to every host:
-// at rest on their anchors, none stepped, placed at their body-frame offsets (siphpm;
+// at rest on their anchors, none perturbed, placed at their body-frame offsets (siphpm;
 // idempotent).
 void allocate_free_state(World& w);
 
