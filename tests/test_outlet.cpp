@@ -119,9 +119,9 @@ TEST(OutletProfile, TableAndPlotOfAProfile) {
   size_t points = 0;
   for (size_t at = svg.find("<circle"); at != std::string::npos; at = svg.find("<circle", at + 1)) ++points;
   EXPECT_EQ(points, 2u);
-  EXPECT_NE(svg.find("id=\"fit\""), std::string::npos);
-  EXPECT_NE(svg.find("id=\"solid-fraction\""), std::string::npos);
-  EXPECT_EQ(outlet_profile_svg(p, std::nullopt, "t").find("id=\"fit\""), std::string::npos);
+  EXPECT_NE(svg.find("id=\"series-fit\""), std::string::npos);
+  EXPECT_NE(svg.find("id=\"series-solid-fraction\""), std::string::npos);
+  EXPECT_EQ(outlet_profile_svg(p, std::nullopt, "t").find("id=\"series-fit\""), std::string::npos);
 }
 
 // One small square per column of width c, its top on y = tan(a) (|x| - x0) with 25 deg on

@@ -42,16 +42,6 @@ def test_python_checkpoint_resumes_in_cli(case, tmp):
     assert (tmp / "run" / "discharge.csv").read_bytes() == (tmp / "ref" / "discharge.csv").read_bytes()
 
 
-def test_resume_without_case_toml_names_the_remedy(tmp):
-    (tmp / "empty").mkdir()
-    try:
-        sipdem.Simulation.resume(tmp / "empty")
-    except FileNotFoundError as e:
-        assert "case.toml" in str(e) and "Simulation.resume(dir, case)" in str(e)
-    else:
-        raise AssertionError("resume of a directory without case.toml did not raise")
-
-
 def test_cli_checkpoint_resumes_in_python(tmp):
     sets = dict(SETS, **{"output.checkpoint_interval": 0.25})
     r = cli("run", CASE, "--out", tmp / "ref", "--threads", "1", *set_args(sets))

@@ -1,8 +1,8 @@
 #include "sipdem/io/outlet_table.hpp"
 
-#include <algorithm>
-
 #include <fmt/format.h>
+
+#include "sipdem/io/svg_plot.hpp"
 
 namespace sipdem {
 
@@ -15,57 +15,28 @@ std::string outlet_profile_csv(const std::vector<OutletBin>& profile, const std:
   return s;
 }
 
-namespace {
-
-// The plot area in pixels and the map of (2x/D, value / top) onto it.
-constexpr double left_px = 70, right_px = 570, top_px = 50, bottom_px = 330;
-double px(double u) { return left_px + 0.5 * (u + 1.0) * (right_px - left_px); }
-double py(double f) { return bottom_px - f * (bottom_px - top_px); }
-
-}  // namespace
-
+// -v_y and the solid fraction share one axis: outlet speeds of granular flows are of order
+// sqrt(g D), below a few m/s, and the fraction lies in [0, 1].
 std::string outlet_profile_svg(const std::vector<OutletBin>& profile, const std::optional<SelfSimilarFit>& fit,
                                const std::string& title) {
-  double v_top = fit ? fit->v0 : 0.0;
-  for (const OutletBin& b : profile)
-    if (b.v_y) v_top = std::max(v_top, -*b.v_y);
-  v_top = v_top > 0.0 ? 1.15 * v_top : 1.0;
-  std::string s = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"640\" height=\"390\" font-family=\"sans-serif\" "
-                  "font-size=\"13\">\n<rect width=\"640\" height=\"390\" fill=\"white\"/>\n";
-  s += fmt::format("<text x=\"{}\" y=\"28\">{}</text>\n", left_px, title);
-  s += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"black\"/>\n", left_px,
-                   top_px, right_px - left_px, bottom_px - top_px);
-  for (int k = 0; k <= 4; ++k) {
-    const double u = -1.0 + 0.5 * k, f = 0.25 * k;
-    s += fmt::format("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">{:g}</text>\n", px(u), bottom_px + 18, u);
-    s += fmt::format("<text x=\"{}\" y=\"{:.1f}\" text-anchor=\"end\">{:.3g}</text>\n", left_px - 6, py(f) + 4,
-                     f * v_top);
-    s += fmt::format("<text x=\"{}\" y=\"{:.1f}\" fill=\"#888\">{:g}</text>\n", right_px + 6, py(f) + 4, f);
+  Plot p{title, "2x / D", "-v_y (m/s), solid fraction", false, {}, {}, "", false};
+  PlotSeries speed{"series-velocity", "-v_y", {}, {}, PlotStyle::points, "#1f4e99"};
+  PlotSeries solid{"series-solid-fraction", "solid fraction", {}, {}, PlotStyle::line, "#888888"};
+  for (const OutletBin& b : profile) {
+    if (b.v_y) speed.x.push_back(2.0 * b.x_over_D), speed.y.push_back(-*b.v_y);
+    solid.x.push_back(2.0 * b.x_over_D), solid.y.push_back(b.solid_fraction);
   }
-  s += fmt::format("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">2x / D</text>\n", px(0.0), bottom_px + 40);
-  s += fmt::format("<text transform=\"translate(18,{:.1f}) rotate(-90)\" text-anchor=\"middle\">-v_y (m/s)</text>\n",
-                   py(0.5));
-  s += fmt::format("<text transform=\"translate(628,{:.1f}) rotate(-90)\" text-anchor=\"middle\" fill=\"#888\">solid "
-                   "fraction</text>\n",
-                   py(0.5));
-  std::string solid;
-  for (const OutletBin& b : profile) solid += fmt::format("{:.1f},{:.1f} ", px(2.0 * b.x_over_D), py(b.solid_fraction));
-  s += fmt::format("<polyline id=\"solid-fraction\" points=\"{}\" fill=\"none\" stroke=\"#888\" "
-                   "stroke-dasharray=\"5,4\"/>\n",
-                   solid);
+  p.series = {speed, solid};
   if (fit) {
-    std::string curve;
+    PlotSeries curve{"series-fit", fmt::format("v0 sqrt(1 - (2x/D)^2), v0 = {:.3g} m/s", fit->v0), {}, {},
+                     PlotStyle::line, "#c0392b"};
     for (int k = 0; k <= 100; ++k) {
       const double u = -1.0 + 0.02 * k;
-      curve += fmt::format("{:.1f},{:.1f} ", px(u), py(fit->v0 * self_similar_shape(0.5 * u) / v_top));
+      curve.x.push_back(u), curve.y.push_back(fit->v0 * self_similar_shape(0.5 * u));
     }
-    s += fmt::format("<polyline id=\"fit\" points=\"{}\" fill=\"none\" stroke=\"#c0392b\" stroke-width=\"2\"/>\n", curve);
+    p.series.push_back(curve);
   }
-  s += "<g id=\"velocity\" fill=\"#1f4e99\">\n";
-  for (const OutletBin& b : profile)
-    if (b.v_y) s += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"4\"/>\n", px(2.0 * b.x_over_D), py(-*b.v_y / v_top));
-  s += "</g>\n</svg>\n";
-  return s;
+  return svg_plot(p);
 }
 
 }  // namespace sipdem
