@@ -58,7 +58,7 @@ bool encode(const std::string& dir, int fps, const std::string& out, const std::
 int render(const std::string& dir, const std::string& colour, bool movie, int fps) {
   int n = 0;
   try {
-    n = render_snapshots(dir, colour == "speed" ? Colouring::speed : colour == "species" ? Colouring::species : Colouring::layer);
+    n = render_snapshots(dir, colouring_named(colour));
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n(render reads DIR/walls.vtp and DIR/frames/*.vtp written by `sipdem run` with "
                        "output.frame_interval > 0)\n", e.what());

@@ -236,9 +236,10 @@ class Simulation:
 
     def render(self, colour="layer"):
         """A picture of the hopper now, as the run's snapshots draw it: a PNG (bytes) that
-        a notebook shows inline. colour: "layer" (initial height bands) or "speed"."""
-        if colour not in ("layer", "speed"):
-            raise ValueError(f'render: colour={colour!r}; expected "layer" or "speed"')
+        a notebook shows inline. colour: "layer" (initial height bands), "speed" or
+        "species" (a mixture's [[species]])."""
+        if colour not in ("layer", "speed", "species"):
+            raise ValueError(f'render: colour={colour!r}; expected "layer", "speed" or "species"')
         return PNG(self._core.render(colour))
 
     def _repr_png_(self):

@@ -179,7 +179,7 @@ PYBIND11_MODULE(_sipdem, m) {
            })
       .def("render", [](Simulation& s, const std::string& colour) {
         s.check_idle();
-        const std::string png = s.core->render(colour == "speed" ? Colouring::speed : Colouring::layer);
+        const std::string png = s.core->render(colouring_named(colour));
         return py::bytes(png);
       });
 }

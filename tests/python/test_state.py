@@ -104,3 +104,13 @@ def test_render_is_png(case):
     sim = sipdem.Simulation(case, threads=1)
     png = sim.render(colour="speed")
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and png._repr_png_() == bytes(png)
+
+
+def test_render_colours_a_mixture_by_species():
+    case = sipdem.load_case(CASE.parent / "hopper_circle_hexagon.toml",
+                            overrides={"particles.count": 60, "simulation.end_time": 0.05})
+    sim = sipdem.Simulation(case, threads=1)
+    sim.advance_to(0.05)
+    assert set(np.unique(sim.particles.species)) == {0, 1}
+    by_species, by_layer = sim.render(colour="species"), sim.render(colour="layer")
+    assert by_species[:8] == b"\x89PNG\r\n\x1a\n" and bytes(by_species) != bytes(by_layer)

@@ -687,7 +687,7 @@ HopperCase read_case(Reader& rd) {
   o.frame_interval = rd.number_or("output", "frame_interval", o.frame_interval, [](double v) { return v >= 0.0; },
                                   "a time in seconds >= 0 (0 = no frames)", "0.1");
   const std::string colour = rd.choice("output", "colour", "layer", {"layer", "speed", "species"});
-  o.colour = colour == "speed" ? Colouring::speed : colour == "species" ? Colouring::species : Colouring::layer;
+  o.colour = colouring_named(colour);
   o.checkpoint_interval = rd.number_or("output", "checkpoint_interval", o.checkpoint_interval,
                                        [](double v) { return v >= 0.0; },
                                        "a simulated time in seconds >= 0 (0 = no checkpoints)", "1.0");

@@ -64,6 +64,10 @@ std::string to_string(Colouring c) {
   return c == Colouring::speed ? "speed" : c == Colouring::species ? "species" : "layer";
 }
 
+Colouring colouring_named(const std::string& name) {
+  return name == "speed" ? Colouring::speed : name == "species" ? Colouring::species : Colouring::layer;
+}
+
 double clog_detect_time(const HopperCase& c) { return c.clogging.detect_time.value_or(c.hopper.clog_time); }
 
 std::string to_string(SizeDistribution d) {

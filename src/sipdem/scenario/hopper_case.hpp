@@ -253,6 +253,8 @@ std::string to_string(RestoringIntegrator i);
 std::string to_string(ObstacleShape s);
 std::string to_string(Unclog u);
 std::string to_string(Colouring c);
+// The colouring of a name to_string gives ("layer" for any other).
+Colouring colouring_named(const std::string& name);
 
 // The time without an exit that means a clog: clogging.detect_time, or hopper.clog_time.
 double clog_detect_time(const HopperCase& c);
