@@ -64,6 +64,16 @@ def side_axis(ax, rows):
     return max_sides
 
 
+def case_shapes(cases):
+    """The study's shape names in its order (a vertices file's case shape is its stem)."""
+    return list(dict.fromkeys(c["shape"] for c in cases))
+
+
+def regular(rows):
+    """The rows of regular polygons and the circle: those with a number of sides."""
+    return [r for r in rows if r["sides"] != ""]
+
+
 def by_angle(rows):
     angles = sorted({num(r["base_angle"]) for r in rows})
     return [(a, [r for r in rows if num(r["base_angle"]) == a]) for a in angles]
@@ -79,7 +89,7 @@ def discharge_curves(study, cases, plots):
     angles = sorted({num(c["base_angle"]) for c in finished})
     fig, axes = plt.subplots(1, len(angles), figsize=(4.2 * len(angles), 3.6), squeeze=False, sharey=True)
     for ax, angle in zip(axes[0], angles):
-        for shape in study["shapes"]:
+        for shape in case_shapes(cases):
             runs = []
             for c in finished:
                 if c["shape"] == shape and num(c["base_angle"]) == angle:
@@ -113,6 +123,27 @@ def flow_rate_vs_sides(rows, plots):
     ax.legend(title="base angle")
     ax.grid(alpha=0.3)
     return save(fig, plots, "flow_rate_vs_sides")
+
+
+def flow_rate_vs_roundness(rows, plots):
+    """Every shape, regular or not, at its roundness 4 pi A / P^2; each point named."""
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for angle, group in by_angle(rows):
+        group = sorted(group, key=lambda r: num(r["roundness"]))
+        x = [num(r["roundness"]) for r in group]
+        y = [num(r["flow_rate_particles_per_second_mean"]) for r in group]
+        err = [0.0 if math.isnan(num(r["flow_rate_particles_per_second_sd"])) else
+               num(r["flow_rate_particles_per_second_sd"]) for r in group]
+        ax.errorbar(x, y, yerr=err, marker="o", capsize=3, linestyle="none",
+                    label=f"{angle:g}°")[0].set_gid(series_id("roundness", angle))
+        for r, xi, yi in zip(group, x, y):
+            ax.annotate(r["shape"], (xi, yi), fontsize=7, xytext=(3, 3), textcoords="offset points")
+    ax.set_xlabel("roundness 4πA/P²")
+    ax.set_ylabel("flow rate (particles/s)")
+    ax.set_title("flow rate (fit of 20–80 % discharged), mean ± sd over seeds")
+    ax.legend(title="base angle")
+    ax.grid(alpha=0.3)
+    return save(fig, plots, "flow_rate_vs_roundness")
 
 
 def voidage_vs_sides(rows, plots):
@@ -151,7 +182,8 @@ def snapshot_frames(case_dir, n=4):
 def snapshots(study, cases, plots):
     """The extreme shapes of the study side by side (middle base angle, seed 1), as the run
     rendered them (coloured by initial height layer). None if the runs wrote no snapshots."""
-    shapes = [study["shapes"][0], study["shapes"][-1]] if len(study["shapes"]) > 1 else study["shapes"]
+    names = case_shapes(cases)
+    shapes = [names[0], names[-1]] if len(names) > 1 else names
     angles = sorted(study["base_angles"])
     angle = angles[len(angles) // 2]
     rows = []
@@ -379,8 +411,13 @@ def roundness_report(study_dir, study, run, cases):
                                        "Voidage, steady discharge: mean of series.csv rows in that window."),
               ("table", header, table), ("h2", "Figures")]
     blocks.append(("img", discharge_curves(study, cases, plots), "Discharged fraction against time"))
-    blocks.append(("img", flow_rate_vs_sides(rows, plots), "Flow rate against the number of sides"))
-    blocks.append(("img", voidage_vs_sides(rows, plots), "Voidage against the number of sides"))
+    polygons = regular(rows)
+    if polygons:
+        blocks.append(("img", flow_rate_vs_sides(polygons, plots), "Flow rate against the number of sides"))
+        blocks.append(("img", voidage_vs_sides(polygons, plots), "Voidage against the number of sides"))
+    if len(polygons) < len(rows):
+        blocks.append(("img", flow_rate_vs_roundness(rows, plots),
+                       "Flow rate against roundness, every shape (rectangles and outlines have no number of sides)"))
     snap = snapshots(study, cases, plots)
     if snap:
         blocks.append(("img", snap, "Snapshots of the discharge of the extreme shapes"))
@@ -489,10 +526,12 @@ def fidelity_report(study_dir, study, run, cases):
                       fmt(num(r["envelope_area_over_A"]), ".3f")])
     blocks.append(("table", ["configuration", "shape", "base angle (deg)", "repeats", "flow rate (particles/s)",
                              "clogs", "face e", "corner e", "onset (deg)", "onset mode", "envelope area / A"], table))
-    blocks += [("h2", "Figures"),
-               ("img", flow_rate_by_configuration(rows, confs, plots),
-                "Flow rate against the number of sides, per configuration (error bars: sd over seeds)")]
-    probe_fig = probe_by_configuration(rows, confs, plots)
+    polygons = regular(rows)
+    blocks.append(("h2", "Figures"))
+    if polygons:
+        blocks.append(("img", flow_rate_by_configuration(polygons, confs, plots),
+                       "Flow rate against the number of sides, per configuration (error bars: sd over seeds)"))
+    probe_fig = probe_by_configuration(polygons, confs, plots) if polygons else None
     if probe_fig:
         blocks.append(("img", probe_fig, "Probe figures against the number of sides, per configuration"))
     effects = []

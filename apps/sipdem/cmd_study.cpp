@@ -1,5 +1,6 @@
 // sipdem study roundness|beverloo|fidelity: a whole study as ordinary runs, resumable, spread over
 // --jobs processes and MPI ranks, aggregated into tables, plots and a report.
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -65,7 +66,13 @@ std::optional<StudySettings> resolve(StudyKind kind, StudyOptions& o) {
   // Lists: empty items are dropped, so `--shapes ""` is an empty list (refused below).
   std::erase(o.shapes, std::string());
   std::erase(o.configurations, std::string());
-  if (o.o_shapes->count()) s->shapes = o.shapes;
+  // A vertices file is kept by its absolute path, so that study.toml finds it from anywhere.
+  if (o.o_shapes->count()) {
+    s->shapes = o.shapes;
+    for (std::string& item : s->shapes)
+      if (std::filesystem::path(item).extension() == ".csv")
+        item = std::filesystem::absolute(item).lexically_normal().string();
+  }
   if (o.o_angles->count()) s->base_angles = o.angles;
   if (o.o_orifices->count()) s->orifices = o.orifices;
   if (o.o_repeats->count()) s->repeats = o.repeats;

@@ -93,7 +93,7 @@ std::string cases_csv(const std::vector<StudyCase>& cases, const std::vector<boo
   std::string out = "name,configuration,shape,sides,base_angle,orifice,seed,status,dir\n";
   for (size_t i = 0; i < cases.size(); ++i) {
     const StudyCase& c = cases[i];
-    out += fmt::format("{},{},{},{},{:g},{:g},{},{},{}\n", c.name, c.configuration, c.shape, c.sides, c.base_angle,
+    out += fmt::format("{},{},{},{},{:g},{:g},{},{},{}\n", c.name, c.configuration, c.shape, study::sides_cell(c.sides), c.base_angle,
                        c.orifice, c.seed,
                        finished[i] ? "finished" : "failed", (dir / "cases" / c.name).string());
   }
@@ -101,9 +101,10 @@ std::string cases_csv(const std::vector<StudyCase>& cases, const std::vector<boo
 }
 
 // Every case and probe must load as a case file before anything runs: a bad --set is bad
-// input. One of a fidelity configuration that does not load names its configuration.
-bool case_loads(const std::string& name, const std::string& configuration, const std::vector<std::string>& sets,
-                bool print) {
+// input. One of a fidelity configuration that does not load names its configuration; one of
+// a rectangle or a vertices file, its shape.
+bool case_loads(const std::string& name, const std::string& configuration, const std::string& shape, int sides,
+                const std::vector<std::string>& sets, bool print) {
   const LoadedCase lc = parse_case(base_case_text(), "study case " + name, sets);
   if (lc.ok()) return true;
   if (print) {
@@ -113,15 +114,18 @@ bool case_loads(const std::string& name, const std::string& configuration, const
                  "error: --configurations: the cases of configuration {} do not load with this sipdem (its keys: "
                  "{}); leave it out of --configurations\n",
                  configuration, fmt::join(find_configuration(configuration)->sets, ", "));
+    else if (sides == study::not_regular)
+      fmt::print(stderr, "error: --shapes: the cases of shape {} do not load; fix it or leave it out of --shapes\n",
+                 shape);
   }
   return false;
 }
 
 bool study_loads(const std::vector<StudyCase>& cases, const std::vector<StudyProbe>& probes, bool print) {
   for (const StudyCase& c : cases)
-    if (!case_loads(c.name, c.configuration, c.sets, print)) return false;
+    if (!case_loads(c.name, c.configuration, c.shape, c.sides, c.sets, print)) return false;
   for (const StudyProbe& p : probes)
-    if (!case_loads("probe " + p.name, p.configuration, p.sets, print)) return false;
+    if (!case_loads("probe " + p.name, p.configuration, p.shape, p.sides, p.sets, print)) return false;
   return true;
 }
 

@@ -135,7 +135,7 @@ ShapeEffect trend(const std::vector<StudyRow>& rows, const std::vector<std::stri
     std::vector<double> roundness, flow;
     for (const StudyRow& r : rows)
       if (r.configuration == c && r.base_angle == angle && r.orifice == orifice && r.flow_particles.mean) {
-        roundness.push_back(r.sides == 0 ? 1e9 : r.sides);  // more sides are rounder; the circle roundest
+        roundness.push_back(r.roundness);
         flow.push_back(*r.flow_particles.mean);
       }
     e.values.push_back(rank_correlation(roundness, flow));

@@ -1,6 +1,8 @@
 #include "sipdem/study/study_plan.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <filesystem>
 #include <set>
 #include <sstream>
 
@@ -40,16 +42,56 @@ std::optional<StudyConfiguration> find_configuration(std::string_view name) {
   return std::nullopt;
 }
 
+namespace {
+
+StudyShape regular_shape(const std::string& name, int sides) {
+  if (sides == 0) return {name, 0, {"particles.shape=\"circle\""}};
+  return {name, sides, {"particles.shape=\"polygon\"", fmt::format("particles.sides={}", sides)}};
+}
+
+// "rectangle:<A>", A >= 1 (long side over short side).
+std::optional<StudyShape> rectangle_shape(std::string_view item) {
+  constexpr std::string_view prefix = "rectangle:";
+  if (!item.starts_with(prefix)) return std::nullopt;
+  const std::string text(item.substr(prefix.size()));
+  double a = 0.0;
+  size_t used = 0;
+  try {
+    a = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (used != text.size() || !std::isfinite(a) || a < 1.0) return std::nullopt;
+  return StudyShape{fmt::format("rectangle:{:g}", a), not_regular,
+                    {"particles.shape=\"rectangle\"", fmt::format("particles.aspect_ratio={:.17g}", a)}};
+}
+
+// A vertices file, "*.csv"; a path with a quote or backslash would not survive as a TOML string.
+std::optional<StudyShape> outline_shape(std::string_view item) {
+  const std::filesystem::path path(item);
+  if (path.extension() != ".csv" || path.stem().empty() || item.find_first_of("\"\\") != std::string_view::npos)
+    return std::nullopt;
+  return StudyShape{path.stem().string(), not_regular,
+                    {"particles.shape=\"vertices\"", fmt::format("particles.vertices_file=\"{}\"", item)}};
+}
+
+}  // namespace
+
+std::string sides_cell(int sides) { return sides == not_regular ? std::string() : std::to_string(sides); }
+
 const std::vector<StudyShape>& roundness_shapes() {
-  static const std::vector<StudyShape> shapes{{"triangle", 3}, {"square", 4},  {"pentagon", 5}, {"hexagon", 6},
-                                              {"heptagon", 7}, {"octagon", 8}, {"decagon", 10}, {"circle", 0}};
+  static const std::vector<StudyShape> shapes{
+      regular_shape("triangle", 3), regular_shape("square", 4),  regular_shape("pentagon", 5),
+      regular_shape("hexagon", 6),  regular_shape("heptagon", 7), regular_shape("octagon", 8),
+      regular_shape("decagon", 10), regular_shape("circle", 0)};
   return shapes;
 }
 
-std::optional<StudyShape> find_shape(std::string_view name) {
+std::optional<StudyShape> find_shape(std::string_view item) {
   for (const StudyShape& s : roundness_shapes())
-    if (s.name == name) return s;
-  return std::nullopt;
+    if (s.name == item) return s;
+  if (auto r = rectangle_shape(item)) return r;
+  return outline_shape(item);
 }
 
 const std::vector<std::string>& preset_names() {
@@ -75,7 +117,8 @@ std::vector<std::string> all_configuration_names() {
 // one of them would make the case disagree with its name and its row in summary.csv.
 std::vector<std::pair<std::string, std::string>> study_keys(StudyKind kind) {
   std::vector<std::pair<std::string, std::string>> keys{
-      {"particles.shape", "--shapes"},   {"particles.sides", "--shapes"},  {"particles.count", "--count"},
+      {"particles.shape", "--shapes"},   {"particles.sides", "--shapes"},  {"particles.aspect_ratio", "--shapes"},
+      {"particles.vertices", "--shapes"}, {"particles.vertices_file", "--shapes"}, {"particles.count", "--count"},
       {"hopper.base_angle", "--angles"}, {"hopper.orifice", "--orifices"}, {"simulation.seed", "--repeats"}};
   if (kind != StudyKind::fidelity) {
     keys.emplace_back("subspheres.model", "--model");
@@ -86,14 +129,6 @@ std::vector<std::pair<std::string, std::string>> study_keys(StudyKind kind) {
     for (const std::string& set : c.sets) configured.insert(set.substr(0, set.find('=')));
   for (const std::string& key : configured) keys.emplace_back(key, "--configurations");
   return keys;
-}
-
-// The keys that make a case's particle: its shape's.
-std::vector<std::string> shape_sets(const StudyShape& shape) {
-  std::vector<std::string> sets{shape.sides == 0 ? std::string("particles.shape=\"circle\"")
-                                                 : "particles.shape=\"polygon\""};
-  if (shape.sides > 0) sets.push_back(fmt::format("particles.sides={}", shape.sides));
-  return sets;
 }
 
 // The study's model keys: --model's, or each configuration's.
@@ -159,12 +194,14 @@ std::vector<std::string> validate(const StudySettings& s) {
   if (s.shapes.empty())
     e.push_back(fmt::format("--shapes: the list is empty; expected one or more of {}", fmt::join(all_shape_names(), ",")));
   std::set<std::string> seen;
-  for (const std::string& name : s.shapes) {
-    if (!find_shape(name))
-      e.push_back(fmt::format("--shapes: \"{}\" is not a shape; expected one or more of {}", name,
-                              fmt::join(all_shape_names(), ",")));
-    else if (!seen.insert(name).second)
-      e.push_back(fmt::format("--shapes: \"{}\" is listed twice; list each shape once", name));
+  for (const std::string& item : s.shapes) {
+    const auto shape = find_shape(item);
+    if (!shape)
+      e.push_back(fmt::format("--shapes: \"{}\" is not a shape; expected one or more of {}, rectangle:<aspect ratio "
+                              ">= 1> (e.g. rectangle:3) or a vertices file <path>.csv",
+                              item, fmt::join(all_shape_names(), ",")));
+    else if (!seen.insert(shape->name).second)
+      e.push_back(fmt::format("--shapes: \"{}\" is listed twice (as {}); list each shape once", item, shape->name));
   }
   if (s.base_angles.empty()) e.push_back("--angles: the list is empty; expected base angles in degrees, e.g. 65,70,75");
   for (double a : s.base_angles)
@@ -213,8 +250,9 @@ std::vector<StudyCase> study_cases(const StudySettings& s) {
   const auto models = model_sets(s);
   for (size_t m = 0; m < models.size(); ++m) {
     const std::string prefix = s.kind == StudyKind::fidelity ? s.configurations[m] + "/" : "";
-    for (const std::string& name : s.shapes) {
-      const StudyShape shape = *find_shape(name);
+    for (const std::string& item : s.shapes) {
+      const StudyShape shape = *find_shape(item);
+      const std::string& name = shape.name;
       for (double angle : s.base_angles)
         for (double orifice : s.orifices)
           for (int seed = 1; seed <= s.repeats; ++seed) {
@@ -229,7 +267,7 @@ std::vector<StudyCase> study_cases(const StudySettings& s) {
             c.name = prefix + (s.orifices.size() > 1
                                    ? fmt::format("{}_a{:g}_D{:g}_s{}", name, angle, orifice * 1e3, seed)
                                    : fmt::format("{}_a{:g}_s{}", name, angle, seed));
-            c.sets = shape_sets(shape);
+            c.sets = shape.sets;
             c.sets.push_back(fmt::format("particles.count={}", s.count));
             c.sets.push_back(fmt::format("hopper.base_angle={}", toml_float(angle)));
             c.sets.push_back(fmt::format("hopper.orifice={}", toml_float(orifice)));
@@ -248,9 +286,9 @@ std::vector<StudyProbe> study_probes(const StudySettings& s) {
   if (s.kind != StudyKind::fidelity) return out;
   const auto models = model_sets(s);
   for (size_t m = 0; m < models.size(); ++m)
-    for (const std::string& name : s.shapes) {
-      const StudyShape shape = *find_shape(name);
-      StudyProbe p{s.configurations[m] + "/" + name, s.configurations[m], name, shape.sides, shape_sets(shape)};
+    for (const std::string& item : s.shapes) {
+      const StudyShape shape = *find_shape(item);
+      StudyProbe p{s.configurations[m] + "/" + shape.name, s.configurations[m], shape.name, shape.sides, shape.sets};
       p.sets.insert(p.sets.end(), models[m].begin(), models[m].end());
       p.sets.insert(p.sets.end(), s.sets.begin(), s.sets.end());
       out.push_back(std::move(p));
@@ -380,7 +418,7 @@ StudyFileRead parse_study_file(const std::string& text, const std::string& sourc
   StudySettings& s = out.settings;
   const bool fidelity = s.kind == StudyKind::fidelity;
   rd.scalar("preset", s.preset, "a preset name");
-  rd.list("shapes", s.shapes, "shape names");
+  rd.list("shapes", s.shapes, "shape names, rectangle:<aspect ratio> or vertices file paths");
   rd.list("base_angles", s.base_angles, "angles in degrees");
   rd.list("orifices", s.orifices, "widths in m");
   rd.scalar("repeats", s.repeats, "an integer");

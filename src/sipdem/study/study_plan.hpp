@@ -13,14 +13,24 @@ namespace sipdem::study {
 enum class StudyKind { roundness, beverloo, fidelity };
 std::string to_string(StudyKind k);
 
-// A shape of the roundness series: sides = 0 is the circle (disc).
+// sides of a shape that is not a regular polygon or the circle (a rectangle, an outline).
+constexpr int not_regular = -1;
+
+// A shape of a study: its name (in case names and tables), its number of sides (0 is the
+// circle, not_regular for other shapes) and the case keys that make its particle.
 struct StudyShape {
   std::string name;
   int sides = 0;
+  std::vector<std::string> sets;  // "section.key=value"
 };
+// sides as a table cell: empty for not_regular.
+std::string sides_cell(int sides);
 // triangle ... decagon, circle: the paper's series, in order of increasing roundness.
 const std::vector<StudyShape>& roundness_shapes();
-std::optional<StudyShape> find_shape(std::string_view name);
+// A --shapes item: a name of roundness_shapes(), "rectangle:<aspect ratio>" or the path of
+// a vertices file ("*.csv", one x,y per line; named by its stem). Empty if it is none of
+// these; an aspect ratio below 1 is refused here, the file itself by the case reader.
+std::optional<StudyShape> find_shape(std::string_view item);
 
 // A model configuration of the fidelity study: a name and the case keys that select it.
 // Each removes one more artefact of the paper's sub-sphere cover than the one before.
@@ -36,7 +46,7 @@ std::optional<StudyConfiguration> find_configuration(std::string_view name);
 struct StudySettings {
   StudyKind kind = StudyKind::roundness;
   std::string preset;
-  std::vector<std::string> shapes;   // names from roundness_shapes()
+  std::vector<std::string> shapes;   // find_shape() items; vertices files by absolute path
   std::vector<double> base_angles;   // degrees from the horizontal
   std::vector<double> orifices;      // m
   int repeats = 1;                   // seeds 1..repeats per (shape, angle, orifice)
@@ -60,7 +70,7 @@ struct StudyCase {
   std::string name;
   std::string configuration;  // fidelity only
   std::string shape;
-  int sides = 0;
+  int sides = 0;  // as StudyShape
   double base_angle = 0.0;
   double orifice = 0.0;
   int seed = 1;

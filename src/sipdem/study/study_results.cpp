@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "sipdem/study/study_plan.hpp"
+
 namespace sipdem::study {
 
 bool summary_is_complete(const nlohmann::json& s) {
@@ -99,7 +101,8 @@ CaseResult case_result(const std::string& configuration, const std::string& shap
   CaseResult r;
   r.configuration = configuration;
   r.shape = shape;
-  r.sides = in["particles"]["shape"] == "circle" ? 0 : in["particles"]["sides"].get<int>();
+  const auto& kind = in["particles"]["shape"];
+  r.sides = kind == "circle" ? 0 : kind == "polygon" ? in["particles"]["sides"].get<int>() : not_regular;
   r.roundness = s["shape"]["roundness"].get<double>();
   r.base_angle = in["hopper"]["base_angle"].get<double>();
   r.orifice = in["hopper"]["orifice"].get<double>();
@@ -214,8 +217,8 @@ std::string summary_csv_header() {
 }
 
 std::string summary_csv_cells(const StudyRow& r) {
-  return fmt::format("{},{},{:.6g},{:g},{:g},{:.6g},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", r.shape, r.sides,
-                       r.roundness, r.base_angle, r.orifice, r.equivalent_diameter, r.repeats,
+  return fmt::format("{},{},{:.6g},{:g},{:g},{:.6g},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", r.shape,
+                       sides_cell(r.sides), r.roundness, r.base_angle, r.orifice, r.equivalent_diameter, r.repeats,
                        cell(r.flow_particles.mean), cell(r.flow_particles.sd), cell(r.flow_kg.mean),
                        cell(r.flow_kg.sd), cell(r.t50.mean), cell(r.t90.mean), r.clogs,
                        cell(r.voidage_at_opening.mean), cell(r.voidage_steady.mean),
@@ -250,7 +253,7 @@ std::string summary_markdown(const std::vector<StudyRow>& rows) {
   for (int i = 0; i < columns; ++i) out += " --- |";
   out += "\n";
   for (const StudyRow& r : rows) {
-    out += fmt::format("| {} | {} | {:.3f} | {:g} |", r.shape, r.sides, r.roundness, r.base_angle);
+    out += fmt::format("| {} | {} | {:.3f} | {:g} |", r.shape, sides_cell(r.sides), r.roundness, r.base_angle);
     if (several_orifices) out += fmt::format(" {:g} |", r.orifice * 1e3);
     out += fmt::format(" {} | {} | {} | {} | {} | {} | {} | {} |", r.repeats, mean_sd(r.flow_particles, "{:.1f}"),
                        mean_sd(r.flow_kg, "{:.3g}"), mean_sd(r.t50, "{:.3f}"), mean_sd(r.t90, "{:.3f}"), r.clogs,
