@@ -77,6 +77,59 @@ TEST(StudyPlan, CasesSpanShapesAnglesAndSeedsWithTheirOverrides) {
   EXPECT_EQ(study_cases(*preset_settings(StudyKind::beverloo, "quick")).front().name, "circle_a70_D20_s1");
 }
 
+TEST(StudyPlan, RectanglesOutlinesAndTheCrossCarryTheirCaseKeys) {
+  StudySettings s = *preset_settings(StudyKind::roundness, "quick");
+  s.shapes = {"rectangle:3", "/data/grains/grain.csv", "cross", "square"};
+  s.base_angles = {70.0};
+  s.repeats = 1;
+  ASSERT_TRUE(validate(s).empty());
+  const auto cases = study_cases(s);
+  ASSERT_EQ(cases.size(), 4u);
+  const auto has = [](const StudyCase& c, const std::string& set) {
+    return std::find(c.sets.begin(), c.sets.end(), set) != c.sets.end();
+  };
+  EXPECT_EQ(cases[0].name, "rectangle:3_a70_s1");
+  EXPECT_EQ(cases[0].sides, not_regular);
+  EXPECT_TRUE(has(cases[0], "particles.shape=\"rectangle\""));
+  EXPECT_TRUE(has(cases[0], "particles.aspect_ratio=3"));
+  EXPECT_EQ(cases[1].name, "grain_a70_s1");  // a vertices file is named by its stem
+  EXPECT_EQ(cases[1].shape, "grain");
+  EXPECT_TRUE(has(cases[1], "particles.shape=\"vertices\""));
+  EXPECT_TRUE(has(cases[1], "particles.vertices_file=\"/data/grains/grain.csv\""));
+  EXPECT_EQ(cases[2].name, "cross_a70_s1");
+  EXPECT_TRUE(has(cases[2], "particles.shape=\"vertices\""));
+  EXPECT_EQ(std::count_if(cases[2].sets.begin(), cases[2].sets.end(),
+                          [](const std::string& k) { return k.starts_with("particles.vertices=[[0.5,-1.5],"); }),
+            1);
+  EXPECT_EQ(cases[3].sides, 4);
+  EXPECT_EQ(sides_cell(cases[0].sides), "");
+  EXPECT_EQ(sides_cell(cases[3].sides), "4");
+  // The aspect ratio is kept exactly; study.toml keeps every item as given.
+  s.shapes = {"rectangle:2.75"};
+  EXPECT_TRUE(has(study_cases(s).front(), "particles.aspect_ratio=2.75"));
+  s.shapes = {"rectangle:3", "/data/grains/grain.csv", "cross"};
+  EXPECT_EQ(parse_study_file(study_file_text(s), "study.toml").settings, s);
+}
+
+TEST(StudyPlan, BadShapeItemsAreRefused) {
+  StudySettings s = *preset_settings(StudyKind::roundness, "quick");
+  for (const std::string& bad : {"rectangle:0.5", "rectangle:", "rectangle:3x", "rectangle:nan", "rectangle:inf",
+                                 "grain.txt", ".csv", "rectangle"}) {
+    s.shapes = {bad};
+    EXPECT_TRUE(any_mentions(validate(s), "--shapes: \"" + bad + "\" is not a shape")) << bad;
+  }
+  // The same shape twice, however written: the case names would collide.
+  s.shapes = {"rectangle:3", "rectangle:3.0"};
+  EXPECT_TRUE(any_mentions(validate(s), "listed twice (as rectangle:3)"));
+  s.shapes = {"a/grain.csv", "b/grain.csv"};
+  EXPECT_TRUE(any_mentions(validate(s), "listed twice (as grain)"));
+  // The study sets the shape's keys itself.
+  s.shapes = {"square"};
+  s.sets = {"particles.aspect_ratio=2.0", "particles.vertices_file=\"x.csv\""};
+  EXPECT_EQ(validate(s).size(), 2u);
+  EXPECT_TRUE(any_mentions(validate(s), "use --shapes instead"));
+}
+
 TEST(StudyPlan, StudyFileRoundTrips) {
   StudySettings s = *preset_settings(StudyKind::beverloo, "paper");
   s.sets = {"subspheres.placement=\"inset\""};

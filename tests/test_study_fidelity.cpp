@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "sipdem/study/fidelity.hpp"
 #include "sipdem/study/study_plan.hpp"
@@ -155,7 +156,8 @@ TEST(FidelityPlan, StudyFileRoundTripsWithConfigurationsInsteadOfModel) {
 
 // --- findings on synthetic rows -------------------------------------------------------
 
-// Two seeds per row, at mean -+ half_range: sd = half_range sqrt(2).
+// Two seeds per row, at mean -+ half_range: sd = half_range sqrt(2). The roundness 4 pi A / P^2
+// of a regular n-gon is pi / (n tan(pi / n)).
 void add(std::vector<CaseResult>& cases, const std::string& configuration, const std::string& shape, int sides,
          double mean, double half_range = 1.0) {
   for (double d : {-half_range, half_range}) {
@@ -163,6 +165,7 @@ void add(std::vector<CaseResult>& cases, const std::string& configuration, const
     c.configuration = configuration;
     c.shape = shape;
     c.sides = sides;
+    c.roundness = sides == 0 ? 1.0 : std::numbers::pi / (sides * std::tan(std::numbers::pi / sides));
     c.base_angle = 70.0;
     c.orifice = 0.04;
     c.flow_particles = mean + d;

@@ -66,6 +66,14 @@ std::optional<StudyShape> rectangle_shape(std::string_view item) {
                     {"particles.shape=\"rectangle\"", fmt::format("particles.aspect_ratio={:.17g}", a)}};
 }
 
+// The plus sign of examples/hopper_cross.toml: two 3:1 bars crossing at their centres.
+StudyShape cross_shape() {
+  return {"cross", not_regular,
+          {"particles.shape=\"vertices\"",
+           "particles.vertices=[[0.5,-1.5],[0.5,-0.5],[1.5,-0.5],[1.5,0.5],[0.5,0.5],[0.5,1.5],[-0.5,1.5],[-0.5,0.5],"
+           "[-1.5,0.5],[-1.5,-0.5],[-0.5,-0.5],[-0.5,-1.5]]"}};
+}
+
 // A vertices file, "*.csv"; a path with a quote or backslash would not survive as a TOML string.
 std::optional<StudyShape> outline_shape(std::string_view item) {
   const std::filesystem::path path(item);
@@ -90,6 +98,7 @@ const std::vector<StudyShape>& roundness_shapes() {
 std::optional<StudyShape> find_shape(std::string_view item) {
   for (const StudyShape& s : roundness_shapes())
     if (s.name == item) return s;
+  if (item == "cross") return cross_shape();
   if (auto r = rectangle_shape(item)) return r;
   return outline_shape(item);
 }

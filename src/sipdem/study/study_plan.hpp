@@ -27,7 +27,8 @@ struct StudyShape {
 std::string sides_cell(int sides);
 // triangle ... decagon, circle: the paper's series, in order of increasing roundness.
 const std::vector<StudyShape>& roundness_shapes();
-// A --shapes item: a name of roundness_shapes(), "rectangle:<aspect ratio>" or the path of
+// A --shapes item: a name of roundness_shapes(), "cross" (the plus sign of
+// examples/hopper_cross.toml), "rectangle:<aspect ratio>" or the path of
 // a vertices file ("*.csv", one x,y per line; named by its stem). Empty if it is none of
 // these; an aspect ratio below 1 is refused here, the file itself by the case reader.
 std::optional<StudyShape> find_shape(std::string_view item);
