@@ -163,6 +163,7 @@ target_compile_options(sipdem_study_tests PRIVATE ${SIPDEM_FLAGS})
 target_link_libraries(sipdem_study_tests PRIVATE sipdem_study GTest::gtest_main)
 target_compile_definitions(sipdem_study_tests PRIVATE
   SIPDEM_BINARY="$<TARGET_FILE:sipdem>"
+  SIPDEM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
   SIPDEM_STUDY_TEST_DIR="${CMAKE_BINARY_DIR}/study_cli")
 add_dependencies(sipdem_study_tests sipdem)
 gtest_discover_tests(sipdem_study_tests DISCOVERY_TIMEOUT 60)

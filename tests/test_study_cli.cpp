@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -76,6 +77,12 @@ INSTANTIATE_TEST_SUITE_P(
     testing::Values(BadOption{"roundness --preset fastest", "--preset: \"fastest\" is not a preset"},
                     BadOption{"roundness --preset quick --shapes ''", "--shapes: the list is empty"},
                     BadOption{"roundness --preset quick --shapes hexagon,blob", "\"blob\" is not a shape"},
+                    BadOption{"roundness --preset quick --shapes square,rectangle:0.5",
+                              "--shapes: \"rectangle:0.5\" is not a shape"},
+                    BadOption{"roundness --preset quick --shapes /nonexistent/grain.csv",
+                              "--shapes: the cases of shape grain do not load"},
+                    BadOption{"roundness --preset quick --shapes rectangle:40",
+                              "--shapes: the cases of shape rectangle:40 do not load"},
                     BadOption{"roundness --preset quick --angles 95", "--angles: 95"},
                     BadOption{"roundness --preset quick --set particles.count=10", "use --count"},
                     BadOption{"roundness --preset quick --set contact.friction=-1", "contact.friction"},
@@ -160,6 +167,50 @@ TEST(StudyResume, KilledAfterTheFirstCaseResumesWithTheRest) {
   EXPECT_EQ(mtime(first), first_time);
   EXPECT_TRUE(complete(dir / "cases/square_a70_s1/summary.json"));
   EXPECT_TRUE(complete(dir / "cases/triangle_a70_s1/summary.json"));
+}
+
+// An outline that crosses itself (a bow tie) is refused with its file and line.
+TEST(StudyShapes, AnInvalidVerticesFileIsRefusedWithItsLine) {
+  const fs::path dir = scratch("bad_outline"), file = dir.string() + ".csv";
+  std::ofstream(file) << "# a bow tie\n0,0\n1,0\n0,1\n1,1\n";
+  const Outcome o = study(dir, "roundness --preset quick --shapes circle,'" + file.string() + "'");
+  EXPECT_EQ(o.status, 2) << o.err;
+  EXPECT_NE(o.err.find(file.string() + ":"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("particles.vertices_file"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("--shapes: the cases of shape bad_outline do not load"), std::string::npos) << o.err;
+  EXPECT_FALSE(fs::exists(dir));
+}
+
+// A rod and an outline given by a relative path run as a study; study.toml holds the
+// outline's absolute path, so the study reruns from its file alone, keeping its cases.
+TEST(StudyShapes, ARodAndAnOutlineRunAndRerunFromTheStudyFile) {
+  const fs::path dir = scratch("rod_outline");
+  const fs::path grain = fs::relative(fs::path(SIPDEM_EXAMPLES_DIR) / "grain.csv");
+  const Outcome first = study(dir, "roundness --preset quick --shapes rectangle:3,'" + grain.string() +
+                                       "' --angles 70 --repeats 1 --count 40 --set simulation.end_time=1.0 --no-plots");
+  ASSERT_EQ(first.status, 0) << first.err;
+  ASSERT_TRUE(complete(dir / "cases/rectangle:3_a70_s1/summary.json"));
+  ASSERT_TRUE(complete(dir / "cases/grain_a70_s1/summary.json"));
+  const std::string plan = read_text(dir / "study.toml");
+  EXPECT_NE(plan.find("'" + fs::absolute(grain).lexically_normal().string() + "'"), std::string::npos) << plan;
+
+  // No number of sides; the roundness 4 pi A / P^2 of a 3:1 rectangle is 12 pi / 64.
+  std::istringstream csv(read_text(dir / "summary.csv"));
+  std::string header, rod, outline;
+  std::getline(csv, header);
+  std::getline(csv, rod);
+  std::getline(csv, outline);
+  EXPECT_EQ(rod.rfind("rectangle:3,,", 0), 0u) << rod;
+  EXPECT_NEAR(std::stod(rod.substr(std::string("rectangle:3,,").size())), 12.0 * M_PI / 64.0, 1e-6) << rod;
+  EXPECT_EQ(outline.rfind("grain,,", 0), 0u) << outline;
+
+  const auto kept = mtime(dir / "cases/grain_a70_s1/summary.json");
+  const fs::path copy = dir.string() + ".study.toml";
+  fs::copy_file(dir / "study.toml", copy, fs::copy_options::overwrite_existing);
+  const Outcome again = study(dir, "roundness --study '" + copy.string() + "' --no-plots");
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_NE(again.out.find("2 already finished, 0 to run"), std::string::npos) << again.out;
+  EXPECT_EQ(mtime(dir / "cases/grain_a70_s1/summary.json"), kept);
 }
 
 }  // namespace
