@@ -102,7 +102,9 @@ void add_study_kind(CLI::App& parent, StudyKind kind, const char* description, i
     o->o_configurations = app->add_option("--configurations", o->configurations,
                                           "comma-separated: paper,paper-rigid,fair,spheropolygon (default all)")
                               ->delimiter(',');
-  o->o_shapes = app->add_option("--shapes", o->shapes, "comma-separated: triangle,square,...,decagon,circle")
+  o->o_shapes = app->add_option("--shapes", o->shapes,
+                                 "comma-separated: triangle,square,...,decagon,circle, cross, rectangle:<aspect "
+                                 "ratio>, <vertices file>.csv")
                     ->delimiter(',');
   o->o_angles = app->add_option("--angles", o->angles, "comma-separated base angles, degrees")->delimiter(',');
   o->o_orifices = app->add_option("--orifices", o->orifices, "comma-separated orifice widths, m")->delimiter(',');
