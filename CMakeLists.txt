@@ -134,6 +134,9 @@ add_library(sipdem_study
   src/sipdem/study/fidelity.cpp
   src/sipdem/study/beverloo.cpp
   src/sipdem/study/beverloo_summary.cpp
+  src/sipdem/study/line_fit.cpp
+  src/sipdem/study/clogging_fits.cpp
+  src/sipdem/study/clogging_study.cpp
 )
 target_include_directories(sipdem_study PUBLIC src)
 target_compile_options(sipdem_study PRIVATE ${SIPDEM_FLAGS})

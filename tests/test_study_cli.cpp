@@ -86,6 +86,11 @@ INSTANTIATE_TEST_SUITE_P(
                     BadOption{"fidelity --preset quick --configurations paper,smooth",
                               "--configurations: \"smooth\" is not a configuration; expected one or more of "
                               "paper,paper-rigid,fair,spheropolygon"},
+                    BadOption{"clogging --preset quick --avalanches 0", "--avalanches: 0; expected at least 1"},
+                    BadOption{"clogging --preset quick --angles 70",
+                              "--angles: the clogging study runs the flat-bottomed silo"},
+                    BadOption{"clogging --preset quick --set clogging.avalanches=5", "use --avalanches"},
+                    BadOption{"clogging --preset quick --orifices 0", "--orifices: 0 is not an orifice width"},
                     BadOption{"fidelity --preset quick --set 'contact.damping=\"per_host_pair\"'",
                               "the study sets contact.damping for every case; use --configurations instead"}),
     [](const testing::TestParamInfo<BadOption>& i) { return "case" + std::to_string(i.index); });

@@ -1,4 +1,4 @@
-// sipdem study roundness|beverloo|fidelity: a whole study as ordinary runs, resumable, spread over
+// sipdem study roundness|beverloo|fidelity|clogging: a whole study as ordinary runs, resumable, spread over
 // --jobs processes and MPI ranks, aggregated into tables, plots and a report.
 #include <fstream>
 #include <memory>
@@ -22,10 +22,11 @@ struct StudyOptions {
   StudyRunOptions run;
   std::vector<std::string> shapes, sets, configurations;
   std::vector<double> angles, orifices;
-  int repeats = 0, count = 0;
+  int repeats = 0, count = 0, avalanches = 0;
   bool no_plots = false;
   CLI::Option *o_shapes = nullptr, *o_angles = nullptr, *o_orifices = nullptr, *o_repeats = nullptr,
-              *o_count = nullptr, *o_model = nullptr, *o_set = nullptr, *o_configurations = nullptr;
+              *o_count = nullptr, *o_model = nullptr, *o_set = nullptr, *o_configurations = nullptr,
+              *o_avalanches = nullptr;
 };
 
 // The settings: a preset's, or those of a study.toml, with the options given on top.
@@ -73,6 +74,7 @@ std::optional<StudySettings> resolve(StudyKind kind, StudyOptions& o) {
   if (o.o_model->count()) s->model = o.model;
   if (o.o_set->count()) s->sets = o.sets;
   if (o.o_configurations && o.o_configurations->count()) s->configurations = o.configurations;
+  if (o.o_avalanches && o.o_avalanches->count()) s->avalanches = o.avalanches;
   const auto errors = study::validate(*s);
   for (const std::string& e : errors) fmt::print(stderr, "error: {}\n", e);
   if (!errors.empty()) return std::nullopt;
@@ -95,6 +97,8 @@ void add_study_kind(CLI::App& parent, StudyKind kind, const char* description, i
     o->o_configurations = app->add_option("--configurations", o->configurations,
                                           "comma-separated: paper,paper-rigid,fair,spheropolygon (default all)")
                               ->delimiter(',');
+  if (kind == StudyKind::clogging)
+    o->o_avalanches = app->add_option("--avalanches", o->avalanches, "avalanches per case (clogging.avalanches)");
   o->o_shapes = app->add_option("--shapes", o->shapes, "comma-separated: triangle,square,...,decagon,circle")
                     ->delimiter(',');
   o->o_angles = app->add_option("--angles", o->angles, "comma-separated base angles, degrees")->delimiter(',');
@@ -128,6 +132,9 @@ void add_study_command(CLI::App& app, int& rc) {
   add_study_kind(*study, StudyKind::beverloo, "circles through five orifice widths: fit of the 2D Beverloo law", rc);
   add_study_kind(*study, StudyKind::fidelity,
                  "the roundness study under the paper's model and models without its cover's artefacts, side by side",
+                 rc);
+  add_study_kind(*study, StudyKind::clogging,
+                 "mean avalanche size against outlet width in the refilled flat silo: exponential and power-law fits",
                  rc);
 }
 

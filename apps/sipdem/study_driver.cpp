@@ -16,7 +16,9 @@
 
 #include "commands.hpp"
 #include "sipdem/io/output_files.hpp"
+#include "sipdem/io/svg_plot.hpp"
 #include "sipdem/study/beverloo_summary.hpp"
+#include "sipdem/study/clogging_study.hpp"
 #include "sipdem/study/fidelity.hpp"
 #include "sipdem/study/study_progress.hpp"
 #include "sipdem/study/study_results.hpp"
@@ -133,8 +135,35 @@ ProbeTable read_probes(const std::vector<StudyProbe>& probes, const fs::path& di
   return out;
 }
 
+// The clogging study's aggregates: clogging.csv, clogging.json, clogging.svg and summary.md.
+int aggregate_clogging_study(const StudySettings& s, const std::vector<StudyCase>& cases, const fs::path& dir) {
+  std::vector<CloggingCase> results;
+  std::vector<bool> finished(cases.size(), false);
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const fs::path cd = dir / "cases" / cases[i].name;
+    if (!case_finished(cd)) continue;
+    finished[i] = true;
+    const StudyCase& c = cases[i];
+    results.push_back(clogging_case(c.shape, c.sides, c.orifice, c.seed,
+                                    nlohmann::json::parse(read_text(cd / "summary.json")),
+                                    read_text(cd / "avalanches.csv")));
+  }
+  const auto rows = aggregate_clogging(results);
+  write_file_atomically((dir / "cases.csv").string(), cases_csv(cases, finished, dir));
+  write_file_atomically((dir / "clogging.csv").string(), clogging_csv(results, rows));
+  write_file_atomically((dir / "clogging.json").string(), clogging_fits_json(rows).dump(2) + "\n");
+  write_file_atomically((dir / "clogging.svg").string(), svg_plot(clogging_plot(rows)));
+  const std::string md =
+      fmt::format("# sipdem study clogging: preset {}, {} particles, model {}, {} avalanches per case\n\n{}", s.preset,
+                  s.count, s.model, s.avalanches, clogging_markdown(rows));
+  write_file_atomically((dir / "summary.md").string(), md);
+  fmt::print("\n{}\n", md);
+  return static_cast<int>(results.size());
+}
+
 // Writes the aggregates of the finished cases; returns how many there were.
 int aggregate_study(const StudySettings& s, const std::vector<StudyCase>& cases, const fs::path& dir) {
+  if (s.kind == StudyKind::clogging) return aggregate_clogging_study(s, cases, dir);
   std::vector<CaseResult> results;
   std::vector<bool> finished(cases.size(), false);
   for (size_t i = 0; i < cases.size(); ++i) {
@@ -337,7 +366,8 @@ int run_study(const StudySettings& s, const StudyRunOptions& o) {
                              {"jobs", parallel},
                              {"ranks", ranks.size()}};
     write_file_atomically((dir / "study_run.json").string(), run.dump(2) + "\n");
-    if (o.plots) {
+    // The clogging study draws its one plot itself (clogging.svg, with the tables).
+    if (o.plots && s.kind != StudyKind::clogging) {
       const fs::path script = plot_script(fs::read_symlink("/proc/self/exe"));
       const int plot_rc = run_child({{python(), script.string(), to_string(s.kind), dir.string()}, "", ""});
       if (plot_rc != 0) {

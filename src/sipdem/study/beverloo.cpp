@@ -5,34 +5,11 @@
 #include <limits>
 #include <set>
 
+#include "sipdem/study/line_fit.hpp"
+
 namespace sipdem::study {
 
 namespace {
-
-struct Line {
-  double slope = 0.0, intercept = 0.0, sse = 0.0;
-};
-
-// Ordinary least squares y = slope x + intercept; x must hold two distinct values.
-Line fit_line(const std::vector<double>& x, const std::vector<double>& y) {
-  const double n = static_cast<double>(x.size());
-  double sx = 0.0, sy = 0.0;
-  for (size_t i = 0; i < x.size(); ++i) {
-    sx += x[i];
-    sy += y[i];
-  }
-  const double mx = sx / n, my = sy / n;
-  double sxx = 0.0, sxy = 0.0;
-  for (size_t i = 0; i < x.size(); ++i) {
-    sxx += (x[i] - mx) * (x[i] - mx);
-    sxy += (x[i] - mx) * (y[i] - my);
-  }
-  Line l;
-  l.slope = sxy / sxx;
-  l.intercept = my - l.slope * mx;
-  for (size_t i = 0; i < x.size(); ++i) l.sse += std::pow(y[i] - (l.slope * x[i] + l.intercept), 2);
-  return l;
-}
 
 size_t distinct_widths(const std::vector<BeverlooPoint>& points) {
   std::set<double> w;

@@ -1,6 +1,8 @@
 #include "sipdem/study/study_plan.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <set>
 #include <sstream>
 
@@ -11,7 +13,10 @@
 namespace sipdem::study {
 
 std::string to_string(StudyKind k) {
-  return k == StudyKind::roundness ? "roundness" : k == StudyKind::beverloo ? "beverloo" : "fidelity";
+  return k == StudyKind::roundness  ? "roundness"
+         : k == StudyKind::beverloo ? "beverloo"
+         : k == StudyKind::fidelity ? "fidelity"
+                                    : "clogging";
 }
 
 // The configurations of the fidelity study. paper and paper-rigid are the paper's cover
@@ -77,6 +82,7 @@ std::vector<std::pair<std::string, std::string>> study_keys(StudyKind kind) {
   std::vector<std::pair<std::string, std::string>> keys{
       {"particles.shape", "--shapes"},   {"particles.sides", "--shapes"},  {"particles.count", "--count"},
       {"hopper.base_angle", "--angles"}, {"hopper.orifice", "--orifices"}, {"simulation.seed", "--repeats"}};
+  if (kind == StudyKind::clogging) keys.emplace_back("clogging.avalanches", "--avalanches");
   if (kind != StudyKind::fidelity) {
     keys.emplace_back("subspheres.model", "--model");
     return keys;
@@ -114,6 +120,17 @@ std::string toml_float(double x) {
 
 }  // namespace
 
+const std::vector<std::string>& clogging_silo_sets() {
+  static const std::vector<std::string> sets{
+      "particles.area=6.5e-6",         "hopper.width=0.05",           "hopper.height=0.25",
+      "hopper.refill=true",            "clogging.unclog=\"blow\"",    "clogging.detect_time=0.2",
+      "clogging.blow_acceleration=100.0", "clogging.blow_duration=0.02", "simulation.end_time=60.0",
+      "output.frame_interval=0.0"};
+  return sets;
+}
+
+double clogging_silo_equivalent_diameter() { return std::sqrt(4.0 * 6.5e-6 / std::numbers::pi); }
+
 // Particle counts: quick is the CI scale (a 300-particle case takes seconds on one core),
 // default is the examples' 2000, paper is the reference hopper of docs/validation.md (a bed
 // about 0.25 m high, about 0.11 M sub-spheres), i.e. 4000 particles.
@@ -133,7 +150,24 @@ std::optional<StudySettings> preset_settings(StudyKind kind, std::string_view pr
   } else {
     return std::nullopt;
   }
-  if (kind != StudyKind::beverloo) {
+  if (kind == StudyKind::clogging) {
+    // The clogging silo (150 grains, refilled) at outlets of 3-4.5 d_eq, where discs and
+    // hexagons clog after tens to hundreds of grains; quick is a check of a few avalanches (minutes).
+    const double d = clogging_silo_equivalent_diameter();
+    s.shapes = {"circle", "hexagon"};
+    s.base_angles = {0.0};
+    s.count = 150;
+    if (preset == "quick") {
+      s.count = 80;
+      s.orifices = {3.0 * d, 3.5 * d};
+      s.repeats = 1;
+      s.avalanches = 3;
+    } else {
+      s.orifices = {3.0 * d, 3.5 * d, 4.0 * d, 4.5 * d};
+      s.repeats = preset == "paper" ? 3 : 1;
+      s.avalanches = preset == "paper" ? 300 : 100;
+    }
+  } else if (kind != StudyKind::beverloo) {
     s.shapes = all_shape_names();
     s.base_angles = {65.0, 70.0, 75.0};
     // 40 mm (13.9 d_eq), as docs/validation.md advises where polygons clog: through the 25 mm of
@@ -166,11 +200,19 @@ std::vector<std::string> validate(const StudySettings& s) {
     else if (!seen.insert(name).second)
       e.push_back(fmt::format("--shapes: \"{}\" is listed twice; list each shape once", name));
   }
-  if (s.base_angles.empty()) e.push_back("--angles: the list is empty; expected base angles in degrees, e.g. 65,70,75");
-  for (double a : s.base_angles)
-    if (!(a > 0.0 && a < 90.0)) e.push_back(fmt::format("--angles: {} is not a base angle; expected degrees in (0, 90)", a));
-  if (std::set<double>(s.base_angles.begin(), s.base_angles.end()).size() != s.base_angles.size())
-    e.push_back("--angles: an angle is listed twice; list each once");
+  if (s.kind == StudyKind::clogging) {
+    if (s.base_angles != std::vector<double>{0.0})
+      e.push_back("--angles: the clogging study runs the flat-bottomed silo (base angle 0); leave --angles out");
+    if (s.avalanches < 1)
+      e.push_back(fmt::format("--avalanches: {}; expected at least 1 avalanche per case", s.avalanches));
+  } else {
+    if (s.base_angles.empty()) e.push_back("--angles: the list is empty; expected base angles in degrees, e.g. 65,70,75");
+    for (double a : s.base_angles)
+      if (!(a > 0.0 && a < 90.0)) e.push_back(fmt::format("--angles: {} is not a base angle; expected degrees in (0, 90)", a));
+    if (std::set<double>(s.base_angles.begin(), s.base_angles.end()).size() != s.base_angles.size())
+      e.push_back("--angles: an angle is listed twice; list each once");
+    if (s.avalanches != 0) e.push_back("--avalanches: only `sipdem study clogging` counts avalanches");
+  }
   if (s.orifices.empty()) e.push_back("--orifices: the list is empty; expected orifice widths in m, e.g. 0.02,0.03");
   for (double d : s.orifices)
     if (!(d > 0.0)) e.push_back(fmt::format("--orifices: {} is not an orifice width; expected metres > 0", d));
@@ -235,6 +277,10 @@ std::vector<StudyCase> study_cases(const StudySettings& s) {
             c.sets.push_back(fmt::format("hopper.orifice={}", toml_float(orifice)));
             c.sets.push_back(fmt::format("simulation.seed={}", seed));
             c.sets.insert(c.sets.end(), models[m].begin(), models[m].end());
+            if (s.kind == StudyKind::clogging) {
+              c.sets.push_back(fmt::format("clogging.avalanches={}", s.avalanches));
+              c.sets.insert(c.sets.end(), clogging_silo_sets().begin(), clogging_silo_sets().end());
+            }
             c.sets.insert(c.sets.end(), s.sets.begin(), s.sets.end());
             out.push_back(std::move(c));
           }
@@ -290,6 +336,7 @@ std::string study_file_text(const StudySettings& s) {
     study.insert("configurations", to_array(s.configurations));
   else
     study.insert("model", s.model);
+  if (s.kind == StudyKind::clogging) study.insert("avalanches", s.avalanches);
   std::ostringstream os;
   os << "# The resolved settings of a sipdem study. Rerun it exactly (finished cases are kept) with\n"
      << "#   sipdem study " << to_string(s.kind) << " --study <this file> --out <its directory>\n"
@@ -369,13 +416,15 @@ StudyFileRead parse_study_file(const std::string& text, const std::string& sourc
   }
   StudyReader rd(*t, source_name, out.errors);
   std::string kind;
-  rd.scalar("kind", kind, "\"roundness\", \"beverloo\" or \"fidelity\"");
-  if (kind == "beverloo")
+  rd.scalar("kind", kind, "\"roundness\", \"beverloo\", \"fidelity\" or \"clogging\"");
+  if (kind == "clogging")
+    out.settings.kind = StudyKind::clogging;
+  else if (kind == "beverloo")
     out.settings.kind = StudyKind::beverloo;
   else if (kind == "fidelity")
     out.settings.kind = StudyKind::fidelity;
   else if (kind != "roundness" && !kind.empty())
-    out.errors.push_back(fmt::format("{}: study.kind: \"{}\"; expected \"roundness\", \"beverloo\" or \"fidelity\"",
+    out.errors.push_back(fmt::format("{}: study.kind: \"{}\"; expected \"roundness\", \"beverloo\", \"fidelity\" or \"clogging\"",
                                      source_name, kind));
   StudySettings& s = out.settings;
   const bool fidelity = s.kind == StudyKind::fidelity;
@@ -392,8 +441,13 @@ StudyFileRead parse_study_file(const std::string& text, const std::string& sourc
     rd.scalar("model", s.model, "\"rigid\" or \"siphpm\"");
   }
   rd.list("set", s.sets, "\"section.key=value\" strings");
-  rd.unknown_keys({"kind", "preset", "shapes", "base_angles", "orifices", "repeats", "count",
-                   fidelity ? "configurations" : "model", "set"});
+  std::vector<std::string> known{"kind", "preset", "shapes", "base_angles", "orifices", "repeats", "count",
+                                 fidelity ? "configurations" : "model", "set"};
+  if (s.kind == StudyKind::clogging) {
+    rd.scalar("avalanches", s.avalanches, "an integer");
+    known.push_back("avalanches");
+  }
+  rd.unknown_keys(known);
   return out;
 }
 

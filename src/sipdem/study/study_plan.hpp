@@ -10,7 +10,7 @@
 
 namespace sipdem::study {
 
-enum class StudyKind { roundness, beverloo, fidelity };
+enum class StudyKind { roundness, beverloo, fidelity, clogging };
 std::string to_string(StudyKind k);
 
 // A shape of the roundness series: sides = 0 is the circle (disc).
@@ -44,8 +44,15 @@ struct StudySettings {
   std::string model = "rigid";       // subspheres.model; empty for fidelity (each configuration sets it)
   std::vector<std::string> configurations;  // fidelity only: names from fidelity_configurations()
   std::vector<std::string> sets;     // further case overrides, "section.key=value"
+  int avalanches = 0;                // clogging only: clogging.avalanches of each case
   bool operator==(const StudySettings&) const = default;
 };
+
+// The clogging silo of examples/silo_clogging.toml, every key but those a case sets: a
+// flat-bottomed silo 0.05 m x 0.25 m, refilled, each clog (no exit for 0.2 s) broken by a blow.
+const std::vector<std::string>& clogging_silo_sets();
+// d_eq of the clogging silo's grains (area 6.5e-6 m^2), m: the unit of its presets' widths.
+double clogging_silo_equivalent_diameter();
 
 // The preset names, and a preset's settings; empty if the name is unknown.
 const std::vector<std::string>& preset_names();

@@ -1,0 +1,85 @@
+#include "sipdem/study/clogging_fits.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "sipdem/study/line_fit.hpp"
+
+namespace sipdem::study {
+
+namespace {
+
+size_t distinct_widths(const std::vector<SizePoint>& points) {
+  std::set<double> w;
+  for (const SizePoint& p : points) w.insert(p.x);
+  return w.size();
+}
+
+template <class F>
+double rms_log_residual(const std::vector<SizePoint>& points, F size) {
+  double ss = 0.0;
+  for (const SizePoint& p : points) ss += std::pow(std::log(p.mean) - std::log(size(p.x)), 2);
+  return std::sqrt(ss / static_cast<double>(points.size()));
+}
+
+}  // namespace
+
+double exponential_square_size(const ExponentialSquareFit& f, double x) { return f.A * std::exp(f.B * x * x); }
+
+double power_divergence_size(const PowerDivergenceFit& f, double x) {
+  return x < f.x_c ? f.C / std::pow(f.x_c - x, f.gamma) : std::numeric_limits<double>::infinity();
+}
+
+std::optional<ExponentialSquareFit> fit_exponential_square(const std::vector<SizePoint>& points) {
+  if (distinct_widths(points) < 2) return std::nullopt;
+  std::vector<double> x2, ln_s;
+  for (const SizePoint& p : points) {
+    x2.push_back(p.x * p.x);
+    ln_s.push_back(std::log(p.mean));
+  }
+  const Line l = fit_line(x2, ln_s);
+  ExponentialSquareFit f{std::exp(l.intercept), l.slope, 0.0};
+  f.rms_log_residual = rms_log_residual(points, [&](double x) { return exponential_square_size(f, x); });
+  return f;
+}
+
+std::optional<PowerDivergenceFit> fit_power_divergence(const std::vector<SizePoint>& points, double max_gap) {
+  if (distinct_widths(points) < 3) return std::nullopt;
+  double x_max = -std::numeric_limits<double>::infinity();
+  std::vector<double> ln_s;
+  for (const SizePoint& p : points) {
+    x_max = std::max(x_max, p.x);
+    ln_s.push_back(std::log(p.mean));
+  }
+  const auto line_at = [&](double x_c) {
+    std::vector<double> u;
+    for (const SizePoint& p : points) u.push_back(std::log(x_c - p.x));
+    return fit_line(u, ln_s);
+  };
+  // Nested grid scans: the residual can have shallow local minima, so no bracketing method
+  // is trusted on its own; each pass narrows to the two cells around the best x_c.
+  double lo = x_max + max_gap * 1e-6, hi = x_max + max_gap, best_x = lo;
+  Line best;
+  for (int pass = 0; pass < 4; ++pass) {
+    constexpr int grid = 1000;
+    double best_sse = std::numeric_limits<double>::infinity();
+    const double step = (hi - lo) / grid;
+    for (int i = 0; i <= grid; ++i) {
+      const double x_c = lo + step * i;
+      if (const Line l = line_at(x_c); l.sse < best_sse) {
+        best_sse = l.sse;
+        best_x = x_c;
+        best = l;
+      }
+    }
+    lo = std::max(lo, best_x - step);
+    hi = best_x + step;
+  }
+  PowerDivergenceFit f{std::exp(best.intercept), best_x, -best.slope, 0.0};
+  f.rms_log_residual = rms_log_residual(points, [&](double x) { return power_divergence_size(f, x); });
+  return f;
+}
+
+}  // namespace sipdem::study
