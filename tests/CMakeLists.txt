@@ -157,7 +157,8 @@ gtest_discover_tests(sipdem_reliability_tests DISCOVERY_TIMEOUT 60
 # Studies (test_study*.cpp): unit tests of the study library, and the program's bad options
 # and resume; then, as CTest fixtures, the quick roundness study reduced to one seed of 150
 # particles (24 cases, about a minute on 2 cores), a 2-case study run with --jobs 1 and
-# with 2 MPI ranks, whose summaries must agree, and a reduced fidelity study (test_study_e2e.cpp).
+# with 2 MPI ranks, whose summaries must agree, a reduced fidelity study and a reduced
+# clogging study (test_study_e2e.cpp).
 add_executable(sipdem_study_tests test_study.cpp test_study_clogging.cpp test_study_fidelity.cpp test_study_progress.cpp test_study_cli.cpp)
 target_compile_options(sipdem_study_tests PRIVATE ${SIPDEM_FLAGS})
 target_link_libraries(sipdem_study_tests PRIVATE sipdem_study GTest::gtest_main)
@@ -181,6 +182,11 @@ set_tests_properties(study.jobs1 PROPERTIES FIXTURES_SETUP study FIXTURES_REQUIR
 add_test(NAME study.fidelity COMMAND sipdem study fidelity --preset quick --configurations paper-rigid,fair
   --shapes square,circle --angles 70 --repeats 1 --count 30 --jobs 2 --out ${STUDY_DIR}/fidelity)
 set_tests_properties(study.fidelity PROPERTIES FIXTURES_SETUP study FIXTURES_REQUIRED study_clean PROCESSORS 2)
+# The quick clogging study reduced to discs, 80 grains and 2 avalanches per case at 3 and
+# 3.5 d_eq: 2 cases, about 15 s of CPU.
+add_test(NAME study.clogging COMMAND sipdem study clogging --preset quick --shapes circle --avalanches 2 --jobs 2
+  --out ${STUDY_DIR}/clogging)
+set_tests_properties(study.clogging PROPERTIES FIXTURES_SETUP study FIXTURES_REQUIRED study_clean PROCESSORS 2)
 set(STUDY_MPI_DEFINITION "")
 if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
   # CI runs as root; the 2 ranks may outnumber the free cores.

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <regex>
@@ -245,6 +246,46 @@ TEST(MpiStudy, TwoRanksGiveTheSameSummaryAsOneJob) {
   ASSERT_FALSE(a.empty());
   EXPECT_EQ(a, b);
   EXPECT_EQ(nlohmann::json::parse(read_text(mpi / "study_run.json"))["ranks"].get<int>(), 2);
+}
+
+// The reduced clogging study: discs at 3 and 3.5 d_eq, 2 avalanches per case.
+TEST(CloggingStudy, TableAgreesWithTheRunsAndTheFitPassesThroughBothWidths) {
+  const fs::path dir = fs::path(SIPDEM_STUDY_E2E_DIR) / "clogging";
+  std::vector<std::string> h, ch;
+  const auto rows = read_csv(dir / "clogging.csv", h);
+  const auto cases = read_csv(dir / "cases.csv", ch);  // in the order of clogging.csv's case rows
+  ASSERT_EQ(rows.size(), 4u);  // 2 cases, 2 pooled rows
+  ASSERT_EQ(cases.size(), 2u);
+  std::vector<double> x, mean;
+  for (size_t i = 0; i < 2; ++i) {
+    const auto& r = rows[i];
+    EXPECT_EQ(r[column(h, "level")], "case");
+    EXPECT_EQ(r[column(h, "avalanches")], "2");
+    EXPECT_EQ(cases[i][column(ch, "status")], "finished");
+    const std::string name = cases[i][0];
+    const auto s = nlohmann::json::parse(read_text(dir / "cases" / name / "summary.json"));
+    EXPECT_DOUBLE_EQ(s["inputs"]["hopper"]["base_angle"].get<double>(), 0.0);
+    EXPECT_TRUE(s["inputs"]["hopper"]["refill"].get<bool>());
+    EXPECT_EQ(s["clogging"]["avalanches"].get<int>(), 2);
+    EXPECT_NEAR(s["clogging"]["mean_avalanche_size"].get<double>(), std::stod(r[column(h, "mean_avalanche_size")]),
+                1e-5 * s["clogging"]["mean_avalanche_size"].get<double>());
+    EXPECT_GE(std::stod(r[column(h, "mean_avalanche_size")]), 1.0);
+    x.push_back(std::stod(r[column(h, "D_over_d")]));
+    mean.push_back(std::stod(rows[i + 2][column(h, "mean_avalanche_size")]));
+    EXPECT_EQ(rows[i + 2][column(h, "level")], "mean");
+  }
+  EXPECT_NEAR(x[0], 3.0, 1e-5);
+  EXPECT_NEAR(x[1], 3.5, 1e-5);
+  // Two widths: the exponential-in-D^2 form passes through both; the power law needs three.
+  const auto j = nlohmann::json::parse(read_text(dir / "clogging.json"));
+  const auto& fit = j["shapes"][0]["exponential_square"];
+  for (size_t i = 0; i < 2; ++i)
+    EXPECT_NEAR(fit["A"].get<double>() * std::exp(fit["B"].get<double>() * x[i] * x[i]), mean[i], 1e-4 * mean[i]);
+  EXPECT_TRUE(j["shapes"][0]["power_divergence"].is_null());
+  const std::string svg = read_text(dir / "clogging.svg");
+  EXPECT_NE(svg.find("id=\"series-circle\""), std::string::npos);
+  EXPECT_NE(svg.find("id=\"series-circle-exponential\""), std::string::npos);
+  EXPECT_NE(read_text(dir / "summary.md").find("| circle |"), std::string::npos);
 }
 
 }  // namespace
