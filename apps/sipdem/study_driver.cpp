@@ -135,21 +135,27 @@ ProbeTable read_probes(const std::vector<StudyProbe>& probes, const fs::path& di
   return out;
 }
 
+// Which cases finished, with cases.csv written for them.
+std::vector<bool> finished_cases(const std::vector<StudyCase>& cases, const fs::path& dir) {
+  std::vector<bool> finished(cases.size(), false);
+  for (size_t i = 0; i < cases.size(); ++i) finished[i] = case_finished(dir / "cases" / cases[i].name);
+  write_file_atomically((dir / "cases.csv").string(), cases_csv(cases, finished, dir));
+  return finished;
+}
+
 // The clogging study's aggregates: clogging.csv, clogging.json, clogging.svg and summary.md.
 int aggregate_clogging_study(const StudySettings& s, const std::vector<StudyCase>& cases, const fs::path& dir) {
   std::vector<CloggingCase> results;
-  std::vector<bool> finished(cases.size(), false);
+  const std::vector<bool> finished = finished_cases(cases, dir);
   for (size_t i = 0; i < cases.size(); ++i) {
-    const fs::path cd = dir / "cases" / cases[i].name;
-    if (!case_finished(cd)) continue;
-    finished[i] = true;
     const StudyCase& c = cases[i];
-    results.push_back(clogging_case(c.shape, c.sides, c.orifice, c.seed,
-                                    nlohmann::json::parse(read_text(cd / "summary.json")),
-                                    read_text(cd / "avalanches.csv")));
+    const fs::path cd = dir / "cases" / c.name;
+    if (finished[i])
+      results.push_back(clogging_case(c.shape, c.sides, c.orifice, c.seed,
+                                      nlohmann::json::parse(read_text(cd / "summary.json")),
+                                      read_text(cd / "avalanches.csv")));
   }
   const auto rows = aggregate_clogging(results);
-  write_file_atomically((dir / "cases.csv").string(), cases_csv(cases, finished, dir));
   write_file_atomically((dir / "clogging.csv").string(), clogging_csv(results, rows));
   write_file_atomically((dir / "clogging.json").string(), clogging_fits_json(rows).dump(2) + "\n");
   write_file_atomically((dir / "clogging.svg").string(), svg_plot(clogging_plot(rows)));
@@ -165,16 +171,14 @@ int aggregate_clogging_study(const StudySettings& s, const std::vector<StudyCase
 int aggregate_study(const StudySettings& s, const std::vector<StudyCase>& cases, const fs::path& dir) {
   if (s.kind == StudyKind::clogging) return aggregate_clogging_study(s, cases, dir);
   std::vector<CaseResult> results;
-  std::vector<bool> finished(cases.size(), false);
+  const std::vector<bool> finished = finished_cases(cases, dir);
   for (size_t i = 0; i < cases.size(); ++i) {
     const fs::path cd = dir / "cases" / cases[i].name;
-    if (!case_finished(cd)) continue;
-    finished[i] = true;
-    results.push_back(case_result(cases[i].configuration, cases[i].shape,
-                                  nlohmann::json::parse(read_text(cd / "summary.json")), read_text(cd / "series.csv")));
+    if (finished[i])
+      results.push_back(case_result(cases[i].configuration, cases[i].shape,
+                                    nlohmann::json::parse(read_text(cd / "summary.json")), read_text(cd / "series.csv")));
   }
   const auto rows = aggregate(results);
-  write_file_atomically((dir / "cases.csv").string(), cases_csv(cases, finished, dir));
   std::string md;
   if (s.kind == StudyKind::fidelity) {
     const ProbeTable probes = read_probes(study_probes(s), dir);

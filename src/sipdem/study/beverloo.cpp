@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <set>
 
 #include "sipdem/study/line_fit.hpp"
 
@@ -12,9 +11,9 @@ namespace sipdem::study {
 namespace {
 
 size_t distinct_widths(const std::vector<BeverlooPoint>& points) {
-  std::set<double> w;
-  for (const BeverlooPoint& p : points) w.insert(p.orifice);
-  return w.size();
+  std::vector<double> w;
+  for (const BeverlooPoint& p : points) w.push_back(p.orifice);
+  return distinct_values(w);
 }
 
 // The law's scale-free rate W / (rho_b sqrt g), m^(3/2) for n = 3/2.

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <set>
 
 #include "sipdem/study/line_fit.hpp"
 
@@ -12,9 +11,9 @@ namespace sipdem::study {
 namespace {
 
 size_t distinct_widths(const std::vector<SizePoint>& points) {
-  std::set<double> w;
-  for (const SizePoint& p : points) w.insert(p.x);
-  return w.size();
+  std::vector<double> w;
+  for (const SizePoint& p : points) w.push_back(p.x);
+  return distinct_values(w);
 }
 
 template <class F>

@@ -1,5 +1,6 @@
 #pragma once
 // Ordinary least squares of a straight line, shared by the studies' fits.
+#include <cstddef>
 #include <vector>
 
 namespace sipdem::study {
@@ -10,5 +11,8 @@ struct Line {
 
 // y = slope x + intercept; x must hold two distinct values.
 Line fit_line(const std::vector<double>& x, const std::vector<double>& y);
+
+// How many distinct values x holds: a fit needs as many as it has parameters.
+size_t distinct_values(const std::vector<double>& x);
 
 }  // namespace sipdem::study
