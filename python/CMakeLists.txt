@@ -31,7 +31,7 @@ add_dependencies(_sipdem sipdem_python_files)
 
 if(BUILD_TESTING)
   # pytest, one CTest test per file, with the interpreter the module was built for.
-  foreach(name test_cases test_state test_callbacks test_threads test_cli_parity)
+  foreach(name test_cases test_state test_callbacks test_threads test_cli_parity test_study)
     add_test(NAME python.${name} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
              ${PROJECT_SOURCE_DIR}/tests/python/${name}.py)
     set_tests_properties(python.${name} PROPERTIES LABELS python

@@ -113,7 +113,7 @@ TEST(StudyPlan, RectanglesOutlinesAndTheCrossCarryTheirCaseKeys) {
 
 TEST(StudyPlan, BadShapeItemsAreRefused) {
   StudySettings s = *preset_settings(StudyKind::roundness, "quick");
-  for (const std::string& bad : {"rectangle:0.5", "rectangle:", "rectangle:3x", "rectangle:nan", "rectangle:inf",
+  for (const std::string bad : {"rectangle:0.5", "rectangle:", "rectangle:3x", "rectangle:nan", "rectangle:inf",
                                  "grain.txt", ".csv", "rectangle"}) {
     s.shapes = {bad};
     EXPECT_TRUE(any_mentions(validate(s), "--shapes: \"" + bad + "\" is not a shape")) << bad;

@@ -1,4 +1,4 @@
-// sipdem study roundness|beverloo|fidelity: a whole study as ordinary runs, resumable, spread over
+// sipdem study roundness|beverloo|fidelity|clogging: a whole study as ordinary runs, resumable, spread over
 // --jobs processes and MPI ranks, aggregated into tables, plots and a report.
 #include <filesystem>
 #include <fstream>
@@ -23,10 +23,11 @@ struct StudyOptions {
   StudyRunOptions run;
   std::vector<std::string> shapes, sets, configurations;
   std::vector<double> angles, orifices;
-  int repeats = 0, count = 0;
+  int repeats = 0, count = 0, avalanches = 0;
   bool no_plots = false;
   CLI::Option *o_shapes = nullptr, *o_angles = nullptr, *o_orifices = nullptr, *o_repeats = nullptr,
-              *o_count = nullptr, *o_model = nullptr, *o_set = nullptr, *o_configurations = nullptr;
+              *o_count = nullptr, *o_model = nullptr, *o_set = nullptr, *o_configurations = nullptr,
+              *o_avalanches = nullptr;
 };
 
 // The settings: a preset's, or those of a study.toml, with the options given on top.
@@ -80,6 +81,7 @@ std::optional<StudySettings> resolve(StudyKind kind, StudyOptions& o) {
   if (o.o_model->count()) s->model = o.model;
   if (o.o_set->count()) s->sets = o.sets;
   if (o.o_configurations && o.o_configurations->count()) s->configurations = o.configurations;
+  if (o.o_avalanches && o.o_avalanches->count()) s->avalanches = o.avalanches;
   const auto errors = study::validate(*s);
   for (const std::string& e : errors) fmt::print(stderr, "error: {}\n", e);
   if (!errors.empty()) return std::nullopt;
@@ -89,7 +91,10 @@ std::optional<StudySettings> resolve(StudyKind kind, StudyOptions& o) {
 void add_study_kind(CLI::App& parent, StudyKind kind, const char* description, int& rc) {
   auto o = std::make_shared<StudyOptions>();
   auto* app = parent.add_subcommand(to_string(kind), description);
-  app->add_option("--preset", o->preset, "quick (CI scale, minutes), default (2000 particles) or paper (4000)");
+  app->add_option("--preset", o->preset,
+                  kind == StudyKind::clogging
+                      ? "quick (80 particles, 3 avalanches per case), default (150, 100) or paper (150, 300, 3 seeds)"
+                      : "quick (CI scale, minutes), default (2000 particles) or paper (4000)");
   app->add_option("--study", o->study_file, "take the settings from a study.toml (rerun a study exactly)");
   app->add_option("--out", o->run.out_dir, "output directory (default out/study_<kind>_<preset>)");
   app->add_option("--jobs", o->run.jobs, "cases at once (default: all cores; 1 per rank under mpirun)")
@@ -102,11 +107,16 @@ void add_study_kind(CLI::App& parent, StudyKind kind, const char* description, i
     o->o_configurations = app->add_option("--configurations", o->configurations,
                                           "comma-separated: paper,paper-rigid,fair,spheropolygon (default all)")
                               ->delimiter(',');
+  if (kind == StudyKind::clogging)
+    o->o_avalanches = app->add_option("--avalanches", o->avalanches, "avalanches per case (clogging.avalanches)");
   o->o_shapes = app->add_option("--shapes", o->shapes,
                                  "comma-separated: triangle,square,...,decagon,circle, cross, rectangle:<aspect "
                                  "ratio>, <vertices file>.csv")
                     ->delimiter(',');
-  o->o_angles = app->add_option("--angles", o->angles, "comma-separated base angles, degrees")->delimiter(',');
+  o->o_angles = app->add_option("--angles", o->angles,
+                                 kind == StudyKind::clogging ? "refused: the silo has a flat bottom"
+                                                             : "comma-separated base angles, degrees")
+                    ->delimiter(',');
   o->o_orifices = app->add_option("--orifices", o->orifices, "comma-separated orifice widths, m")->delimiter(',');
   o->o_set = app->add_option("--set", o->sets, "override a case key for every case, e.g. --set contact.friction=0.3");
   app->add_flag("--no-plots", o->no_plots, "tables only: skip the plot and report script");
@@ -137,6 +147,9 @@ void add_study_command(CLI::App& app, int& rc) {
   add_study_kind(*study, StudyKind::beverloo, "circles through five orifice widths: fit of the 2D Beverloo law", rc);
   add_study_kind(*study, StudyKind::fidelity,
                  "the roundness study under the paper's model and models without its cover's artefacts, side by side",
+                 rc);
+  add_study_kind(*study, StudyKind::clogging,
+                 "mean avalanche size against outlet width in the refilled flat silo: exponential and power-law fits",
                  rc);
 }
 

@@ -38,10 +38,10 @@ def _csv(values):
 
 
 def _run(kind, out, preset, study, jobs, repeats, count, model, shapes, angles, orifices, sets, plots, quiet,
-         configurations=None):
+         configurations=None, avalanches=None, table="summary.csv"):
     argv = [executable(), "study", kind]
     for flag, value in (("--preset", preset), ("--study", study), ("--out", out), ("--jobs", jobs),
-                        ("--repeats", repeats), ("--count", count), ("--model", model)):
+                        ("--repeats", repeats), ("--count", count), ("--model", model), ("--avalanches", avalanches)):
         if value is not None:
             argv += [flag, os.fspath(value) if flag in ("--study", "--out") else str(value)]
     for flag, values in (("--shapes", shapes), ("--angles", angles), ("--orifices", orifices),
@@ -68,7 +68,7 @@ def _run(kind, out, preset, study, jobs, repeats, count, model, shapes, angles, 
         raise StudyError(proc.returncode, stderr)
     if out is None:
         out = os.path.join("out", f"study_{kind}_{preset or 'default'}")
-    return read_csv(os.path.join(os.fspath(out), "summary.csv"))
+    return read_csv(os.path.join(os.fspath(out), table))
 
 
 def roundness(out=None, preset=None, study=None, jobs=None, repeats=None, count=None, model=None, shapes=None,
@@ -94,3 +94,13 @@ def fidelity(out=None, preset=None, study=None, jobs=None, repeats=None, count=N
     cover's artefacts (`sipdem study fidelity`); options and result as roundness()."""
     return _run("fidelity", out, preset, study, jobs, repeats, count, None, shapes, angles, orifices, sets, plots,
                 quiet, configurations)
+
+
+def clogging(out=None, preset=None, study=None, jobs=None, repeats=None, count=None, model=None, shapes=None,
+             orifices=None, avalanches=None, sets=None, plots=True, quiet=False):
+    """Mean avalanche size against orifice width in the refilled flat silo, with the
+    exponential and power-law fits (`sipdem study clogging`); options as roundness() plus
+    avalanches (per case). Returns clogging.csv of `out`: a row per case and a mean row
+    per shape and orifice."""
+    return _run("clogging", out, preset, study, jobs, repeats, count, model, shapes, None, orifices, sets, plots,
+                quiet, avalanches=avalanches, table="clogging.csv")

@@ -1,0 +1,19 @@
+"""The studies from Python: the CLI's study run with keyword options, its table returned."""
+import json
+
+import numpy as np
+
+import sipdem
+
+
+def test_clogging_study_returns_its_table(tmp):
+    out = tmp / "clog"
+    t = sipdem.study.clogging(out=out, preset="quick", shapes=["circle"], orifices=[0.00863], avalanches=1, jobs=1,
+                              plots=False, quiet=True)
+    level = np.asarray(t["level"])
+    assert sorted(level) == ["case", "mean"]
+    mean = np.asarray(t["mean_avalanche_size"])[level == "mean"][0]
+    (case_dir,) = [d for d in (out / "cases").iterdir() if d.is_dir()]
+    summary = json.loads((case_dir / "summary.json").read_text())
+    assert summary["clogging"]["avalanches"] == 1
+    assert mean == summary["clogging"]["mean_avalanche_size"] > 0
