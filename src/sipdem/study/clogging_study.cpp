@@ -137,11 +137,12 @@ Plot clogging_plot(const std::vector<CloggingRow>& rows) {
     }
     p.series.push_back(data);
     if (pts.empty()) continue;
-    const auto [lo, hi] = std::minmax_element(data.x.begin(), data.x.end());
+    const auto range = std::minmax_element(data.x.begin(), data.x.end());
+    const double lo = *range.first, hi = *range.second;
     const auto curve = [&](const std::string& id, const std::string& label, auto size) {
       PlotSeries s{id, label, {}, {}, PlotStyle::line, colour};
       for (int i = 0; i <= 50; ++i) {
-        const double x = *lo + (*hi - *lo) * i / 50.0;
+        const double x = lo + (hi - lo) * i / 50.0;
         s.x.push_back(x);
         s.y.push_back(size(x));
       }
