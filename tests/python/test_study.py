@@ -6,7 +6,10 @@ import numpy as np
 import sipdem
 
 
-def test_clogging_study_returns_its_table(tmp):
+def test_clogging_study_returns_its_table(tmp, monkeypatch):
+    # the study's runs are programs of their own: not with the interpreter's LD_PRELOAD (under
+    # the sanitizer build the ASan runtime, which the program carries linked in already)
+    monkeypatch.delenv("LD_PRELOAD", raising=False)
     out = tmp / "clog"
     t = sipdem.study.clogging(out=out, preset="quick", shapes=["circle"], orifices=[0.00863], avalanches=1, jobs=1,
                               plots=False, quiet=True)
