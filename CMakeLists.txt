@@ -137,6 +137,7 @@ add_library(sipdem_study
   src/sipdem/study/line_fit.cpp
   src/sipdem/study/clogging_fits.cpp
   src/sipdem/study/clogging_study.cpp
+  src/sipdem/study/profiles_study.cpp
 )
 target_include_directories(sipdem_study PUBLIC src)
 target_compile_options(sipdem_study PRIVATE ${SIPDEM_FLAGS})

@@ -160,7 +160,8 @@ gtest_discover_tests(sipdem_reliability_tests DISCOVERY_TIMEOUT 60
 # particles (24 cases, about a minute on 2 cores), a 2-case study run with --jobs 1 and
 # with 2 MPI ranks, whose summaries must agree, a reduced fidelity study and a reduced
 # clogging study (test_study_e2e.cpp).
-add_executable(sipdem_study_tests test_study.cpp test_study_clogging.cpp test_study_fidelity.cpp test_study_progress.cpp test_study_cli.cpp)
+add_executable(sipdem_study_tests test_study.cpp test_study_clogging.cpp test_study_fidelity.cpp test_study_progress.cpp
+  test_study_profiles.cpp test_study_cli.cpp)
 target_compile_options(sipdem_study_tests PRIVATE ${SIPDEM_FLAGS})
 target_link_libraries(sipdem_study_tests PRIVATE sipdem_study GTest::gtest_main)
 target_compile_definitions(sipdem_study_tests PRIVATE

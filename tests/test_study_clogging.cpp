@@ -26,7 +26,7 @@ bool has(const std::vector<std::string>& sets, const std::string& set) {
 TEST(CloggingStudyPlan, QuickPresetIsTwoShapesAtTwoWidthsOfTheRefilledFlatSilo) {
   const StudySettings s = *preset_settings(StudyKind::clogging, "quick");
   EXPECT_TRUE(validate(s).empty());
-  const double d = clogging_silo_equivalent_diameter();
+  const double d = silo_equivalent_diameter();
   EXPECT_NEAR(d, 2.8768e-3, 1e-7);  // sqrt(4 A / pi), A = 6.5e-6 m^2
   const auto cases = study_cases(s);
   ASSERT_EQ(cases.size(), 4u);  // circle, hexagon x 3, 3.5 d_eq x one seed

@@ -1,4 +1,4 @@
-// sipdem study roundness|beverloo|fidelity|clogging: a whole study as ordinary runs, resumable, spread over
+// sipdem study roundness|beverloo|fidelity|clogging|profiles: a whole study as ordinary runs, resumable, spread over
 // --jobs processes and MPI ranks, aggregated into tables, plots and a report.
 #include <filesystem>
 #include <fstream>
@@ -24,10 +24,11 @@ struct StudyOptions {
   std::vector<std::string> shapes, sets, configurations;
   std::vector<double> angles, orifices;
   int repeats = 0, count = 0, avalanches = 0;
+  double end_time = 0.0;
   bool no_plots = false;
   CLI::Option *o_shapes = nullptr, *o_angles = nullptr, *o_orifices = nullptr, *o_repeats = nullptr,
               *o_count = nullptr, *o_model = nullptr, *o_set = nullptr, *o_configurations = nullptr,
-              *o_avalanches = nullptr;
+              *o_avalanches = nullptr, *o_end_time = nullptr;
 };
 
 // The settings: a preset's, or those of a study.toml, with the options given on top.
@@ -82,6 +83,7 @@ std::optional<StudySettings> resolve(StudyKind kind, StudyOptions& o) {
   if (o.o_set->count()) s->sets = o.sets;
   if (o.o_configurations && o.o_configurations->count()) s->configurations = o.configurations;
   if (o.o_avalanches && o.o_avalanches->count()) s->avalanches = o.avalanches;
+  if (o.o_end_time && o.o_end_time->count()) s->end_time = o.end_time;
   const auto errors = study::validate(*s);
   for (const std::string& e : errors) fmt::print(stderr, "error: {}\n", e);
   if (!errors.empty()) return std::nullopt;
@@ -94,6 +96,8 @@ void add_study_kind(CLI::App& parent, StudyKind kind, const char* description, i
   app->add_option("--preset", o->preset,
                   kind == StudyKind::clogging
                       ? "quick (80 particles, 3 avalanches per case), default (150, 100) or paper (150, 300, 3 seeds)"
+                  : kind == StudyKind::profiles
+                      ? "quick (500 particles, 2 widths, 1.5 s), default (3000, 6 widths, 5 s) or paper (5000, 10 s, 3 seeds)"
                       : "quick (CI scale, minutes), default (2000 particles) or paper (4000)");
   app->add_option("--study", o->study_file, "take the settings from a study.toml (rerun a study exactly)");
   app->add_option("--out", o->run.out_dir, "output directory (default out/study_<kind>_<preset>)");
@@ -109,13 +113,18 @@ void add_study_kind(CLI::App& parent, StudyKind kind, const char* description, i
                               ->delimiter(',');
   if (kind == StudyKind::clogging)
     o->o_avalanches = app->add_option("--avalanches", o->avalanches, "avalanches per case (clogging.avalanches)");
+  if (kind == StudyKind::profiles)
+    o->o_end_time = app->add_option("--end-time", o->end_time, "simulated seconds per case (simulation.end_time)");
   o->o_shapes = app->add_option("--shapes", o->shapes,
                                  "comma-separated: triangle,square,...,decagon,circle, cross, rectangle:<aspect "
                                  "ratio>, <vertices file>.csv")
                     ->delimiter(',');
   o->o_angles = app->add_option("--angles", o->angles,
-                                 kind == StudyKind::clogging ? "refused: the silo has a flat bottom"
-                                                             : "comma-separated base angles, degrees")
+                                 kind == StudyKind::clogging || kind == StudyKind::profiles
+                                     ? "refused: the silo has a flat bottom"
+                                 : kind == StudyKind::beverloo
+                                     ? "comma-separated base angles, degrees; 0 is the flat-bottomed silo"
+                                     : "comma-separated base angles, degrees")
                     ->delimiter(',');
   o->o_orifices = app->add_option("--orifices", o->orifices, "comma-separated orifice widths, m")->delimiter(',');
   o->o_set = app->add_option("--set", o->sets, "override a case key for every case, e.g. --set contact.friction=0.3");
@@ -144,13 +153,16 @@ void add_study_command(CLI::App& app, int& rc) {
   study->require_subcommand(1);
   add_study_kind(*study, StudyKind::roundness,
                  "flow rate against roundness: triangle ... decagon and circle at base angles 65, 70, 75 deg", rc);
-  add_study_kind(*study, StudyKind::beverloo, "circles through five orifice widths: fit of the 2D Beverloo law", rc);
+  add_study_kind(*study, StudyKind::beverloo,
+                 "circles through five orifice widths: fit of the 2D Beverloo law per base angle (0: the flat silo)", rc);
   add_study_kind(*study, StudyKind::fidelity,
                  "the roundness study under the paper's model and models without its cover's artefacts, side by side",
                  rc);
   add_study_kind(*study, StudyKind::clogging,
                  "mean avalanche size against outlet width in the refilled flat silo: exponential and power-law fits",
                  rc);
+  add_study_kind(*study, StudyKind::profiles,
+                 "outlet velocity profiles of discs in the refilled flat silo, collapsed as v/v0 against 2x/D", rc);
 }
 
 }  // namespace sipdem::cli

@@ -20,6 +20,7 @@
 #include "sipdem/study/beverloo_summary.hpp"
 #include "sipdem/study/clogging_study.hpp"
 #include "sipdem/study/fidelity.hpp"
+#include "sipdem/study/profiles_study.hpp"
 #include "sipdem/study/study_progress.hpp"
 #include "sipdem/study/study_results.hpp"
 #include "stop_signals.hpp"
@@ -147,18 +148,25 @@ std::vector<bool> finished_cases(const std::vector<StudyCase>& cases, const fs::
   return finished;
 }
 
-// The clogging study's aggregates: clogging.csv, clogging.json, clogging.svg and summary.md.
-int aggregate_clogging_study(const StudySettings& s, const std::vector<StudyCase>& cases, const fs::path& dir) {
-  std::vector<CloggingCase> results;
+// read(case, its summary.json, the text of its `table`) of each finished case, in order.
+template <class F>
+auto read_finished(const std::vector<StudyCase>& cases, const fs::path& dir, const char* table, F read) {
+  std::vector<decltype(read(cases[0], nlohmann::json(), std::string()))> out;
   const std::vector<bool> finished = finished_cases(cases, dir);
   for (size_t i = 0; i < cases.size(); ++i) {
-    const StudyCase& c = cases[i];
-    const fs::path cd = dir / "cases" / c.name;
+    const fs::path cd = dir / "cases" / cases[i].name;
     if (finished[i])
-      results.push_back(clogging_case(c.shape, c.sides, c.orifice, c.seed,
-                                      nlohmann::json::parse(read_text(cd / "summary.json")),
-                                      read_text(cd / "avalanches.csv")));
+      out.push_back(read(cases[i], nlohmann::json::parse(read_text(cd / "summary.json")), read_text(cd / table)));
   }
+  return out;
+}
+
+// The clogging study's aggregates: clogging.csv, clogging.json, clogging.svg and summary.md.
+int aggregate_clogging_study(const StudySettings& s, const std::vector<StudyCase>& cases, const fs::path& dir) {
+  const std::vector<CloggingCase> results =
+      read_finished(cases, dir, "avalanches.csv", [](const StudyCase& c, const nlohmann::json& j, const std::string& t) {
+        return clogging_case(c.shape, c.sides, c.orifice, c.seed, j, t);
+      });
   const auto rows = aggregate_clogging(results);
   write_file_atomically((dir / "clogging.csv").string(), clogging_csv(results, rows));
   write_file_atomically((dir / "clogging.json").string(), clogging_fits_json(rows).dump(2) + "\n");
@@ -171,17 +179,33 @@ int aggregate_clogging_study(const StudySettings& s, const std::vector<StudyCase
   return static_cast<int>(results.size());
 }
 
+// The profiles study's aggregates: profiles.csv, profiles.json, profiles.svg,
+// profiles_v0.svg and summary.md.
+int aggregate_profiles_study(const StudySettings& s, const std::vector<StudyCase>& cases, const fs::path& dir) {
+  const std::vector<ProfileCase> results = read_finished(
+      cases, dir, "outlet_profile.csv", [](const StudyCase& c, const nlohmann::json& j, const std::string& t) {
+        return profile_case(c.shape, c.orifice, c.seed, j, t);
+      });
+  write_file_atomically((dir / "profiles.csv").string(), profiles_csv(results));
+  write_file_atomically((dir / "profiles.json").string(), profiles_json(results).dump(2) + "\n");
+  write_file_atomically((dir / "profiles.svg").string(), svg_plot(collapsed_profiles_plot(results)));
+  write_file_atomically((dir / "profiles_v0.svg").string(), svg_plot(centre_speed_plot(results)));
+  const std::string md =
+      fmt::format("# sipdem study profiles: preset {}, {} particles, model {}, refilled flat silo, {:g} s per case\n\n{}",
+                  s.preset, s.count, s.model, s.end_time, profiles_markdown(results));
+  write_file_atomically((dir / "summary.md").string(), md);
+  fmt::print("\n{}\n", md);
+  return static_cast<int>(results.size());
+}
+
 // Writes the aggregates of the finished cases; returns how many there were.
 int aggregate_study(const StudySettings& s, const std::vector<StudyCase>& cases, const fs::path& dir) {
   if (s.kind == StudyKind::clogging) return aggregate_clogging_study(s, cases, dir);
-  std::vector<CaseResult> results;
-  const std::vector<bool> finished = finished_cases(cases, dir);
-  for (size_t i = 0; i < cases.size(); ++i) {
-    const fs::path cd = dir / "cases" / cases[i].name;
-    if (finished[i])
-      results.push_back(case_result(cases[i].configuration, cases[i].shape,
-                                    nlohmann::json::parse(read_text(cd / "summary.json")), read_text(cd / "series.csv")));
-  }
+  if (s.kind == StudyKind::profiles) return aggregate_profiles_study(s, cases, dir);
+  const std::vector<CaseResult> results =
+      read_finished(cases, dir, "series.csv", [](const StudyCase& c, const nlohmann::json& j, const std::string& t) {
+        return case_result(c.configuration, c.shape, j, t);
+      });
   const auto rows = aggregate(results);
   std::string md;
   if (s.kind == StudyKind::fidelity) {
@@ -374,8 +398,8 @@ int run_study(const StudySettings& s, const StudyRunOptions& o) {
                              {"jobs", parallel},
                              {"ranks", ranks.size()}};
     write_file_atomically((dir / "study_run.json").string(), run.dump(2) + "\n");
-    // The clogging study draws its one plot itself (clogging.svg, with the tables).
-    if (o.plots && s.kind != StudyKind::clogging) {
+    // The clogging and profiles studies draw their plots themselves, with the tables.
+    if (o.plots && s.kind != StudyKind::clogging && s.kind != StudyKind::profiles) {
       const fs::path script = plot_script(fs::read_symlink("/proc/self/exe"));
       const int plot_rc = run_child({{python(), script.string(), to_string(s.kind), dir.string()}, "", ""});
       if (plot_rc != 0) {

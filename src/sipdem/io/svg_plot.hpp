@@ -2,6 +2,7 @@
 // A small SVG line and scatter plot for the figures a run writes (no plotting library):
 // linear x, linear or logarithmic y, labelled ticks, a legend, and vertical marks. Each
 // series is a group whose id names it, so a reader or a test can find it.
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,13 @@ struct Plot {
   std::string marks_label;        // their legend entry
   bool legend_left = false;       // the legend in the top-left corner (else top-right)
 };
+
+// Colours for series drawn side by side, cycled.
+inline const std::string& series_colour(size_t k) {
+  static const std::vector<std::string> colours{"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
+                                                "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
+  return colours[k % colours.size()];
+}
 
 // The whole SVG document.
 std::string svg_plot(const Plot& p);

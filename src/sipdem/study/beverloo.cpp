@@ -10,12 +10,6 @@ namespace sipdem::study {
 
 namespace {
 
-size_t distinct_widths(const std::vector<BeverlooPoint>& points) {
-  std::vector<double> w;
-  for (const BeverlooPoint& p : points) w.push_back(p.orifice);
-  return distinct_values(w);
-}
-
 // The law's scale-free rate W / (rho_b sqrt g), m^(3/2) for n = 3/2.
 double reduced_flow(const BeverlooPoint& p) { return p.flow / (p.bulk_density * std::sqrt(standard_gravity)); }
 
@@ -35,7 +29,7 @@ double beverloo_flow(const BeverlooFit& f, double orifice, double d, double bulk
 double beverloo_c(const BeverlooPoint& p, double d, double k) { return reduced_flow(p) / std::pow(p.orifice - k * d, 1.5); }
 
 std::optional<BeverlooFit> fit_beverloo(const std::vector<BeverlooPoint>& points, double d) {
-  if (distinct_widths(points) < 2) return std::nullopt;
+  if (distinct_values(points, &BeverlooPoint::orifice) < 2) return std::nullopt;
   std::vector<double> x, y;
   for (const BeverlooPoint& p : points) {
     x.push_back(p.orifice);
@@ -51,7 +45,7 @@ std::optional<BeverlooFit> fit_beverloo(const std::vector<BeverlooPoint>& points
 }
 
 std::optional<BeverlooFit> fit_beverloo_free_exponent(const std::vector<BeverlooPoint>& points, double d) {
-  if (distinct_widths(points) < 3) return std::nullopt;
+  if (distinct_values(points, &BeverlooPoint::orifice) < 3) return std::nullopt;
   double d_min = std::numeric_limits<double>::infinity();
   std::vector<double> log_w;
   for (const BeverlooPoint& p : points) {

@@ -10,12 +10,6 @@ namespace sipdem::study {
 
 namespace {
 
-size_t distinct_widths(const std::vector<SizePoint>& points) {
-  std::vector<double> w;
-  for (const SizePoint& p : points) w.push_back(p.x);
-  return distinct_values(w);
-}
-
 template <class F>
 double rms_log_residual(const std::vector<SizePoint>& points, F size) {
   double ss = 0.0;
@@ -32,7 +26,7 @@ double power_divergence_size(const PowerDivergenceFit& f, double x) {
 }
 
 std::optional<ExponentialSquareFit> fit_exponential_square(const std::vector<SizePoint>& points) {
-  if (distinct_widths(points) < 2) return std::nullopt;
+  if (distinct_values(points, &SizePoint::x) < 2) return std::nullopt;
   std::vector<double> x2, ln_s;
   for (const SizePoint& p : points) {
     x2.push_back(p.x * p.x);
@@ -45,7 +39,7 @@ std::optional<ExponentialSquareFit> fit_exponential_square(const std::vector<Siz
 }
 
 std::optional<PowerDivergenceFit> fit_power_divergence(const std::vector<SizePoint>& points, double max_gap) {
-  if (distinct_widths(points) < 3) return std::nullopt;
+  if (distinct_values(points, &SizePoint::x) < 3) return std::nullopt;
   double x_max = -std::numeric_limits<double>::infinity();
   std::vector<double> ln_s;
   for (const SizePoint& p : points) {

@@ -118,8 +118,6 @@ nlohmann::json clogging_fits_json(const std::vector<CloggingRow>& rows) {
 }
 
 Plot clogging_plot(const std::vector<CloggingRow>& rows) {
-  static const std::vector<std::string> colours{"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b",
-                                                "#e377c2", "#17becf"};
   Plot p;
   p.title = "Mean avalanche size against outlet width";
   p.x_label = "D / d_eq";
@@ -128,7 +126,7 @@ Plot clogging_plot(const std::vector<CloggingRow>& rows) {
   p.legend_left = true;
   const std::vector<std::string> shapes = shape_names(rows);
   for (size_t k = 0; k < shapes.size(); ++k) {
-    const std::string& colour = colours[k % colours.size()];
+    const std::string& colour = series_colour(k);
     const std::vector<SizePoint> pts = size_points(rows, shapes[k]);
     PlotSeries data{"series-" + shapes[k], shapes[k], {}, {}, PlotStyle::points, colour};
     for (const SizePoint& q : pts) {

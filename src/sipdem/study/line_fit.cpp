@@ -1,7 +1,6 @@
 #include "sipdem/study/line_fit.hpp"
 
 #include <cmath>
-#include <set>
 
 namespace sipdem::study {
 
@@ -24,7 +23,5 @@ Line fit_line(const std::vector<double>& x, const std::vector<double>& y) {
   for (size_t i = 0; i < x.size(); ++i) l.sse += std::pow(y[i] - (l.slope * x[i] + l.intercept), 2);
   return l;
 }
-
-size_t distinct_values(const std::vector<double>& x) { return std::set<double>(x.begin(), x.end()).size(); }
 
 }  // namespace sipdem::study

@@ -11,13 +11,16 @@
 #include <fmt/ranges.h>
 #include <toml++/toml.h>
 
+#include "sipdem/world/gravity.hpp"
+
 namespace sipdem::study {
 
 std::string to_string(StudyKind k) {
   return k == StudyKind::roundness  ? "roundness"
          : k == StudyKind::beverloo ? "beverloo"
          : k == StudyKind::fidelity ? "fidelity"
-                                    : "clogging";
+         : k == StudyKind::clogging ? "clogging"
+                                    : "profiles";
 }
 
 // The configurations of the fidelity study. paper and paper-rigid are the paper's cover
@@ -134,6 +137,7 @@ std::vector<std::pair<std::string, std::string>> study_keys(StudyKind kind) {
       {"particles.vertices", "--shapes"}, {"particles.vertices_file", "--shapes"}, {"particles.count", "--count"},
       {"hopper.base_angle", "--angles"}, {"hopper.orifice", "--orifices"}, {"simulation.seed", "--repeats"}};
   if (kind == StudyKind::clogging) keys.emplace_back("clogging.avalanches", "--avalanches");
+  if (kind == StudyKind::profiles) keys.emplace_back("simulation.end_time", "--end-time");
   if (kind != StudyKind::fidelity) {
     keys.emplace_back("subspheres.model", "--model");
     return keys;
@@ -172,7 +176,32 @@ const std::vector<std::string>& clogging_silo_sets() {
   return sets;
 }
 
-double clogging_silo_equivalent_diameter() { return std::sqrt(4.0 * 6.5e-6 / std::numbers::pi); }
+double silo_equivalent_diameter() { return std::sqrt(4.0 * 6.5e-6 / std::numbers::pi); }
+
+namespace {
+
+double widest(const std::vector<double>& orifices) {
+  return orifices.empty() ? 0.0 : *std::max_element(orifices.begin(), orifices.end());
+}
+
+}  // namespace
+
+std::vector<std::string> beverloo_flat_silo_sets(const std::vector<double>& orifices) {
+  return {fmt::format("hopper.width={}", toml_float(std::max(0.1, 2.5 * widest(orifices)))), "hopper.clog_time=0.5"};
+}
+
+double profiles_silo_width(double widest_orifice) {
+  const double d = silo_equivalent_diameter(), area = 6.5e-6;
+  const double opening = std::max(0.0, widest_orifice - 1.5 * d);
+  const double outflow = 0.85 * std::sqrt(standard_gravity) * std::pow(opening, 1.5) / area;  // particles/s
+  const double supply_per_metre = std::sqrt(standard_gravity / (2.0 * d)) / d;                 // particles/s per m of W
+  return std::max(4.0 * widest_orifice, 2.0 * outflow / supply_per_metre);
+}
+
+std::vector<std::string> profiles_silo_sets(const std::vector<double>& orifices) {
+  return {"particles.area=6.5e-6", fmt::format("hopper.width={}", toml_float(profiles_silo_width(widest(orifices)))),
+          "hopper.refill=true", "output.frame_interval=0.0"};
+}
 
 // Particle counts: quick is the CI scale (a 300-particle case takes seconds on one core),
 // default is the examples' 2000, paper is the reference hopper of docs/validation.md (a bed
@@ -196,7 +225,7 @@ std::optional<StudySettings> preset_settings(StudyKind kind, std::string_view pr
   if (kind == StudyKind::clogging) {
     // The clogging silo (150 grains, refilled) at outlets of 3-4.5 d_eq, where discs and
     // hexagons clog after tens to hundreds of grains; quick is a check of a few avalanches (minutes).
-    const double d = clogging_silo_equivalent_diameter();
+    const double d = silo_equivalent_diameter();
     s.shapes = {"circle", "hexagon"};
     s.base_angles = {0.0};
     s.count = 150;
@@ -209,6 +238,22 @@ std::optional<StudySettings> preset_settings(StudyKind kind, std::string_view pr
       s.orifices = {3.0 * d, 3.5 * d, 4.0 * d, 4.5 * d};
       s.repeats = preset == "paper" ? 3 : 1;
       s.avalanches = preset == "paper" ? 300 : 100;
+    }
+  } else if (kind == StudyKind::profiles) {
+    // Discs in the refilled flat silo at 5-10 d_eq, where discs rarely clog; quick is a check
+    // of two widths (seconds).
+    const double d = silo_equivalent_diameter();
+    s.shapes = {"circle"};
+    s.base_angles = {0.0};
+    s.repeats = preset == "paper" ? 3 : 1;
+    if (preset == "quick") {
+      s.count = 500;
+      s.orifices = {5.0 * d, 7.0 * d};
+      s.end_time = 1.5;
+    } else {
+      s.count = preset == "paper" ? 5000 : 3000;
+      s.orifices = {5.0 * d, 6.0 * d, 7.0 * d, 8.0 * d, 9.0 * d, 10.0 * d};
+      s.end_time = preset == "paper" ? 10.0 : 5.0;
     }
   } else if (kind != StudyKind::beverloo) {
     s.shapes = all_shape_names();
@@ -245,19 +290,30 @@ std::vector<std::string> validate(const StudySettings& s) {
     else if (!seen.insert(shape->name).second)
       e.push_back(fmt::format("--shapes: \"{}\" is listed twice (as {}); list each shape once", item, shape->name));
   }
-  if (s.kind == StudyKind::clogging) {
+  const bool flat_only = s.kind == StudyKind::clogging || s.kind == StudyKind::profiles;
+  if (flat_only) {
     if (s.base_angles != std::vector<double>{0.0})
-      e.push_back("--angles: the clogging study runs the flat-bottomed silo (base angle 0); leave --angles out");
-    if (s.avalanches < 1)
-      e.push_back(fmt::format("--avalanches: {}; expected at least 1 avalanche per case", s.avalanches));
+      e.push_back(fmt::format("--angles: the {} study runs the flat-bottomed silo (base angle 0); leave --angles out",
+                              to_string(s.kind)));
   } else {
+    // The Beverloo study runs the flat-bottomed silo at angle 0 as well.
+    const bool flat = s.kind == StudyKind::beverloo;
     if (s.base_angles.empty()) e.push_back("--angles: the list is empty; expected base angles in degrees, e.g. 65,70,75");
     for (double a : s.base_angles)
-      if (!(a > 0.0 && a < 90.0)) e.push_back(fmt::format("--angles: {} is not a base angle; expected degrees in (0, 90)", a));
+      if (!((flat ? a >= 0.0 : a > 0.0) && a < 90.0))
+        e.push_back(fmt::format("--angles: {} is not a base angle; expected degrees in {}", a,
+                                flat ? "[0, 90) (0: the flat-bottomed silo)" : "(0, 90)"));
     if (std::set<double>(s.base_angles.begin(), s.base_angles.end()).size() != s.base_angles.size())
       e.push_back("--angles: an angle is listed twice; list each once");
-    if (s.avalanches != 0) e.push_back("--avalanches: only `sipdem study clogging` counts avalanches");
   }
+  if (s.kind == StudyKind::clogging && s.avalanches < 1)
+    e.push_back(fmt::format("--avalanches: {}; expected at least 1 avalanche per case", s.avalanches));
+  if (s.kind != StudyKind::clogging && s.avalanches != 0)
+    e.push_back("--avalanches: only `sipdem study clogging` counts avalanches");
+  if (s.kind == StudyKind::profiles && !(s.end_time > 0.0 && std::isfinite(s.end_time)))
+    e.push_back(fmt::format("--end-time: {}; expected the simulated seconds of each case, > 0", s.end_time));
+  if (s.kind != StudyKind::profiles && s.end_time != 0.0)
+    e.push_back("--end-time: only `sipdem study profiles` sets it; use --set simulation.end_time=<s>");
   if (s.orifices.empty()) e.push_back("--orifices: the list is empty; expected orifice widths in m, e.g. 0.02,0.03");
   for (double d : s.orifices)
     if (!(d > 0.0)) e.push_back(fmt::format("--orifices: {} is not an orifice width; expected metres > 0", d));
@@ -327,6 +383,15 @@ std::vector<StudyCase> study_cases(const StudySettings& s) {
               c.sets.push_back(fmt::format("clogging.avalanches={}", s.avalanches));
               c.sets.insert(c.sets.end(), clogging_silo_sets().begin(), clogging_silo_sets().end());
             }
+            if (s.kind == StudyKind::profiles) {
+              c.sets.push_back(fmt::format("simulation.end_time={}", toml_float(s.end_time)));
+              const auto silo = profiles_silo_sets(s.orifices);
+              c.sets.insert(c.sets.end(), silo.begin(), silo.end());
+            }
+            if (s.kind == StudyKind::beverloo && angle == 0.0) {
+              const auto silo = beverloo_flat_silo_sets(s.orifices);
+              c.sets.insert(c.sets.end(), silo.begin(), silo.end());
+            }
             c.sets.insert(c.sets.end(), s.sets.begin(), s.sets.end());
             out.push_back(std::move(c));
           }
@@ -383,6 +448,7 @@ std::string study_file_text(const StudySettings& s) {
   else
     study.insert("model", s.model);
   if (s.kind == StudyKind::clogging) study.insert("avalanches", s.avalanches);
+  if (s.kind == StudyKind::profiles) study.insert("end_time", s.end_time);
   std::ostringstream os;
   os << "# The resolved settings of a sipdem study. Rerun it exactly (finished cases are kept) with\n"
      << "#   sipdem study " << to_string(s.kind) << " --study <this file> --out <its directory>\n"
@@ -462,15 +528,17 @@ StudyFileRead parse_study_file(const std::string& text, const std::string& sourc
   }
   StudyReader rd(*t, source_name, out.errors);
   std::string kind;
-  rd.scalar("kind", kind, "\"roundness\", \"beverloo\", \"fidelity\" or \"clogging\"");
-  if (kind == "clogging")
+  rd.scalar("kind", kind, "\"roundness\", \"beverloo\", \"fidelity\", \"clogging\" or \"profiles\"");
+  if (kind == "profiles")
+    out.settings.kind = StudyKind::profiles;
+  else if (kind == "clogging")
     out.settings.kind = StudyKind::clogging;
   else if (kind == "beverloo")
     out.settings.kind = StudyKind::beverloo;
   else if (kind == "fidelity")
     out.settings.kind = StudyKind::fidelity;
   else if (kind != "roundness" && !kind.empty())
-    out.errors.push_back(fmt::format("{}: study.kind: \"{}\"; expected \"roundness\", \"beverloo\", \"fidelity\" or \"clogging\"",
+    out.errors.push_back(fmt::format("{}: study.kind: \"{}\"; expected \"roundness\", \"beverloo\", \"fidelity\", \"clogging\" or \"profiles\"",
                                      source_name, kind));
   StudySettings& s = out.settings;
   const bool fidelity = s.kind == StudyKind::fidelity;
@@ -492,6 +560,10 @@ StudyFileRead parse_study_file(const std::string& text, const std::string& sourc
   if (s.kind == StudyKind::clogging) {
     rd.scalar("avalanches", s.avalanches, "an integer");
     known.push_back("avalanches");
+  }
+  if (s.kind == StudyKind::profiles) {
+    rd.scalar("end_time", s.end_time, "seconds");
+    known.push_back("end_time");
   }
   rd.unknown_keys(known);
   return out;

@@ -10,7 +10,7 @@
 
 namespace sipdem::study {
 
-enum class StudyKind { roundness, beverloo, fidelity, clogging };
+enum class StudyKind { roundness, beverloo, fidelity, clogging, profiles };
 std::string to_string(StudyKind k);
 
 // sides of a shape that is not a regular polygon or the circle (a rectangle, an outline).
@@ -56,14 +56,29 @@ struct StudySettings {
   std::vector<std::string> configurations;  // fidelity only: names from fidelity_configurations()
   std::vector<std::string> sets;     // further case overrides, "section.key=value"
   int avalanches = 0;                // clogging only: clogging.avalanches of each case
+  double end_time = 0.0;             // profiles only: simulation.end_time of each case, s
   bool operator==(const StudySettings&) const = default;
 };
 
 // The clogging silo of examples/silo_clogging.toml, every key but those a case sets: a
 // flat-bottomed silo 0.05 m x 0.25 m, refilled, each clog (no exit for 0.2 s) broken by a blow.
 const std::vector<std::string>& clogging_silo_sets();
-// d_eq of the clogging silo's grains (area 6.5e-6 m^2), m: the unit of its presets' widths.
-double clogging_silo_equivalent_diameter();
+// d_eq of the silos' grains (area 6.5e-6 m^2, the default particle), m: the unit of the
+// clogging and profiles presets' widths.
+double silo_equivalent_diameter();
+
+// The flat-bottomed silo of the Beverloo study (base angle 0): as wide as 0.1 m or 2.5
+// times the widest orifice, whichever is wider, and a clog time of 0.5 s, so that a case
+// ends soon after the flow stops on its residual heap.
+std::vector<std::string> beverloo_flat_silo_sets(const std::vector<double>& orifices);
+
+// The refilled flat silo of the profiles study: discs of the default area, a bin whose
+// refill supply (hopper.refill, docs/case-file.md) is twice the Beverloo outflow of the
+// widest orifice (C = 1, k = 1.5, solid fraction 0.85), so the bed stays steady, and at
+// least 4 orifices wide; refilled, a case runs to its end_time.
+std::vector<std::string> profiles_silo_sets(const std::vector<double>& orifices);
+// The width of that bin, m.
+double profiles_silo_width(double widest_orifice);
 
 // The preset names, and a preset's settings; empty if the name is unknown.
 const std::vector<std::string>& preset_names();
