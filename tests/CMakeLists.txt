@@ -158,8 +158,9 @@ gtest_discover_tests(sipdem_reliability_tests DISCOVERY_TIMEOUT 60
 # Studies (test_study*.cpp): unit tests of the study library, and the program's bad options
 # and resume; then, as CTest fixtures, the quick roundness study reduced to one seed of 150
 # particles (24 cases, about a minute on 2 cores), a 2-case study run with --jobs 1 and
-# with 2 MPI ranks, whose summaries must agree, a reduced fidelity study and a reduced
-# clogging study (test_study_e2e.cpp).
+# with 2 MPI ranks, whose summaries must agree, a reduced fidelity study, a reduced
+# clogging study, the quick profiles study and a reduced flat-silo Beverloo study
+# (test_study_e2e.cpp).
 add_executable(sipdem_study_tests test_study.cpp test_study_clogging.cpp test_study_fidelity.cpp test_study_progress.cpp
   test_study_profiles.cpp test_study_cli.cpp)
 target_compile_options(sipdem_study_tests PRIVATE ${SIPDEM_FLAGS})
@@ -190,6 +191,15 @@ set_tests_properties(study.fidelity PROPERTIES FIXTURES_SETUP study FIXTURES_REQ
 add_test(NAME study.clogging COMMAND sipdem study clogging --preset quick --shapes circle --avalanches 2 --jobs 2
   --out ${STUDY_DIR}/clogging)
 set_tests_properties(study.clogging PROPERTIES FIXTURES_SETUP study FIXTURES_REQUIRED study_clean PROCESSORS 2)
+# The quick profiles study: discs at 5 and 7 d_eq in the refilled flat silo, 500 grains,
+# 1.5 s each: 2 cases, about 20 s of CPU.
+add_test(NAME study.profiles COMMAND sipdem study profiles --preset quick --jobs 2 --out ${STUDY_DIR}/profiles)
+set_tests_properties(study.profiles PROPERTIES FIXTURES_SETUP study FIXTURES_REQUIRED study_clean PROCESSORS 2)
+# The Beverloo study in the flat-bottomed silo, reduced to 600 discs through 20 and 30 mm,
+# cut at 2 s once 80 % have left: 2 cases, about 30 s of CPU.
+add_test(NAME study.beverloo_flat COMMAND sipdem study beverloo --preset quick --angles 0 --repeats 1 --count 600
+  --orifices 0.02,0.03 --set simulation.end_time=2.0 --jobs 2 --no-plots --out ${STUDY_DIR}/beverloo_flat)
+set_tests_properties(study.beverloo_flat PROPERTIES FIXTURES_SETUP study FIXTURES_REQUIRED study_clean PROCESSORS 2)
 set(STUDY_MPI_DEFINITION "")
 if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
   # CI runs as root; the 2 ranks may outnumber the free cores.

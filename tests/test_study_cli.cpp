@@ -99,7 +99,21 @@ INSTANTIATE_TEST_SUITE_P(
                     BadOption{"clogging --preset quick --set clogging.avalanches=5", "use --avalanches"},
                     BadOption{"clogging --preset quick --orifices 0", "--orifices: 0 is not an orifice width"},
                     BadOption{"fidelity --preset quick --set 'contact.damping=\"per_host_pair\"'",
-                              "the study sets contact.damping for every case; use --configurations instead"}),
+                              "the study sets contact.damping for every case; use --configurations instead"},
+                    BadOption{"profiles --preset quick --end-time 0",
+                              "--end-time: 0; expected the simulated seconds of each case, > 0"},
+                    BadOption{"profiles --preset quick --end-time=-1", "--end-time: -1; expected"},
+                    BadOption{"profiles --preset quick --end-time abc", "Could not convert: --end-time = abc"},
+                    BadOption{"profiles --preset quick --angles 0,70",
+                              "--angles: the profiles study runs the flat-bottomed silo"},
+                    BadOption{"profiles --preset quick --set simulation.end_time=3.0", "use --end-time"},
+                    BadOption{"profiles --preset quick --orifices 0.02,0.02", "--orifices: a width is listed twice"},
+                    BadOption{"profiles --preset quick --avalanches 3", "not expected: 3 --avalanches"},
+                    BadOption{"beverloo --preset quick --end-time 2", "not expected: 2 --end-time"},
+                    BadOption{"beverloo --preset quick --angles=-10",
+                              "--angles: -10 is not a base angle; expected degrees in [0, 90) (0: the flat-bottomed "
+                              "silo)"},
+                    BadOption{"beverloo --preset quick --angles 0,0", "--angles: an angle is listed twice"}),
     [](const testing::TestParamInfo<BadOption>& i) { return "case" + std::to_string(i.index); });
 
 fs::file_time_type mtime(const fs::path& p) { return fs::last_write_time(p); }

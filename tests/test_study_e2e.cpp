@@ -288,4 +288,88 @@ TEST(CloggingStudy, TableAgreesWithTheRunsAndTheFitPassesThroughBothWidths) {
   EXPECT_NE(read_text(dir / "summary.md").find("| circle |"), std::string::npos);
 }
 
+// The quick profiles study: discs at 5 and 7 d_eq in the refilled flat silo. Each case's
+// fit is reported, and its collapsed profile is the self-similar form: v/v0 within 15 % of
+// 1 at the centre (|2x/D| < 0.25) and below 0.8 in the outer bins (|2x/D| > 0.75), where
+// (1 - u^2)^(1/2) < 0.66, as a flat (plug) or a wrong-scaled profile would not be.
+TEST(ProfilesStudy, EachCaseHasItsFitAndTheProfilesCollapse) {
+  const fs::path dir = fs::path(SIPDEM_STUDY_E2E_DIR) / "profiles";
+  std::vector<std::string> h;
+  const auto rows = read_csv(dir / "profiles.csv", h);
+  std::map<std::string, std::vector<std::pair<double, double>>> points;  // D_over_d -> (2x/D, v/v0)
+  for (const auto& r : rows) {
+    for (const char* c : {"v0", "v0_over_sqrt_gD", "r2", "two_x_over_D", "v_over_v0"})
+      ASSERT_FALSE(r[column(h, c)].empty()) << c;
+    const double v0 = std::stod(r[column(h, "v0")]), r2 = std::stod(r[column(h, "r2")]);
+    const double scaled = std::stod(r[column(h, "v0_over_sqrt_gD")]), D = std::stod(r[column(h, "orifice")]);
+    EXPECT_TRUE(std::isfinite(v0) && v0 > 0.0);
+    EXPECT_NEAR(scaled, v0 / std::sqrt(9.81 * D), 1e-5 * scaled);
+    EXPECT_GT(r2, 0.8);
+    EXPECT_LE(r2, 1.0);
+    points[r[column(h, "D_over_d")]].push_back({std::stod(r[column(h, "two_x_over_D")]), std::stod(r[column(h, "v_over_v0")])});
+  }
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_TRUE(points.count("5") && points.count("7"));
+  for (const auto& [width, pts] : points) {
+    EXPECT_EQ(pts.size(), 12u) << width;  // outlet.bins, every bin with solid
+    double centre = 0.0;
+    int n = 0;
+    for (const auto& [u, v] : pts) {
+      EXPECT_TRUE(std::isfinite(v)) << width;
+      if (std::abs(u) < 0.25) {
+        centre += v;
+        ++n;
+      }
+      if (std::abs(u) > 0.75) EXPECT_LT(v, 0.8) << width << " at " << u;
+    }
+    ASSERT_GT(n, 0);
+    EXPECT_NEAR(centre / n, 1.0, 0.15) << width;
+  }
+  const auto j = nlohmann::json::parse(read_text(dir / "profiles.json"));
+  std::vector<std::string> ch;
+  const auto cases = read_csv(dir / "cases.csv", ch);  // in the order of profiles.json's cases
+  ASSERT_EQ(j["cases"].size(), 2u);
+  ASSERT_EQ(cases.size(), 2u);
+  for (size_t i = 0; i < 2; ++i) {
+    const auto& c = j["cases"][i];
+    const auto s = nlohmann::json::parse(read_text(dir / "cases" / cases[i][0] / "summary.json"));
+    EXPECT_TRUE(s["inputs"]["hopper"]["refill"].get<bool>());
+    EXPECT_DOUBLE_EQ(s["inputs"]["hopper"]["base_angle"].get<double>(), 0.0);
+    EXPECT_DOUBLE_EQ(c["r2"].get<double>(), s["outlet"]["r2"].get<double>());
+    // Refilled below its supply, the bed stays steady: it holds its whole charge at the end.
+    EXPECT_GE(s["counts"]["in_bed"].get<int>(), s["counts"]["inserted"].get<int>() - 10);
+  }
+  const std::string svg = read_text(dir / "profiles.svg");
+  EXPECT_NE(svg.find("id=\"series-self-similar\""), std::string::npos);
+  EXPECT_NE(read_text(dir / "profiles_v0.svg").find("id=\"series-circle\""), std::string::npos);
+  EXPECT_NE(read_text(dir / "summary.md").find("| circle | 14.384 | 5.000 | 1 |"), std::string::npos);
+}
+
+// The reduced flat-silo Beverloo study: the fit (n = 3/2) through its two widths exists, with
+// C within the literature's 0.5-1.1 and k in 0-3, and every case ran in the flat silo.
+TEST(BeverlooFlatStudy, FitsTheLawThroughBothWidths) {
+  const fs::path dir = fs::path(SIPDEM_STUDY_E2E_DIR) / "beverloo_flat";
+  const auto j = nlohmann::json::parse(read_text(dir / "beverloo.json"));
+  ASSERT_EQ(j["groups"].size(), 1u);
+  const auto& g = j["groups"][0];
+  EXPECT_DOUBLE_EQ(g["base_angle"].get<double>(), 0.0);
+  ASSERT_EQ(g["points"].size(), 2u);
+  ASSERT_TRUE(g["fit"].is_object());
+  const double C = g["fit"]["C"].get<double>(), k = g["fit"]["k"].get<double>(), d = g["d"].get<double>();
+  EXPECT_GT(C, 0.5);
+  EXPECT_LT(C, 1.1);
+  EXPECT_GT(k, 0.0);
+  EXPECT_LT(k, 3.0);
+  for (const auto& p : g["points"]) {
+    const double D = p["orifice"].get<double>(), rho_b = p["bulk_density"].get<double>();
+    EXPECT_NEAR(C * rho_b * std::sqrt(9.81) * std::pow(D - k * d, 1.5), p["flow_kg_per_second_per_metre"].get<double>(),
+                1e-6 * p["flow_kg_per_second_per_metre"].get<double>());
+  }
+  for (const char* name : {"circle_a0_D20_s1", "circle_a0_D30_s1"}) {
+    const auto s = nlohmann::json::parse(read_text(dir / "cases" / name / "summary.json"));
+    EXPECT_DOUBLE_EQ(s["inputs"]["hopper"]["base_angle"].get<double>(), 0.0) << name;
+    EXPECT_DOUBLE_EQ(s["inputs"]["hopper"]["width"].get<double>(), 0.1) << name;
+  }
+}
+
 }  // namespace
