@@ -195,9 +195,9 @@ set_tests_properties(study.clogging PROPERTIES FIXTURES_SETUP study FIXTURES_REQ
 # 1.5 s each: 2 cases, about 20 s of CPU.
 add_test(NAME study.profiles COMMAND sipdem study profiles --preset quick --jobs 2 --out ${STUDY_DIR}/profiles)
 set_tests_properties(study.profiles PROPERTIES FIXTURES_SETUP study FIXTURES_REQUIRED study_clean PROCESSORS 2)
-# The Beverloo study in the flat-bottomed silo, reduced to 600 discs through 20 and 30 mm,
-# cut at 2 s once 80 % have left: 2 cases, about 30 s of CPU.
-add_test(NAME study.beverloo_flat COMMAND sipdem study beverloo --preset quick --angles 0 --repeats 1 --count 600
+# The Beverloo study in the flat-bottomed silo, reduced to 800 discs through 20 and 30 mm
+# (a bed 6 cm high), cut at 2 s once 80 % have left: 2 cases, about 30 s of CPU.
+add_test(NAME study.beverloo_flat COMMAND sipdem study beverloo --preset quick --angles 0 --repeats 1 --count 800
   --orifices 0.02,0.03 --set simulation.end_time=2.0 --jobs 2 --no-plots --out ${STUDY_DIR}/beverloo_flat)
 set_tests_properties(study.beverloo_flat PROPERTIES FIXTURES_SETUP study FIXTURES_REQUIRED study_clean PROCESSORS 2)
 set(STUDY_MPI_DEFINITION "")

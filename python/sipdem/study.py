@@ -38,10 +38,11 @@ def _csv(values):
 
 
 def _run(kind, out, preset, study, jobs, repeats, count, model, shapes, angles, orifices, sets, plots, quiet,
-         configurations=None, avalanches=None, table="summary.csv"):
+         configurations=None, avalanches=None, table="summary.csv", end_time=None):
     argv = [executable(), "study", kind]
     for flag, value in (("--preset", preset), ("--study", study), ("--out", out), ("--jobs", jobs),
-                        ("--repeats", repeats), ("--count", count), ("--model", model), ("--avalanches", avalanches)):
+                        ("--repeats", repeats), ("--count", count), ("--model", model), ("--avalanches", avalanches),
+                        ("--end-time", end_time)):
         if value is not None:
             argv += [flag, os.fspath(value) if flag in ("--study", "--out") else str(value)]
     for flag, values in (("--shapes", shapes), ("--angles", angles), ("--orifices", orifices),
@@ -104,3 +105,13 @@ def clogging(out=None, preset=None, study=None, jobs=None, repeats=None, count=N
     per shape and orifice."""
     return _run("clogging", out, preset, study, jobs, repeats, count, model, shapes, None, orifices, sets, plots,
                 quiet, avalanches=avalanches, table="clogging.csv")
+
+
+def profiles(out=None, preset=None, study=None, jobs=None, repeats=None, count=None, model=None, shapes=None,
+             orifices=None, end_time=None, sets=None, plots=True, quiet=False):
+    """Outlet velocity profiles in the refilled flat silo, collapsed as v/v0 against 2x/D
+    (`sipdem study profiles`); options as roundness() plus end_time (simulated seconds per
+    case). Returns profiles.csv of `out`: a row per case and bin, with the case's D/d_eq,
+    v0, v0/sqrt(gD) and R^2 of the self-similar fit."""
+    return _run("profiles", out, preset, study, jobs, repeats, count, model, shapes, None, orifices, sets, plots,
+                quiet, table="profiles.csv", end_time=end_time)
