@@ -140,6 +140,25 @@ TEST(Clogging, StopsAfterTheNumberOfAvalanches) {
   EXPECT_EQ(r.avalanches.size(), 2u);
 }
 
+// The outlet profile averages only while the bed flows: its samples fit in the avalanches'
+// spans (from the start of each to its last exit), so the clogs that follow them, each
+// at least the detect time and all sampled by a profile taken through them, are left out.
+TEST(Clogging, OutletProfileLeavesOutTheClogs) {
+  const ResolvedCase c = narrow_silo({"clogging.unclog=\"blow\"", "clogging.avalanches=3"});
+  omp_set_num_threads(1);
+  const RunResult r = run_to_end(c, {});
+  ASSERT_EQ(r.stop_reason, "avalanches");
+  double flowing = 0.0, clogged = 0.0;
+  for (const Avalanche& a : r.avalanches) {
+    flowing += a.end - a.start;
+    clogged += a.clog_duration;
+  }
+  const double sampled = r.outlet.samples * c.dt, n = static_cast<double>(r.avalanches.size());
+  EXPECT_GT(r.outlet.samples, 0);
+  EXPECT_LE(sampled, flowing + n * c.dt);
+  EXPECT_GE(clogged, n * clog_detect_time(c.def));
+}
+
 // Distance from p to a wall segment.
 double wall_distance(Vec2 p, const Wall& w) {
   const Vec2 d = p - closest_point_on_segment(p, w.a, w.b);

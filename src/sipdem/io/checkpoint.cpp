@@ -122,13 +122,6 @@ void put_stepper(ByteWriter& w, const Stepper& s) {
   w.f64(s.max_deviation);
 }
 
-void put_outlet(ByteWriter& w, const OutletSums& s) {
-  w.i32(s.samples);
-  w.f64s(s.solid);
-  w.f64s(s.mass);
-  w.f64s(s.momentum);
-  w.i32s(s.occupied);
-}
 
 void put_heap_side(ByteWriter& w, const std::optional<HeapSide>& s) {
   w.boolean(s.has_value());
@@ -332,17 +325,6 @@ void get_stepper(ByteReader& r, Stepper& s) {
   s.max_deviation = r.f64();
 }
 
-OutletSums get_outlet(ByteReader& r) {
-  OutletSums s;
-  s.samples = r.i32();
-  s.solid = r.f64s();
-  s.mass = r.f64s();
-  s.momentum = r.f64s();
-  s.occupied = r.i32s();
-  if (s.mass.size() != s.solid.size() || s.momentum.size() != s.solid.size() || s.occupied.size() != s.solid.size())
-    throw DecodeError("the outlet profile's bins do not agree in number: corrupt");
-  return s;
-}
 
 std::optional<HeapSide> get_heap_side(ByteReader& r) {
   if (!r.boolean()) return std::nullopt;
@@ -518,6 +500,26 @@ void validate(const RunState& st) {
 }
 
 }  // namespace
+
+void put_outlet(ByteWriter& w, const OutletSums& s) {
+  w.i32(s.samples);
+  w.f64s(s.solid);
+  w.f64s(s.mass);
+  w.f64s(s.momentum);
+  w.i32s(s.occupied);
+}
+
+OutletSums get_outlet(ByteReader& r) {
+  OutletSums s;
+  s.samples = r.i32();
+  s.solid = r.f64s();
+  s.mass = r.f64s();
+  s.momentum = r.f64s();
+  s.occupied = r.i32s();
+  if (s.mass.size() != s.solid.size() || s.momentum.size() != s.solid.size() || s.occupied.size() != s.solid.size())
+    throw DecodeError("the outlet profile's bins do not agree in number: corrupt");
+  return s;
+}
 
 uint64_t case_fingerprint(const ResolvedCase& c) {
   const HopperCase& d = c.def;

@@ -46,6 +46,21 @@ void sample_outlet(const World& w, const OutletBand& band, OutletSums& sums) {
   ++sums.samples;
 }
 
+void add_outlet_sums(OutletSums& into, const OutletSums& from) {
+  if (from.samples == 0) return;
+  if (into.samples == 0) {
+    into = from;
+    return;
+  }
+  for (size_t k = 0; k < into.solid.size(); ++k) {
+    into.solid[k] += from.solid[k];
+    into.mass[k] += from.mass[k];
+    into.momentum[k] += from.momentum[k];
+    into.occupied[k] += from.occupied[k];
+  }
+  into.samples += from.samples;
+}
+
 std::vector<OutletBin> outlet_profile(const OutletSums& sums, const OutletBand& band) {
   std::vector<OutletBin> out;
   for (int k = 0; k < band.bins; ++k) {

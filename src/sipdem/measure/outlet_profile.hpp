@@ -34,6 +34,9 @@ struct OutletSums {
 // Adds one sample of the world now.
 void sample_outlet(const World& w, const OutletBand& band, OutletSums& sums);
 
+// Adds the samples of `from` to `into` (either may hold none yet).
+void add_outlet_sums(OutletSums& into, const OutletSums& from);
+
 struct OutletBin {
   double x_over_D;        // bin centre / D, in (-1/2, 1/2)
   std::optional<double> v_y;  // m/s (negative: downward); empty if no solid was ever in it

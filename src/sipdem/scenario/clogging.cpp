@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "sipdem/io/checkpoint.hpp"
 #include "sipdem/measure/bed.hpp"
 #include "sipdem/scenario/arch.hpp"
 
@@ -70,6 +71,7 @@ std::string drive_clogging(RunState& st, const ResolvedCase& c, ClogState& cs, d
   const double end = std::max(last_exit, cs.perturb_end);
   if (!clog_detected(w, c, end)) return "";
   r.clogged = true;
+  cs.pending = {};
   const int size = r.discharged - cs.discharged_at_start;
   if (size == 0 && !r.avalanches.empty()) {
     // The perturbation left the arch standing: the same clog goes on, and is perturbed
@@ -93,6 +95,7 @@ void put_clog_state(ByteWriter& w, const ClogState& cs) {
   w.i32(cs.discharged_at_start);
   w.f64(cs.perturb_start);
   w.f64(cs.perturb_end);
+  put_outlet(w, cs.pending);
 }
 
 ClogState get_clog_state(ByteReader& r) {
@@ -101,6 +104,7 @@ ClogState get_clog_state(ByteReader& r) {
   cs.discharged_at_start = r.i32();
   cs.perturb_start = r.f64();
   cs.perturb_end = r.f64();
+  cs.pending = get_outlet(r);
   return cs;
 }
 

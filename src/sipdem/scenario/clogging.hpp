@@ -16,6 +16,7 @@ struct ClogState {
   int discharged_at_start = 0;   // exits before the avalanche
   double perturb_start = -1.0;   // s, the running perturbation's start (< 0: none running)
   double perturb_end = -1.0;     // s, the latest perturbation's end (< 0: none yet)
+  OutletSums pending;            // outlet samples since the latest exit (silo_measures.hpp)
 };
 
 // Whether the silo is clogged now, `since` the latest exit, the opening or the end of the
@@ -30,7 +31,8 @@ double vibrate_time(const CloggingDef& p);
 
 // Before a discharge step: drives the running perturbation or ends it, and detects a clog
 // (clog_detected since max(last_exit, end of the latest perturbation)), which records the
-// avalanche with its arch (arch.hpp) and starts the perturbation. Returns "avalanches"
+// avalanche with its arch (arch.hpp), drops the pending outlet samples (taken in the clog)
+// and starts the perturbation. Returns "avalanches"
 // when the case's number of avalanches is reached, else "".
 std::string drive_clogging(RunState& st, const ResolvedCase& c, ClogState& cs, double last_exit);
 

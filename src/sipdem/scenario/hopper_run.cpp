@@ -95,7 +95,7 @@ void at_series(RunState& st, const ResolvedCase& c, const BedState& bed, const S
 }
 
 // A host whose centroid is below the exit line has left: its exit is recorded once. Then
-// the step's sample of the outlet profile.
+// the step's sample of the outlet profile (silo_measures.hpp).
 void after_step(RunState& st, const ResolvedCase& c, const RunCallbacks& cb) {
   if (st.phase != Phase::discharge) return;
   const double y_exit = HopperFrame(c).y_exit;
@@ -103,9 +103,11 @@ void after_step(RunState& st, const ResolvedCase& c, const RunCallbacks& cb) {
   const World& w = st.world;
   RunResult& r = st.result;
   st.counted.resize(w.hosts.size(), 0);
+  bool exited = false;
   for (size_t i = 0; i < w.hosts.size(); ++i) {
     if (st.counted[i] || w.hosts.y[i] >= y_exit) continue;
     st.counted[i] = 1;
+    exited = true;
     ++r.discharged;
     sc.last_exit = w.time;
     r.exit_times.push_back(w.time - r.t_open);
@@ -118,7 +120,7 @@ void after_step(RunState& st, const ResolvedCase& c, const RunCallbacks& cb) {
     if (is_mixture(c.def)) e.species_discharged = species_counts(r.exit_species, c.species.size());
     cb.exit(e);
   }
-  sample_outlet_window(st, c);
+  sample_outlet_window(st, c, sc.clog, exited);
 }
 
 // The height a grain of bounding radius `reach` centred at x must clear: the top of every

@@ -6,13 +6,19 @@ OutletBand outlet_band(const ResolvedCase& c) {
   return {c.def.hopper.orifice, c.def.outlet.band * c.props.equivalent_diameter, c.def.outlet.bins};
 }
 
-void sample_outlet_window(RunState& st, const ResolvedCase& c) {
-  const RunResult& r = st.result;
+void sample_outlet_window(RunState& st, const ResolvedCase& c, ClogState& cs, bool exited) {
+  RunResult& r = st.result;
   if (st.phase != Phase::discharge) return;
   const double fraction = r.inserted > 0 ? static_cast<double>(r.discharged) / r.inserted : 0.0;
   const bool steady = c.def.hopper.refill ? r.discharged > 0
                                           : fraction >= steady_fraction_lo && fraction <= steady_fraction_hi;
-  if (steady) sample_outlet(st.world, outlet_band(c), st.result.outlet);
+  if (!steady) return;
+  if (c.def.clogging.unclog == Unclog::none) return sample_outlet(st.world, outlet_band(c), r.outlet);
+  if (cs.perturb_start >= 0.0) return;
+  sample_outlet(st.world, outlet_band(c), cs.pending);
+  if (!exited) return;
+  add_outlet_sums(r.outlet, cs.pending);
+  cs.pending = {};
 }
 
 bool measures_heap(const HopperCase& d) { return d.hopper.base_angle == 0.0 && !d.hopper.refill; }

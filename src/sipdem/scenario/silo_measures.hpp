@@ -4,6 +4,7 @@
 #include "sipdem/measure/discharge.hpp"
 #include "sipdem/measure/heap.hpp"
 #include "sipdem/measure/outlet_profile.hpp"
+#include "sipdem/scenario/clogging.hpp"
 #include "sipdem/scenario/run.hpp"
 
 namespace sipdem {
@@ -13,7 +14,10 @@ OutletBand outlet_band(const ResolvedCase& c);
 
 // After a step: one sample of the outlet profile if the run is in its steady window,
 // from the first exit to the end with refill, else while 20-80 % of the charge has left.
-void sample_outlet_window(RunState& st, const ResolvedCase& c);
+// Under the clogging protocol only while the bed flows: none while a perturbation runs,
+// and those since the latest exit wait in cs.pending until an exit (`exited`: in this
+// step) shows the bed still flowed; a detected clog drops them (drive_clogging).
+void sample_outlet_window(RunState& st, const ResolvedCase& c, ClogState& cs, bool exited);
 
 // Whether the run measures a residual heap: a flat-bottomed silo without refill.
 bool measures_heap(const HopperCase& d);
