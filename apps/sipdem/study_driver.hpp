@@ -1,8 +1,9 @@
 #pragma once
 // Runs a study: writes DIR/study.toml, runs every unfinished case as `sipdem run` into
 // DIR/cases/<name>/ (N at a time, spread over MPI ranks when started by mpirun), then on
-// rank 0 aggregates (summary.csv, summary.md, beverloo.json, cases.csv) and calls the plot
-// and report script (scripts/study_plots.py).
+// rank 0 aggregates (summary.csv, summary.md, beverloo.json, cases.csv; the clogging and
+// profiles studies their own tables and plots) and calls the plot and report script
+// (scripts/study_plots.py) for the others.
 #include <string>
 
 #include "sipdem/study/study_plan.hpp"
