@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "sipdem/scenario/scenarios.hpp"
+#include "sipdem/scenario/silo_measures.hpp"
 
 namespace sipdem {
 
@@ -500,26 +501,6 @@ void validate(const RunState& st) {
 }
 
 }  // namespace
-
-void put_outlet(ByteWriter& w, const OutletSums& s) {
-  w.i32(s.samples);
-  w.f64s(s.solid);
-  w.f64s(s.mass);
-  w.f64s(s.momentum);
-  w.i32s(s.occupied);
-}
-
-OutletSums get_outlet(ByteReader& r) {
-  OutletSums s;
-  s.samples = r.i32();
-  s.solid = r.f64s();
-  s.mass = r.f64s();
-  s.momentum = r.f64s();
-  s.occupied = r.i32s();
-  if (s.mass.size() != s.solid.size() || s.momentum.size() != s.solid.size() || s.occupied.size() != s.solid.size())
-    throw DecodeError("the outlet profile's bins do not agree in number: corrupt");
-  return s;
-}
 
 uint64_t case_fingerprint(const ResolvedCase& c) {
   const HopperCase& d = c.def;

@@ -23,11 +23,6 @@
 
 namespace sipdem {
 
-// The payload of the outlet profile's sums, as in checkpoints (the run's sums, and the
-// clogging protocol's pending samples).
-void put_outlet(ByteWriter& w, const OutletSums& s);
-OutletSums get_outlet(ByteReader& r);
-
 // Bump on any change of the payload (a new field of RunState included).
 inline constexpr uint32_t checkpoint_format_version = 15;
 

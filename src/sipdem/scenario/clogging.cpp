@@ -4,9 +4,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "sipdem/io/checkpoint.hpp"
 #include "sipdem/measure/bed.hpp"
 #include "sipdem/scenario/arch.hpp"
+#include "sipdem/scenario/silo_measures.hpp"
 
 namespace sipdem {
 

@@ -21,6 +21,26 @@ void sample_outlet_window(RunState& st, const ResolvedCase& c, ClogState& cs, bo
   cs.pending = {};
 }
 
+void put_outlet(ByteWriter& w, const OutletSums& s) {
+  w.i32(s.samples);
+  w.f64s(s.solid);
+  w.f64s(s.mass);
+  w.f64s(s.momentum);
+  w.i32s(s.occupied);
+}
+
+OutletSums get_outlet(ByteReader& r) {
+  OutletSums s;
+  s.samples = r.i32();
+  s.solid = r.f64s();
+  s.mass = r.f64s();
+  s.momentum = r.f64s();
+  s.occupied = r.i32s();
+  if (s.mass.size() != s.solid.size() || s.momentum.size() != s.solid.size() || s.occupied.size() != s.solid.size())
+    throw DecodeError("the outlet profile's bins do not agree in number: corrupt");
+  return s;
+}
+
 bool measures_heap(const HopperCase& d) { return d.hopper.base_angle == 0.0 && !d.hopper.refill; }
 
 void measure_residual_heap(RunState& st, const ResolvedCase& c) {

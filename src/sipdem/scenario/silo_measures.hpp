@@ -1,6 +1,8 @@
 #pragma once
 // The measures a hopper run takes of its outlet and its residual heap
-// (measure/outlet_profile.hpp, measure/heap.hpp), and when it takes them.
+// (measure/outlet_profile.hpp, measure/heap.hpp), when it takes them, and the outlet
+// sums in checkpoints.
+#include "sipdem/io/byte_codec.hpp"
 #include "sipdem/measure/discharge.hpp"
 #include "sipdem/measure/heap.hpp"
 #include "sipdem/measure/outlet_profile.hpp"
@@ -18,6 +20,10 @@ OutletBand outlet_band(const ResolvedCase& c);
 // and those since the latest exit wait in cs.pending until an exit (`exited`: in this
 // step) shows the bed still flowed; a detected clog drops them (drive_clogging).
 void sample_outlet_window(RunState& st, const ResolvedCase& c, ClogState& cs, bool exited);
+
+// The outlet sums in checkpoints (the run's, and the clogging protocol's pending samples).
+void put_outlet(ByteWriter& w, const OutletSums& s);
+OutletSums get_outlet(ByteReader& r);
 
 // Whether the run measures a residual heap: a flat-bottomed silo without refill.
 bool measures_heap(const HopperCase& d);
