@@ -457,7 +457,9 @@ def beverloo_report(study_dir, study, run, cases):
                     "n = 3/2: least squares of (W/(ρ_b √g))^(2/3) against D; n free: least squared log "
                     "residual over k, C and n. Literature: C ≈ 0.5–1.1, k ≈ 1–2 (docs/validation.md). A small bed "
                     "(the quick preset) empties through the wide orifices before its flow is steady, which "
-                    "bends the curve below the 3/2 law: judge the law on the default or paper preset.")]
+                    "bends the curve below the 3/2 law: judge the law on the default or paper preset. "
+                    "Base angle 0 is the flat-bottomed silo (0.1 m wide, or 2.5 widest orifices): its cases end "
+                    "half a second after the flow stops on the residual heap, which the table counts as a clog.")]
     fits = []
     for g in bev["groups"]:
         for name, f in (("n = 3/2", g["fit"]), ("n free", g["free_exponent_fit"])):

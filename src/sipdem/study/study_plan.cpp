@@ -176,9 +176,9 @@ const std::vector<std::string>& clogging_silo_sets() {
   return sets;
 }
 
-double silo_equivalent_diameter() { return std::sqrt(4.0 * 6.5e-6 / std::numbers::pi); }
-
 namespace {
+
+constexpr double silo_grain_area = 6.5e-6;  // m^2, particles.area of the silos' grains (the default)
 
 double widest(const std::vector<double>& orifices) {
   return orifices.empty() ? 0.0 : *std::max_element(orifices.begin(), orifices.end());
@@ -186,20 +186,22 @@ double widest(const std::vector<double>& orifices) {
 
 }  // namespace
 
+double silo_equivalent_diameter() { return std::sqrt(4.0 * silo_grain_area / std::numbers::pi); }
+
 std::vector<std::string> beverloo_flat_silo_sets(const std::vector<double>& orifices) {
   return {fmt::format("hopper.width={}", toml_float(std::max(0.1, 2.5 * widest(orifices)))), "hopper.clog_time=0.5"};
 }
 
 double profiles_silo_width(double widest_orifice) {
-  const double d = silo_equivalent_diameter(), area = 6.5e-6;
+  const double d = silo_equivalent_diameter();
   const double opening = std::max(0.0, widest_orifice - 1.5 * d);
-  const double outflow = 0.85 * std::sqrt(standard_gravity) * std::pow(opening, 1.5) / area;  // particles/s
+  const double outflow = 0.85 * std::sqrt(standard_gravity) * std::pow(opening, 1.5) / silo_grain_area;  // particles/s
   const double supply_per_metre = std::sqrt(standard_gravity / (2.0 * d)) / d;                 // particles/s per m of W
   return std::max(4.0 * widest_orifice, 2.0 * outflow / supply_per_metre);
 }
 
 std::vector<std::string> profiles_silo_sets(const std::vector<double>& orifices) {
-  return {"particles.area=6.5e-6", fmt::format("hopper.width={}", toml_float(profiles_silo_width(widest(orifices)))),
+  return {fmt::format("particles.area={}", silo_grain_area), fmt::format("hopper.width={}", toml_float(profiles_silo_width(widest(orifices)))),
           "hopper.refill=true", "output.frame_interval=0.0"};
 }
 
