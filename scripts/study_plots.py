@@ -458,7 +458,8 @@ def beverloo_report(study_dir, study, run, cases):
                     "residual over k, C and n. Literature: C ≈ 0.5–1.1, k ≈ 1–2 (docs/validation.md). A small bed "
                     "(the quick preset) empties through the wide orifices before its flow is steady, which "
                     "bends the curve below the 3/2 law: judge the law on the default or paper preset. "
-                    "Base angle 0 is the flat-bottomed silo (0.1 m wide, or 2.5 widest orifices): its cases end "
+                    "Base angle 0 is the flat-bottomed silo (0.1 m wide, or 2.5 widest orifices, with at least the "
+                    "grains of a bed two widest orifices high): its cases end "
                     "half a second after the flow stops on the residual heap, which the table counts as a clog.")]
     fits = []
     for g in bev["groups"]:

@@ -109,7 +109,10 @@ TEST(BeverlooFlatSilo, AngleZeroCasesGetTheFlatSiloAndTheOthersTheHopper) {
       EXPECT_TRUE(has(c.sets, "hopper.width=0.1")) << c.name;  // 2.5 x 40 mm = 0.1 m
       EXPECT_TRUE(has(c.sets, "hopper.clog_time=0.5")) << c.name;
       EXPECT_FALSE(has_key(c.sets, "hopper.refill")) << c.name;
+      // 300 grains are raised to a bed 2 x 40 mm high: 0.82 x 0.1 m x 0.08 m / 6.5 mm^2.
+      EXPECT_TRUE(has(c.sets, "particles.count=1010")) << c.name;
     } else {
+      EXPECT_TRUE(has(c.sets, "particles.count=300")) << c.name;
       EXPECT_FALSE(has_key(c.sets, "hopper.width")) << c.name;
       EXPECT_FALSE(has_key(c.sets, "hopper.clog_time")) << c.name;
     }
@@ -118,6 +121,8 @@ TEST(BeverlooFlatSilo, AngleZeroCasesGetTheFlatSiloAndTheOthersTheHopper) {
   EXPECT_EQ(cases[0].name, "circle_a0_D20_s1");
   // A wider orifice widens the flat silo to 2.5 D.
   EXPECT_TRUE(has(beverloo_flat_silo_sets({0.02, 0.06}), "hopper.width=0.15"));
+  // A count above the bed's minimum is kept.
+  EXPECT_EQ(beverloo_flat_silo_count({0.02, 0.04}, 2000), 2000);
 }
 
 TEST(BeverlooFlatSilo, OnlyTheBeverlooStudyTakesAngleZero) {

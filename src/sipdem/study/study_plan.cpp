@@ -188,8 +188,16 @@ double widest(const std::vector<double>& orifices) {
 
 double silo_equivalent_diameter() { return std::sqrt(4.0 * silo_grain_area / std::numbers::pi); }
 
+double beverloo_flat_silo_width(const std::vector<double>& orifices) { return std::max(0.1, 2.5 * widest(orifices)); }
+
 std::vector<std::string> beverloo_flat_silo_sets(const std::vector<double>& orifices) {
-  return {fmt::format("hopper.width={}", toml_float(std::max(0.1, 2.5 * widest(orifices)))), "hopper.clog_time=0.5"};
+  return {fmt::format("hopper.width={}", toml_float(beverloo_flat_silo_width(orifices))), "hopper.clog_time=0.5"};
+}
+
+int beverloo_flat_silo_count(const std::vector<double>& orifices, int count) {
+  const double bed_solid_fraction = 0.82;  // a poured bed of discs
+  const double bed_area = beverloo_flat_silo_width(orifices) * 2.0 * widest(orifices);
+  return std::max(count, static_cast<int>(std::ceil(bed_solid_fraction * bed_area / silo_grain_area)));
 }
 
 double profiles_silo_width(double widest_orifice) {
@@ -376,7 +384,9 @@ std::vector<StudyCase> study_cases(const StudySettings& s) {
                                    ? fmt::format("{}_a{:g}_D{:g}_s{}", name, angle, orifice * 1e3, seed)
                                    : fmt::format("{}_a{:g}_s{}", name, angle, seed));
             c.sets = shape.sets;
-            c.sets.push_back(fmt::format("particles.count={}", s.count));
+            const bool flat_beverloo = s.kind == StudyKind::beverloo && angle == 0.0;
+            c.sets.push_back(
+                fmt::format("particles.count={}", flat_beverloo ? beverloo_flat_silo_count(s.orifices, s.count) : s.count));
             c.sets.push_back(fmt::format("hopper.base_angle={}", toml_float(angle)));
             c.sets.push_back(fmt::format("hopper.orifice={}", toml_float(orifice)));
             c.sets.push_back(fmt::format("simulation.seed={}", seed));
@@ -390,7 +400,7 @@ std::vector<StudyCase> study_cases(const StudySettings& s) {
               const auto silo = profiles_silo_sets(s.orifices);
               c.sets.insert(c.sets.end(), silo.begin(), silo.end());
             }
-            if (s.kind == StudyKind::beverloo && angle == 0.0) {
+            if (flat_beverloo) {
               const auto silo = beverloo_flat_silo_sets(s.orifices);
               c.sets.insert(c.sets.end(), silo.begin(), silo.end());
             }

@@ -71,6 +71,9 @@ double silo_equivalent_diameter();
 // times the widest orifice, whichever is wider, and a clog time of 0.5 s, so that a case
 // ends soon after the flow stops on its residual heap.
 std::vector<std::string> beverloo_flat_silo_sets(const std::vector<double>& orifices);
+// Its particle count: the study's, raised where needed to a bed twice the widest orifice
+// high (a lower bed's rate depends on its height).
+int beverloo_flat_silo_count(const std::vector<double>& orifices, int count);
 
 // The refilled flat silo of the profiles study: discs of the default area, a bin whose
 // refill supply (hopper.refill, docs/case-file.md) is twice the Beverloo outflow of the
