@@ -25,6 +25,7 @@ add_executable(sipdem_tests
   test_outline.cpp
   test_outline_dynamics.cpp
   test_mixture.cpp
+  test_mixture_siphpm.cpp
 )
 target_compile_options(sipdem_tests PRIVATE ${SIPDEM_FLAGS})
 target_link_libraries(sipdem_tests PRIVATE sipdem_io GTest::gtest_main)

@@ -87,9 +87,9 @@ DropResult drop(const Drop& d) {
   s.neighbor.lo = {-0.01, -0.01};
   s.neighbor.hi = {0.01, 0.01};
   if (d.model == Model::siphpm) {
-    s.siphpm.m_p = 0.05 * hs.mass / static_cast<double>(hs.decoration.subspheres.size());
-    s.siphpm.k_r = 10.0 * grain::kK;
-    s.siphpm.eta_r = 2.0 * std::sqrt(s.siphpm.k_r * s.siphpm.m_p);
+    const double m_p = 0.05 * hs.mass / static_cast<double>(hs.decoration.subspheres.size());
+    const double k_r = 10.0 * grain::kK;
+    s.siphpm.springs = {{m_p, k_r, 2.0 * std::sqrt(k_r * m_p)}};
     s.siphpm.k_c = grain::kK;
   }
   prepare(w, s);

@@ -30,9 +30,9 @@ Stepper make_stepper(const World& w, Model model, double k_r_factor, RestoringIn
   s.dt = dt;
   s.contact = {k_c, k_c, damping_ratio_for_restitution(0.5), damping_ratio_for_restitution(0.5), 0.5};
   const HostShape& hs = w.shapes[0];
-  s.siphpm.m_p = 0.05 * hs.mass / static_cast<double>(hs.decoration.subspheres.size());
-  s.siphpm.k_r = k_r_factor * k_c;
-  s.siphpm.eta_r = 2.0 * std::sqrt(s.siphpm.k_r * s.siphpm.m_p);
+  const double m_p = 0.05 * hs.mass / static_cast<double>(hs.decoration.subspheres.size());
+  const double k_r = k_r_factor * k_c;
+  s.siphpm.springs = {{m_p, k_r, 2.0 * std::sqrt(k_r * m_p)}};
   s.siphpm.k_c = k_c;
   s.siphpm.reaction = reaction;
   s.siphpm.integrator = integrator;
@@ -238,7 +238,7 @@ Vec2 total_momentum(World& w, const Stepper& s, double pending_dt) {
   if (!s.siphpm.reaction) sync_subspheres(w, s);
   const SubSpheres& b = w.subs;
   for (size_t m = 0; m < b.size(); ++m)
-    p += (s.siphpm.reaction ? b.prev_v[m] : Vec2{b.vx[m], b.vy[m]}) * s.siphpm.m_p;
+    p += (s.siphpm.reaction ? b.prev_v[m] : Vec2{b.vx[m], b.vy[m]}) * s.siphpm.springs[0].m_p;
   return p;
 }
 

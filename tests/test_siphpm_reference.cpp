@@ -28,28 +28,35 @@ struct Variant {
   bool step_all;
 };
 
-// Hosts of the paper's hexagon with random poses, velocities and (previous-step) forces;
+// Hosts of two shapes, the paper's hexagon and a triangle of twice its area (each with its
+// own sub-sphere mass and critical restoring damping, k_r set apart too), with random poses,
+// velocities and (previous-step) forces;
 // under the free response random maps, and a third of the sub-spheres perturbed with a
 // random offset, rate, contact force and touching count (every sub-sphere where the
 // variant steps them all).
 SiphpmParams random_state(World& w, const Variant& v, std::mt19937_64& rng) {
   w.shapes.push_back(grain::host_shape({6, grain::kArea}));
-  const HostShape& hs = w.shapes[0];
+  w.shapes.push_back(grain::host_shape({3, 2.0 * grain::kArea}));
   SiphpmParams p;
-  p.m_p = 0.05 * hs.mass / static_cast<double>(hs.decoration.subspheres.size());
   p.k_c = grain::kK;
-  p.k_r = 10.0 * p.k_c;
-  p.eta_r = 2.0 * std::sqrt(p.k_r * p.m_p);
+  for (size_t k = 0; k < w.shapes.size(); ++k) {
+    const HostShape& hs = w.shapes[k];
+    RestoringSpring& sp = p.springs.emplace_back();
+    sp.m_p = 0.05 * hs.mass / static_cast<double>(hs.decoration.subspheres.size());
+    sp.k_r = (10.0 + 5.0 * static_cast<double>(k)) * p.k_c;
+    sp.eta_r = 2.0 * std::sqrt(sp.k_r * sp.m_p);
+  }
   p.integrator = v.integrator;
   p.reaction = v.reaction;
   p.step_all = v.step_all;
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const auto vec = [&](double scale) { return Vec2{scale * u(rng), scale * u(rng)}; };
-  for (int k = 0; k < 40; ++k) add_host(w, 0, vec(0.05), M_PI * u(rng), 0);
+  for (int k = 0; k < 40; ++k) add_host(w, k % 2, vec(0.05), M_PI * u(rng), 0);
   allocate_free_state(w);
   Hosts& h = w.hosts;
   const double z = 1e-3 * grain::kDs;  // a deviation's size: a stiff skin's
   for (size_t i = 0; i < h.size(); ++i) {
+    const HostShape& hs = w.shapes[static_cast<size_t>(h.shape[i])];
     h.vx[i] = 0.3 * u(rng);
     h.vy[i] = 0.3 * u(rng);
     h.omega[i] = 30.0 * u(rng);
@@ -94,10 +101,12 @@ void expect_matches_reference(const Variant& v) {
                             h.torque[i] * h.inv_inertia[i]};
     before[m] = deviation_of(w, m);
     reference[m] = reference_subsphere_step(host, {b.ox[m], b.oy[m]}, before[m], b.free_sub_state[m].force,
-                                            b.touching[m], w.gravity, p, dt);
+                                            b.touching[m], w.gravity, p.springs[static_cast<size_t>(h.shape[i])], p,
+                                            dt);
   }
   RestoringReaction reaction;
-  advance_subspheres_siphpm(w, free, rot, p, dt, reaction);
+  RestoringPropagators propagators;
+  advance_subspheres_siphpm(w, free, rot, p, dt, reaction, propagators);
   const double rate_scale = dt;  // a rate times dt: a length, to compare with dzeta
   double worst = 0.0;
   for (size_t m = 0; m < b.size(); ++m) {

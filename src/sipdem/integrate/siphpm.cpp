@@ -10,33 +10,28 @@ namespace sipdem {
 
 namespace {
 
-// For n touching contacts, K = k_r + n k_c (the linearised drive, restoring_spring.hpp)
-// and the exact propagator of m_p y'' + eta_r y' + K y = 0 over dt, each coefficient in
-// both lanes: a sub-sphere looks them up by its n and uses them as they are.
-struct Linearised {
-  PackedVec2 a, b, c, d;  // the propagator (OscillatorStep)
-  PackedVec2 inv_k;       // 1 / K: no division per sub-sphere
-  PackedVec2 k_lin;       // n k_c
-  // advance_one's step as a linear map of (F_{i,m}, dzeta, dzeta_dot) (ForcedStepMap):
-  PackedVec2 e, beta;     // (1 - a) / K, e n k_c + a: dzeta' = e (F + ...) + beta dzeta + b dzeta_dot
-  PackedVec2 mu, gamma;   // -c / K, c + mu n k_c:    dzeta_dot' = mu (F + ...) + gamma dzeta + d dzeta_dot
-};
-struct Propagators {
-  std::array<Linearised, max_linearised_touching + 1> by_touching;
-};
-
-Propagators make_propagators(const SiphpmParams& p, double dt) {
+Propagators make_propagators(const RestoringSpring& r, double k_c, double dt) {
   Propagators t;
   for (int n = 0; n <= max_linearised_touching; ++n) {
-    const double k = p.k_r + n * p.k_c;
-    const OscillatorStep st = OscillatorStep::make(k / p.m_p, 0.5 * p.eta_r / p.m_p, dt);
+    const double k = r.k_r + n * k_c;
+    const OscillatorStep st = OscillatorStep::make(k / r.m_p, 0.5 * r.eta_r / r.m_p, dt);
     const double e = (1.0 - st.a) / k, mu = -st.c / k;
-    t.by_touching[static_cast<size_t>(n)] = {splat(st.a),  splat(st.b),  splat(st.c),
-                                             splat(st.d),  splat(1.0 / k), splat(n * p.k_c),
-                                             splat(e),     splat(e * (n * p.k_c) + st.a),
-                                             splat(mu),    splat(st.c + mu * (n * p.k_c))};
+    t[static_cast<size_t>(n)] = {splat(st.a),  splat(st.b),  splat(st.c),
+                                 splat(st.d),  splat(1.0 / k), splat(n * k_c),
+                                 splat(e),     splat(e * (n * k_c) + st.a),
+                                 splat(mu),    splat(st.c + mu * (n * k_c))};
   }
   return t;
+}
+
+// Forms every shape's propagators where dt, k_c or the springs differ from the cache's.
+void update_propagators(RestoringPropagators& cache, const SiphpmParams& p, double dt) {
+  if (cache.dt == dt && cache.k_c == p.k_c && cache.springs == p.springs) return;
+  cache.dt = dt;
+  cache.k_c = p.k_c;
+  cache.springs = p.springs;
+  cache.by_shape.clear();
+  for (const RestoringSpring& r : p.springs) cache.by_shape.push_back(make_propagators(r, p.k_c, dt));
 }
 
 // One host as its sub-spheres' anchors see it: pose at t + dt, velocities at the half
@@ -47,7 +42,8 @@ struct AnchorFrame {
 };
 
 // Eq. 7 in the anchor frame for sub-sphere m, any force on it, either integrator:
-// m_p dzeta'' = F_{i,m} + R + m_p (g - a_anchor), with R by eq. 4. `r` is its lever
+// m_p dzeta'' = F_{i,m} + R + m_p (g - a_anchor), with R by eq. 4 and m_p, k_r, eta_r
+// of its host's shape (`sp`, propagators `t`). `r` is its lever
 // R(phi_i) s_m. In PackedVec2: x and y at once, the same bits as the Vec2 form. The exact
 // integrator without the reaction takes the same step written out as a linear map per
 // host (ForcedStepMap); this form serves the explicit integrator and the reaction, which
@@ -57,16 +53,17 @@ struct PackedDeviation {
 };
 [[gnu::always_inline]] inline PackedDeviation advance_one(const AnchorFrame& f, PackedVec2 f_c, int32_t touching,
                                                           PackedVec2 z, PackedVec2 zv, PackedVec2 r, Vec2 g,
-                                                          const SiphpmParams& p, const Propagators& t, double dt) {
+                                                          const RestoringSpring& sp, const SiphpmParams& p,
+                                                          const Propagators& t, double dt) {
   const PackedVec2 a_anchor = f.A + swapped(r) * perp_factor(f.alpha) - r * (f.om * f.om);
-  const PackedVec2 drive = f_c + (packed(g) - a_anchor) * p.m_p;
+  const PackedVec2 drive = f_c + (packed(g) - a_anchor) * sp.m_p;
   if (p.integrator == RestoringIntegrator::exact) {
-    const Linearised& st = t.by_touching[static_cast<size_t>(std::min(touching, max_linearised_touching))];
+    const Linearised& st = t[static_cast<size_t>(std::min(touching, max_linearised_touching))];
     const PackedVec2 z_eq = (drive + z * st.k_lin) * st.inv_k;
     const PackedVec2 y0 = z - z_eq;
     return {z_eq + y0 * st.a + zv * st.b, y0 * st.c + zv * st.d};
   }
-  zv += (drive + restoring_force(p.k_r, p.eta_r, z, zv)) * (dt / p.m_p);
+  zv += (drive + restoring_force(sp.k_r, sp.eta_r, z, zv)) * (dt / sp.m_p);
   return {z + zv * dt, zv};
 }
 
@@ -82,9 +79,10 @@ struct PackedDeviation {
 // rounding is symmetric in sign, so to the bit): they are not advanced, nor stored
 // (maps_of forms them).
 // In PackedVec2, as advance_one (the same bits as the Vec2 form).
-void advance_free_response(FreeResponse& h, const AnchorFrame& f, Vec2 g, const SiphpmParams& p, const Propagators& t) {
-  const Linearised& st = t.by_touching[0];  // no contact: K = k_r
-  const double q = p.m_p * st.inv_k[0];
+void advance_free_response(FreeResponse& h, const AnchorFrame& f, Vec2 g, const RestoringSpring& sp,
+                           const Propagators& t) {
+  const Linearised& st = t[0];  // no contact: K = k_r
+  const double q = sp.m_p * st.inv_k[0];
   const double w = q * f.om * f.om, a = q * f.alpha;
   const double P = w * f.c + a * f.s, Q = a * f.c - w * f.s;
   const auto advance = [&](Vec2& z, Vec2& v, PackedVec2 z_eq) {
@@ -101,7 +99,7 @@ void advance_free_response(FreeResponse& h, const AnchorFrame& f, Vec2 g, const 
 // anything) would reload each data pointer.
 struct UpdateArrays {
   const double *x, *y, *vx, *vy, *fx, *fy, *omega, *torque, *inv_mass, *inv_inertia, *reach, *cos, *sin;
-  const int32_t* sub_begin;
+  const int32_t *sub_begin, *shape;
   FreeResponse* response;
   FreeFrame* frames;
   int32_t *perturbed_count, *perturbed_list;
@@ -114,7 +112,7 @@ struct UpdateArrays {
       : x(w.hosts.x.data()), y(w.hosts.y.data()), vx(w.hosts.vx.data()), vy(w.hosts.vy.data()),
         fx(w.hosts.fx.data()), fy(w.hosts.fy.data()), omega(w.hosts.omega.data()), torque(w.hosts.torque.data()),
         inv_mass(w.hosts.inv_mass.data()), inv_inertia(w.hosts.inv_inertia.data()), reach(w.hosts.reach.data()),
-        cos(rot.cos.data()), sin(rot.sin.data()), sub_begin(w.hosts.sub_begin.data()),
+        cos(rot.cos.data()), sin(rot.sin.data()), sub_begin(w.hosts.sub_begin.data()), shape(w.hosts.shape.data()),
         response(w.hosts.free_response.data()), frames(free.frames.data()),
         perturbed_count(free.perturbed.count.data()), perturbed_list(free.perturbed.sub.data()), ox(w.subs.ox.data()),
         oy(w.subs.oy.data()), radius(w.subs.radius.data()),
@@ -223,8 +221,8 @@ struct ForcedStepMapCache {
 // otherwise by advance_one.
 template <bool Linear>
 [[gnu::always_inline]] inline bool step_subsphere(const UpdateArrays& b, size_t m, size_t i, const StepContext& x,
-                                                  ForcedStepMapCache& step_maps, Vec2 g, const SiphpmParams& p,
-                                                  const Propagators& t, double dt, double inv_w2,
+                                                  ForcedStepMapCache& step_maps, Vec2 g, const RestoringSpring& sp,
+                                                  const SiphpmParams& p, const Propagators& t, double dt, double inv_w2,
                                                   RestoringReaction& reaction, double& forced_sq, double& offset_sq) {
   const PackedVec2 s = packed(b.ox[m], b.oy[m]);
   FreeSubSphereState& o = b.free_sub_state[m];
@@ -232,7 +230,7 @@ template <bool Linear>
   const int32_t touching = b.touching[m];
   PackedVec2 y = packed(o.dzeta), yv = packed(o.dzeta_rate);
   if (!x.keep_all && touching == 0 && f_c[0] == 0.0 && f_c[1] == 0.0) {
-    const Linearised& phi = t.by_touching[0];
+    const Linearised& phi = t[0];
     const PackedVec2 y1 = y * phi.a + yv * phi.b;
     yv = y * phi.c + yv * phi.d;
     y = y1;
@@ -246,7 +244,7 @@ template <bool Linear>
     offset_sq = std::max(offset_sq, dot(y, y));
   } else if constexpr (Linear) {
     const size_t n = static_cast<size_t>(std::min(touching, max_linearised_touching));
-    const ForcedStepMap& fm = step_maps.get(n, t.by_touching[n], x);
+    const ForcedStepMap& fm = step_maps.get(n, t[n], x);
     const PackedVec2 y1 = f_c * fm.e + y * fm.beta + yv * fm.b + fm.p0 + fm.p1 * s[0] + fm.p1_turned * s[1];
     yv = f_c * fm.mu + y * fm.gamma + yv * fm.d + fm.q0 + fm.q1 * s[0] + fm.q1_turned * s[1];
     y = y1;
@@ -254,10 +252,10 @@ template <bool Linear>
   } else {
     const PackedVec2 r = rotated(s, x.f.c, x.f.s);
     const PackedDeviation d = advance_one(x.f, f_c, touching, response_z(x.before, s) + y,
-                                        response_zv(x.before, s) + yv, r, g, p, t, dt);
+                                        response_zv(x.before, s) + yv, r, g, sp, p, t, dt);
     if (p.reaction) {  // the R of the step that balances m_p dv = (F + R + m_p g) dt
       const PackedVec2 v = x.f.V + swapped(r) * perp_factor(x.f.om) + d.zv;
-      const Vec2 R = vec2((v - packed(b.prev_v[m])) * (p.m_p / dt) - f_c - packed(g) * p.m_p);
+      const Vec2 R = vec2((v - packed(b.prev_v[m])) * (sp.m_p / dt) - f_c - packed(g) * sp.m_p);
       store(b.prev_v[m], v);
       reaction.fx[i] += R.x;
       reaction.fy[i] += R.y;
@@ -302,11 +300,9 @@ namespace {
 // that each carries only the state its sub-sphere step reads.
 template <bool Linear>
 double advance_all_hosts(World& w, FreeMotion& free, const HostRotations& rot, const SiphpmParams& p, double dt,
-                         RestoringReaction& reaction) {
-  const Propagators t = make_propagators(p, dt);
+                         RestoringReaction& reaction, const RestoringPropagators& cache) {
   const Vec2 g = w.gravity;
   const bool keep_all = steps_every_subsphere(p);
-  const double inv_w2 = p.m_p / p.k_r;
   const long nh = static_cast<long>(w.hosts.size());
   double forced_sq = 0.0, z0_sq = 0.0, slope_sq = 0.0, offset_sq = 0.0;  // deviation_bound's parts
 #pragma omp parallel reduction(max : forced_sq, z0_sq, slope_sq, offset_sq)
@@ -318,6 +314,9 @@ double advance_all_hosts(World& w, FreeMotion& free, const HostRotations& rot, c
 #pragma omp for schedule(static, 16)
     for (long il = 0; il < nh; ++il) {
       const size_t i = static_cast<size_t>(il);
+      const size_t shape = static_cast<size_t>(a.shape[i]);
+      const RestoringSpring& sp = p.springs[shape];
+      const Propagators& t = cache.by_shape[shape];
       const double inv_m = a.inv_mass[i];
       const AnchorFrame f{.V = packed(a.vx[i], a.vy[i]),
                           .A = packed(a.fx[i], a.fy[i]) * inv_m,
@@ -327,7 +326,7 @@ double advance_all_hosts(World& w, FreeMotion& free, const HostRotations& rot, c
                           .s = a.sin[i]};
       FreeResponse& fr = a.response[i];
       const ResponseMaps before = maps_of(fr);
-      if constexpr (Linear) advance_free_response(fr, f, g, p, t);
+      if constexpr (Linear) advance_free_response(fr, f, g, sp, t);
       const FreeFrame ff = free_frame(fr, {a.x[i], a.y[i]}, vec2(f.V), f.om, f.c, f.s);
       a.frames[i] = ff;
       z0_sq = std::max(z0_sq, dot(fr.z0, fr.z0));
@@ -345,14 +344,15 @@ double advance_all_hosts(World& w, FreeMotion& free, const HostRotations& rot, c
                           ff.vc,
                           ff.vs,
                           keep_all,
-                          (packed(g) - f.A) * p.m_p,
-                          packed(om2 * f.c + f.alpha * f.s, om2 * f.s - f.alpha * f.c) * p.m_p};
+                          (packed(g) - f.A) * sp.m_p,
+                          packed(om2 * f.c + f.alpha * f.s, om2 * f.s - f.alpha * f.c) * sp.m_p};
+      const double inv_w2 = sp.m_p / sp.k_r;
       ForcedStepMapCache step_maps;
       int32_t kept = 0;
       double host_forced_sq = 0.0, host_offset_sq = 0.0;  // in registers, not the reduction's memory
       for (int32_t k = 0; k < n; ++k) {
         const size_t m = static_cast<size_t>(list[k]);
-        if (!step_subsphere<Linear>(a, m, i, x, step_maps, g, p, t, dt, inv_w2, reaction, host_forced_sq,
+        if (!step_subsphere<Linear>(a, m, i, x, step_maps, g, sp, p, t, dt, inv_w2, reaction, host_forced_sq,
                                     host_offset_sq))
           continue;
         if (kept != k) list[kept] = list[k];
@@ -372,15 +372,16 @@ double advance_all_hosts(World& w, FreeMotion& free, const HostRotations& rot, c
 }  // namespace
 
 double advance_subspheres_siphpm(World& w, FreeMotion& free, const HostRotations& rot, const SiphpmParams& p,
-                                 double dt, RestoringReaction& reaction) {
+                                 double dt, RestoringReaction& reaction, RestoringPropagators& cache) {
   if (p.reaction) {
     reaction.fx.assign(w.hosts.size(), 0.0);
     reaction.fy.assign(w.hosts.size(), 0.0);
     reaction.torque.assign(w.hosts.size(), 0.0);
   }
   free.frames.resize(w.hosts.size());
-  if (uses_free_response(p)) return advance_all_hosts<true>(w, free, rot, p, dt, reaction);
-  return advance_all_hosts<false>(w, free, rot, p, dt, reaction);
+  update_propagators(cache, p, dt);
+  if (uses_free_response(p)) return advance_all_hosts<true>(w, free, rot, p, dt, reaction, cache);
+  return advance_all_hosts<false>(w, free, rot, p, dt, reaction, cache);
 }
 
 void index_perturbed_subspheres(World& w, const SiphpmParams& p, PerturbedSubSpheres& out) {

@@ -18,7 +18,8 @@
 // (g - a_anchor), and for a sub-sphere with no contact force the drive m_p (g -
 // a_anchor(s)) is affine in its body-frame offset s, with coefficients set by its host's
 // motion. So its deviation is its host's free response at s (FreeResponse, world.hpp:
-// one affine map per host, advanced once per step by the same exact update) plus an
+// one affine map per host, advanced once per step by the same exact update, with its
+// shape's m_p, k_r and eta_r) plus an
 // offset y that obeys the unforced oscillator: y(t + dt) = Phi(dt) y(t), Phi the exact
 // propagator, which the restoring damping drives to zero within a few steps (by a
 // factor of about 200 a step at the auto parameters: w_r dt = 6, critical damping).
@@ -34,6 +35,10 @@
 // reaction (with restoring_reaction the host feels every sub-sphere's R, and with the
 // explicit integrator the propagator is not Phi): otherwise the free response stays
 // zero, y is the deviation itself, and every sub-sphere is perturbed.
+#include <array>
+#include <vector>
+
+#include "sipdem/geometry/packed_vec2.hpp"
 #include "sipdem/physics/free_motion.hpp"
 #include "sipdem/physics/restoring_spring.hpp"
 #include "sipdem/world/world.hpp"
@@ -49,15 +54,45 @@ enum class RestoringIntegrator {
 // (K = k_r + n k_c); more count as this many.
 inline constexpr int max_linearised_touching = 8;
 
-struct SiphpmParams {
+// The sub-spheres of one host shape: their mass and the restoring spring to the anchor (eq. 4, 7).
+struct RestoringSpring {
   double m_p = 0.0;      // sub-sphere mass, kg
   double k_r = 0.0;      // restoring stiffness, N/m
   double eta_r = 0.0;    // restoring damping, N s/m
+
+  bool operator==(const RestoringSpring&) const = default;
+};
+
+struct SiphpmParams {
+  // by World::shapes index: a host's sub-spheres take its shape's (a mixture or a size
+  // distribution has one shape per species or per particle)
+  std::vector<RestoringSpring> springs;
   double k_c = 0.0;      // contact stiffness, for the linearisation of the drive, N/m
   bool reaction = false; // restoring_reaction: the host receives -R (conserves momentum)
   RestoringIntegrator integrator = RestoringIntegrator::exact;
   bool step_all = false; // step every sub-sphere by its whole deviation, every step: the
                          // reference the free response is checked against (tests)
+};
+
+// For n touching contacts, K = k_r + n k_c (the linearised drive, restoring_spring.hpp)
+// and the exact propagator of m_p y'' + eta_r y' + K y = 0 over dt, each coefficient in
+// both lanes: a sub-sphere looks them up by its n and uses them as they are.
+struct Linearised {
+  PackedVec2 a, b, c, d;  // the propagator (OscillatorStep)
+  PackedVec2 inv_k;       // 1 / K: no division per sub-sphere
+  PackedVec2 k_lin;       // n k_c
+  // advance_one's step as a linear map of (F_{i,m}, dzeta, dzeta_dot) (ForcedStepMap):
+  PackedVec2 e, beta;     // (1 - a) / K, e n k_c + a: dzeta' = e (F + ...) + beta dzeta + b dzeta_dot
+  PackedVec2 mu, gamma;   // -c / K, c + mu n k_c:    dzeta_dot' = mu (F + ...) + gamma dzeta + d dzeta_dot
+};
+using Propagators = std::array<Linearised, max_linearised_touching + 1>;  // by touching count
+
+// Each shape's propagators over dt, formed again only when dt, k_c or a spring changes
+// (a size distribution has a shape per particle; derived, not saved).
+struct RestoringPropagators {
+  double dt = 0.0, k_c = 0.0;
+  std::vector<RestoringSpring> springs;
+  std::vector<Propagators> by_shape;
 };
 
 // Whether the hosts' free responses are advanced (the exact integrator without the
@@ -76,8 +111,9 @@ bool steps_every_subsphere(const SiphpmParams& p);
 // sub-spheres' prev_vx, prev_vy). Returns a bound on the largest |dzeta| (the largest
 // itself over the sub-spheres that advance_one steps, the explicit integrator's and the
 // reaction's).
+// `cache` holds each shape's propagators between calls.
 double advance_subspheres_siphpm(World& w, FreeMotion& free, const HostRotations& rot, const SiphpmParams& p,
-                                 double dt, RestoringReaction& reaction);
+                                 double dt, RestoringReaction& reaction, RestoringPropagators& cache);
 
 // Lists each host's perturbed sub-spheres from their flags (all of them flagged first where
 // steps_every_subsphere): at every neighbour-list build, after which sub-spheres may

@@ -20,8 +20,9 @@ struct AnchorMotion {
   double alpha = 0.0;  // alpha_i = T_i / I_i, rad/s^2
 };
 
-// Advances the deviation d = (dzeta, dzeta_dot) of one sub-sphere at body-frame offset s
-// over dt by eq. 7 in the anchor frame,
+// Advances the deviation d = (dzeta, dzeta_dot) of one sub-sphere at body-frame offset s,
+// of mass m_p on the restoring spring k_r, eta_r of its host's shape (`spring`), over dt
+// by eq. 7 in the anchor frame,
 //     m_p dzeta'' = F_{i,m} + R + m_p (g - a_anchor),   R = -k_r dzeta - eta_r dzeta_dot  (eq. 4),
 //     a_anchor = A_i + alpha_i x r - Omega_i^2 r,       r = R(phi_i) s,
 // with F_{i,m} = `contact_force` frozen over the step. The exact integrator linearises the
@@ -29,6 +30,7 @@ struct AnchorMotion {
 // at max_linearised_touching) and takes the damped oscillator's exact solution about
 // the equilibrium (restoring_spring.hpp); the explicit one takes a symplectic Euler step.
 Deviation reference_subsphere_step(const AnchorMotion& host, Vec2 s, const Deviation& d, Vec2 contact_force,
-                                   int32_t touching, Vec2 g, const SiphpmParams& p, double dt);
+                                   int32_t touching, Vec2 g, const RestoringSpring& spring, const SiphpmParams& p,
+                                   double dt);
 
 }  // namespace sipdem

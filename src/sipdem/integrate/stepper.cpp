@@ -65,7 +65,7 @@ void step(World& w, Stepper& s) {
   // poses (siphpm: from the free frames and placement offsets this update writes),
   // sync_subspheres all of them on demand.
   if (s.model == Model::siphpm)
-    s.max_deviation = advance_subspheres_siphpm(w, s.free, s.rotations, s.siphpm, s.dt, s.reaction);
+    s.max_deviation = advance_subspheres_siphpm(w, s.free, s.rotations, s.siphpm, s.dt, s.reaction, s.propagators);
   s.staleness = list_staleness(w, s.list, s.max_deviation);
   if (s.staleness > 1.0) {  // some sub-sphere may have moved more than skin/2
     rebuild_neighbors(w, s);

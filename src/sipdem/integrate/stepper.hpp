@@ -43,6 +43,7 @@ struct Stepper {
   WorldCores cores;          // spheropolygon: the cores at the step's poses (derived, not saved)
   RestoringReaction reaction;  // siphpm with restoring_reaction: R of the step per host
   FreeMotion free;           // siphpm: the free frames and the perturbed sub-spheres (derived, not saved)
+  RestoringPropagators propagators;  // siphpm: each shape's restoring propagators over dt (derived, not saved)
   ContactStats contacts;     // touching pairs and largest overlap at the last contact stage
   double max_deviation = 0.0;  // largest |dzeta| after the last step (siphpm), m
   double staleness = 0.0;      // list_staleness at the end of the last step (derived, not saved)

@@ -554,10 +554,6 @@ void check_species(Reader& rd, const HopperCase& c) {
                   fmt::format("count = {} but the species' counts sum to {}; expected them equal, or no "
                               "particles.count (the sum is then the total)",
                               c.particles.count, counts));
-  if (sized && c.subspheres.model == Model::siphpm && c.particles.representation == Representation::subspheres)
-    rd.error_near("subspheres.model", {{"subspheres", "model"}},
-                  "model = \"siphpm\" takes one particle shape and size (one sub-sphere mass); expected model = "
-                  "\"rigid\" with a mixture or a size distribution");
   if (sized && c.hopper.refill)
     rd.error_near("hopper.refill", {{"hopper", "refill"}},
                   "refill takes one particle shape and size; expected refill = false with a mixture or a size "
@@ -1102,9 +1098,15 @@ std::string describe_resolved(const ResolvedCase& r) {
     append_line(s, "spacing = {}", c.subspheres.spacing);
     append_line(s, "circle = \"{}\"", to_string(c.subspheres.circle));
     if (c.subspheres.model == Model::siphpm) {
-      append_line(s, "mass_fraction = {}      # sub-sphere mass m_p = {:.4g} kg", c.subspheres.mass_fraction, r.siphpm.m_p);
-      append_line(s, "restoring_stiffness = {:.6g}     # {}", r.siphpm.k_r, r.k_r_reason);
-      append_line(s, "restoring_damping = {:.6g}     # {}", r.siphpm.eta_r, r.eta_r_reason);
+      const RestoringSpring& sp = r.species_springs.front();
+      const std::string of = is_mixture(c) ? " of the first species" : "";
+      append_line(s, "mass_fraction = {}      # sub-sphere mass m_p = {:.4g} kg{}", c.subspheres.mass_fraction, sp.m_p, of);
+      append_line(s, "restoring_stiffness = {:.6g}     # {}", sp.k_r, r.k_r_reason);
+      if (c.subspheres.restoring_damping || !is_mixture(c))
+        append_line(s, "restoring_damping = {:.6g}     # {}", sp.eta_r, r.eta_r_reason);
+      else
+        append_line(s, "restoring_damping = \"auto\"     # {}, of each shape's m_p ({:.4g} N s/m{})", r.eta_r_reason,
+                    sp.eta_r, of);
       append_line(s, "restoring_reaction = {}", r.siphpm.reaction);
       append_line(s, "restoring_integrator = \"{}\"   # restoring period {:.3g} s", to_string(r.siphpm.integrator),
                   r.limits.restoring_period);

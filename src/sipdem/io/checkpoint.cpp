@@ -96,6 +96,23 @@ void put_list(ByteWriter& w, const NeighborList& l) {
 // The spare list and the pair-force scratch are not saved: the next build overwrites
 // every field of the spare but `builds` (taken from the current list), and the contact
 // stage overwrites every pair force before the gather reads it.
+void put_springs(ByteWriter& w, const std::vector<RestoringSpring>& springs) {
+  w.vec(springs, [&](const RestoringSpring& r) {
+    w.f64(r.m_p);
+    w.f64(r.k_r);
+    w.f64(r.eta_r);
+  });
+}
+std::vector<RestoringSpring> get_springs(ByteReader& r) {
+  return r.vec<RestoringSpring>(3 * 8, [&] {
+    RestoringSpring sp;
+    sp.m_p = r.f64();
+    sp.k_r = r.f64();
+    sp.eta_r = r.f64();
+    return sp;
+  });
+}
+
 void put_stepper(ByteWriter& w, const Stepper& s) {
   w.u8(static_cast<uint8_t>(s.model));
   w.u8(static_cast<uint8_t>(s.representation));
@@ -109,9 +126,7 @@ void put_stepper(ByteWriter& w, const Stepper& s) {
   w.u8(static_cast<uint8_t>(s.contact.damping));
   w.f64s(s.contact.pair_mu);
   w.i32(s.contact.species);
-  w.f64(s.siphpm.m_p);
-  w.f64(s.siphpm.k_r);
-  w.f64(s.siphpm.eta_r);
+  put_springs(w, s.siphpm.springs);
   w.f64(s.siphpm.k_c);
   w.boolean(s.siphpm.reaction);
   w.u8(static_cast<uint8_t>(s.siphpm.integrator));
@@ -317,9 +332,7 @@ void get_stepper(ByteReader& r, Stepper& s) {
   s.contact.damping = get_enum<Damping>(r, static_cast<uint8_t>(Damping::per_host_pair), "the damping rule");
   s.contact.pair_mu = r.f64s();
   s.contact.species = r.i32();
-  s.siphpm.m_p = r.f64();
-  s.siphpm.k_r = r.f64();
-  s.siphpm.eta_r = r.f64();
+  s.siphpm.springs = get_springs(r);
   s.siphpm.k_c = r.f64();
   s.siphpm.reaction = r.boolean();
   s.siphpm.integrator =
@@ -470,6 +483,8 @@ void validate(const RunState& st) {
               (b.free_state || ns == 0 || st.stepper.model == Model::rigid),
           "the sub-sphere arrays differ in length");
   require(all_below(h.shape, w.shapes.size()), "a host names a shape that does not exist");
+  require(st.stepper.model == Model::rigid || st.stepper.siphpm.springs.size() == w.shapes.size(),
+          "the restoring springs do not match the shapes");
   const ContactModel& cm = st.stepper.contact;
   const size_t species = static_cast<size_t>(std::max(cm.species, 0));
   require(cm.species >= 1 && (cm.pair_mu.empty() ? cm.species == 1 : cm.pair_mu.size() == species * species),
@@ -541,9 +556,7 @@ uint64_t case_fingerprint(const ResolvedCase& c) {
   if (d.particles.shape == ShapeKind::circle) w.u8(static_cast<uint8_t>(d.subspheres.circle));  // a polygon's cover ignores it
   w.f64(d.subspheres.spacing);
   w.f64(d.subspheres.mass_fraction);
-  w.f64(c.siphpm.m_p);
-  w.f64(c.siphpm.k_r);
-  w.f64(c.siphpm.eta_r);
+  put_springs(w, c.siphpm.springs);
   w.boolean(c.siphpm.reaction);
   w.u8(static_cast<uint8_t>(c.siphpm.integrator));
   w.f64(c.k_c);

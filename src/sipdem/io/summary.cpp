@@ -50,8 +50,8 @@ nlohmann::json resolved_inputs_json(const ResolvedCase& r) {
                      {"spacing", c.subspheres.spacing}};
   if (c.subspheres.model == Model::siphpm) {
     j["subspheres"]["mass_fraction"] = c.subspheres.mass_fraction;
-    j["subspheres"]["restoring_stiffness"] = r.siphpm.k_r;
-    j["subspheres"]["restoring_damping"] = r.siphpm.eta_r;
+    j["subspheres"]["restoring_stiffness"] = r.species_springs.front().k_r;
+    j["subspheres"]["restoring_damping"] = r.species_springs.front().eta_r;
     j["subspheres"]["restoring_reaction"] = r.siphpm.reaction;
     j["subspheres"]["restoring_integrator"] = to_string(r.siphpm.integrator);
   }
@@ -184,6 +184,13 @@ nlohmann::json species_json(const ResolvedCase& r, const RunResult& res) {
                    {"inserted", poured[k]},
                    {"discharged", discharged[k]},
                    {"flow_rate_particles_per_second", rate.empty() ? nlohmann::json() : nlohmann::json(rate[k])}});
+    if (!r.species_springs.empty()) {  // siphpm: the restoring spring of its particle at the nominal area
+      const RestoringSpring& sp = r.species_springs[k];
+      out.back()["restoring"] = {{"subsphere_mass", sp.m_p},
+                                 {"stiffness", sp.k_r},
+                                 {"damping", sp.eta_r},
+                                 {"period", 2.0 * M_PI * std::sqrt(sp.m_p / sp.k_r)}};
+    }
   }
   return out;
 }
@@ -253,11 +260,12 @@ nlohmann::json summary_json(const ResolvedCase& r, const RunResult& res, const R
   j["fingerprint"] = fmt::format("{:016x}", res.fingerprint);
   if (r.def.subspheres.model == Model::siphpm) {
     const SiphpmParams& p = r.siphpm;
+    const RestoringSpring& sp = r.species_springs.front();  // a mixture's species list their own
     j["restoring"] = {{"mass_fraction", r.def.subspheres.mass_fraction},
-                      {"subsphere_mass", p.m_p},
-                      {"stiffness", p.k_r},
+                      {"subsphere_mass", sp.m_p},
+                      {"stiffness", sp.k_r},
                       {"stiffness_reason", r.k_r_reason},
-                      {"damping", p.eta_r},
+                      {"damping", sp.eta_r},
                       {"damping_reason", r.eta_r_reason},
                       {"reaction", p.reaction},
                       {"integrator", to_string(p.integrator)},

@@ -193,6 +193,14 @@ AutoStiffness auto_stiffness(const HopperCase& c, const ResolvedCase& r, const H
 
 }  // namespace
 
+RestoringSpring restoring_spring(const SubspheresDef& sd, double k_c, const HostShape& s) {
+  RestoringSpring r;
+  r.m_p = sd.mass_fraction * s.mass / static_cast<double>(s.decoration.subspheres.size());
+  r.k_r = sd.restoring_stiffness.value_or(auto_restoring_stiffness_factor * k_c);
+  r.eta_r = sd.restoring_damping.value_or(2.0 * std::sqrt(r.k_r * r.m_p));
+  return r;
+}
+
 ResolvedCase resolve(const HopperCase& c) {
   ResolvedCase r;
   r.def = c;
@@ -252,14 +260,14 @@ ResolvedCase resolve(const HopperCase& c) {
   const bool siphpm = case_model(c) == Model::siphpm;
   if (siphpm) {
     SiphpmParams& p = r.siphpm;
-    p.m_p = sd.mass_fraction * r.mass / static_cast<double>(r.decoration.subspheres.size());
     p.k_c = r.k_c;
     p.reaction = sd.restoring_reaction;
     p.integrator = sd.restoring_integrator;
-    p.k_r = sd.restoring_stiffness.value_or(auto_restoring_stiffness_factor * r.k_c);
+    for (const HostShape& s : r.shapes) p.springs.push_back(restoring_spring(sd, r.k_c, s));
+    for (const SpeciesDef& s : r.species)
+      r.species_springs.push_back(restoring_spring(sd, r.k_c, particle_shape(c, s.particles)));
     r.k_r_reason = sd.restoring_stiffness ? "set in the case file"
                                           : fmt::format("auto: {} k_c", auto_restoring_stiffness_factor);
-    p.eta_r = sd.restoring_damping.value_or(2.0 * std::sqrt(p.k_r * p.m_p));
     r.eta_r_reason = sd.restoring_damping ? "set in the case file"
                                           : "auto: critical damping of the sub-sphere oscillator, 2 sqrt(k_r m_p)";
   }
@@ -275,9 +283,9 @@ ResolvedCase resolve(const HopperCase& c) {
                       r.zeta,
                       spheropolygon || c.contact.damping == Damping::per_host_pair};
     ts.spheropolygon = spheropolygon;
-    if (siphpm) {
-      ts.m_p = r.siphpm.m_p;
-      ts.k_r = r.siphpm.k_r;
+    if (siphpm) {  // each shape with its own sub-sphere mass and restoring spring
+      ts.m_p = r.siphpm.springs[k].m_p;
+      ts.k_r = r.siphpm.springs[k].k_r;
       ts.restoring_binds = r.siphpm.integrator == RestoringIntegrator::explicit_;
     }
     const TimeStepLimits limits = time_step_limits(ts);

@@ -180,13 +180,19 @@ struct ResolvedCase {
   std::string k_c_reason;
   double zeta = 0.0;       // particle-particle damping ratio from e
   double zeta_wall = 0.0;  // particle-wall damping ratio from e
-  SiphpmParams siphpm;     // m_p, k_r, eta_r as resolved (siphpm)
+  SiphpmParams siphpm;     // m_p, k_r, eta_r of each shape as resolved (siphpm)
+  std::vector<RestoringSpring> species_springs;  // of each species' particle at its nominal area (siphpm)
   std::string k_r_reason, eta_r_reason;
   TimeStepLimits limits;
   double dt = 0.0;
   std::string dt_reason;
   std::string case_text;   // the case as loaded, overrides applied (a run's case.toml); "" if not from a file
 };
+
+// The sub-spheres of one host shape under siphpm: m_p = mass_fraction M / N_s of that
+// shape, k_r as set or auto_restoring_stiffness_factor k_c, eta_r as set or the critical
+// 2 sqrt(k_r m_p) of that m_p.
+RestoringSpring restoring_spring(const SubspheresDef& sd, double k_c, const HostShape& s);
 
 // "auto" restoring spring: k_r = this multiple of k_c. In the quasi-static limit the skin
 // acts as springs in series, 1/k_eff = 1/k_c + 2/k_r, so 10 k_c keeps 83 % of k_c.
