@@ -216,8 +216,6 @@ const std::vector<BadCase>& bad_cases() {
        "species[1].spread", 4, "in (0, 0.5]"},
       {"species_small_grain_below_subsphere", "[[species]]\nfraction = 1.0\narea = 1e-7\nsides = 3\n", "subspheres.diameter", 3,
        "expected d_s <"},
-      {"species_with_refill", "[hopper]\nrefill = true\n[[species]]\nfraction = 0.5\n[[species]]\nfraction = 0.5\n",
-       "hopper.refill", 2, "expected refill = false"},
       // Syntax errors, with the line the parser stopped on.
       {"syntax_missing_equals", "[hopper]\nwidth = 0.2\nheight 0.65\n", "(syntax)", 3, "expected '='"},
       {"syntax_duplicate_key", "[hopper]\nwidth = 0.2\nwidth = 0.3\n", "(syntax)", 3, "width"},
@@ -495,7 +493,7 @@ const std::vector<BadCase> cli_rows() {
       "species_friction_negative", "species_fraction_zero", "species_count_zero", "species_fraction_and_count",
       "species_without_share", "species_mixed_shares", "species_fractions_not_one", "species_counts_not_the_total",
       "species_bad_distribution", "species_spread_without_distribution", "species_distribution_without_spread",
-      "species_spread_too_large", "species_small_grain_below_subsphere", "species_with_refill"};
+      "species_spread_too_large", "species_small_grain_below_subsphere"};
   std::vector<BadCase> rows;
   for (const auto& n : names)
     for (const auto& r : bad_cases())

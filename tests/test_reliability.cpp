@@ -127,25 +127,35 @@ TEST(KillAndResume, SigkillAtSixtyPercentResumesToTheSameBytes) {
   expect_same_results(dir);
 }
 
-// With hopper.refill, killed once more particles have left than the bed holds (the
-// reinsertions under way), the resumed run ends in the bytes of one never interrupted.
-TEST(KillAndResume, RefilledRunResumesToTheSameBytes) {
-  const std::vector<std::string> refill = {"--set", "particles.count=80",   "--set", "hopper.width=0.06",
-                                           "--set", "hopper.orifice=0.02", "--set", "hopper.refill=true",
-                                           "--set", "simulation.end_time=0.8"};
-  const fs::path ref = fresh("refill_reference"), dir = fresh("refill_sigkill");
-  ASSERT_EQ(run(ref, refill), 0) << log_of(ref);
+// With hopper.refill, 80 grains of `case_file` killed once more particles have left than
+// the bed holds (the reinsertions under way): the resumed run ends in the bytes of one
+// never interrupted.
+void expect_refilled_run_resumes(const std::string& name, const std::string& case_file,
+                                 std::vector<std::string> refill) {
+  refill.insert(refill.end(), {"--set", "particles.count=80", "--set", "hopper.width=0.06", "--set",
+                               "hopper.orifice=0.02", "--set", "hopper.refill=true", "--set", "simulation.end_time=0.8"});
+  const fs::path ref = fresh(name + "_reference"), dir = fresh(name + "_sigkill");
+  ASSERT_EQ(run(ref, refill, case_file), 0) << log_of(ref);
   ASSERT_GT(line_count(ref / "discharge.csv"), 2u * 80u) << "the reference run had fewer exits than asked";
-  const pid_t pid = start(dir, refill);
+  const pid_t pid = start(dir, refill, case_file);
   // 120 exits of the 80 grains (the header and the 0 row besides).
   signal_when(pid, SIGKILL, [&] { return line_count(dir / "discharge.csv") >= 122 && !checkpoints(dir).empty(); });
   ASSERT_EQ(wait_for(pid), 1000 + SIGKILL);
   ASSERT_FALSE(fs::exists(dir / "summary.json")) << "the run finished before the kill";
   std::vector<std::string> resume = refill;
   resume.push_back("--resume");
-  ASSERT_EQ(run(dir, resume), 0) << log_of(dir);
+  ASSERT_EQ(run(dir, resume, case_file), 0) << log_of(dir);
   EXPECT_NE(log_of(dir).find("resuming from"), std::string::npos);
   expect_same_results(dir, ref);
+}
+
+TEST(KillAndResume, RefilledRunResumesToTheSameBytes) { expect_refilled_run_resumes("refill", case_path, {}); }
+
+// The same with the bidisperse discs (a flat-bottomed silo, so that the bed of 80 stays
+// above the floor): each particle waiting to be put back keeps its species and size.
+TEST(KillAndResume, RefilledMixtureResumesToTheSameBytes) {
+  expect_refilled_run_resumes("refill_mixture", std::string(SIPDEM_EXAMPLES_DIR) + "/hopper_bidisperse.toml",
+                              {"--set", "hopper.base_angle=0", "--set", "output.frame_interval=0"});
 }
 
 // The circle-hexagon mixture of the examples (200 grains), killed at about 60 %:

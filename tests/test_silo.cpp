@@ -11,6 +11,7 @@
 
 #include "sipdem/io/case_file.hpp"
 #include "sipdem/io/checkpoint.hpp"
+#include "sipdem/measure/mixing.hpp"
 #include "sipdem/scenario/hopper_geometry.hpp"
 #include "sipdem/scenario/pour.hpp"
 #include "sipdem/scenario/run.hpp"
@@ -184,6 +185,73 @@ TEST(Refill, ReinsertedParticlesStartJustAboveTheBed) {
 // the run it came from, and two threads reach the same state as one.
 TEST(Refill, CheckpointContinuesBitForBitAndThreadsAgree) {
   const ResolvedCase c = refilled_case();
+  omp_set_num_threads(1);
+  RunState st = start_run(c);
+  while (!st.done && st.result.reinserted < 20) advance_run(st, c, {}, 1000);
+  ASSERT_FALSE(st.done);
+  const uint64_t fp = case_fingerprint(c);
+  Checkpoint cp = decode_checkpoint(encode_checkpoint(fp, st, {}), fp);
+  const int before = st.result.reinserted;
+  advance_run(st, c, {}, 6000);
+  omp_set_num_threads(2);
+  advance_run(cp.state, c, {}, 6000);
+  omp_set_num_threads(1);
+  EXPECT_GT(st.result.reinserted, before) << "no reinsertion after the checkpoint";
+  EXPECT_EQ(encode_checkpoint(fp, cp.state, {}), encode_checkpoint(fp, st, {}));
+}
+
+// A narrow flat-bottomed silo (the bed of 80 stays above the floor, as refill needs) of
+// the bidisperse discs of examples/hopper_bidisperse.toml (diameter ratio 1.4, 40 of each).
+ResolvedCase refilled_mixture() {
+  const LoadedCase lc = load_case(std::string(SIPDEM_EXAMPLES_DIR) + "/hopper_bidisperse.toml",
+                                  {"particles.count=80", "hopper.width=0.06", "hopper.orifice=0.02",
+                                   "hopper.base_angle=0", "hopper.refill=true", "output.frame_interval=0"});
+  EXPECT_TRUE(lc.ok()) << (lc.errors.empty() ? "" : lc.errors.front().text());
+  return lc.resolved;
+}
+
+// Refill puts back the particle that left: at every series row, per species, the particles
+// in the bed (in the world, exit not recorded) plus the exits less the reinsertions (each
+// reinserted particle seen by its new identity) is the species' count, through twice as
+// many exits as particles; and each reinserted particle has the shape it left with.
+TEST(Refill, MixtureKeepsEachSpeciesCountAtEveryRow) {
+  const ResolvedCase c = refilled_mixture();
+  omp_set_num_threads(1);
+  RunState st = start_run(c);
+  std::vector<int> reinserted(2, 0);
+  std::vector<char> seen;
+  int rows = 0;
+  RunCallbacks cb;
+  cb.series = [&](const SeriesRow& row) {
+    ++rows;
+    const World& w = st.world;
+    std::vector<int> in_bed(2, 0);
+    for (size_t i = 0; i < w.hosts.size(); ++i) {
+      const int k = w.shapes[static_cast<size_t>(w.hosts.shape[i])].species;
+      if (i >= st.counted.size() || !st.counted[i]) ++in_bed[static_cast<size_t>(k)];
+      const int32_t id = w.hosts.id[i];
+      if (id < 80) continue;
+      seen.resize(std::max(seen.size(), static_cast<size_t>(id - 79)), 0);
+      if (!seen[static_cast<size_t>(id - 80)]) ++reinserted[static_cast<size_t>(k)];
+      seen[static_cast<size_t>(id - 80)] = 1;
+    }
+    ASSERT_EQ(reinserted[0] + reinserted[1], row.reinserted) << "at t = " << row.t;
+    const std::vector<int> out = species_counts(st.result.exit_species, 2);
+    for (size_t k = 0; k < 2; ++k)
+      ASSERT_EQ(in_bed[k] + out[k] - reinserted[k], 40) << "species " << k << " at t = " << row.t;
+  };
+  while (!st.done && st.result.discharged < 160) advance_run(st, c, cb, 1000);
+  EXPECT_FALSE(st.done) << st.result.stop_reason;
+  EXPECT_GE(st.result.discharged, 160);
+  EXPECT_GT(reinserted[0], 40);
+  EXPECT_GT(reinserted[1], 40);
+  EXPECT_GT(rows, 50);
+}
+
+// A refilled mixture's checkpoint, taken while particles are being reinserted, continues
+// to the same bytes as the run it came from, on two threads as on one.
+TEST(Refill, MixtureCheckpointContinuesBitForBit) {
+  const ResolvedCase c = refilled_mixture();
   omp_set_num_threads(1);
   RunState st = start_run(c);
   while (!st.done && st.result.reinserted < 20) advance_run(st, c, {}, 1000);

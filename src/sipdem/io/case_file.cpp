@@ -501,7 +501,6 @@ void check_species(Reader& rd, const HopperCase& c) {
   const bool by_fraction = rd.find("species[1]", "fraction") != nullptr;
   double fractions = 0.0;
   int64_t counts = 0;
-  bool sized = c.species.size() > 1;
   std::vector<std::string> names;
   for (size_t k = 0; k < c.species.size(); ++k) {
     const SpeciesDef& s = c.species[k];
@@ -542,7 +541,6 @@ void check_species(Reader& rd, const HopperCase& c) {
                fmt::format("size_distribution = \"{}\" needs its spread; expected spread = 0.1 (the relative standard "
                            "deviation of d_eq) in this [[species]] table",
                            to_string(s.size_distribution)));
-    sized = sized || s.size_distribution != SizeDistribution::none;
   }
   const std::string last = fmt::format("species[{}]", c.species.size());
   if (by_fraction && std::abs(fractions - 1.0) > 1e-9)
@@ -554,10 +552,6 @@ void check_species(Reader& rd, const HopperCase& c) {
                   fmt::format("count = {} but the species' counts sum to {}; expected them equal, or no "
                               "particles.count (the sum is then the total)",
                               c.particles.count, counts));
-  if (sized && c.hopper.refill)
-    rd.error_near("hopper.refill", {{"hopper", "refill"}},
-                  "refill takes one particle shape and size; expected refill = false with a mixture or a size "
-                  "distribution");
 }
 
 // The shapes to check: [particles], or each [[species]] at its area and, with a size

@@ -111,6 +111,7 @@ void after_step(RunState& st, const ResolvedCase& c, const RunCallbacks& cb) {
     r.exit_times.push_back(w.time - r.t_open);
     r.exit_species.push_back(w.shapes[static_cast<size_t>(w.hosts.shape[i])].species);
     r.discharged_mass += w.hosts.mass[i];
+    if (c.def.hopper.refill) sc.refill_shapes.push_back(w.hosts.shape[i]);
     if (st.pending_since < 0) st.pending_since = r.steps;
     if (!cb.exit) continue;
     ExitEvent e{w.time - r.t_open, r.discharged, c.shapes.size() > 1 ? r.discharged_mass : r.discharged * c.mass,
@@ -135,8 +136,9 @@ double column_top(const World& w, const ResolvedCase& c, double x, double reach)
   return top;
 }
 
-// Refill: each exited particle (all dropped by now) comes back at rest with a random
-// orientation, just above the bed in the lowest of a few random columns across the bin,
+// Refill: each exited particle (all dropped by now) comes back as itself (its shape, so its
+// species and size) at rest with a random orientation, just above the bed, by its own
+// reach, in the lowest of a few random columns across the bin,
 // so it lands about as gently as the pour. A column whose top is at or above the bed's top
 // at opening is full; when every column tried is full the particle waits for the next
 // regroup, so the bed keeps its height and no rain piles up above it. Each try draws from
@@ -145,13 +147,14 @@ double column_top(const World& w, const ResolvedCase& c, double x, double reach)
 void at_regroup(RunState& st, const ResolvedCase& c) {
   if (!c.def.hopper.refill) return;
   const HopperGeometry g(c.def.hopper, c.def.obstacle);
-  const HopperScene& sc = std::any_cast<const HopperScene&>(st.scene);
+  HopperScene& sc = std::any_cast<HopperScene&>(st.scene);
   World& w = st.world;
   RunResult& r = st.result;
-  const double reach = c.decoration.max_reach;
-  const double half = 0.5 * g.width - 1.05 * reach;  // clear of the side walls
   constexpr int columns_tried = 8;
-  while (r.reinserted < r.discharged) {
+  while (!sc.refill_shapes.empty()) {  // the exits not yet put back, r.discharged - r.reinserted
+    const int32_t shape = sc.refill_shapes.front();
+    const double reach = w.shapes[static_cast<size_t>(shape)].decoration.max_reach;
+    const double half = 0.5 * g.width - 1.05 * reach;  // clear of the side walls
     SplitMix64 rng{SplitMix64{c.def.simulation.seed ^ refill_stream}.next() + static_cast<uint64_t>(r.reinserted)};
     rng = SplitMix64{rng.next() + static_cast<uint64_t>(r.steps)};
     double x = 0.0, top = sc.refill_level;
@@ -162,8 +165,9 @@ void at_regroup(RunState& st, const ResolvedCase& c) {
     }
     if (top >= sc.refill_level) return;  // the bed is full where it was tried
     const double angle = 2.0 * std::numbers::pi * rng.uniform();
-    add_host(w, 0, {x, top + 1.05 * reach}, angle, 9);  // the top layer
-    w.hosts.id.back() = r.inserted + r.reinserted;      // a new identity, after all others
+    add_host(w, shape, {x, top + 1.05 * reach}, angle, 9);  // the top layer
+    w.hosts.id.back() = r.inserted + r.reinserted;          // a new identity, after all others
+    sc.refill_shapes.erase(sc.refill_shapes.begin());
     ++r.reinserted;
   }
 }
@@ -213,6 +217,7 @@ void put_scene(ByteWriter& w, const RunState& st) {
   w.f64(sc.phase_start);
   w.f64(sc.last_exit);
   w.f64(sc.refill_level);
+  w.i32s(sc.refill_shapes);
   put_clog_state(w, sc.clog);
 }
 
@@ -221,6 +226,12 @@ void get_scene(ByteReader& r, RunState& st) {
   sc.phase_start = r.f64();
   sc.last_exit = r.f64();
   sc.refill_level = r.f64();
+  sc.refill_shapes = r.i32s();
+  const size_t waiting = sc.refill_shapes.size();  // none without refill, else every exit not put back
+  if ((waiting != 0 && waiting != static_cast<size_t>(st.result.discharged - st.result.reinserted)) ||
+      std::any_of(sc.refill_shapes.begin(), sc.refill_shapes.end(),
+                  [&](int32_t k) { return k < 0 || static_cast<size_t>(k) >= st.world.shapes.size(); }))
+    throw DecodeError("the particles waiting for refill do not match the exits or the shapes");
   sc.clog = get_clog_state(r);
   st.scene = sc;
 }

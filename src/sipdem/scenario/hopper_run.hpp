@@ -2,6 +2,7 @@
 // The hopper discharge as a scenario (scenario/run.hpp): walls, plug and exit line from
 // the case, then fill -> settle -> discharge, with its stop rules.
 #include <cstdint>
+#include <vector>
 
 #include "sipdem/scenario/clogging.hpp"
 #include "sipdem/scenario/run.hpp"
@@ -29,6 +30,9 @@ struct HopperScene {
   double phase_start = 0.0;  // s, start of the current phase
   double last_exit = 0.0;    // s, time of the latest exit (or of opening)
   double refill_level = 0.0; // m, the bed's top at opening: refill puts particles back below it
+  // refill: the shapes of the exited particles not yet put back, in exit order, so each
+  // comes back as itself (its species and size)
+  std::vector<int32_t> refill_shapes;
   ClogState clog;            // the clogging protocol (clogging.unclog other than "none")
 };
 
