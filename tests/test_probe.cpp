@@ -20,10 +20,12 @@
 #include <sstream>
 #include <unistd.h>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "sipdem/physics/restitution.hpp"
+#include "sipdem/io/case_file.hpp"
 #include "sipdem/scenario/probe.hpp"
 
 namespace sipdem {
@@ -197,11 +199,11 @@ std::string read_text(const std::filesystem::path& p) {
   return ss.str();
 }
 
-Outcome run_probe_command(const std::string& args) {
+Outcome run_probe_command(const std::string& args, const std::string& example = "hopper_hexagon.toml") {
   const auto dir = std::filesystem::temp_directory_path() / ("sipdem_probe_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
-  const std::string cmd = "timeout 120 '" + std::string(SIPDEM_BINARY) + "' probe '" + SIPDEM_EXAMPLES_DIR +
-                          "/hopper_hexagon.toml' " + args + " >'" + (dir / "out").string() + "' 2>'" +
+  const std::string cmd = "timeout 120 '" + std::string(SIPDEM_BINARY) + "' probe '" + SIPDEM_EXAMPLES_DIR + "/" +
+                          example + "' " + args + " >'" + (dir / "out").string() + "' 2>'" +
                           (dir / "err").string() + "'";
   const int raw = std::system(cmd.c_str());
   Outcome o;
@@ -226,6 +228,51 @@ TEST(ProbeCommand, JsonHasEveryField) {
   EXPECT_EQ(j["settings"]["shape"], "circle");
   EXPECT_EQ(j["onset_mode"], "roll");
   EXPECT_NEAR(j["face_restitution"].get<double>(), 0.5, 0.01);
+}
+
+// A mixture probes each species' own particle with the mixture's k_c and dt: dropped on a
+// wall, a disc of the bidisperse case (one disc contact, m_eff = M = rho A t of its own
+// species) stays in contact for a time proportional to sqrt(M / k_c) at the one damping
+// ratio (restitution.hpp), so the large disc of 1.96 times the area for 1.4 times as
+// long; within 1 %.
+TEST(ProbeMixture, EachSpeciesDropsWithItsOwnMass) {
+  const LoadedCase lc = load_case(std::string(SIPDEM_EXAMPLES_DIR) + "/hopper_bidisperse.toml", {});
+  ASSERT_TRUE(lc.ok());
+  const ResolvedCase& c = lc.resolved;
+  ASSERT_EQ(c.species.size(), 2u);
+  std::vector<double> contact, masses;
+  for (size_t k = 0; k < 2; ++k) {
+    const ResolvedCase v = species_view(c, k);
+    const ParticlesDef& p = c.species[k].particles;
+    const double mass = p.density * p.area * c.def.particles.thickness;
+    EXPECT_NEAR(v.mass, mass, 1e-12 * mass) << c.species[k].name;
+    EXPECT_EQ(v.k_c, c.k_c);
+    EXPECT_EQ(v.dt, c.dt);
+    const DropResult r = drop_test(v, 0.0, ProbeTarget::wall);
+    EXPECT_EQ(r.max_pairs, 1) << c.species[k].name;
+    EXPECT_NEAR(r.restitution, c.def.contact.restitution, 0.02 * c.def.contact.restitution) << c.species[k].name;
+    contact.push_back(r.contact_time);
+    masses.push_back(mass);
+  }
+  const double ratio = std::sqrt(masses[1] / masses[0]);
+  EXPECT_NEAR(contact[1] / contact[0], ratio, 0.01 * ratio);
+}
+
+// The command on a mixture: one named row per species, each with its own particle.
+TEST(ProbeCommand, MixtureHasARowPerSpecies) {
+  const Outcome o = run_probe_command("", "hopper_bidisperse.toml");
+  ASSERT_EQ(o.status, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  ASSERT_EQ(j["species"].size(), 2u);
+  EXPECT_EQ(j["species"][0]["species"], "small");
+  EXPECT_EQ(j["species"][1]["species"], "large");
+  EXPECT_EQ(j["species"][0]["settings"]["area"].get<double>(), 4.3919e-6);
+  EXPECT_EQ(j["species"][1]["settings"]["area"].get<double>(), 8.6081e-6);
+  EXPECT_EQ(j["species"][1]["onset_mode"], "roll");
+  const Outcome t = run_probe_command("--table", "hopper_bidisperse.toml");
+  ASSERT_EQ(t.status, 0) << t.err;
+  EXPECT_NE(t.out.find("species small:"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("species large:"), std::string::npos) << t.out;
 }
 
 TEST(ProbeCommand, BadInputExitsTwoWithNothingOnStdout) {

@@ -108,17 +108,37 @@ void print_table(const ResolvedCase& c, const ProbeReport& p) {
   fmt::print("  spacing {:.3f} d_s, groove angle {:.2f} deg\n", g.spacing_over_ds, g.groove_angle * 180.0 / std::numbers::pi);
 }
 
+// A mixture probes each species' particle at its nominal area (species_view): one JSON
+// object per species in `species`, each named, or a table per species.
 int probe_case(const std::string& path, const std::vector<std::string>& sets, bool table) {
   const LoadedCase lc = load_case(path, sets);
   if (!lc.ok()) return report_errors(lc);
   // A probe scene holds one or two hosts: a thread team would cost more than the work.
   omp_set_num_threads(1);
   try {
-    const ProbeReport p = run_probe(lc.resolved);
-    if (table)
-      print_table(lc.resolved, p);
-    else
-      fmt::print("{}\n", report_json(lc.resolved, p).dump(2));
+    const ResolvedCase& c = lc.resolved;
+    if (!is_mixture(c.def)) {
+      const ProbeReport p = run_probe(c);
+      if (table)
+        print_table(c, p);
+      else
+        fmt::print("{}\n", report_json(c, p).dump(2));
+      return exit_ok;
+    }
+    nlohmann::json rows = nlohmann::json::array();
+    for (size_t k = 0; k < c.species.size(); ++k) {
+      const ResolvedCase view = species_view(c, k);
+      const ProbeReport p = run_probe(view);
+      if (table) {
+        fmt::print("{}species {}:\n", k == 0 ? "" : "\n", c.species[k].name);
+        print_table(view, p);
+      } else {
+        nlohmann::json j = {{"species", c.species[k].name}};
+        j.update(report_json(view, p));
+        rows.push_back(j);
+      }
+    }
+    if (!table) fmt::print("{}\n", nlohmann::json{{"species", rows}}.dump(2));
   } catch (const std::runtime_error& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return exit_runtime;

@@ -191,7 +191,40 @@ AutoStiffness auto_stiffness(const HopperCase& c, const ResolvedCase& r, const H
           0.5 * s.mass * r.gravity * d_eq / (impact_overlap * impact_overlap), column_weight};
 }
 
+// The fields of ResolvedCase that describe one particle at its nominal area, from `first`.
+void set_first_particle(const HopperCase& c, const ParticlesDef& first, ResolvedCase& r) {
+  r.shape = case_shape(first);
+  r.props = shape_properties(r.shape);
+  const HostShape host = particle_shape(c, first);
+  r.decoration = host.decoration;
+  r.spheropolygon = host.spheropolygon;
+  if (c.particles.representation == Representation::spheropolygon) {  // the dilated core has area A exactly, and no grooves
+    r.cover = {};
+    r.cover.envelope_area = r.cover.union_area = first.area;
+    r.cover.envelope_equivalent_diameter = std::sqrt(4.0 * first.area / M_PI);
+  } else {
+    r.cover = cover_geometry(r.decoration);
+  }
+  r.mass = host.mass;
+  r.inertia = host.inertia;
+}
+
 }  // namespace
+
+ResolvedCase species_view(const ResolvedCase& c, size_t k) {
+  ResolvedCase r = c;
+  const SpeciesDef& s = c.species[k];
+  set_first_particle(c.def, s.particles, r);
+  const int count = r.def.particles.count;
+  r.def.particles = s.particles;
+  r.def.particles.count = count;
+  r.def.contact.friction = s.friction;
+  r.species = {s};
+  r.shapes = {particle_shape(c.def, s.particles)};
+  r.charge.assign(static_cast<size_t>(s.count), 0);
+  if (!c.species_springs.empty()) r.species_springs = r.siphpm.springs = {c.species_springs[k]};
+  return r;
+}
 
 RestoringSpring restoring_spring(const SubspheresDef& sd, double k_c, const HostShape& s) {
   RestoringSpring r;
@@ -206,21 +239,8 @@ ResolvedCase resolve(const HopperCase& c) {
   r.def = c;
   r.species = case_species(c);
   resolve_charge(c, r);
-  const ParticlesDef& first = r.species.front().particles;
-  r.shape = case_shape(first);
-  r.props = shape_properties(r.shape);
+  set_first_particle(c, r.species.front().particles, r);
   const bool spheropolygon = c.particles.representation == Representation::spheropolygon;
-  const HostShape host = particle_shape(c, first);
-  r.decoration = host.decoration;
-  r.spheropolygon = host.spheropolygon;
-  if (spheropolygon) {  // the dilated core has area A exactly, and no grooves
-    r.cover.envelope_area = r.cover.union_area = first.area;
-    r.cover.envelope_equivalent_diameter = std::sqrt(4.0 * first.area / M_PI);
-  } else {
-    r.cover = cover_geometry(r.decoration);
-  }
-  r.mass = host.mass;
-  r.inertia = host.inertia;
 
   const HopperGeometry g(c.hopper, c.obstacle);
   r.capacity = static_cast<int>(pour_sites(g, r.largest_reach, c.simulation.seed).size());

@@ -189,6 +189,12 @@ struct ResolvedCase {
   std::string case_text;   // the case as loaded, overrides applied (a run's case.toml); "" if not from a file
 };
 
+// The case as the particle of species k at its nominal area (a size distribution's mean
+// d_eq) sees it, for sipdem probe: that particle in place of the first species' (shape,
+// cover, mass, friction and, under siphpm, restoring spring) as the one shape, with the
+// case's k_c, damping and dt.
+ResolvedCase species_view(const ResolvedCase& c, size_t k);
+
 // The sub-spheres of one host shape under siphpm: m_p = mass_fraction M / N_s of that
 // shape, k_r as set or auto_restoring_stiffness_factor k_c, eta_r as set or the critical
 // 2 sqrt(k_r m_p) of that m_p.
