@@ -183,8 +183,7 @@ TEST(Refill, ReinsertedParticlesStartJustAboveTheBed) {
 
 // A checkpoint taken while particles are being reinserted continues to the same bytes as
 // the run it came from, and two threads reach the same state as one.
-TEST(Refill, CheckpointContinuesBitForBitAndThreadsAgree) {
-  const ResolvedCase c = refilled_case();
+void expect_refill_checkpoint_continues(const ResolvedCase& c) {
   omp_set_num_threads(1);
   RunState st = start_run(c);
   while (!st.done && st.result.reinserted < 20) advance_run(st, c, {}, 1000);
@@ -199,6 +198,8 @@ TEST(Refill, CheckpointContinuesBitForBitAndThreadsAgree) {
   EXPECT_GT(st.result.reinserted, before) << "no reinsertion after the checkpoint";
   EXPECT_EQ(encode_checkpoint(fp, cp.state, {}), encode_checkpoint(fp, st, {}));
 }
+
+TEST(Refill, CheckpointContinuesBitForBitAndThreadsAgree) { expect_refill_checkpoint_continues(refilled_case()); }
 
 // A narrow flat-bottomed silo (the bed of 80 stays above the floor, as refill needs) of
 // the bidisperse discs of examples/hopper_bidisperse.toml (diameter ratio 1.4, 40 of each).
@@ -248,23 +249,7 @@ TEST(Refill, MixtureKeepsEachSpeciesCountAtEveryRow) {
   EXPECT_GT(rows, 50);
 }
 
-// A refilled mixture's checkpoint, taken while particles are being reinserted, continues
-// to the same bytes as the run it came from, on two threads as on one.
-TEST(Refill, MixtureCheckpointContinuesBitForBit) {
-  const ResolvedCase c = refilled_mixture();
-  omp_set_num_threads(1);
-  RunState st = start_run(c);
-  while (!st.done && st.result.reinserted < 20) advance_run(st, c, {}, 1000);
-  ASSERT_FALSE(st.done);
-  const uint64_t fp = case_fingerprint(c);
-  Checkpoint cp = decode_checkpoint(encode_checkpoint(fp, st, {}), fp);
-  const int before = st.result.reinserted;
-  advance_run(st, c, {}, 6000);
-  omp_set_num_threads(2);
-  advance_run(cp.state, c, {}, 6000);
-  omp_set_num_threads(1);
-  EXPECT_GT(st.result.reinserted, before) << "no reinsertion after the checkpoint";
-  EXPECT_EQ(encode_checkpoint(fp, cp.state, {}), encode_checkpoint(fp, st, {}));
-}
+// The same for a refilled mixture: the particles waiting to be put back keep their shapes.
+TEST(Refill, MixtureCheckpointContinuesBitForBit) { expect_refill_checkpoint_continues(refilled_mixture()); }
 
 }  // namespace
