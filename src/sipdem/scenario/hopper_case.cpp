@@ -191,21 +191,15 @@ AutoStiffness auto_stiffness(const HopperCase& c, const ResolvedCase& r, const H
           0.5 * s.mass * r.gravity * d_eq / (impact_overlap * impact_overlap), column_weight};
 }
 
-}  // namespace
-
-ResolvedCase resolve(const HopperCase& c) {
-  ResolvedCase r;
-  r.def = c;
-  r.species = case_species(c);
-  resolve_charge(c, r);
-  const ParticlesDef& first = r.species.front().particles;
+// The fields of ResolvedCase that describe one particle at its nominal area, from `first`.
+void set_first_particle(const HopperCase& c, const ParticlesDef& first, ResolvedCase& r) {
   r.shape = case_shape(first);
   r.props = shape_properties(r.shape);
-  const bool spheropolygon = c.particles.representation == Representation::spheropolygon;
   const HostShape host = particle_shape(c, first);
   r.decoration = host.decoration;
   r.spheropolygon = host.spheropolygon;
-  if (spheropolygon) {  // the dilated core has area A exactly, and no grooves
+  if (c.particles.representation == Representation::spheropolygon) {  // the dilated core has area A exactly, and no grooves
+    r.cover = {};
     r.cover.envelope_area = r.cover.union_area = first.area;
     r.cover.envelope_equivalent_diameter = std::sqrt(4.0 * first.area / M_PI);
   } else {
@@ -213,6 +207,40 @@ ResolvedCase resolve(const HopperCase& c) {
   }
   r.mass = host.mass;
   r.inertia = host.inertia;
+}
+
+}  // namespace
+
+ResolvedCase species_view(const ResolvedCase& c, size_t k) {
+  ResolvedCase r = c;
+  const SpeciesDef& s = c.species[k];
+  set_first_particle(c.def, s.particles, r);
+  const int count = r.def.particles.count;
+  r.def.particles = s.particles;
+  r.def.particles.count = count;
+  r.def.contact.friction = s.friction;
+  r.species = {s};
+  r.shapes = {particle_shape(c.def, s.particles)};
+  r.charge.assign(static_cast<size_t>(s.count), 0);
+  if (!c.species_springs.empty()) r.species_springs = r.siphpm.springs = {c.species_springs[k]};
+  return r;
+}
+
+RestoringSpring restoring_spring(const SubspheresDef& sd, double k_c, const HostShape& s) {
+  RestoringSpring r;
+  r.m_p = sd.mass_fraction * s.mass / static_cast<double>(s.decoration.subspheres.size());
+  r.k_r = sd.restoring_stiffness.value_or(auto_restoring_stiffness_factor * k_c);
+  r.eta_r = sd.restoring_damping.value_or(2.0 * std::sqrt(r.k_r * r.m_p));
+  return r;
+}
+
+ResolvedCase resolve(const HopperCase& c) {
+  ResolvedCase r;
+  r.def = c;
+  r.species = case_species(c);
+  resolve_charge(c, r);
+  set_first_particle(c, r.species.front().particles, r);
+  const bool spheropolygon = c.particles.representation == Representation::spheropolygon;
 
   const HopperGeometry g(c.hopper, c.obstacle);
   r.capacity = static_cast<int>(pour_sites(g, r.largest_reach, c.simulation.seed).size());
@@ -252,14 +280,14 @@ ResolvedCase resolve(const HopperCase& c) {
   const bool siphpm = case_model(c) == Model::siphpm;
   if (siphpm) {
     SiphpmParams& p = r.siphpm;
-    p.m_p = sd.mass_fraction * r.mass / static_cast<double>(r.decoration.subspheres.size());
     p.k_c = r.k_c;
     p.reaction = sd.restoring_reaction;
     p.integrator = sd.restoring_integrator;
-    p.k_r = sd.restoring_stiffness.value_or(auto_restoring_stiffness_factor * r.k_c);
+    for (const HostShape& s : r.shapes) p.springs.push_back(restoring_spring(sd, r.k_c, s));
+    for (const SpeciesDef& s : r.species)
+      r.species_springs.push_back(restoring_spring(sd, r.k_c, particle_shape(c, s.particles)));
     r.k_r_reason = sd.restoring_stiffness ? "set in the case file"
                                           : fmt::format("auto: {} k_c", auto_restoring_stiffness_factor);
-    p.eta_r = sd.restoring_damping.value_or(2.0 * std::sqrt(p.k_r * p.m_p));
     r.eta_r_reason = sd.restoring_damping ? "set in the case file"
                                           : "auto: critical damping of the sub-sphere oscillator, 2 sqrt(k_r m_p)";
   }
@@ -275,9 +303,9 @@ ResolvedCase resolve(const HopperCase& c) {
                       r.zeta,
                       spheropolygon || c.contact.damping == Damping::per_host_pair};
     ts.spheropolygon = spheropolygon;
-    if (siphpm) {
-      ts.m_p = r.siphpm.m_p;
-      ts.k_r = r.siphpm.k_r;
+    if (siphpm) {  // each shape with its own sub-sphere mass and restoring spring
+      ts.m_p = r.siphpm.springs[k].m_p;
+      ts.k_r = r.siphpm.springs[k].k_r;
       ts.restoring_binds = r.siphpm.integrator == RestoringIntegrator::explicit_;
     }
     const TimeStepLimits limits = time_step_limits(ts);
