@@ -12,6 +12,7 @@
 #include "sipdem/io/case_file.hpp"
 #include "sipdem/io/checkpoint.hpp"
 #include "sipdem/measure/mixing.hpp"
+#include "sipdem/neighbor/neighbor_list.hpp"
 #include "sipdem/scenario/hopper_geometry.hpp"
 #include "sipdem/scenario/pour.hpp"
 #include "sipdem/scenario/run.hpp"
@@ -45,6 +46,23 @@ TEST(FlatSilo, FloorOrificeAndAreaAreThoseOfARectangle) {
     EXPECT_EQ(g.interior_width(y), 0.1);
   }
   EXPECT_EQ(g.interior_area_below(0.0), 0.0);
+}
+
+// A disc centred at lowest_clear_centre(x, r) touches the inclined wall beside it: its
+// centre is r from the wall's line; on a flat floor the height is r.
+TEST(HopperWalls, LowestClearCentreIsOneRadiusFromTheInclinedWall) {
+  const HopperGeometry g(HopperDef{.width = 0.2, .height = 0.65, .base_angle = 70.0, .orifice = 0.03});
+  const Wall right = g.walls(0.5)[HopperGeometry::right_bottom_wall];
+  const Vec2 along = (right.b - right.a) * (1.0 / std::hypot(right.b.x - right.a.x, right.b.y - right.a.y));
+  for (double x : {0.03, 0.05, -0.08}) {
+    const double r = 1.5e-3, y = g.lowest_clear_centre(x, r);
+    const Vec2 p{std::abs(x), y};
+    const Vec2 d = p - right.a;
+    EXPECT_NEAR(std::abs(d.x * along.y - d.y * along.x), r, 1e-15) << "x = " << x;
+    EXPECT_LT(y, g.y_shoulder);
+  }
+  const HopperGeometry flat(HopperDef{.width = 0.1, .height = 0.3, .base_angle = 0.0, .orifice = 0.02});
+  EXPECT_EQ(flat.lowest_clear_centre(0.04, 1.5e-3), 1.5e-3);
 }
 
 TEST(Obstacle, DiscIsOneDiscWallCentredAboveTheOrifice) {
@@ -153,6 +171,38 @@ TEST(Refill, BedPlusDischargedLessReinsertedIsTheCountAtEveryRow) {
   std::sort(ids.begin(), ids.end());
   EXPECT_EQ(std::adjacent_find(ids.begin(), ids.end()), ids.end()) << "two particles share an identity";
   EXPECT_GE(ids.back(), 80) << "no reinserted particle in the world";
+}
+
+// A refilled hopper of 80 discs whose bed sinks into the funnel: every reinserted particle
+// starts clear of the inclined walls (centre at least its reach from them), however empty
+// its column.
+TEST(Refill, ReinsertedParticlesStartClearOfTheInclinedWalls) {
+  const LoadedCase lc = load_case(std::string(SIPDEM_EXAMPLES_DIR) + "/hopper_circle.toml",
+                                  {"particles.count=80", "hopper.width=0.06", "hopper.orifice=0.02",
+                                   "hopper.refill=true", "output.frame_interval=0"});
+  ASSERT_TRUE(lc.ok()) << lc.errors.front().text();
+  const ResolvedCase& c = lc.resolved;
+  const HopperGeometry g(c.def.hopper);
+  const auto walls = g.walls(0.0);
+  omp_set_num_threads(1);
+  RunState st = start_run(c);
+  const Hosts& h = st.world.hosts;
+  int checked = 0;
+  while (!st.done && st.result.discharged < 240) {
+    const int32_t next_id = st.result.inserted + st.result.reinserted;
+    advance_run(st, c, {}, 20);
+    for (size_t i = 0; i < h.size(); ++i) {
+      if (h.id[i] < next_id) continue;  // reinserted within these 20 steps
+      ++checked;
+      for (int k : {HopperGeometry::left_bottom_wall, HopperGeometry::right_bottom_wall}) {
+        const Vec2 p{h.x[i], h.y[i]};
+        const Vec2 d = p - closest_point_on_segment(p, walls[k].a, walls[k].b);
+        EXPECT_GE(std::hypot(d.x, d.y), h.reach[i]) << "particle " << h.id[i] << " starts in wall " << k;
+      }
+    }
+  }
+  EXPECT_FALSE(st.done) << st.result.stop_reason;
+  EXPECT_GT(checked, 150);
 }
 
 // The flat silo of examples/silo_clogging.toml with a wide orifice (7 d_eq) passes its

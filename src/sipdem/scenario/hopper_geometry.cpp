@@ -35,6 +35,13 @@ double HopperGeometry::height_for_area(double area) const {
   return (-orifice + std::sqrt(orifice * orifice + 4.0 * a * area)) / (2.0 * a);
 }
 
+// The centre's distance to an inclined wall is (D/2 + y cot(alpha) - |x|) sin(alpha); it equals r at
+// y = (|x| + r / sin(alpha) - D/2) tan(alpha).
+double HopperGeometry::lowest_clear_centre(double x, double r) const {
+  if (alpha == 0.0) return r;
+  return (std::abs(x) + r / std::sin(alpha) - 0.5 * orifice) * std::tan(alpha);
+}
+
 double HopperGeometry::obstacle_clearance(Vec2 p) const {
   if (obstacle.shape == ObstacleShape::none) return INFINITY;
   const Wall w = walls(0.0)[obstacle_wall];

@@ -27,6 +27,10 @@ struct HopperGeometry {
   // Height at which the interior area below reaches `area`.
   double height_for_area(double area) const;
 
+  // The lowest centre height at which a disc of radius r centred at x stands clear of the
+  // inclined walls (r on a flat floor; may be below 0 above the orifice).
+  double lowest_clear_centre(double x, double r) const;
+
   // Distance from p to the obstacle's surface (infinity without one; < 0 inside it).
   double obstacle_clearance(Vec2 p) const;
 

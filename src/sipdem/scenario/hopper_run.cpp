@@ -125,9 +125,10 @@ void after_step(RunState& st, const ResolvedCase& c, const RunCallbacks& cb) {
 }
 
 // The height a grain of bounding radius `reach` centred at x must clear: the top of every
-// host (settled or falling) and of the obstacle whose bounding disc it would touch.
-double column_top(const World& w, const ResolvedCase& c, double x, double reach) {
-  double top = 0.0;
+// host (settled or falling), of the obstacle whose bounding disc it would touch, and of the
+// floor or inclined wall below it.
+double column_top(const World& w, const ResolvedCase& c, const HopperGeometry& g, double x, double reach) {
+  double top = std::max(0.0, g.lowest_clear_centre(x, reach) - reach);
   for (size_t i = 0; i < w.hosts.size(); ++i)
     if (std::abs(w.hosts.x[i] - x) < w.hosts.reach[i] + reach) top = std::max(top, w.hosts.y[i] + w.hosts.reach[i]);
   if (c.def.obstacle.shape != ObstacleShape::none) {
@@ -162,7 +163,7 @@ void at_regroup(RunState& st, const ResolvedCase& c) {
     double x = 0.0, top = sc.refill_level;
     for (int k = 0; k < columns_tried; ++k) {
       const double xk = (2.0 * rng.uniform() - 1.0) * half;
-      const double tk = column_top(w, c, xk, reach);
+      const double tk = column_top(w, c, g, xk, reach);
       if (tk < top) x = xk, top = tk;
     }
     if (top >= sc.refill_level) return;  // the bed is full where it was tried
