@@ -74,16 +74,16 @@ struct Facing {
   int edge = 0;
   double runner_up = -std::numeric_limits<double>::infinity();
 };
+// Written without branches (the winner changes unpredictably): runner_up <= most throughout, so
+// max(runner_up, min(most, along)) is the old most when along wins and max(runner_up, along) else.
 Facing facing_edge(const Vec2* normal, int edges, Vec2 d) {
   Facing f;
   double most = dot(normal[0], d);
   for (int k = 1; k < edges; ++k) {
     const double along = dot(normal[k], d);
-    if (along > most) {
-      f.runner_up = most, most = along, f.edge = k;
-    } else {
-      f.runner_up = std::max(f.runner_up, along);
-    }
+    f.runner_up = std::max(f.runner_up, std::min(most, along));
+    f.edge = along > most ? k : f.edge;
+    most = std::max(most, along);
   }
   return f;
 }
@@ -132,7 +132,8 @@ int incident_edge(const Vec2* normal, int edges, Vec2 reference_normal) {
   double least = std::numeric_limits<double>::infinity();
   for (int k = 0; k < edges; ++k) {
     const double d = dot(normal[k], reference_normal);
-    if (d < least) least = d, best = k;
+    best = d < least ? k : best;
+    least = std::min(d, least);
   }
   return best;
 }
@@ -145,7 +146,7 @@ struct SegmentClosest {
   double distance2;
   int end;
 };
-SegmentClosest closest_on_segment(Vec2 x, Vec2 p, Vec2 q, double margin) {
+[[gnu::always_inline]] inline SegmentClosest closest_on_segment(Vec2 x, Vec2 p, Vec2 q, double margin) {
   const Vec2 e = q - p;
   const double ee = dot(e, e);
   const double t = dot(x - p, e);
