@@ -76,7 +76,7 @@ struct Facing {
 };
 // Written without branches (the winner changes unpredictably): runner_up <= most throughout, so
 // max(runner_up, min(most, along)) is the old most when along wins and max(runner_up, along) else.
-Facing facing_edge(const Vec2* normal, int edges, Vec2 d) {
+[[gnu::always_inline]] inline Facing facing_edge(const Vec2* normal, int edges, Vec2 d) {
   Facing f;
   double most = dot(normal[0], d);
   for (int k = 1; k < edges; ++k) {

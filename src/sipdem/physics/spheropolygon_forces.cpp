@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "sipdem/geometry/spheropolygon.hpp"
 #include "sipdem/physics/contact_law.hpp"
@@ -78,7 +79,7 @@ struct PairResult {
 PairResult manifold_forces(const Hosts& h, const Manifold& m, size_t a, long b, double k_n, double k_t, double eta,
                            double mu, double dt, const ManifoldHistory& old) {
   PairResult r;
-  const double eta_n = eta / std::sqrt(static_cast<double>(m.count));
+  const double eta_n = m.count == 2 ? eta / std::numbers::sqrt2 : eta;  // sqrt2 is sqrt(2.0) rounded
   const ContactCoefficients c{k_n, k_t, eta_n, eta_n, mu};
   const Vec2 Xa{h.x[a], h.y[a]};
   for (int q = 0; q < m.count; ++q) {
