@@ -287,6 +287,76 @@ TEST(SpheropolygonManifold, DeepestPointMatchesBruteForceClosestPair) {
   EXPECT_GT(two_point, 500);
 }
 
+// --- the pair cache -----------------------------------------------------------------------
+
+// A core of the shapes the engine collides: a disc's point, a regular polygon of 3..10 sides, a
+// rectangle, or a segment (a wall), about its centre.
+std::vector<Vec2> cached_pair_core(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const int kind = std::uniform_int_distribution<int>(0, 10)(rng);  // 0 point, 1 segment, 2 rectangle, else n = kind
+  const double size = 0.3e-3 + 1.2e-3 * unit(rng);
+  if (kind == 0) return {{0.0, 0.0}};
+  if (kind == 1) return {{-size, 0.0}, {size, 0.0}};
+  if (kind == 2) {
+    const double h = size * (0.2 + 0.8 * unit(rng));
+    return {{-size, -h}, {size, -h}, {size, h}, {-size, h}};
+  }
+  std::vector<Vec2> v = regular_polygon_vertices(kind, 1.0);
+  const double scale = size / norm(v[0]);
+  for (Vec2& q : v) q = q * scale;
+  return v;
+}
+
+// The cache a pair carries from step to step (its separating axis and facing edges) changes no
+// result: along random paths of small moves, touching, parting and interpenetrating, the
+// manifold with the cache is the one found without it.
+TEST(SpheropolygonManifold, PairCacheChangesNoResult) {
+  std::mt19937_64 rng(20261220);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int touching = 0, apart = 0;
+  for (int path = 0; path < 3000; ++path) {
+    const std::vector<Vec2> body_a = cached_pair_core(rng), body_b = cached_pair_core(rng);
+    const double ra = 0.05e-3 + 0.45e-3 * unit(rng);
+    const double rb = body_b.size() == 2 ? 0.0 : 0.05e-3 + 0.45e-3 * unit(rng);
+    const double r = ra + rb;
+    const Vec2 centre_a{0.1 * (unit(rng) - 0.5), 0.1 * (unit(rng) - 0.5)};
+    const double angle_a = 2.0 * pi * unit(rng);
+    // B beyond A along u, the cores apart by a gap from -0.3 r (interpenetrating) to 1.5 r.
+    const double phi = 2.0 * pi * unit(rng);
+    const Vec2 u{std::cos(phi), std::sin(phi)};
+    double angle_b = 2.0 * pi * unit(rng);
+    const std::vector<Vec2> a_world = in_world_frame(body_a, angle_a, centre_a);
+    const std::vector<Vec2> b_body = in_world_frame(body_b, angle_b, {0.0, 0.0});
+    Vec2 centre_b = centre_a + u * (support(a_world, u) - dot(centre_a, u) + support(b_body, -u) + r * (1.8 * unit(rng) - 0.3));
+    const Placed pa = placed_core(body_a, angle_a, centre_a);
+    const PlacedCore core_a{pa.vertex.data(), pa.normal.data(), static_cast<int>(pa.vertex.size()), ra, pa.inradius};
+    int32_t cache = -1;
+    for (int step = 0; step < 40; ++step) {
+      const Placed pb = placed_core(body_b, angle_b, centre_b);
+      const PlacedCore core_b{pb.vertex.data(), pb.normal.data(), static_cast<int>(pb.vertex.size()), rb, pb.inradius};
+      const Manifold plain = collide_spheropolygons(core_a, core_b);
+      const Manifold cached = collide_spheropolygons(core_a, core_b, cache);
+      const std::string what = "path " + std::to_string(path) + " step " + std::to_string(step) + ": " +
+                               std::to_string(body_a.size()) + " vs " + std::to_string(body_b.size()) + " vertices";
+      ASSERT_EQ(cached.count, plain.count) << what;
+      (plain.count > 0 ? touching : apart) += 1;
+      if (plain.count > 0) {
+        EXPECT_LT(norm(cached.normal - plain.normal), 1e-12) << what;
+      }
+      for (int k = 0; k < plain.count; ++k) {
+        EXPECT_EQ(cached.points[k].feature, plain.points[k].feature) << what;
+        EXPECT_LT(norm(cached.points[k].point - plain.points[k].point), 1e-12 * r) << what;
+        EXPECT_LT(std::abs(cached.points[k].overlap - plain.points[k].overlap), 1e-12 * r) << what;
+      }
+      // a small move: up to 0.1 r across, 0.05 rad of turn
+      centre_b += Vec2{unit(rng) - 0.5, unit(rng) - 0.5} * (0.2 * r);
+      angle_b += 0.1 * (unit(rng) - 0.5);
+    }
+  }
+  EXPECT_GT(touching, 20000);
+  EXPECT_GT(apart, 20000);
+}
+
 // --- closed-form pairs ---------------------------------------------------------------------
 
 // A square spheropolygon of the default grain: core side and half-height (apothem).

@@ -51,6 +51,15 @@ struct FaceSeparation {
   int edge = -1;
 };
 
+// The pair cache that collide_spheropolygons keeps in `axis`: the separating axis in bits 0-16
+// (separating_axis), and the edges of A and B that faced the other core, plus one, in bits
+// 17-23 and 24-30 (0: not known).
+constexpr int32_t kFacingAShift = 17, kFacingBShift = 24;
+int facing_guess(int32_t cache, int shift) { return cache < 0 ? -1 : ((cache >> shift) & 0x7f) - 1; }
+int32_t pair_cache(int32_t separating, int facing_a, int facing_b) {
+  return separating | ((facing_a + 1) << kFacingAShift) | ((facing_b + 1) << kFacingBShift);
+}
+
 // The mean of n points.
 Vec2 vertex_mean(const Vec2* v, int n) {
   Vec2 mean;
@@ -76,7 +85,16 @@ struct Facing {
 };
 // Written without branches (the winner changes unpredictably): runner_up <= most throughout, so
 // max(runner_up, min(most, along)) is the old most when along wins and max(runner_up, along) else.
-[[gnu::always_inline]] inline Facing facing_edge(const Vec2* normal, int edges, Vec2 d) {
+//
+// `guess` (the pair's facing edge of the last step, -1: none) is tried first: around a convex
+// core the normals turn once, so their dot products with d rise to one peak and fall, and an edge
+// beating both neighbours is the facing edge, the better neighbour the runner-up.
+[[gnu::always_inline]] inline Facing facing_edge(const Vec2* normal, int edges, Vec2 d, int guess) {
+  if (guess >= 0 && guess < edges) {
+    const double along = dot(normal[guess], d);
+    const double before = dot(normal[guess > 0 ? guess - 1 : edges - 1], d), after = dot(normal[next(guess, edges)], d);
+    if (along > before && along > after) return {guess, std::max(before, after)};
+  }
   Facing f;
   double most = dot(normal[0], d);
   for (int k = 1; k < edges; ++k) {
@@ -252,6 +270,7 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
   // The last step's separating axis first: a pair it still clears needs nothing else.
   FaceSeparation hinted;
   const bool hint_on_b = (axis & kReferenceOnBBit) != 0;
+  const int guess_a = facing_guess(axis, kFacingAShift), guess_b = facing_guess(axis, kFacingBShift);
   if (axis >= 0) {
     const PlacedCore& ref = hint_on_b ? core_b : core_a;
     const PlacedCore& other = hint_on_b ? core_a : core_b;
@@ -278,26 +297,29 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
   Facing fa, fb;
   FaceSeparation sa, sb;  // across the edges facing the other core, then the most
   if (edges_a > 0) {
-    fa = facing_edge(normal_a, edges_a, d);
+    fa = facing_edge(normal_a, edges_a, d, guess_a);
     sa = !hint_on_b && hinted.edge == fa.edge ? hinted : edge_separation(a, normal_a, fa.edge, b, nb);
     if (sa.separation > r) {
-      axis = separating_axis(false, sa.edge);
+      axis = pair_cache(separating_axis(false, sa.edge), fa.edge, guess_b);
       return {};
     }
   }
+  const int facing_a = edges_a > 0 ? fa.edge : -1;
   if (edges_b > 0) {
-    fb = facing_edge(normal_b, edges_b, -d);
+    fb = facing_edge(normal_b, edges_b, -d, guess_b);
     sb = hint_on_b && hinted.edge == fb.edge ? hinted : edge_separation(b, normal_b, fb.edge, a, na);
     if (sb.separation > r) {
-      axis = separating_axis(true, sb.edge);
+      axis = pair_cache(separating_axis(true, sb.edge), facing_a, fb.edge);
       return {};
     }
   }
+  const int facing_b = edges_b > 0 ? fb.edge : -1;
   const double inradii = core_a.inradius + core_b.inradius;
   const double slack = kBoundSlack * (r + std::abs(d.x) + std::abs(d.y));
   if (edges_a > 0) sa = max_separation(a, normal_a, edges_a, b, nb, d, fa.runner_up, inradii, slack, sa);
   if (edges_b > 0) sb = max_separation(b, normal_b, edges_b, a, na, -d, fb.runner_up, inradii, slack, sb);
-  axis = sb.separation > sa.separation ? separating_axis(true, sb.edge) : separating_axis(false, sa.edge);
+  axis = pair_cache(sb.separation > sa.separation ? separating_axis(true, sb.edge) : separating_axis(false, sa.edge),
+                    facing_a, facing_b);
   Manifold m;
   if (std::max(sa.separation, sb.separation) > r) return m;
 

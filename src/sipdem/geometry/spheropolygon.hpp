@@ -89,10 +89,11 @@ struct PlacedCore {
 // The contacts between two dilated convex cores. No heap allocation.
 Manifold collide_spheropolygons(const PlacedCore& a, const PlacedCore& b);
 
-// The same, with `axis` the pair's separating axis of the last step, an edge keyed as
-// separating_axis writes it (-1: none): a pair still cleared across it by more than the
-// roundings is returned at once. On return it holds the edge of the larger separation found
-// (-1 for two point cores). The manifold does not depend on it.
+// The same, with `axis` the pair's cache of the last step (-1: none): its separating axis,
+// an edge keyed as separating_axis writes it in bits 0-16 (a pair still cleared across it by
+// more than the roundings is returned at once), and the edges that faced the other core above
+// (tried first in the search). On return it holds the edge of the larger separation found and
+// the facing edges (-1 for two point cores). The manifold does not depend on it.
 Manifold collide_spheropolygons(const PlacedCore& a, const PlacedCore& b, int32_t& axis);
 
 // A separating-axis key: bits 0-7 the edge, bit 16 set when it is one of B's.
