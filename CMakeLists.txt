@@ -41,6 +41,7 @@ endif()
 add_library(sipdem_core
   src/sipdem/geometry/polygon.cpp
   src/sipdem/geometry/simple_polygon.cpp
+  src/sipdem/geometry/convex_pieces.cpp
   src/sipdem/geometry/decoration.cpp
   src/sipdem/geometry/spheropolygon.cpp
   src/sipdem/geometry/cover.cpp
