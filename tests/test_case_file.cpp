@@ -685,15 +685,25 @@ TEST_P(CliBadOutline, RunExitsTwoNamingFileLineAndVertexAndWritesNothing) {
 INSTANTIATE_TEST_SUITE_P(Cli, CliBadOutline, testing::ValuesIn(bad_outlines()),
                          [](const testing::TestParamInfo<BadOutline>& row) { return std::string(row.param.name); });
 
-TEST(CaseFileOutline, RefusesAConcaveSpheropolygonAndAThinRectangle) {
+// A concave outline is taken under representation = "spheropolygon" (its core cut into convex
+// pieces); one whose arms are thinner than twice the rounding has no core and is refused at
+// the vertices.
+TEST(CaseFileOutline, TakesAConcaveSpheropolygonRefusesTooThinOnesAndAThinRectangle) {
   const LoadedCase concave = parse_case(
       "[particles]\nshape = \"vertices\"\nvertices = [[0, 0], [2, 0], [2, 1], [1, 1], [1, 3], [0, 3]]\n"
-      "representation = \"spheropolygon\"\n",
+      "representation = \"spheropolygon\"\ncount = 100\n",
       "l.toml");
-  ASSERT_EQ(concave.errors.size(), 1u);
-  EXPECT_EQ(concave.errors[0].where, "l.toml:4");
-  EXPECT_EQ(concave.errors[0].key, "particles.representation");
-  EXPECT_NE(concave.errors[0].message.find("concave"), std::string::npos) << concave.errors[0].text();
+  ASSERT_TRUE(concave.ok()) << concave.errors[0].text();
+  EXPECT_EQ(concave.resolved.spheropolygon.piece_count(), 2u);
+  // bars 40:1 crossing: 79 w^2 = 6.5 mm^2, w = 0.29 mm, below 2 r = d_s = 0.36 mm
+  const LoadedCase thin_cross = parse_case(
+      "[particles]\nshape = \"vertices\"\nvertices = [[1, -40], [1, -1], [40, -1], [40, 1], [1, 1], [1, 40], "
+      "[-1, 40], [-1, 1], [-40, 1], [-40, -1], [-1, -1], [-1, -40]]\nrepresentation = \"spheropolygon\"\n",
+      "x.toml");
+  ASSERT_EQ(thin_cross.errors.size(), 1u);
+  EXPECT_EQ(thin_cross.errors[0].where, "x.toml:3");
+  EXPECT_EQ(thin_cross.errors[0].key, "particles.vertices");
+  EXPECT_NE(thin_cross.errors[0].message.find("spheropolygon rounding"), std::string::npos) << thin_cross.errors[0].text();
   // 6.5 mm^2 at 60:1 is 0.33 mm wide, below d_s = 0.36 mm.
   const LoadedCase thin = parse_case("[particles]\nshape = \"rectangle\"\naspect_ratio = 60.0\n", "r.toml");
   ASSERT_EQ(thin.errors.size(), 1u);

@@ -122,18 +122,20 @@ PairGeometry subsphere_pair(const SubSpheres& b, size_t i, size_t j) {
 }
 
 // Hosts hi and hj's cores collided as the contact stage does (A the host of the smaller id):
-// the mean of the manifold's points and its deepest overlap.
+// the mean of the points of all the pair's manifolds (one, or one per touching piece pair of a
+// concave host), the deepest overlap and the normal of the manifold that has it.
 PairGeometry core_pair(const ContactStage& st, size_t hi, size_t hj) {
   const Hosts& h = st.world.hosts;
-  const WorldCores& cores = st.stepper.cores;
   const bool i_is_a = h.id[hi] < h.id[hj];
-  const Manifold m = i_is_a ? collide_spheropolygons(placed_core(cores, hi), placed_core(cores, hj))
-                            : collide_spheropolygons(placed_core(cores, hj), placed_core(cores, hi));
-  PairGeometry g{i_is_a ? m.normal * -1.0 : m.normal, {}, 0.0, m.count};  // the manifold's normal points from B to A
-  for (int q = 0; q < m.count; ++q) {
-    g.point += m.points[q].point * (1.0 / m.count);
-    g.overlap = std::max(g.overlap, m.points[q].overlap);
-  }
+  std::vector<PieceManifold> found;
+  const int points = host_manifolds(st.stepper.cores, i_is_a ? hi : hj, i_is_a ? hj : hi, found);
+  PairGeometry g{{}, {}, -1.0, points};
+  for (const PieceManifold& f : found)
+    for (int q = 0; q < f.m.count; ++q) {
+      g.point += f.m.points[q].point * (1.0 / points);
+      if (f.m.points[q].overlap > g.overlap)  // the manifold's normal points from B to A
+        g.overlap = f.m.points[q].overlap, g.normal = i_is_a ? f.m.normal * -1.0 : f.m.normal;
+    }
   return g;
 }
 

@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "sipdem/geometry/convex_pieces.hpp"
 #include "sipdem/geometry/decoration.hpp"
 #include "sipdem/geometry/simple_polygon.hpp"
 
@@ -173,7 +174,7 @@ Manifold vertex_vertex(Vec2 va, Vec2 vb, int ia, int ib, double ra, double rb, V
 Spheropolygon spheropolygon_of(const ShapeDef& shape, double rounding) {
   if (!(shape.area > 0.0) || !std::isfinite(shape.area))
     throw std::invalid_argument(fmt::format("spheropolygon: shape area {} m^2 is not a positive number", shape.area));
-  if (shape.sides == 0) return {{Vec2{0.0, 0.0}}, {}, 0.0, std::sqrt(shape.area / pi)};
+  if (shape.sides == 0) return spheropolygon_of_core({Vec2{0.0, 0.0}}, std::sqrt(shape.area / pi));
   if (shape.sides < 3 || shape.sides > kMaxCoreVertices)
     throw std::invalid_argument(
         fmt::format("spheropolygon: sides = {} is neither 0 (circle) nor 3..{}", shape.sides, kMaxCoreVertices));
@@ -186,15 +187,45 @@ Spheropolygon spheropolygon_of(const ShapeDef& shape, double rounding) {
         rounding, pi * rounding * rounding, shape.area));
   // The core is the shape's polygon shrunk so that A_core + P_core r + pi r^2 = A: the
   // centre polygon of an equal_area cover of sub-sphere radius r (decoration.hpp).
-  if (!shape.outline.empty() && !is_convex(shape.outline))
-    throw std::invalid_argument("spheropolygon: the outline is concave; a core must be convex");
-  std::vector<Vec2> core =
+  return spheropolygon_of_core(
       shape.outline.empty()
           ? regular_polygon_with_circumradius(shape.sides, circumradius_for_dilated_area(shape.sides, rounding, shape.area))
-          : equal_area_offset(shape.outline, rounding);
-  std::vector<Vec2> normal = core_edge_normals(core);
-  const double inradius = core_inradius(core, normal);
-  return {std::move(core), std::move(normal), inradius, rounding};
+          : equal_area_offset(shape.outline, rounding),
+      rounding);
+}
+
+Spheropolygon spheropolygon_of_core(std::vector<Vec2> core, double rounding) {
+  Spheropolygon s;
+  s.normal = core_edge_normals(core);
+  s.rounding = rounding;
+  if (core.size() < 3 || is_convex(core)) {
+    s.inradius = core_inradius(core, s.normal);
+    s.core = std::move(core);
+    return s;
+  }
+  const ConvexPieces pieces = convex_pieces(core);
+  s.piece_begin = pieces.begin;
+  s.vertex_owner.assign(core.size(), -1);
+  for (size_t p = 0; p < pieces.count(); ++p) {
+    std::vector<Vec2> v;
+    for (int32_t k = pieces.begin[p]; k < pieces.begin[p + 1]; ++k) {
+      const int32_t c = pieces.vertex[static_cast<size_t>(k)];
+      v.push_back(core[static_cast<size_t>(c)]);
+      if (s.vertex_owner[static_cast<size_t>(c)] < 0) s.vertex_owner[static_cast<size_t>(c)] = static_cast<int32_t>(p);
+    }
+    const std::vector<Vec2> n = core_edge_normals(v);
+    s.piece_vertex.insert(s.piece_vertex.end(), v.begin(), v.end());
+    s.piece_normal.insert(s.piece_normal.end(), n.begin(), n.end());
+    s.piece_inradius.push_back(core_inradius(v, n));
+    const Vec2 centre = vertex_mean(v.data(), static_cast<int>(v.size()));
+    double far = 0.0;
+    for (Vec2 q : v) far = std::max(far, norm(q - centre));
+    s.piece_centre.push_back(centre);
+    s.piece_reach.push_back(far + rounding);
+  }
+  s.piece_core_vertex = pieces.vertex;
+  s.core = std::move(core);
+  return s;
 }
 
 std::vector<Vec2> core_edge_normals(const std::vector<Vec2>& core) {
@@ -217,9 +248,7 @@ double dilated_area(const std::vector<Vec2>& core, double rounding) {
   const double disc = pi * rounding * rounding;
   if (core.size() == 1) return disc;
   if (core.size() == 2) return 2.0 * norm(core[1] - core[0]) * rounding + disc;
-  double perimeter = 0.0;
-  for (size_t k = 0; k < core.size(); ++k) perimeter += norm(core[(k + 1) % core.size()] - core[k]);
-  return polygon_area(core) + perimeter * rounding + disc;
+  return outline_dilated_area(core, rounding);
 }
 
 double spheropolygon_reach(const Spheropolygon& s) {

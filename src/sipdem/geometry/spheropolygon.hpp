@@ -14,13 +14,31 @@ namespace sipdem {
 // The most vertices a core may have (a ShapeDef's 64 sides).
 inline constexpr int kMaxCoreVertices = 64;
 
-// A disc is a one-vertex core (the point {0,0}).
+// A disc is a one-vertex core (the point {0,0}). A concave core is the union of convex
+// pieces (convex_pieces.hpp), each dilated by the same rounding: the Minkowski sum
+// distributes over the union, so the dilated pieces make up the dilated core exactly.
 struct Spheropolygon {
   std::vector<Vec2> core;    // body-frame vertices, counter-clockwise about the centroid
   std::vector<Vec2> normal;  // body-frame outward unit edge normals (core_edge_normals)
-  double inradius = 0.0;     // m: core_inradius
+  double inradius = 0.0;     // m: core_inradius (0 for a concave core)
   double rounding = 0.0;     // m
+  // A concave core's pieces (empty for a convex core, its own one piece): piece p's vertices
+  // are piece_vertex[piece_begin[p]] .. piece_vertex[piece_begin[p + 1] - 1].
+  std::vector<int32_t> piece_begin;     // pieces + 1
+  std::vector<Vec2> piece_vertex;       // body frame, counter-clockwise within each piece
+  std::vector<Vec2> piece_normal;       // outward unit normal of the piece edge from each vertex
+  std::vector<int32_t> piece_core_vertex;  // the core vertex each piece vertex is
+  std::vector<double> piece_inradius;   // per piece (core_inradius)
+  std::vector<Vec2> piece_centre;       // per piece: its vertex mean, body frame
+  std::vector<double> piece_reach;      // per piece: the farthest vertex from piece_centre plus the rounding
+  std::vector<int32_t> vertex_owner;    // per core vertex: the first piece that has it
+
+  size_t piece_count() const { return piece_begin.empty() ? 1 : piece_begin.size() - 1; }
 };
+
+// The spheropolygon of a body-frame core (counter-clockwise, a simple polygon) and rounding,
+// with its edge normals, inradius and, for a concave core, its convex pieces.
+Spheropolygon spheropolygon_of_core(std::vector<Vec2> core, double rounding);
 
 // Outward unit normals of a core's edges, edge k from vertex k to k+1 (its direction turned by
 // -90 degrees); a segment core's two edges face opposite ways, a point core has none.
@@ -33,15 +51,16 @@ double core_inradius(const std::vector<Vec2>& core, const std::vector<Vec2>& nor
 
 // The spheropolygon of `shape` whose dilated area is exactly shape.area: a regular core similar
 // to the shape's polygon (same orientation) with A_core + P_core r + pi r^2 = A, the centre
-// polygon of an equal_area cover of sub-sphere radius r; a convex outline's core is its
-// equal-area inward offset (simple_polygon.hpp), a concave outline is refused.
+// polygon of an equal_area cover of sub-sphere radius r; an outline's core is its equal-area
+// inward offset (simple_polygon.hpp: reflex corners included), cut into convex pieces when
+// concave.
 // A circle is the point core with rounding sqrt(A/pi) (the rounding argument is ignored).
 // Throws std::invalid_argument naming the value if the rounding is not positive or so large that
 // no core exists (pi r^2 >= A), or if the shape's sides or area are out of range.
 Spheropolygon spheropolygon_of(const ShapeDef& shape, double rounding);
 
-// Area of a convex core dilated by r: A_core + P_core r + pi r^2 (one vertex: pi r^2;
-// two: 2 L r + pi r^2).
+// Area of a core dilated by r: A_core + P_core r + pi r^2 (one vertex: pi r^2; two:
+// 2 L r + pi r^2), less the reflex corners' overlaps for a concave one (outline_dilated_area).
 double dilated_area(const std::vector<Vec2>& core, double rounding);
 
 // Bounding radius about the body origin: max |vertex| + rounding.

@@ -780,13 +780,7 @@ void check_particle_shape(Reader& rd, const HopperCase& c, const ParticlesDef& p
     // The [subspheres] table is ignored but for d_s, the rounding's default: the core
     // must exist, pi r^2 < A (a circle is a point core of radius d_eq / 2 whatever r).
     const double r = case_rounding(c);
-    if (outline && !is_convex(shape.outline))
-      rd.error_near("particles.representation", {{"particles", "representation"}},
-                    fmt::format("the {} is concave; expected a convex shape under representation = "
-                                "\"spheropolygon\" (a core is one convex polygon): use representation = "
-                                "\"subspheres\", whose covers take concave outlines",
-                                shape_name(p)));
-    else if (outline && shape.outline.size() > static_cast<size_t>(kMaxCoreVertices))
+    if (outline && shape.outline.size() > static_cast<size_t>(kMaxCoreVertices))
       rd.error_near("particles.representation", {{"particles", "representation"}},
                     fmt::format("the {} has more vertices than a spheropolygon core may have; expected at most {}: "
                                 "simplify the outline or use representation = \"subspheres\"",

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "sipdem/geometry/simple_polygon.hpp"
 #include "sipdem/scenario/scenarios.hpp"
 
 namespace sipdem {
@@ -82,6 +83,13 @@ void put_list(ByteWriter& w, const NeighborList& l) {
     w.vec(*v, [&](const ManifoldHistory& m) {
       for (int q = 0; q < 2; ++q) {
         w.i32(m.feature[q]);
+        w.f64(m.xi[q]);
+      }
+    });
+  for (const auto* v : {&l.piece_history, &l.wall_piece_history})
+    w.vec(*v, [&](const PieceHistory& m) {
+      for (int q = 0; q < kPieceSprings; ++q) {
+        w.i32(m.key[q]);
         w.f64(m.xi[q]);
       }
     });
@@ -264,13 +272,14 @@ void get_world(ByteReader& r, World& world) {
     s.decoration.per_side = r.i32();
     s.mass = r.f64();
     s.inertia = r.f64();
-    s.spheropolygon.core = r.vec<Vec2>(16, [&] { return get_vec2(r); });
-    s.spheropolygon.rounding = r.f64();
+    std::vector<Vec2> core = r.vec<Vec2>(16, [&] { return get_vec2(r); });
+    const double rounding = r.f64();
     s.species = r.i32();
-    if (s.spheropolygon.core.size() > static_cast<size_t>(kMaxCoreVertices))
-      throw DecodeError(fmt::format("a spheropolygon core of {} vertices: corrupt", s.spheropolygon.core.size()));
-    s.spheropolygon.normal = core_edge_normals(s.spheropolygon.core);  // derived, not saved
-    s.spheropolygon.inradius = core_inradius(s.spheropolygon.core, s.spheropolygon.normal);
+    if (core.size() > static_cast<size_t>(kMaxCoreVertices))
+      throw DecodeError(fmt::format("a spheropolygon core of {} vertices: corrupt", core.size()));
+    if (core.size() >= 3 && outline_fault(core))
+      throw DecodeError("a spheropolygon core that is not a simple polygon: corrupt");
+    s.spheropolygon = spheropolygon_of_core(std::move(core), rounding);  // normals and pieces derived, not saved
     return s;
   });
   world.gravity = get_vec2(r);
@@ -291,6 +300,15 @@ void get_list(ByteReader& r, NeighborList& l) {
       ManifoldHistory m;
       for (int q = 0; q < 2; ++q) {
         m.feature[q] = r.i32();
+        m.xi[q] = r.f64();
+      }
+      return m;
+    });
+  for (auto* v : {&l.piece_history, &l.wall_piece_history})
+    *v = r.vec<PieceHistory>(12 * kPieceSprings, [&] {
+      PieceHistory m;
+      for (int q = 0; q < kPieceSprings; ++q) {
+        m.key[q] = r.i32();
         m.xi[q] = r.f64();
       }
       return m;
@@ -507,6 +525,9 @@ void validate(const RunState& st) {
   require(l.manifold_history.size() == (spheropolygon ? np : 0) &&
               l.wall_manifold_history.size() == (spheropolygon ? l.wall.size() : 0),
           "the spheropolygon contact histories do not match the list");
+  const bool pieces = spheropolygon && has_piece_shapes(w);
+  require(l.piece_history.size() == (pieces ? np : 0) && l.wall_piece_history.size() == (pieces ? l.wall.size() : 0),
+          "the spheropolygon piece contact histories do not match the list");
   require(st.counted.size() <= nh, "more exit flags than hosts");
   const RunResult& res = st.result;
   require(res.inserted >= 0 && res.discharged >= 0 && res.reinserted >= 0 && res.reinserted <= res.discharged &&

@@ -24,7 +24,7 @@
 namespace sipdem {
 
 // Bump on any change of the payload (a new field of RunState included).
-inline constexpr uint32_t checkpoint_format_version = 14;
+inline constexpr uint32_t checkpoint_format_version = 15;
 
 // A checkpoint file is its header (the SIPDEMCK mark, the format version, the case
 // fingerprint and the payload's length), the payload, and a CRC-32 of all before it.

@@ -114,6 +114,7 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
   for (size_t i = 1; i < h.size(); ++i)
     if (h.sub_begin[i] != h.sub_begin[i - 1] + h.sub_count[i - 1])
       throw std::logic_error("build_neighbor_list: sub-spheres are not in host order");
+  const bool pieces = s.manifold_history && has_piece_shapes(w);
   const std::vector<double> bound = host_bounds(w);
   const double bound_max = h.size() ? *std::max_element(bound.begin(), bound.end()) : 0.0;
   const HostGrid g = bin_hosts(h, s, std::max(2.0 * bound_max + s.skin, 1e-12));
@@ -196,6 +197,7 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
       list.partner.resize(static_cast<size_t>(list.row_begin.back()));
       list.history.resize(list.partner.size());
       list.manifold_history.assign(s.manifold_history ? list.partner.size() : 0, ManifoldHistory{});
+      list.piece_history.assign(pieces ? list.partner.size() : 0, PieceHistory{});
     }
     if (lo < hi) {
       const long r0 = h.sub_begin[static_cast<size_t>(lo)];
@@ -226,6 +228,8 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
           // keyed by the hosts' ids, not their order (spheropolygon_forces.hpp): copied as is
           if (s.manifold_history && from < old.manifold_history.size())
             list.manifold_history[static_cast<size_t>(k)] = old.manifold_history[from];
+          if (pieces && from < old.piece_history.size())
+            list.piece_history[static_cast<size_t>(k)] = old.piece_history[from];
         }
       }
     }
@@ -272,6 +276,7 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
   list.wall.resize(static_cast<size_t>(list.wall_begin.back()));
   list.wall_history.assign(list.wall.size(), 0.0);
   list.wall_manifold_history.assign(s.manifold_history ? list.wall.size() : 0, ManifoldHistory{});
+  list.wall_piece_history.assign(pieces ? list.wall.size() : 0, PieceHistory{});
   std::vector<int32_t> fill(list.wall_begin.begin(), list.wall_begin.end() - 1);
   for_each_near_wall([&](size_t m, int32_t wi) {
     const size_t out = static_cast<size_t>(fill[m]++);
@@ -284,6 +289,7 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
       list.wall_history[out] = old.wall_history[from];
       if (s.manifold_history && from < old.wall_manifold_history.size())
         list.wall_manifold_history[out] = old.wall_manifold_history[from];
+      if (pieces && from < old.wall_piece_history.size()) list.wall_piece_history[out] = old.wall_piece_history[from];
     }
   });
 

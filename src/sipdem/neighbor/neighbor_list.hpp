@@ -14,7 +14,8 @@
 //
 // Spheropolygon hosts (one proxy sub-sphere each, so a pair is a host pair) keep, with
 // `manifold_history` set, up to two springs per pair instead, one per contact of the
-// pair's manifold keyed by its feature pair, carried over by the same search.
+// pair's manifold keyed by its feature pair, carried over by the same search; where a
+// shape has several convex pieces, pairs also keep PieceHistory records.
 //
 // The transpose (for each sub-sphere, the pairs in which it is the j side) is built with
 // the list, so forces can be gathered per sub-sphere in a fixed order: the sum, and so
@@ -42,6 +43,19 @@ struct ManifoldHistory {
   int32_t axis = -1;
 };
 
+// The tangential springs of a pair in which a host has several convex pieces
+// (spheropolygon.hpp): one per contact of each piece pair's manifold, keyed by
+// piece_spring_key (-1: none). A pair keeps at most kPieceSprings; a contact beyond them
+// starts each step with a zero spring.
+inline constexpr int kPieceSprings = 8;
+struct PieceHistory {
+  int32_t key[kPieceSprings] = {-1, -1, -1, -1, -1, -1, -1, -1};
+  double xi[kPieceSprings] = {};  // m
+};
+// The key of a manifold point of A's piece pa and B's piece pb (pieces < 64; a wall is B's
+// piece 0): the feature in bits 0-17 (spheropolygon.hpp), pb in bits 18-23, pa in 24-29.
+constexpr int32_t piece_spring_key(int32_t pa, int32_t pb, int32_t feature) { return (pa << 24) | (pb << 18) | feature; }
+
 struct NeighborList {
   std::vector<int32_t> row_begin;   // size n_sub + 1
   std::vector<int32_t> partner;     // j of each pair (j > i)
@@ -53,6 +67,9 @@ struct NeighborList {
   std::vector<double> wall_history; // tangential spring of each sub-sphere-wall pair, m
   // with manifold_history: one record per pair and per wall pair (else empty)
   std::vector<ManifoldHistory> manifold_history, wall_manifold_history;
+  // with manifold_history and a shape of several pieces: one record per pair and per wall
+  // pair (else empty)
+  std::vector<PieceHistory> piece_history, wall_piece_history;
   // The listed sub-spheres, those with a row of pairs (as the i side) or a wall, by host:
   // the ones the contact stage visits.
   std::vector<int32_t> listed_sub_begin;  // size n_host + 1: each host's range of listed_sub

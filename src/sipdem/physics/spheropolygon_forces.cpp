@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sipdem/geometry/convex_pieces.hpp"
 #include "sipdem/geometry/spheropolygon.hpp"
 #include "sipdem/physics/contact_law.hpp"
 
@@ -11,20 +12,46 @@ namespace sipdem {
 void place_cores(const World& w, const HostRotations& rot, WorldCores& out) {
   const Hosts& h = w.hosts;
   const size_t n = h.size();
-  out.begin.resize(n + 1);
-  out.rounding.resize(n);
-  out.inradius.resize(n);
+  const bool outline = has_piece_shapes(w);
+  out.piece_begin.resize(n + 1);
+  int32_t pieces = 0;
+  for (size_t i = 0; i < n; ++i) {
+    out.piece_begin[i] = pieces;
+    pieces += static_cast<int32_t>(w.shapes[static_cast<size_t>(h.shape[i])].spheropolygon.piece_count());
+  }
+  out.piece_begin[n] = pieces;
+  const size_t np = static_cast<size_t>(pieces);
+  out.begin.resize(np + 1);
+  out.rounding.resize(np);
+  out.inradius.resize(np);
+  out.centre.resize(np);
+  out.reach.resize(np);
   int32_t next = 0;
   for (size_t i = 0; i < n; ++i) {
     const Spheropolygon& sp = w.shapes[static_cast<size_t>(h.shape[i])].spheropolygon;
-    out.begin[i] = next;
-    out.rounding[i] = sp.rounding;
-    out.inradius[i] = sp.inradius;
-    next += static_cast<int32_t>(sp.core.size());
+    const size_t p0 = static_cast<size_t>(out.piece_begin[i]);
+    if (sp.piece_begin.empty()) {
+      out.begin[p0] = next;
+      out.rounding[p0] = sp.rounding;
+      out.inradius[p0] = sp.inradius;
+      out.reach[p0] = h.reach[i];
+      next += static_cast<int32_t>(sp.core.size());
+      continue;
+    }
+    for (size_t q = 0; q + 1 < sp.piece_begin.size(); ++q) {
+      out.begin[p0 + q] = next + sp.piece_begin[q];
+      out.rounding[p0 + q] = sp.rounding;
+      out.inradius[p0 + q] = sp.piece_inradius[q];
+      out.reach[p0 + q] = sp.piece_reach[q];
+    }
+    next += sp.piece_begin.back();
   }
-  out.begin[n] = next;
+  out.begin[np] = next;
   out.vertex.resize(static_cast<size_t>(next));
   out.normal.resize(static_cast<size_t>(next));
+  out.outline.resize(outline ? static_cast<size_t>(next) : 0);
+  out.side_in.resize(out.outline.size());
+  out.side_out.resize(out.outline.size());
   const long nl = static_cast<long>(n);
 #pragma omp parallel for schedule(static)
   for (long il = 0; il < nl; ++il) {
@@ -33,15 +60,65 @@ void place_cores(const World& w, const HostRotations& rot, WorldCores& out) {
     const Vec2 X{h.x[i], h.y[i]};
     const double c = rot.cos[i], s = rot.sin[i];
     const Spheropolygon& sp = w.shapes[static_cast<size_t>(h.shape[i])].spheropolygon;
-    const Vec2* body = sp.core.data();
-    const int count = static_cast<int>(sp.core.size());
-    Vec2* v = out.vertex.data() + out.begin[i];
+    const size_t p0 = static_cast<size_t>(out.piece_begin[i]);
+    const bool whole = sp.piece_begin.empty();
+    const Vec2* body = whole ? sp.core.data() : sp.piece_vertex.data();
+    const int count = whole ? static_cast<int>(sp.core.size()) : sp.piece_begin.back();
+    const size_t first = static_cast<size_t>(out.begin[p0]);
+    Vec2* v = out.vertex.data() + first;
     for (int k = 0; k < count; ++k) v[k] = X + rotate(body[k], c, s);
-    const Vec2* body_normal = sp.normal.data();
-    const int edges = static_cast<int>(sp.normal.size());
-    Vec2* normal = out.normal.data() + out.begin[i];
+    const Vec2* body_normal = whole ? sp.normal.data() : sp.piece_normal.data();
+    const int edges = whole ? static_cast<int>(sp.normal.size()) : count;
+    Vec2* normal = out.normal.data() + first;
     for (int k = 0; k < edges; ++k) normal[k] = rotate(body_normal[k], c, s);
+    if (whole) {
+      out.centre[p0] = X;
+      if (!outline) continue;
+      for (int k = 0; k < count; ++k) {  // a convex core is all outline, each vertex its own
+        out.outline[first + static_cast<size_t>(k)] = kOutlineSide | kOwnedVertex;
+        out.side_in[first + static_cast<size_t>(k)] = edges > 0 ? normal[k == 0 ? edges - 1 : k - 1] : Vec2{};
+        out.side_out[first + static_cast<size_t>(k)] = edges > 0 ? normal[k] : Vec2{};
+      }
+      continue;
+    }
+    const int32_t core_n = static_cast<int32_t>(sp.core.size());
+    for (size_t q = 0; q + 1 < sp.piece_begin.size(); ++q) {
+      out.centre[p0 + q] = X + rotate(sp.piece_centre[q], c, s);
+      const int32_t b = sp.piece_begin[q], e = sp.piece_begin[q + 1];
+      for (int32_t k = b; k < e; ++k) {
+        const int32_t cv = sp.piece_core_vertex[static_cast<size_t>(k)];
+        const int32_t cn = sp.piece_core_vertex[static_cast<size_t>(k + 1 < e ? k + 1 : b)];
+        const size_t at = first + static_cast<size_t>(k);
+        out.outline[at] = static_cast<uint8_t>((is_outline_side(cv, cn, core_n) ? kOutlineSide : 0) |
+                                               (sp.vertex_owner[static_cast<size_t>(cv)] == static_cast<int32_t>(q) ? kOwnedVertex : 0));
+        out.side_in[at] = rotate(sp.normal[static_cast<size_t>(cv == 0 ? core_n - 1 : cv - 1)], c, s);
+        out.side_out[at] = rotate(sp.normal[static_cast<size_t>(cv)], c, s);
+      }
+    }
   }
+}
+
+bool outline_contact(const WorldCores& c, size_t p, bool on_a, int32_t feature, Vec2 outward) {
+  const size_t b0 = static_cast<size_t>(c.begin[p]);
+  const int n = c.begin[p + 1] - c.begin[p];
+  const bool vertex_vertex = (feature & kVertexVertexFeatureBit) != 0;
+  int v = feature & 0xff;
+  if (vertex_vertex) {
+    if (on_a) v = (feature >> 8) & 0xff;
+  } else if (((feature & kReferenceOnBBit) != 0) != on_a) {  // the reference edge is this piece's
+    return (c.outline[b0 + static_cast<size_t>((feature >> 8) & 0xff)] & kOutlineSide) != 0;
+  }
+  const size_t g = b0 + static_cast<size_t>(v), prev = b0 + static_cast<size_t>(v == 0 ? n - 1 : v - 1);
+  const Vec2 n_in = c.side_in[g], n_out = c.side_out[g];
+  // inside the outline's normal cone at a convex vertex by more than `t` (rad)
+  const auto inside = [&](double t) {
+    return cross(n_in, n_out) > 0.0 && cross(n_in, outward) > t && cross(outward, n_out) > t;
+  };
+  constexpr double kConeTolerance = 1e-9;
+  if (vertex_vertex) return inside(-kConeTolerance) && (c.outline[g] & kOwnedVertex) != 0;
+  if (inside(kConeTolerance)) return (c.outline[g] & kOwnedVertex) != 0;
+  const bool leaving = dot(outward, c.normal[g]) >= dot(outward, c.normal[prev]);
+  return (c.outline[leaving ? g : prev] & kOutlineSide) != 0;
 }
 
 namespace {
@@ -73,12 +150,13 @@ struct PairResult {
   ManifoldHistory rec;
 };
 
-// eq. 1-3 at each point of m (normal from B to A), with the dashpot eta / sqrt(count):
-// A is host a; B is host b, or a wall (b < 0: it does not move).
+// eq. 1-3 at each point of m (normal from B to A), with the dashpot eta / sqrt(points), points
+// the host contact's count (m.count, or more for a concave host's pieces): A is host a; B is
+// host b, or a wall (b < 0: it does not move).
 PairResult manifold_forces(const Hosts& h, const Manifold& m, size_t a, long b, double k_n, double k_t, double eta,
-                           double mu, double dt, const ManifoldHistory& old) {
+                           double mu, double dt, const ManifoldHistory& old, int points) {
   PairResult r;
-  const double eta_n = eta / std::sqrt(static_cast<double>(m.count));
+  const double eta_n = eta / std::sqrt(static_cast<double>(points));
   const ContactCoefficients c{k_n, k_t, eta_n, eta_n, mu};
   const Vec2 Xa{h.x[a], h.y[a]};
   for (int q = 0; q < m.count; ++q) {
@@ -96,7 +174,72 @@ PairResult manifold_forces(const Hosts& h, const Manifold& m, size_t a, long b, 
   return r;
 }
 
+// m without the points that are not contacts of the outlines (outline_contact) of A's
+// piece piece_a and B's piece_b (-1: a side of one piece, all outline).
+void keep_outline_points(const WorldCores& c, Manifold& m, long piece_a, long piece_b) {
+  int kept = 0;
+  for (int q = 0; q < m.count; ++q) {
+    const int32_t f = m.points[q].feature;
+    if ((piece_a < 0 || outline_contact(c, static_cast<size_t>(piece_a), true, f, m.normal * -1.0)) &&
+        (piece_b < 0 || outline_contact(c, static_cast<size_t>(piece_b), false, f, m.normal)))
+      m.points[kept++] = m.points[q];
+  }
+  m.count = kept;
+}
+
+// The springs of piece pair (pa, pb) from a pair's record, as a manifold's record.
+ManifoldHistory piece_springs(const PieceHistory& rec, int32_t pa, int32_t pb) {
+  ManifoldHistory out;
+  int found = 0;
+  const int32_t pair = piece_spring_key(pa, pb, 0);
+  for (int q = 0; q < kPieceSprings && found < 2; ++q)
+    if (rec.key[q] >= 0 && (rec.key[q] & ~0x3ffff) == pair) {
+      out.feature[found] = rec.key[q] & 0x3ffff;
+      out.xi[found++] = rec.xi[q];
+    }
+  return out;
+}
+
+// The forces of a host contact made of piece manifolds on hosts a and b (b < 0: a wall), with
+// `points` the manifolds' points in all; `rec` takes the new springs.
+PairResult piece_forces(const Hosts& h, const std::vector<PieceManifold>& found, int points, size_t a, long b,
+                        double k_n, double k_t, double eta, double mu, double dt, PieceHistory& rec) {
+  PairResult sum;
+  PieceHistory next;
+  int stored = 0;
+  for (const PieceManifold& f : found) {
+    const PairResult r = manifold_forces(h, f.m, a, b, k_n, k_t, eta, mu, dt, piece_springs(rec, f.pa, f.pb), points);
+    sum.force += r.force;
+    sum.torque_a += r.torque_a;
+    sum.torque_b += r.torque_b;
+    for (int q = 0; q < f.m.count && stored < kPieceSprings; ++q, ++stored) {
+      next.key[stored] = piece_spring_key(f.pa, f.pb, r.rec.feature[q]);
+      next.xi[stored] = r.rec.xi[q];
+    }
+  }
+  rec = next;
+  return sum;
+}
+
 }  // namespace
+
+int host_manifolds(const WorldCores& c, size_t a, size_t b, std::vector<PieceManifold>& found) {
+  found.clear();
+  const int32_t a0 = c.piece_begin[a], a1 = c.piece_begin[a + 1], b0 = c.piece_begin[b], b1 = c.piece_begin[b + 1];
+  int points = 0;
+  for (int32_t pa = a0; pa < a1; ++pa)
+    for (int32_t pb = b0; pb < b1; ++pb) {
+      const Vec2 d = c.centre[static_cast<size_t>(pa)] - c.centre[static_cast<size_t>(pb)];
+      const double reach = c.reach[static_cast<size_t>(pa)] + c.reach[static_cast<size_t>(pb)];
+      if (!(dot(d, d) < reach * reach)) continue;
+      Manifold m = collide_spheropolygons(placed_piece(c, static_cast<size_t>(pa)), placed_piece(c, static_cast<size_t>(pb)));
+      keep_outline_points(c, m, a1 - a0 > 1 ? pa : -1, b1 - b0 > 1 ? pb : -1);
+      if (m.count == 0) continue;
+      found.push_back({pa - a0, pb - b0, m});
+      points += m.count;
+    }
+  return points;
+}
 
 ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const WorldCores& cores,
                                           const ContactModel& model, double dt, double drag, PairForces& out) {
@@ -109,6 +252,7 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
   const double two_zeta_sqrt_k = 2.0 * model.zeta * std::sqrt(model.k_n);
   const double two_zeta_wall_sqrt_k = 2.0 * model.zeta_wall * std::sqrt(model.k_n);
   const long n_hosts = static_cast<long>(h.size());
+  const auto several_pieces = [&](size_t i) { return cores.piece_begin[i + 1] - cores.piece_begin[i] > 1; };
 
   int64_t contacts = 0, wall_contacts = 0;
   double max_overlap = 0.0;
@@ -117,7 +261,10 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
     const size_t hi = static_cast<size_t>(il);
     const size_t si = static_cast<size_t>(h.sub_begin[hi]);  // the proxy
     const Vec2 Xi{h.x[hi], h.y[hi]};
-    const PlacedCore core_i = placed_core(cores, hi);
+    const size_t piece_i = static_cast<size_t>(cores.piece_begin[hi]);
+    const PlacedCore core_i = placed_piece(cores, piece_i);
+    const bool pieces_i = several_pieces(hi);
+    thread_local std::vector<PieceManifold> found;
     Vec2 f_host;
     double t_host = 0.0;
     for (int32_t k = list.row_begin[si]; k < list.row_begin[si + 1]; ++k) {
@@ -126,26 +273,45 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
       ManifoldHistory& rec = list.manifold_history[sk];
       const Vec2 d = Xi - Vec2{h.x[hj], h.y[hj]};
       const double reach = h.reach[hi] + h.reach[hj];
+      const bool i_is_a = h.id[hi] < h.id[hj];
+      const size_t a = i_is_a ? hi : hj, b = i_is_a ? hj : hi;
+      const bool pieces = pieces_i || several_pieces(hj);
       // the bounding discs first: most listed pairs are apart
       Manifold m;
-      const bool i_is_a = h.id[hi] < h.id[hj];
+      int points = 0;
       if (dot(d, d) < reach * reach) {
-        const PlacedCore core_j = placed_core(cores, hj);
-        m = i_is_a ? collide_spheropolygons(core_i, core_j, rec.axis) : collide_spheropolygons(core_j, core_i, rec.axis);
+        if (pieces) {
+          points = host_manifolds(cores, a, b, found);
+        } else {
+          const PlacedCore core_j = placed_piece(cores, static_cast<size_t>(cores.piece_begin[hj]));
+          m = i_is_a ? collide_spheropolygons(core_i, core_j, rec.axis) : collide_spheropolygons(core_j, core_i, rec.axis);
+          points = m.count;
+        }
       }
-      if (m.count == 0) {
+      if (points == 0) {
         out.active[sk] = 0;
-        if (rec.feature[0] != -1 || rec.feature[1] != -1) forget_springs(rec);
+        if (pieces) {
+          list.piece_history[sk] = PieceHistory{};
+        } else if (rec.feature[0] != -1 || rec.feature[1] != -1) {
+          forget_springs(rec);
+        }
         continue;
       }
-      contacts += m.count;
-      for (int q = 0; q < m.count; ++q) max_overlap = std::max(max_overlap, m.points[q].overlap);
+      contacts += points;
       // m_eff from the inverse masses, so a fixed host (inv_mass 0) acts as a wall
       const double eta = two_zeta_sqrt_k / std::sqrt(h.inv_mass[hi] + h.inv_mass[hj]);
-      const size_t a = i_is_a ? hi : hj, b = i_is_a ? hj : hi;
-      const PairResult r =
-          manifold_forces(h, m, a, static_cast<long>(b), model.k_n, model.k_t, eta, pair_friction(model, w, hi, hj), dt, rec);
-      keep_springs(rec, r.rec);
+      const double mu = pair_friction(model, w, hi, hj);
+      PairResult r;
+      if (pieces) {
+        for (const PieceManifold& f : found)
+          for (int q = 0; q < f.m.count; ++q) max_overlap = std::max(max_overlap, f.m.points[q].overlap);
+        r = piece_forces(h, found, points, a, static_cast<long>(b), model.k_n, model.k_t, eta, mu, dt,
+                         list.piece_history[sk]);
+      } else {
+        for (int q = 0; q < m.count; ++q) max_overlap = std::max(max_overlap, m.points[q].overlap);
+        r = manifold_forces(h, m, a, static_cast<long>(b), model.k_n, model.k_t, eta, mu, dt, rec, m.count);
+        keep_springs(rec, r.rec);
+      }
       const Vec2 f_i = i_is_a ? r.force : r.force * -1.0;
       f_host += f_i;
       t_host += i_is_a ? r.torque_a : r.torque_b;
@@ -159,6 +325,7 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
       const Wall& wl = w.walls[static_cast<size_t>(list.wall[sk])];
       ManifoldHistory& rec = list.wall_manifold_history[sk];
       Manifold m;
+      int points = 0;
       if (wl.active) {
         // the wall as a two-vertex core of its radius (0 for a segment), its edges facing either
         // way (core_edge_normals)
@@ -167,18 +334,42 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
         const Vec2 e = wl.b - wl.a;
         const Vec2 n = disc ? Vec2{} : Vec2{e.y, -e.x} * (1.0 / norm(e));
         const Vec2 wall_normal[2] = {n, -n};
-        m = collide_spheropolygons(core_i, PlacedCore{segment, wall_normal, disc ? 1 : 2, wl.radius, 0.0}, rec.axis);
+        const PlacedCore wall_core{segment, wall_normal, disc ? 1 : 2, wl.radius, 0.0};
+        if (pieces_i) {
+          found.clear();
+          for (int32_t p = cores.piece_begin[hi]; p < cores.piece_begin[hi + 1]; ++p) {
+            Manifold mp = collide_spheropolygons(placed_piece(cores, static_cast<size_t>(p)), wall_core);
+            keep_outline_points(cores, mp, p, -1);
+            if (mp.count == 0) continue;
+            found.push_back({p - cores.piece_begin[hi], 0, mp});
+            points += mp.count;
+          }
+        } else {
+          m = collide_spheropolygons(core_i, wall_core, rec.axis);
+          points = m.count;
+        }
       }
-      if (m.count == 0) {
-        if (rec.feature[0] != -1 || rec.feature[1] != -1) forget_springs(rec);
+      if (points == 0) {
+        if (pieces_i) {
+          list.wall_piece_history[sk] = PieceHistory{};
+        } else if (rec.feature[0] != -1 || rec.feature[1] != -1) {
+          forget_springs(rec);
+        }
         continue;
       }
-      wall_contacts += m.count;
-      for (int q = 0; q < m.count; ++q) max_overlap = std::max(max_overlap, m.points[q].overlap);
-      const PairResult r =
-          manifold_forces(h, m, hi, -1, model.k_n, model.k_t, two_zeta_wall_sqrt_k / std::sqrt(h.inv_mass[hi]),
-                          wl.friction, dt, rec);
-      keep_springs(rec, r.rec);
+      wall_contacts += points;
+      const double eta = two_zeta_wall_sqrt_k / std::sqrt(h.inv_mass[hi]);
+      PairResult r;
+      if (pieces_i) {
+        for (const PieceManifold& f : found)
+          for (int q = 0; q < f.m.count; ++q) max_overlap = std::max(max_overlap, f.m.points[q].overlap);
+        r = piece_forces(h, found, points, hi, -1, model.k_n, model.k_t, eta, wl.friction, dt,
+                         list.wall_piece_history[sk]);
+      } else {
+        for (int q = 0; q < m.count; ++q) max_overlap = std::max(max_overlap, m.points[q].overlap);
+        r = manifold_forces(h, m, hi, -1, model.k_n, model.k_t, eta, wl.friction, dt, rec, m.count);
+        keep_springs(rec, r.rec);
+      }
       f_host += r.force;
       t_host += r.torque_a;
     }

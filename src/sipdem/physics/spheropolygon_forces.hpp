@@ -16,6 +16,15 @@
 // and re-sorts), so its feature keys and springs (ManifoldHistory, neighbor_list.hpp)
 // keep their meaning whatever the hosts' order in memory. A wall is B: a two-vertex core
 // of rounding 0.
+//
+// A concave host is several convex pieces on one rigid body. Its contact with another host
+// or a wall is every pair of pieces whose bounding discs overlap, each its own manifold, the
+// forces summed on the hosts with levers about their centroids, damped as one host contact
+// of all their points; springs in PieceHistory records. The diagonals between a host's
+// pieces are not its surface, so each point is kept only as a contact of the core's outline
+// (outline_contact): a manifold on a diagonal, or a vertex contact whose normal is not one
+// the outline has at that vertex, is a ghost that the neighbouring piece's real side
+// carries; a vertex two pieces share gives its contact through one of them.
 #include <cstdint>
 #include <vector>
 
@@ -26,21 +35,52 @@
 
 namespace sipdem {
 
-// Every host's core in the world frame at the current poses: host i's vertices are
-// vertex[begin[i]] .. vertex[begin[i + 1] - 1], counter-clockwise.
+// Every host's convex pieces in the world frame at the current poses (a convex core is one
+// piece): host i's pieces are piece_begin[i] .. piece_begin[i + 1] - 1, piece p's vertices
+// vertex[begin[p]] .. vertex[begin[p + 1] - 1], counter-clockwise.
 struct WorldCores {
-  std::vector<int32_t> begin;    // n_host + 1
-  std::vector<Vec2> vertex;      // m
-  std::vector<Vec2> normal;      // m: the outward unit normal of the edge from each vertex (none for a disc)
-  std::vector<double> rounding;  // per host, m
-  std::vector<double> inradius;  // per host, m (Spheropolygon::inradius)
+  std::vector<int32_t> piece_begin;  // n_host + 1
+  std::vector<int32_t> begin;        // n_piece + 1
+  std::vector<Vec2> vertex;          // m
+  std::vector<Vec2> normal;          // m: the outward unit normal of the edge from each vertex (none for a disc)
+  std::vector<double> rounding;      // per piece, m
+  std::vector<double> inradius;      // per piece, m (core_inradius)
+  std::vector<Vec2> centre;          // per piece: its bounding disc's centre, m
+  std::vector<double> reach;         // per piece: its bounding disc's radius (rounding included), m
+  // Where some host has several pieces (else empty), per vertex: kOutlineSide if the edge
+  // from it is a side of the core's outline, kOwnedVertex if the piece is the vertex's
+  // owner (Spheropolygon::vertex_owner), and the world normals of the outline's sides
+  // arriving at and leaving the vertex.
+  std::vector<uint8_t> outline;
+  std::vector<Vec2> side_in, side_out;
+};
+inline constexpr uint8_t kOutlineSide = 1, kOwnedVertex = 2;
+
+// Piece p as the collision takes it.
+inline PlacedCore placed_piece(const WorldCores& c, size_t p) {
+  return PlacedCore{c.vertex.data() + c.begin[p], c.normal.data() + c.begin[p], c.begin[p + 1] - c.begin[p],
+                    c.rounding[p], c.inradius[p]};
+}
+
+// Whether manifold point feature `feature` of piece p (side A of the manifold if on_a) is a
+// contact of the host's core outline, `outward` the piece's outward normal there: a
+// reference edge must be an outline side; a vertex contact (vertex-vertex, or an incident
+// point at the vertex) whose normal lies strictly inside the outline's normal cone at a
+// convex vertex is kept by the vertex's owner only; any other point at a vertex only if it
+// came through an incident edge that is an outline side (the edge of the piece at that
+// vertex whose normal is nearer `outward`).
+bool outline_contact(const WorldCores& c, size_t p, bool on_a, int32_t feature, Vec2 outward);
+
+// A manifold between piece pa of A and piece pb of B (indices within their hosts).
+struct PieceManifold {
+  int32_t pa, pb;
+  Manifold m;
 };
 
-// Host i's placed core, as the collision takes it.
-inline PlacedCore placed_core(const WorldCores& c, size_t i) {
-  return PlacedCore{c.vertex.data() + c.begin[i], c.normal.data() + c.begin[i], c.begin[i + 1] - c.begin[i],
-                    c.rounding[i], c.inradius[i]};
-}
+// The contact of hosts a (side A) and b at the placed cores: the manifolds of their piece
+// pairs whose bounding discs overlap, each with only its points of the outlines
+// (outline_contact), into `found` (those with points); returns the points in all.
+int host_manifolds(const WorldCores& c, size_t a, size_t b, std::vector<PieceManifold>& found);
 
 // Places every host's core at X_i + R(phi_i) v and turns its edge normals by R(phi_i) (`rot`
 // the rotations of the current angles).

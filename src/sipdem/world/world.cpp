@@ -27,6 +27,12 @@ HostShape make_spheropolygon_host_shape(const ShapeDef& shape, double rounding, 
   return s;
 }
 
+bool has_piece_shapes(const World& w) {
+  for (const HostShape& s : w.shapes)
+    if (s.spheropolygon.piece_count() > 1) return true;
+  return false;
+}
+
 void add_host(World& w, int32_t shape, Vec2 position, double angle, int32_t layer) {
   const HostShape& s = w.shapes[static_cast<size_t>(shape)];
   Hosts& h = w.hosts;

@@ -144,6 +144,9 @@ struct World {
   double time = 0.0;         // s
 };
 
+// Whether some shape's spheropolygon core is cut into several convex pieces (a concave one).
+bool has_piece_shapes(const World& w);
+
 // Every per-host and per-sub-sphere array in one fixed order, for code that treats them
 // alike (renumbering, checkpoints and their checks); the argument may be const. The base
 // arrays of the sub-spheres hold one entry per sub-sphere, the free-motion ones (siphpm)
