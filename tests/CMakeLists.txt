@@ -81,6 +81,11 @@ sipdem_e2e_run(siphpm_2threads --threads 2 --set subspheres.model=siphpm)
 # The spheropolygon representation, on one and two threads.
 sipdem_e2e_run(spheropolygon --set particles.representation=spheropolygon)
 sipdem_e2e_run(spheropolygon_2threads --threads 2 --set particles.representation=spheropolygon)
+# Concave crosses under the spheropolygon representation (convex pieces on one host).
+set(E2E_CASE ${PROJECT_SOURCE_DIR}/examples/hopper_cross.toml)
+sipdem_e2e_run(cross_spheropolygon --set particles.representation=spheropolygon --set particles.count=300
+  --set output.frame_interval=0)
+set(E2E_CASE ${PROJECT_SOURCE_DIR}/examples/small_hopper.toml)
 
 add_executable(sipdem_e2e_tests test_end_to_end.cpp)
 target_compile_options(sipdem_e2e_tests PRIVATE ${SIPDEM_FLAGS})

@@ -96,7 +96,8 @@ TEST_P(EndToEnd, CountIsConservedAndOverlapBoundedAtEveryRow) {
 TEST_P(EndToEnd, SummaryReportsAPositiveFlowRateAndConsistentCounts) {
   const nlohmann::json s = summary_of(GetParam());
   EXPECT_EQ(s["model"], GetParam() == "siphpm" ? "siphpm" : "rigid");
-  EXPECT_EQ(s["representation"], GetParam() == "spheropolygon" ? "spheropolygon" : "subspheres");
+  const bool spheropolygon = GetParam().find("spheropolygon") != std::string::npos;
+  EXPECT_EQ(s["representation"], spheropolygon ? "spheropolygon" : "subspheres");
   EXPECT_GT(s["dt"].get<double>(), 0.0);
   EXPECT_FALSE(s["dt_reason"].get<std::string>().empty());
   EXPECT_GT(s["steps"].get<int64_t>(), 0);
@@ -110,10 +111,11 @@ TEST_P(EndToEnd, SummaryReportsAPositiveFlowRateAndConsistentCounts) {
   EXPECT_FALSE(s["clogged"].get<bool>());
   EXPECT_EQ(s["stop_reason"], "empty");
   EXPECT_LT(s["max_overlap_over_ds"].get<double>(), overlap_bound);
-  EXPECT_EQ(s["inputs"]["particles"]["sides"].get<int>(), 6);
+  EXPECT_EQ(s["inputs"]["particles"]["sides"].get<int>(), GetParam() == "cross_spheropolygon" ? 12 : 6);
 }
 
-INSTANTIATE_TEST_SUITE_P(Models, EndToEnd, ::testing::Values("rigid", "siphpm", "spheropolygon"));
+// cross_spheropolygon: 300 concave crosses of examples/hopper_cross.toml, cut into convex pieces.
+INSTANTIATE_TEST_SUITE_P(Models, EndToEnd, ::testing::Values("rigid", "siphpm", "spheropolygon", "cross_spheropolygon"));
 
 // The small hopper's hexagons (A = 6.5 mm^2, d_s = 0.36 mm, on_border): side
 // L = sqrt(2A / (3 sqrt 3)) = 1.5817 mm in ceil(L/d_s) = 5 gaps of s = L/5. The envelope

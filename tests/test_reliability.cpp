@@ -148,24 +148,38 @@ TEST(KillAndResume, RefilledRunResumesToTheSameBytes) {
   expect_same_results(dir, ref);
 }
 
-// The circle-hexagon mixture of the examples (200 grains), killed at about 60 %:
-// the resumed run ends in the bytes of one never interrupted (species columns, mixing
-// index and per-species summary included), so the checkpoint holds each host's shape.
-TEST(KillAndResume, MixtureResumesToTheSameBytes) {
-  const std::string mixture = std::string(SIPDEM_EXAMPLES_DIR) + "/hopper_circle_hexagon.toml";
-  const std::vector<std::string> small = {"--set", "particles.count=200", "--set", "output.frame_interval=0"};
-  const fs::path ref = fresh("mixture_reference"), dir = fresh("mixture_sigkill");
-  ASSERT_EQ(run(ref, small, mixture), 0) << log_of(ref);
-  const pid_t pid = start(dir, small, mixture);
+// An example case reduced by `small`, killed at about 60 % of 200 grains (122 lines of
+// discharge.csv) and resumed: it ends in the bytes of the run never interrupted.
+void kill_and_resume(const std::string& example, const std::vector<std::string>& small, const std::string& name) {
+  const std::string path = std::string(SIPDEM_EXAMPLES_DIR) + "/" + example;
+  const fs::path ref = fresh(name + "_reference"), dir = fresh(name + "_sigkill");
+  ASSERT_EQ(run(ref, small, path), 0) << log_of(ref);
+  const pid_t pid = start(dir, small, path);
   signal_when(pid, SIGKILL, [&] { return line_count(dir / "discharge.csv") >= 122 && !checkpoints(dir).empty(); });
   ASSERT_EQ(wait_for(pid), 1000 + SIGKILL);
   ASSERT_FALSE(fs::exists(dir / "summary.json")) << "the run finished before the kill";
   std::vector<std::string> resume = small;
   resume.push_back("--resume");
-  ASSERT_EQ(run(dir, resume, mixture), 0) << log_of(dir);
+  ASSERT_EQ(run(dir, resume, path), 0) << log_of(dir);
   EXPECT_NE(log_of(dir).find("resuming from"), std::string::npos);
-  EXPECT_NE(read_text(dir / "series.csv").find(",mixing_index\n"), std::string::npos);
   expect_same_results(dir, ref);
+}
+
+// The circle-hexagon mixture of the examples: species columns, mixing index and per-species
+// summary included, so the checkpoint holds each host's shape.
+TEST(KillAndResume, MixtureResumesToTheSameBytes) {
+  kill_and_resume("hopper_circle_hexagon.toml", {"--set", "particles.count=200", "--set", "output.frame_interval=0"},
+                  "mixture");
+  EXPECT_NE(read_text(base / "mixture_sigkill" / "series.csv").find(",mixing_index\n"), std::string::npos);
+}
+
+// Concave crosses under the spheropolygon representation: the piece-pair springs are in the
+// checkpoint.
+TEST(KillAndResume, ConcaveSpheropolygonsResumeToTheSameBytes) {
+  kill_and_resume("hopper_cross.toml",
+                  {"--set", "particles.count=200", "--set", "output.frame_interval=0", "--set",
+                   "particles.representation=spheropolygon", "--set", "output.checkpoint_interval=0.05"},
+                  "cross_spheropolygon");
 }
 
 TEST(Signals, SigtermWritesACheckpointThatResumes) {

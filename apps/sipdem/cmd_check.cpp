@@ -97,6 +97,9 @@ int print_shape(const ShapeOptions& o) {
     fmt::print("sub-spheres           {} of diameter {:.6g} m, {}{} ({} on the longest straight run)\n",
                d.subspheres.size(), r.def.subspheres.diameter, placement, circle ? " ring" : "", d.per_side);
   fmt::print("bounding radius       {:.6g} m\n", d.max_reach);
+  if (!r.spheropolygon.core.empty())
+    fmt::print("spheropolygon core    {} vertices, {} convex piece{}, rounding {:.6g} m\n", r.spheropolygon.core.size(),
+               r.spheropolygon.piece_count(), r.spheropolygon.piece_count() > 1 ? "s" : "", r.spheropolygon.rounding);
   fmt::print("envelope area         {:.6g} m^2  ({:+.2f} % of A; centre polygon dilated by d_s/2)\n", g.envelope_area,
              100.0 * (g.envelope_area / p.area - 1.0));
   fmt::print("envelope diameter     {:.6g} m  (sqrt(4 A_env/pi), {:.4f} d_eq)\n", g.envelope_equivalent_diameter,

@@ -251,6 +251,14 @@ double dilated_area(const std::vector<Vec2>& core, double rounding) {
   return outline_dilated_area(core, rounding);
 }
 
+int world_piece(const Spheropolygon& s, size_t q, Vec2 X, double c, double s_, Vec2* out) {
+  const bool whole = s.piece_begin.empty();
+  const Vec2* v = whole ? s.core.data() : s.piece_vertex.data() + s.piece_begin[q];
+  const int n = whole ? static_cast<int>(s.core.size()) : s.piece_begin[q + 1] - s.piece_begin[q];
+  for (int k = 0; k < n; ++k) out[k] = X + rotate(v[k], c, s_);
+  return n;
+}
+
 double spheropolygon_reach(const Spheropolygon& s) {
   double r = 0.0;
   for (const Vec2& v : s.core) r = std::max(r, norm(v));

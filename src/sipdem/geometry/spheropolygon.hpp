@@ -63,6 +63,11 @@ Spheropolygon spheropolygon_of(const ShapeDef& shape, double rounding);
 // 2 L r + pi r^2), less the reflex corners' overlaps for a concave one (outline_dilated_area).
 double dilated_area(const std::vector<Vec2>& core, double rounding);
 
+// Piece q (< piece_count()) of s, the whole core when it is convex, placed at X turned by the
+// angle of cosine c and sine s_: its world vertices into out (kMaxCoreVertices long), returns
+// their count.
+int world_piece(const Spheropolygon& s, size_t q, Vec2 X, double c, double s_, Vec2* out);
+
 // Bounding radius about the body origin: max |vertex| + rounding.
 double spheropolygon_reach(const Spheropolygon& s);
 

@@ -26,8 +26,10 @@ TimeStepLimits time_step_limits(const TimeStepInputs& in) {
   const double b_face = damped_stability_bound(std::sqrt(in.k_c * face), z_face);
   const double b_lever = damped_stability_bound(std::sqrt(in.k_c * lever), z_lever);
   l.stability_limit = std::min(b_face, b_lever);
-  const std::string face_pairs = in.spheropolygon ? fmt::format("the {} contacts of a spheropolygon face", per_side)
-                                                   : fmt::format("{} sub-sphere pairs of a face", per_side);
+  const std::string face_pairs =
+      !in.spheropolygon ? fmt::format("{} sub-sphere pairs of a face", per_side)
+      : per_side > 2    ? fmt::format("the {} contacts of a concave spheropolygon's arm in a notch", per_side)
+                        : fmt::format("the {} contacts of a spheropolygon face", per_side);
   const std::string one_contact = in.spheropolygon ? "one spheropolygon contact" : "one sub-sphere pair";
   l.stability_mode = b_face <= b_lever ? fmt::format("{}, damping ratio {:.3g}", face_pairs, z_face)
                                        : fmt::format("a vertex contact at full lever arm, damping ratio {:.3g}", z_lever);

@@ -1083,8 +1083,12 @@ std::string describe_resolved(const ResolvedCase& r) {
                 c.particles.shape == ShapeKind::circle ? "a circle: a point core of radius d_eq / 2"
                 : c.particles.rounding ? "set in the case file"
                                        : "default: d_s / 2");
-    append_line(s, "# core of {} vertices, reach {:.6g} m; dilated area = A", r.spheropolygon.core.size(),
-                r.decoration.max_reach);
+    if (r.spheropolygon.piece_count() > 1)
+      append_line(s, "# concave core of {} vertices in {} convex pieces, reach {:.6g} m; dilated area = A",
+                  r.spheropolygon.core.size(), r.spheropolygon.piece_count(), r.decoration.max_reach);
+    else
+      append_line(s, "# core of {} vertices, reach {:.6g} m; dilated area = A", r.spheropolygon.core.size(),
+                  r.decoration.max_reach);
     append_line(s, "\n# [subspheres] is ignored under representation = \"spheropolygon\" (d_s = {:.6g} m sets only "
                    "the default rounding and the stiffness's overlap budget)",
                 c.subspheres.diameter);

@@ -38,13 +38,14 @@ bool touches_wall(const World& w, size_t i, const Wall& wall, Representation rep
   if (rep == Representation::spheropolygon) {
     const Spheropolygon& sp = w.shapes[static_cast<size_t>(h.shape[i])].spheropolygon;
     const double c = std::cos(h.angle[i]), s = std::sin(h.angle[i]);
-    std::vector<Vec2> core;
-    for (Vec2 v : sp.core) core.push_back(Vec2{h.x[i], h.y[i]} + rotate(v, c, s));
     const bool disc = wall.a.x == wall.b.x && wall.a.y == wall.b.y;
     const Vec2 segment[2] = {wall.a, wall.b};
-    return collide_spheropolygons(core.data(), static_cast<int>(core.size()), sp.rounding, segment, disc ? 1 : 2,
-                                  wall.radius)
-               .count > 0;
+    Vec2 core[kMaxCoreVertices];
+    for (size_t q = 0; q < sp.piece_count(); ++q) {  // any piece of a concave core
+      const int n = world_piece(sp, q, Vec2{h.x[i], h.y[i]}, c, s, core);
+      if (collide_spheropolygons(core, n, sp.rounding, segment, disc ? 1 : 2, wall.radius).count > 0) return true;
+    }
+    return false;
   }
   for (int32_t m = h.sub_begin[i]; m < h.sub_begin[i] + h.sub_count[i]; ++m) {
     const Vec2 p{w.subs.x[static_cast<size_t>(m)], w.subs.y[static_cast<size_t>(m)]};

@@ -7,23 +7,26 @@ namespace sipdem {
 
 namespace {
 
-// Host i's spheropolygon core in the world frame, into `out` (kMaxCoreVertices long).
-int world_core(const World& w, size_t i, Vec2* out) {
+// Piece q of host i's spheropolygon core in the world frame, into `out` (kMaxCoreVertices long).
+int world_core(const World& w, size_t i, size_t q, Vec2* out) {
   const Hosts& h = w.hosts;
-  const std::vector<Vec2>& core = w.shapes[static_cast<size_t>(h.shape[i])].spheropolygon.core;
-  for (size_t k = 0; k < core.size(); ++k) out[k] = Vec2{h.x[i], h.y[i]} + rotate(core[k], h.angle[i]);
-  return static_cast<int>(core.size());
+  return world_piece(w.shapes[static_cast<size_t>(h.shape[i])].spheropolygon, q, Vec2{h.x[i], h.y[i]},
+                     std::cos(h.angle[i]), std::sin(h.angle[i]), out);
 }
 
 bool hosts_touch(const World& w, size_t i, size_t j) {
   const Hosts& h = w.hosts;
   const SubSpheres& b = w.subs;
   const Spheropolygon& si = w.shapes[static_cast<size_t>(h.shape[i])].spheropolygon;
-  if (!si.core.empty()) {  // spheropolygons: their cores, not the proxy discs
+  if (!si.core.empty()) {  // spheropolygons: their cores' pieces, not the proxy discs
+    const Spheropolygon& sj = w.shapes[static_cast<size_t>(h.shape[j])].spheropolygon;
     Vec2 ci[kMaxCoreVertices], cj[kMaxCoreVertices];
-    const int ni = world_core(w, i, ci), nj = world_core(w, j, cj);
-    const double rj = w.shapes[static_cast<size_t>(h.shape[j])].spheropolygon.rounding;
-    return collide_spheropolygons(ci, ni, si.rounding, cj, nj, rj).count > 0;
+    for (size_t p = 0; p < si.piece_count(); ++p)
+      for (size_t q = 0; q < sj.piece_count(); ++q) {
+        const int ni = world_core(w, i, p, ci), nj = world_core(w, j, q, cj);
+        if (collide_spheropolygons(ci, ni, si.rounding, cj, nj, sj.rounding).count > 0) return true;
+      }
+    return false;
   }
   const size_t bi = static_cast<size_t>(h.sub_begin[i]), ei = bi + static_cast<size_t>(h.sub_count[i]);
   const size_t bj = static_cast<size_t>(h.sub_begin[j]), ej = bj + static_cast<size_t>(h.sub_count[j]);

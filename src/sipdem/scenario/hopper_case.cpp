@@ -264,13 +264,14 @@ ResolvedCase resolve(const HopperCase& c) {
                                           : "auto: critical damping of the sub-sphere oscillator, 2 sqrt(k_r m_p)";
   }
   // A spheropolygon face meets another with two contacts, damped per host pair, and a
-  // corner at lever arm `reach`. A mixture takes the shape of the shortest step.
+  // corner at lever arm `reach`; a concave one's arm in another's notch meets its two sides
+  // and its end, six contacts. A mixture takes the shape of the shortest step.
   for (size_t k = 0; k < r.shapes.size(); ++k) {
     const HostShape& s = r.shapes[k];
     TimeStepInputs ts{s.mass,
                       s.inertia,
                       s.decoration.max_reach,
-                      spheropolygon ? (s.shape.sides == 0 ? 1 : 2) : std::max(1, s.decoration.per_side),
+                      spheropolygon ? (s.shape.sides == 0 ? 1 : s.spheropolygon.piece_count() > 1 ? 6 : 2) : std::max(1, s.decoration.per_side),
                       r.k_c,
                       r.zeta,
                       spheropolygon || c.contact.damping == Damping::per_host_pair};
