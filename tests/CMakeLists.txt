@@ -6,7 +6,6 @@ add_executable(sipdem_tests
   test_geometry.cpp
   test_spheropolygon.cpp
   test_convex_pieces.cpp
-  test_concave_spheropolygon.cpp
   test_cover.cpp
   test_spheropolygon_dynamics.cpp
   test_contact_law.cpp

@@ -10,6 +10,8 @@
 #include "sipdem/geometry/polygon.hpp"
 #include "sipdem/geometry/simple_polygon.hpp"
 
+#include "point_in_polygon.hpp"
+
 namespace sipdem {
 namespace {
 
@@ -24,15 +26,6 @@ bool inside_convex(Vec2 q, const std::vector<Vec2>& p) {
   for (size_t k = 0; k < p.size(); ++k)
     if (!(cross(p[(k + 1) % p.size()] - p[k], q - p[k]) > 0.0)) return false;
   return true;
-}
-
-// Even-odd rule.
-bool inside_polygon(Vec2 q, const std::vector<Vec2>& v) {
-  bool in = false;
-  for (size_t k = 0, j = v.size() - 1; k < v.size(); j = k++)
-    if ((v[k].y > q.y) != (v[j].y > q.y) && q.x < (v[j].x - v[k].x) * (q.y - v[k].y) / (v[j].y - v[k].y) + v[k].x)
-      in = !in;
-  return in;
 }
 
 // Checks the pieces of `outline` and returns their count.

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import sipdem
-from conftest import CASE, SETS
+from conftest import CASE, ROOT, SETS
 
 
 def test_arrays_reflect_state_after_step(case):
@@ -99,6 +99,22 @@ def test_contacts_between_cores(case):
     xj = np.stack([p.x[c["host_j"]], p.y[c["host_j"]]], axis=1)
     assert np.all(np.sum((pt - xi) * n, axis=1) > 0) and np.all(np.sum((xj - pt) * n, axis=1) > 0)
 
+
+
+def test_contacts_of_concave_cores():
+    """Concave crosses under the spheropolygon representation are convex pieces on one host: a
+    row is still one host pair, its points those of all its piece pairs' manifolds (more than
+    a convex face's two where an arm lies in a notch), repulsive along the deepest one's normal."""
+    case = sipdem.load_case(ROOT / "examples" / "hopper_cross.toml",
+                            overrides={"particles.representation": "spheropolygon", "particles.count": 150,
+                                       "output.frame_interval": 0.0})
+    sim = sipdem.Simulation(case, threads=1)
+    sim.advance_to(0.3)
+    c = sim.contacts()
+    assert len(c["i"]) > 20
+    assert len(set(zip(c["host_i"], c["host_j"]))) == len(c["i"])
+    assert np.all(c["points"] >= 1) and np.max(c["points"]) > 2
+    assert np.all(c["overlap"] > 0) and np.all(c["normal_force"] > 0)
 
 def test_render_is_png(case):
     sim = sipdem.Simulation(case, threads=1)
