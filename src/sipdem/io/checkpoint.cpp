@@ -70,6 +70,29 @@ void put_world(ByteWriter& w, const World& world) {
   w.f64(world.time);
 }
 
+// Records of N tangential springs each, a (key, xi) pair per spring in order (ManifoldHistory,
+// PieceHistory); a record's other fields are not saved.
+template <class R, size_t N>
+void put_spring_records(ByteWriter& w, const std::vector<R>& v, int32_t (R::*key)[N], double (R::*xi)[N]) {
+  w.vec(v, [&](const R& m) {
+    for (size_t q = 0; q < N; ++q) {
+      w.i32((m.*key)[q]);
+      w.f64((m.*xi)[q]);
+    }
+  });
+}
+template <class R, size_t N>
+std::vector<R> get_spring_records(ByteReader& r, int32_t (R::*key)[N], double (R::*xi)[N]) {
+  return r.vec<R>(12 * N, [&] {
+    R m;
+    for (size_t q = 0; q < N; ++q) {
+      (m.*key)[q] = r.i32();
+      (m.*xi)[q] = r.f64();
+    }
+    return m;
+  });
+}
+
 void put_list(ByteWriter& w, const NeighborList& l) {
   w.i32s(l.row_begin);
   w.i32s(l.partner);
@@ -80,19 +103,9 @@ void put_list(ByteWriter& w, const NeighborList& l) {
   w.i32s(l.wall);
   w.f64s(l.wall_history);
   for (const auto* v : {&l.manifold_history, &l.wall_manifold_history})
-    w.vec(*v, [&](const ManifoldHistory& m) {
-      for (int q = 0; q < 2; ++q) {
-        w.i32(m.feature[q]);
-        w.f64(m.xi[q]);
-      }
-    });
+    put_spring_records(w, *v, &ManifoldHistory::feature, &ManifoldHistory::xi);
   for (const auto* v : {&l.piece_history, &l.wall_piece_history})
-    w.vec(*v, [&](const PieceHistory& m) {
-      for (int q = 0; q < kPieceSprings; ++q) {
-        w.i32(m.key[q]);
-        w.f64(m.xi[q]);
-      }
-    });
+    put_spring_records(w, *v, &PieceHistory::key, &PieceHistory::xi);
   w.f64s(l.x_ref);
   w.f64s(l.y_ref);
   w.f64s(l.angle_ref);
@@ -296,23 +309,9 @@ void get_list(ByteReader& r, NeighborList& l) {
   l.wall = r.i32s();
   l.wall_history = r.f64s();
   for (auto* v : {&l.manifold_history, &l.wall_manifold_history})
-    *v = r.vec<ManifoldHistory>(24, [&] {
-      ManifoldHistory m;
-      for (int q = 0; q < 2; ++q) {
-        m.feature[q] = r.i32();
-        m.xi[q] = r.f64();
-      }
-      return m;
-    });
+    *v = get_spring_records(r, &ManifoldHistory::feature, &ManifoldHistory::xi);
   for (auto* v : {&l.piece_history, &l.wall_piece_history})
-    *v = r.vec<PieceHistory>(12 * kPieceSprings, [&] {
-      PieceHistory m;
-      for (int q = 0; q < kPieceSprings; ++q) {
-        m.key[q] = r.i32();
-        m.xi[q] = r.f64();
-      }
-      return m;
-    });
+    *v = get_spring_records(r, &PieceHistory::key, &PieceHistory::xi);
   l.x_ref = r.f64s();
   l.y_ref = r.f64s();
   l.angle_ref = r.f64s();
