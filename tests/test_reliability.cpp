@@ -127,26 +127,31 @@ TEST(KillAndResume, SigkillAtSixtyPercentResumesToTheSameBytes) {
   expect_same_results(dir);
 }
 
-// With hopper.refill, 80 grains of `case_file` killed once more particles have left than
-// the bed holds (the reinsertions under way): the resumed run ends in the bytes of one
-// never interrupted.
-void expect_refilled_run_resumes(const std::string& name, const std::string& case_file,
-                                 std::vector<std::string> refill) {
-  refill.insert(refill.end(), {"--set", "particles.count=80", "--set", "hopper.width=0.06", "--set",
-                               "hopper.orifice=0.02", "--set", "hopper.refill=true", "--set", "simulation.end_time=0.8"});
+// `case_file` run with `args`, killed once discharge.csv has `kill_at` lines (and a
+// checkpoint is on disk) and resumed: it ends in the bytes of the run never interrupted.
+void kill_and_resume(const std::string& name, const std::string& case_file, const std::vector<std::string>& args,
+                     size_t kill_at) {
   const fs::path ref = fresh(name + "_reference"), dir = fresh(name + "_sigkill");
-  ASSERT_EQ(run(ref, refill, case_file), 0) << log_of(ref);
-  ASSERT_GT(line_count(ref / "discharge.csv"), 2u * 80u) << "the reference run had fewer exits than asked";
-  const pid_t pid = start(dir, refill, case_file);
-  // 120 exits of the 80 grains (the header and the 0 row besides).
-  signal_when(pid, SIGKILL, [&] { return line_count(dir / "discharge.csv") >= 122 && !checkpoints(dir).empty(); });
+  ASSERT_EQ(run(ref, args, case_file), 0) << log_of(ref);
+  ASSERT_GT(line_count(ref / "discharge.csv"), kill_at) << "the reference run ended before the kill point";
+  const pid_t pid = start(dir, args, case_file);
+  signal_when(pid, SIGKILL, [&] { return line_count(dir / "discharge.csv") >= kill_at && !checkpoints(dir).empty(); });
   ASSERT_EQ(wait_for(pid), 1000 + SIGKILL);
   ASSERT_FALSE(fs::exists(dir / "summary.json")) << "the run finished before the kill";
-  std::vector<std::string> resume = refill;
+  std::vector<std::string> resume = args;
   resume.push_back("--resume");
   ASSERT_EQ(run(dir, resume, case_file), 0) << log_of(dir);
   EXPECT_NE(log_of(dir).find("resuming from"), std::string::npos);
   expect_same_results(dir, ref);
+}
+
+// With hopper.refill, 80 grains killed after 120 exits, more than the bed holds (the
+// reinsertions under way; the header and the 0 row besides).
+void expect_refilled_run_resumes(const std::string& name, const std::string& case_file,
+                                 std::vector<std::string> refill) {
+  refill.insert(refill.end(), {"--set", "particles.count=80", "--set", "hopper.width=0.06", "--set",
+                               "hopper.orifice=0.02", "--set", "hopper.refill=true", "--set", "simulation.end_time=0.8"});
+  kill_and_resume(name, case_file, refill, 122);
 }
 
 TEST(KillAndResume, RefilledRunResumesToTheSameBytes) { expect_refilled_run_resumes("refill", case_path, {}); }
@@ -158,24 +163,27 @@ TEST(KillAndResume, RefilledMixtureResumesToTheSameBytes) {
                               {"--set", "hopper.base_angle=0", "--set", "output.frame_interval=0"});
 }
 
-// The circle-hexagon mixture of the examples (200 grains), killed at about 60 %:
-// the resumed run ends in the bytes of one never interrupted (species columns, mixing
-// index and per-species summary included), so the checkpoint holds each host's shape.
+// An example case of 200 grains, killed at about 60 % (122 lines of discharge.csv).
+void kill_example_and_resume(const std::string& example, const std::vector<std::string>& args,
+                             const std::string& name) {
+  kill_and_resume(name, std::string(SIPDEM_EXAMPLES_DIR) + "/" + example, args, 122);
+}
+
+// The circle-hexagon mixture of the examples: species columns, mixing index and per-species
+// summary included, so the checkpoint holds each host's shape.
 TEST(KillAndResume, MixtureResumesToTheSameBytes) {
-  const std::string mixture = std::string(SIPDEM_EXAMPLES_DIR) + "/hopper_circle_hexagon.toml";
-  const std::vector<std::string> small = {"--set", "particles.count=200", "--set", "output.frame_interval=0"};
-  const fs::path ref = fresh("mixture_reference"), dir = fresh("mixture_sigkill");
-  ASSERT_EQ(run(ref, small, mixture), 0) << log_of(ref);
-  const pid_t pid = start(dir, small, mixture);
-  signal_when(pid, SIGKILL, [&] { return line_count(dir / "discharge.csv") >= 122 && !checkpoints(dir).empty(); });
-  ASSERT_EQ(wait_for(pid), 1000 + SIGKILL);
-  ASSERT_FALSE(fs::exists(dir / "summary.json")) << "the run finished before the kill";
-  std::vector<std::string> resume = small;
-  resume.push_back("--resume");
-  ASSERT_EQ(run(dir, resume, mixture), 0) << log_of(dir);
-  EXPECT_NE(log_of(dir).find("resuming from"), std::string::npos);
-  EXPECT_NE(read_text(dir / "series.csv").find(",mixing_index\n"), std::string::npos);
-  expect_same_results(dir, ref);
+  kill_example_and_resume("hopper_circle_hexagon.toml", {"--set", "particles.count=200", "--set", "output.frame_interval=0"},
+                  "mixture");
+  EXPECT_NE(read_text(base / "mixture_sigkill" / "series.csv").find(",mixing_index\n"), std::string::npos);
+}
+
+// Concave crosses under the spheropolygon representation: the piece-pair springs are in the
+// checkpoint.
+TEST(KillAndResume, ConcaveSpheropolygonsResumeToTheSameBytes) {
+  kill_example_and_resume("hopper_cross.toml",
+                  {"--set", "particles.count=200", "--set", "output.frame_interval=0", "--set",
+                   "particles.representation=spheropolygon", "--set", "output.checkpoint_interval=0.05"},
+                  "cross_spheropolygon");
 }
 
 TEST(Signals, SigtermWritesACheckpointThatResumes) {

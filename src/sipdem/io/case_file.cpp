@@ -770,13 +770,7 @@ void check_particle_shape(Reader& rd, const HopperCase& c, const ParticlesDef& p
     // The [subspheres] table is ignored but for d_s, the rounding's default: the core
     // must exist, pi r^2 < A (a circle is a point core of radius d_eq / 2 whatever r).
     const double r = case_rounding(c);
-    if (outline && !is_convex(shape.outline))
-      rd.error_near("particles.representation", {{"particles", "representation"}},
-                    fmt::format("the {} is concave; expected a convex shape under representation = "
-                                "\"spheropolygon\" (a core is one convex polygon): use representation = "
-                                "\"subspheres\", whose covers take concave outlines",
-                                shape_name(p)));
-    else if (outline && shape.outline.size() > static_cast<size_t>(kMaxCoreVertices))
+    if (outline && shape.outline.size() > static_cast<size_t>(kMaxCoreVertices))
       rd.error_near("particles.representation", {{"particles", "representation"}},
                     fmt::format("the {} has more vertices than a spheropolygon core may have; expected at most {}: "
                                 "simplify the outline or use representation = \"subspheres\"",
@@ -1079,8 +1073,12 @@ std::string describe_resolved(const ResolvedCase& r) {
                 c.particles.shape == ShapeKind::circle ? "a circle: a point core of radius d_eq / 2"
                 : c.particles.rounding ? "set in the case file"
                                        : "default: d_s / 2");
-    append_line(s, "# core of {} vertices, reach {:.6g} m; dilated area = A", r.spheropolygon.core.size(),
-                r.decoration.max_reach);
+    if (r.spheropolygon.piece_count() > 1)
+      append_line(s, "# concave core of {} vertices in {} convex pieces, reach {:.6g} m; dilated area = A",
+                  r.spheropolygon.core.size(), r.spheropolygon.piece_count(), r.decoration.max_reach);
+    else
+      append_line(s, "# core of {} vertices, reach {:.6g} m; dilated area = A", r.spheropolygon.core.size(),
+                  r.decoration.max_reach);
     append_line(s, "\n# [subspheres] is ignored under representation = \"spheropolygon\" (d_s = {:.6g} m sets only "
                    "the default rounding and the stiffness's overlap budget)",
                 c.subspheres.diameter);

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "sipdem/geometry/simple_polygon.hpp"
 #include "sipdem/scenario/scenarios.hpp"
 #include "sipdem/scenario/silo_measures.hpp"
 
@@ -70,6 +71,29 @@ void put_world(ByteWriter& w, const World& world) {
   w.f64(world.time);
 }
 
+// Records of N tangential springs each, a (key, xi) pair per spring in order (ManifoldHistory,
+// PieceHistory); a record's other fields are not saved.
+template <class R, size_t N>
+void put_spring_records(ByteWriter& w, const std::vector<R>& v, int32_t (R::*key)[N], double (R::*xi)[N]) {
+  w.vec(v, [&](const R& m) {
+    for (size_t q = 0; q < N; ++q) {
+      w.i32((m.*key)[q]);
+      w.f64((m.*xi)[q]);
+    }
+  });
+}
+template <class R, size_t N>
+std::vector<R> get_spring_records(ByteReader& r, int32_t (R::*key)[N], double (R::*xi)[N]) {
+  return r.vec<R>(12 * N, [&] {
+    R m;
+    for (size_t q = 0; q < N; ++q) {
+      (m.*key)[q] = r.i32();
+      (m.*xi)[q] = r.f64();
+    }
+    return m;
+  });
+}
+
 void put_list(ByteWriter& w, const NeighborList& l) {
   w.i32s(l.row_begin);
   w.i32s(l.partner);
@@ -80,12 +104,9 @@ void put_list(ByteWriter& w, const NeighborList& l) {
   w.i32s(l.wall);
   w.f64s(l.wall_history);
   for (const auto* v : {&l.manifold_history, &l.wall_manifold_history})
-    w.vec(*v, [&](const ManifoldHistory& m) {
-      for (int q = 0; q < 2; ++q) {
-        w.i32(m.feature[q]);
-        w.f64(m.xi[q]);
-      }
-    });
+    put_spring_records(w, *v, &ManifoldHistory::feature, &ManifoldHistory::xi);
+  for (const auto* v : {&l.piece_history, &l.wall_piece_history})
+    put_spring_records(w, *v, &PieceHistory::key, &PieceHistory::xi);
   w.f64s(l.x_ref);
   w.f64s(l.y_ref);
   w.f64s(l.angle_ref);
@@ -273,13 +294,14 @@ void get_world(ByteReader& r, World& world) {
     s.decoration.per_side = r.i32();
     s.mass = r.f64();
     s.inertia = r.f64();
-    s.spheropolygon.core = r.vec<Vec2>(16, [&] { return get_vec2(r); });
-    s.spheropolygon.rounding = r.f64();
+    std::vector<Vec2> core = r.vec<Vec2>(16, [&] { return get_vec2(r); });
+    const double rounding = r.f64();
     s.species = r.i32();
-    if (s.spheropolygon.core.size() > static_cast<size_t>(kMaxCoreVertices))
-      throw DecodeError(fmt::format("a spheropolygon core of {} vertices: corrupt", s.spheropolygon.core.size()));
-    s.spheropolygon.normal = core_edge_normals(s.spheropolygon.core);  // derived, not saved
-    s.spheropolygon.inradius = core_inradius(s.spheropolygon.core, s.spheropolygon.normal);
+    if (core.size() > static_cast<size_t>(kMaxCoreVertices))
+      throw DecodeError(fmt::format("a spheropolygon core of {} vertices: corrupt", core.size()));
+    if (core.size() >= 3 && outline_fault(core))
+      throw DecodeError("a spheropolygon core that is not a simple polygon: corrupt");
+    s.spheropolygon = spheropolygon_of_core(std::move(core), rounding);  // normals and pieces derived, not saved
     return s;
   });
   world.gravity = get_vec2(r);
@@ -296,14 +318,9 @@ void get_list(ByteReader& r, NeighborList& l) {
   l.wall = r.i32s();
   l.wall_history = r.f64s();
   for (auto* v : {&l.manifold_history, &l.wall_manifold_history})
-    *v = r.vec<ManifoldHistory>(24, [&] {
-      ManifoldHistory m;
-      for (int q = 0; q < 2; ++q) {
-        m.feature[q] = r.i32();
-        m.xi[q] = r.f64();
-      }
-      return m;
-    });
+    *v = get_spring_records(r, &ManifoldHistory::feature, &ManifoldHistory::xi);
+  for (auto* v : {&l.piece_history, &l.wall_piece_history})
+    *v = get_spring_records(r, &PieceHistory::key, &PieceHistory::xi);
   l.x_ref = r.f64s();
   l.y_ref = r.f64s();
   l.angle_ref = r.f64s();
@@ -505,6 +522,9 @@ void validate(const RunState& st) {
   require(l.manifold_history.size() == (spheropolygon ? np : 0) &&
               l.wall_manifold_history.size() == (spheropolygon ? l.wall.size() : 0),
           "the spheropolygon contact histories do not match the list");
+  const bool pieces = spheropolygon && has_piece_shapes(w);
+  require(l.piece_history.size() == (pieces ? np : 0) && l.wall_piece_history.size() == (pieces ? l.wall.size() : 0),
+          "the spheropolygon piece contact histories do not match the list");
   require(st.counted.size() <= nh, "more exit flags than hosts");
   const RunResult& res = st.result;
   require(res.inserted >= 0 && res.discharged >= 0 && res.reinserted >= 0 && res.reinserted <= res.discharged &&
