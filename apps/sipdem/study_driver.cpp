@@ -217,8 +217,13 @@ int aggregate_study(const StudySettings& s, const std::vector<StudyCase>& cases,
                           to_json(fidelity_findings(rows, s.configurations)).dump(2) + "\n");
   } else {
     write_file_atomically((dir / "summary.csv").string(), summary_csv(rows));
-    md = fmt::format("# sipdem study {}: preset {}, {} particles, model {}\n\n{}", to_string(s.kind), s.preset,
-                     s.count, s.model, summary_markdown(rows));
+    const bool flat_beverloo = s.kind == StudyKind::beverloo &&
+                               std::find(s.base_angles.begin(), s.base_angles.end(), 0.0) != s.base_angles.end();
+    const std::string count =
+        flat_beverloo ? fmt::format("{} particles ({} in the flat silo)", s.count, beverloo_flat_silo_count(s.orifices, s.count))
+                      : fmt::format("{} particles", s.count);
+    md = fmt::format("# sipdem study {}: preset {}, {}, model {}\n\n{}", to_string(s.kind), s.preset, count, s.model,
+                     summary_markdown(rows));
     write_file_atomically((dir / "beverloo.json").string(), beverloo_summary(rows).dump(2) + "\n");
   }
   write_file_atomically((dir / "summary.md").string(), md);
