@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -146,6 +147,23 @@ TEST(Checkpoint, RefusesInconsistentState) {
   ASSERT_GT(g.st.stepper.list.partner.size(), 0u);
   g.st.stepper.list.partner.back() = static_cast<int32_t>(g.st.world.subs.size());
   EXPECT_THROW(decode_checkpoint(encode_checkpoint(0, g.st, {}), 0), DecodeError);
+}
+
+// A spheropolygon core is saved counter-clockwise; one turned round (clockwise), which the
+// convex-piece split cannot take, is refused as corrupt rather than thrown out of the reader.
+TEST(Checkpoint, RefusesAClockwiseSpheropolygonCore) {
+  const LoadedCase lc = load_case(std::string(SIPDEM_EXAMPLES_DIR) + "/small_hopper.toml",
+                                  {"particles.count=20", "particles.representation=\"spheropolygon\"",
+                                   "output.frame_interval=0"});
+  ASSERT_TRUE(lc.ok());
+  omp_set_num_threads(1);
+  RunState st = start_run(lc.resolved);
+  std::vector<Vec2>& core = st.world.shapes.at(0).spheropolygon.core;
+  ASSERT_GE(core.size(), 3u);
+  const std::string good = encode_checkpoint(0, st, {});
+  EXPECT_EQ(encode_checkpoint(0, decode_checkpoint(good, 0).state, {}), good);
+  std::reverse(core.begin(), core.end());
+  expect_refused(encode_checkpoint(0, st, {}), 0, "not counter-clockwise");
 }
 
 // siphpm keeps each sub-sphere's touching count and perturbed flag in two bytes and stores

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
+#include "sipdem/geometry/polygon.hpp"
 #include "sipdem/geometry/simple_polygon.hpp"
 #include "sipdem/scenario/scenarios.hpp"
 #include "sipdem/scenario/silo_measures.hpp"
@@ -301,7 +303,13 @@ void get_world(ByteReader& r, World& world) {
       throw DecodeError(fmt::format("a spheropolygon core of {} vertices: corrupt", core.size()));
     if (core.size() >= 3 && outline_fault(core))
       throw DecodeError("a spheropolygon core that is not a simple polygon: corrupt");
-    s.spheropolygon = spheropolygon_of_core(std::move(core), rounding);  // normals and pieces derived, not saved
+    if (core.size() >= 3 && !(polygon_area(core) > 0.0))
+      throw DecodeError("a spheropolygon core that is not counter-clockwise: corrupt");
+    try {
+      s.spheropolygon = spheropolygon_of_core(std::move(core), rounding);  // normals and pieces derived, not saved
+    } catch (const std::invalid_argument& e) {
+      throw DecodeError(fmt::format("a spheropolygon core the engine cannot split into convex pieces ({}): corrupt", e.what()));
+    }
     return s;
   });
   world.gravity = get_vec2(r);
