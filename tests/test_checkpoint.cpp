@@ -166,6 +166,15 @@ TEST(Checkpoint, RefusesAClockwiseSpheropolygonCore) {
   expect_refused(encode_checkpoint(0, st, {}), 0, "not counter-clockwise");
 }
 
+// The run's counts are checked in 64 bits: counts near the int32 limit, whose sums overflow
+// an int, are refused as counts that do not add up.
+TEST(Checkpoint, RefusesCountsWhoseSumsOverflowAnInt) {
+  Fixture f = small("rigid");
+  const int32_t most = std::numeric_limits<int32_t>::max();
+  f.st.result.inserted = f.st.result.discharged = f.st.result.reinserted = most;
+  expect_refused(encode_checkpoint(0, f.st, {}), 0, "the counts do not add up");
+}
+
 // siphpm keeps each sub-sphere's touching count and perturbed flag in two bytes and stores
 // them in four (format 6): a stored value outside int16 is refused, not cut short. The
 // payload is changed between the header and the checksum, as the fuzzer feeds it, so

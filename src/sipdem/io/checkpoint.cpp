@@ -535,9 +535,10 @@ void validate(const RunState& st) {
           "the spheropolygon piece contact histories do not match the list");
   require(st.counted.size() <= nh, "more exit flags than hosts");
   const RunResult& res = st.result;
-  require(res.inserted >= 0 && res.discharged >= 0 && res.reinserted >= 0 && res.reinserted <= res.discharged &&
-              res.discharged <= res.inserted + res.reinserted &&
-              static_cast<size_t>(res.inserted - res.discharged + res.reinserted) <= nh &&
+  // in 64 bits: the stored counts are any int32 and their sums must not overflow
+  const int64_t inserted = res.inserted, discharged = res.discharged, reinserted = res.reinserted;
+  require(inserted >= 0 && discharged >= 0 && reinserted >= 0 && reinserted <= discharged &&
+              discharged <= inserted + reinserted && static_cast<uint64_t>(inserted - discharged + reinserted) <= nh &&
               res.exit_times.size() == static_cast<size_t>(res.discharged) &&
               res.exit_species.size() == res.exit_times.size(),
           "the counts do not add up");
