@@ -65,6 +65,7 @@ add_library(sipdem_core
   src/sipdem/scenario/silo_measures.cpp
   src/sipdem/scenario/hopper_run.cpp
   src/sipdem/scenario/run.cpp
+  src/sipdem/scenario/thread_choice.cpp
   src/sipdem/scenario/scenarios.cpp
   src/sipdem/scenario/state_guard.cpp
   src/sipdem/scenario/probe.cpp

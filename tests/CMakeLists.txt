@@ -27,6 +27,7 @@ add_executable(sipdem_tests
   test_outline_dynamics.cpp
   test_mixture.cpp
   test_mixture_siphpm.cpp
+  test_thread_choice.cpp
 )
 target_compile_options(sipdem_tests PRIVATE ${SIPDEM_FLAGS})
 target_link_libraries(sipdem_tests PRIVATE sipdem_io GTest::gtest_main)
@@ -78,6 +79,8 @@ endforeach()
 # The same runs on two threads: results must be bitwise identical (test_end_to_end.cpp).
 sipdem_e2e_run(rigid_2threads --threads 2)
 sipdem_e2e_run(siphpm_2threads --threads 2 --set subspheres.model=siphpm)
+# And with the thread count chosen by timing (simulation.threads = 0).
+sipdem_e2e_run(rigid_auto_threads --threads 0)
 # The spheropolygon representation, on one and two threads.
 sipdem_e2e_run(spheropolygon --set particles.representation=spheropolygon)
 sipdem_e2e_run(spheropolygon_2threads --threads 2 --set particles.representation=spheropolygon)

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -250,6 +251,22 @@ TEST_P(Determinism, TwoThreadsGiveTheResultOfOne) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, Determinism, ::testing::Values("rigid", "siphpm", "spheropolygon"));
+
+// simulation.threads = 0 chooses the count by timing as the run goes; the result is the
+// one-thread run's, and the summary counts every step on one count or the other.
+TEST(DeterminismAutoThreads, ChosenThreadsGiveTheResultOfOne) {
+  const nlohmann::json one = summary_of("rigid"), chosen = summary_of("rigid_auto_threads");
+  EXPECT_EQ(one["fingerprint"], chosen["fingerprint"]);
+  EXPECT_EQ(one["steps"], chosen["steps"]);
+  for (const char* f : {"discharge.csv", "series.csv"})
+    EXPECT_EQ(file_text(run_dir("rigid") / f), file_text(run_dir("rigid_auto_threads") / f)) << f;
+  if (std::thread::hardware_concurrency() < 2) GTEST_SKIP() << "one core: nothing to choose";
+  const nlohmann::json& by_count = chosen["performance"]["steps_by_thread_count"];
+  ASSERT_TRUE(by_count.is_object()) << chosen["performance"].dump();
+  int64_t steps = 0;
+  for (const auto& [count, n] : by_count.items()) steps += n.get<int64_t>();
+  EXPECT_EQ(steps, chosen["steps"].get<int64_t>());
+}
 
 // The small hopper in the default configuration keeps its results bit for bit (every
 // exit time and the final state, measure/fingerprint.hpp). Only a deliberate change of

@@ -11,16 +11,18 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "sipdem/io/checkpoint.hpp"
 #include "sipdem/scenario/run.hpp"
 
 namespace sipdem::cli {
 
 namespace {
 
-// The two sides compared: a name and the --set keys that make it.
+// The two sides compared: a name, the --set keys that make it and its threads (0: the case's).
 struct Side {
   std::string name;
   std::vector<std::string> sets;
+  int threads = 0;
 };
 constexpr std::array<Phase, 3> phases = {Phase::fill, Phase::settle, Phase::discharge};
 
@@ -47,12 +49,25 @@ Slice timed_slice(RunState& st, const ResolvedCase& c, int steps) {
           st.result.steps - n0};
 }
 
-// The two sides compared: rigid sub-spheres against siphpm, or against spheropolygons.
-std::array<Side, 2> compared_sides(bool representations) {
-  if (representations)
-    return {Side{"rigid", {"particles.representation=subspheres", "subspheres.model=rigid"}},
-            Side{"spheropolygon", {"particles.representation=spheropolygon"}}};
+// The two sides compared: rigid sub-spheres against siphpm or against spheropolygons, or the
+// case on one thread against `threads`.
+std::array<Side, 2> compared_sides(Compared compared, int threads) {
+  switch (compared) {
+    case Compared::representation:
+      return {Side{"rigid", {"particles.representation=subspheres", "subspheres.model=rigid"}},
+              Side{"spheropolygon", {"particles.representation=spheropolygon"}}};
+    case Compared::threads:
+      return {Side{"1 thread", {}, 1}, Side{fmt::format("{} threads", threads), {}, threads}};
+    case Compared::model:
+      break;
+  }
   return {Side{"rigid", {"subspheres.model=rigid"}}, Side{"siphpm", {"subspheres.model=siphpm"}}};
+}
+
+// The case's thread count (all cores for simulation.threads = 0) as --set and the file give it.
+int case_threads(const std::string& path, const std::vector<std::string>& sets) {
+  const LoadedCase lc = load_case(path, sets);
+  return lc.ok() && lc.resolved.def.simulation.threads > 0 ? lc.resolved.def.simulation.threads : omp_get_num_procs();
 }
 
 }  // namespace
@@ -63,9 +78,13 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-int run_ratio_case(const std::string& path, const std::vector<std::string>& sets, int slice_steps,
-                   bool representations) {
-  const std::array<Side, 2> models = compared_sides(representations);
+int run_ratio_case(const std::string& path, const std::vector<std::string>& sets, int slice_steps, Compared compared) {
+  const std::array<Side, 2> models = compared_sides(compared, case_threads(path, sets));
+  if (models[1].threads == 1) {
+    fmt::print(stderr, "error: --compare threads: the case runs on 1 thread (simulation.threads, or a 1-core "
+                       "machine); set simulation.threads to 2 or more\nnothing was written.\n");
+    return exit_bad_input;
+  }
   for (const std::string& s : sets)
     for (const std::string& side_set : models[0].sets)
       if (s.rfind(side_set.substr(0, side_set.find('=')), 0) == 0) {
@@ -81,12 +100,15 @@ int run_ratio_case(const std::string& path, const std::vector<std::string>& sets
     if (!lc.ok()) return report_errors(lc);
     c[m] = std::move(lc.resolved);
   }
-  const int threads = c[0].def.simulation.threads > 0 ? c[0].def.simulation.threads : omp_get_num_procs();
-  omp_set_num_threads(threads);
+  const int case_threads = c[0].def.simulation.threads > 0 ? c[0].def.simulation.threads : omp_get_num_procs();
+  const std::array<int, 2> threads{models[0].threads > 0 ? models[0].threads : case_threads,
+                                   models[1].threads > 0 ? models[1].threads : case_threads};
   const std::string &a = models[0].name, &b = models[1].name;
-  fmt::print("sipdem bench --ratio-case {}: {} particles, {} thread(s); {} and {} run to their ends in one "
+  const std::string thread_words =
+      compared == Compared::threads ? "" : fmt::format(", {} thread(s)", case_threads);
+  fmt::print("sipdem bench --ratio-case {}: {} particles{}; {} and {} run to their ends in one "
              "process, slices of {} steps in turn (dt {:.4g} s and {:.4g} s)\n",
-             path, c[0].def.particles.count, threads, a, b, slice_steps, c[0].dt, c[1].dt);
+             path, c[0].def.particles.count, thread_words, a, b, slice_steps, c[0].dt, c[1].dt);
   std::fflush(stdout);  // before the progress lines on stderr
 
   std::array<std::optional<RunState>, 2> st;
@@ -102,6 +124,7 @@ int run_ratio_case(const std::string& path, const std::vector<std::string>& sets
         const size_t m = round % 2 == 0 ? k : 1 - k;
         if (st[m]->done) continue;
         const Phase phase = st[m]->phase;
+        omp_set_num_threads(threads[m]);
         slice[m] = timed_slice(*st[m], c[m], slice_steps);
         PhaseCost& pc = cost[m][static_cast<size_t>(phase)];
         pc.wall += slice[m]->wall;
@@ -141,9 +164,15 @@ int run_ratio_case(const std::string& path, const std::vector<std::string>& sets
                models[m].name, res.stop_reason, res.t_end, res.discharged, res.inserted, res.steps,
                total[m].wall);
   }
-  fmt::print("wall time per simulated second, {} / {}, whole runs, {} thread(s), slices in turn: {:.2f} "
+  if (compared == Compared::threads) {
+    // the same run on any thread count, bit for bit: a difference is an engine defect
+    const bool same = encode_checkpoint(0, *st[0], {}) == encode_checkpoint(0, *st[1], {});
+    fmt::print("the two runs end {}\n", same ? "bit for bit alike" : "DIFFERENT: the result depends on the thread count");
+    if (!same) return exit_runtime;
+  }
+  fmt::print("wall time per simulated second, {} / {}, whole runs{}, slices in turn: {:.2f} "
              "(median of {} slice pairs {:.2f}, slices {:.2f}-{:.2f})\n",
-             b, a, threads, total[1].per_simulated_second() / total[0].per_simulated_second(), pair_ratios.size(),
+             b, a, thread_words, total[1].per_simulated_second() / total[0].per_simulated_second(), pair_ratios.size(),
              pair_ratios.empty() ? 0.0 : median(pair_ratios),
              pair_ratios.empty() ? 0.0 : *std::min_element(pair_ratios.begin(), pair_ratios.end()),
              pair_ratios.empty() ? 0.0 : *std::max_element(pair_ratios.begin(), pair_ratios.end()));

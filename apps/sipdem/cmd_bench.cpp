@@ -270,17 +270,17 @@ void add_bench_command(CLI::App& app, int& rc) {
       ->excludes(one_case);
   auto* ratio_case =
       bench->add_option("--ratio-case", o->ratio_case,
-                        "run CASE (a case file) to its end under rigid and under siphpm in one process, their slices "
-                        "in turn, and print the ratio of wall time per simulated second, whole runs and by phase "
-                        "(threads: the case's simulation.threads)")
+                        "run CASE (a case file) to its end twice in one process, as --compare says (default: rigid "
+                        "and siphpm), their slices in turn, and print the ratio of wall time per simulated second, "
+                        "whole runs and by phase (threads: the case's simulation.threads)")
           ->excludes(one_case)
           ->excludes("--ratio");
   bench->add_option("--set", o->sets, "with --ratio-case: override a case key, e.g. --set particles.count=500")
       ->needs(ratio_case);
   bench->add_option("--compare", o->compare,
-                    "with --ratio-case: what the two runs differ in: model (rigid, siphpm) or representation (rigid "
-                    "sub-spheres, spheropolygon)")
-      ->check(CLI::IsMember({"model", "representation"}))
+                    "with --ratio-case: what the two runs differ in: model (rigid, siphpm), representation (rigid "
+                    "sub-spheres, spheropolygon) or threads (1, simulation.threads or all cores)")
+      ->check(CLI::IsMember({"model", "representation", "threads"}))
       ->needs(ratio_case)
       ->capture_default_str();
   bench->add_option("--slice", o->slice, "with --ratio-case: steps per timed slice")
@@ -294,7 +294,10 @@ void add_bench_command(CLI::App& app, int& rc) {
     if (!o->lammps_data.empty()) rc = lammps_bench_export(o->lammps_data, o->warmup, o->steps);
     else if (!o->one_case.empty()) rc = run_one(o->one_case, o->warmup, o->steps);
     else if (!o->ratio.empty()) rc = run_ratio(o->ratio, o->warmup, o->steps);
-    else if (!o->ratio_case.empty()) rc = run_ratio_case(o->ratio_case, o->sets, o->slice, o->compare == "representation");
+    else if (!o->ratio_case.empty()) rc = run_ratio_case(o->ratio_case, o->sets, o->slice,
+                          o->compare == "representation" ? Compared::representation
+                          : o->compare == "threads"      ? Compared::threads
+                                                         : Compared::model);
     else rc = run_table(o->counts, o->threads, o->models, o->warmup, o->steps);
   });
 }

@@ -72,8 +72,7 @@ int run_case(const std::string& path, const std::string& out_dir, const std::vec
   ResolvedCase& r = lc.resolved;
   const std::string dir = out_dir.empty() ? r.def.output.dir : out_dir;
   r.def.output.dir = dir;
-  const int n_threads = threads > 0 ? threads : (r.def.simulation.threads > 0 ? r.def.simulation.threads : omp_get_num_procs());
-  omp_set_num_threads(n_threads);
+  ThreadChoice thread_plan = thread_choice(threads > 0 ? threads : r.def.simulation.threads, omp_get_num_procs());
 
   fmt::print("sipdem run {}: {} {} x {}, model {}, base angle {} deg, orifice {} m\n", path, r.def.particles.count,
              shape_name(r.def.particles) + "s",
@@ -81,7 +80,7 @@ int run_case(const std::string& path, const std::string& out_dir, const std::vec
              r.def.hopper.orifice);
   fmt::print("  stiffness k_c = {:.4g} N/m ({})\n", r.k_c, r.k_c_reason);
   fmt::print("  dt = {:.4g} s ({})\n", r.dt, r.dt_reason);
-  fmt::print("  threads {}, output {}\n", n_threads, dir);
+  fmt::print("  threads {}, output {}\n", describe(thread_plan), dir);
 
   const uint64_t fingerprint = case_fingerprint(r);
   std::optional<Checkpoint> resumed;
@@ -110,7 +109,7 @@ int run_case(const std::string& path, const std::string& out_dir, const std::vec
     try {
       state.emplace(resumed ? std::move(resumed->state) : start_run(r));
       resumed.reset();
-      end = drive_hopper(*state, r, cb, plan);
+      end = drive_hopper(*state, r, cb, plan, thread_plan);
     } catch (const NumericalFailure& e) {
       progress.finish();
       const std::vector<std::string> kept = list_checkpoints(dir);
@@ -127,7 +126,7 @@ int run_case(const std::string& path, const std::string& out_dir, const std::vec
     }
     const RunResult& res = state->result;
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    RunInfo info{wall, n_threads, static_cast<int>(r.def.particles.count * r.decoration.subspheres.size())};
+    const RunInfo info = run_info(wall, thread_plan, static_cast<int>(r.def.particles.count * r.decoration.subspheres.size()));
     int averaged = 0;
     const nlohmann::json summary = outputs.finish(r, res, info, averaged);
     if (r.def.output.frame_interval > 0.0) {
@@ -173,7 +172,7 @@ void add_run_command(CLI::App& app, int& rc) {
   run->add_option("case", o->case_path, "case file (TOML)")->required();
   run->add_option("--out", o->out_dir, "output directory (default: output.dir of the case)");
   run->add_option("--set", o->sets, "override a case key, e.g. --set hopper.base_angle=65");
-  run->add_option("--threads", o->threads, "threads (default: simulation.threads, 0 = all cores)")
+  run->add_option("--threads", o->threads, "threads (default: simulation.threads, whose 0 means 1 or all cores, chosen by timing)")
       ->check(CLI::NonNegativeNumber);
   auto* resume = run->add_flag("--resume", o->resume,
                                "continue the run in the output directory from its newest valid checkpoint");

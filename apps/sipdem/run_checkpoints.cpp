@@ -17,7 +17,8 @@ double next_multiple(double t, double interval) { return (std::floor(t / interva
 
 }  // namespace
 
-DriveEnd drive_hopper(RunState& st, const ResolvedCase& c, const RunCallbacks& cb, const CheckpointPlan& plan) {
+DriveEnd drive_hopper(RunState& st, const ResolvedCase& c, const RunCallbacks& cb, const CheckpointPlan& plan,
+                      ThreadChoice& threads) {
   using clock = std::chrono::steady_clock;
   DriveEnd end;
   auto save = [&] {
@@ -27,7 +28,7 @@ DriveEnd drive_hopper(RunState& st, const ResolvedCase& c, const RunCallbacks& c
   double next_sim = plan.sim_interval > 0.0 ? next_multiple(st.world.time, plan.sim_interval) : INFINITY;
   auto last_wall = clock::now();
   while (!st.done) {
-    advance_run(st, c, cb, steps_per_chunk);
+    advance_run_on_threads(st, c, cb, steps_per_chunk, threads);
     if (st.done) break;
     if (const int sig = stop_signal()) {
       save();

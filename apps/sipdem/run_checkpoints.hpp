@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "sipdem/io/checkpoint.hpp"
+#include "sipdem/scenario/thread_choice.hpp"
 
 namespace sipdem::cli {
 
@@ -30,8 +31,9 @@ struct DriveEnd {
   std::string last_checkpoint;   // path of the newest checkpoint written ("" if none)
 };
 
-// Advances `st` to its end or to a stop signal. Throws NumericalFailure (the last good
-// checkpoint stays) and OutputError.
-DriveEnd drive_hopper(RunState& st, const ResolvedCase& c, const RunCallbacks& cb, const CheckpointPlan& plan);
+// Advances `st` to its end or to a stop signal, on the threads `threads` chooses. Throws
+// NumericalFailure (the last good checkpoint stays) and OutputError.
+DriveEnd drive_hopper(RunState& st, const ResolvedCase& c, const RunCallbacks& cb, const CheckpointPlan& plan,
+                      ThreadChoice& threads);
 
 }  // namespace sipdem::cli

@@ -95,7 +95,8 @@ class Simulation:
     out: a directory for the result files of `sipdem run` (series.csv, discharge.csv,
     frames, summary.json at the end); None writes nothing. force: overwrite a previous
     run there. threads: as `sipdem run --threads` (None: the case's simulation.threads,
-    0 there meaning all cores). Results do not depend on the thread count."""
+    0 there meaning one thread or all cores, chosen by timing as the run goes). Results
+    do not depend on the thread count."""
 
     def __init__(self, case, out=None, force=False, threads=None, *, _core=None):
         self.case = case if isinstance(case, Case) else load_case(case)

@@ -12,17 +12,9 @@
 
 namespace sipdem::python {
 
-namespace {
-
-int thread_count(const ResolvedCase& c, int threads) {
-  if (threads > 0) return threads;
-  return c.def.simulation.threads > 0 ? c.def.simulation.threads : omp_get_num_procs();
-}
-
-}  // namespace
-
 SimCore::SimCore(const ResolvedCase& c, const std::string& dir, int threads)
-    : c_(c), dir_(dir), threads_(thread_count(c, threads)), fingerprint_(case_fingerprint(c)) {
+    : c_(c), dir_(dir), threads_(thread_choice(threads > 0 ? threads : c.def.simulation.threads, omp_get_num_procs())),
+      fingerprint_(case_fingerprint(c)) {
   if (!dir_.empty()) c_.def.output.dir = dir_;
 }
 
@@ -65,9 +57,8 @@ void SimCore::attach() {
 
 void SimCore::advance(int64_t n) {
   if (st_.done || n <= 0) return;
-  omp_set_num_threads(threads_);
   const auto t0 = std::chrono::steady_clock::now();
-  advance_run(st_, c_, cb_, n);
+  advance_run_on_threads(st_, c_, cb_, n, threads_);
   wall_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (st_.done) finish();
 }
@@ -78,14 +69,14 @@ int64_t SimCore::steps_to(double t) const {
 }
 
 nlohmann::json SimCore::summary() const {
-  const RunInfo info{wall_, threads_, static_cast<int>(c_.def.particles.count * c_.decoration.subspheres.size())};
+  const RunInfo info = run_info(wall_, threads_, static_cast<int>(c_.def.particles.count * c_.decoration.subspheres.size()));
   return summary_json(c_, st_.result, info);
 }
 
 void SimCore::finish() {
   if (finished_ || !out_) return;
   finished_ = true;
-  const RunInfo info{wall_, threads_, static_cast<int>(c_.def.particles.count * c_.decoration.subspheres.size())};
+  const RunInfo info = run_info(wall_, threads_, static_cast<int>(c_.def.particles.count * c_.decoration.subspheres.size()));
   int averaged = 0;
   out_->finish(c_, st_.result, info, averaged);
 }

@@ -11,6 +11,7 @@
 #include "sipdem/io/case_file.hpp"
 #include "sipdem/io/run_outputs.hpp"
 #include "sipdem/scenario/run.hpp"
+#include "sipdem/scenario/thread_choice.hpp"
 
 namespace sipdem::python {
 
@@ -18,7 +19,7 @@ class SimCore {
  public:
   // A fresh run of c; with `dir`, the result files go there (an existing run's files
   // there are refused unless `force`, which removes them). threads <= 0: as the case
-  // says, else all cores. Throws OutputError.
+  // says (thread_choice.hpp; 0 there: one thread or all cores, chosen by timing). Throws OutputError.
   SimCore(const ResolvedCase& c, const std::string& dir, bool force, int threads);
   // The run whose newest valid checkpoint is in dir, continued with its files there.
   // Throws OutputError (no usable checkpoint, files that do not belong to it).
@@ -42,7 +43,7 @@ class SimCore {
   const std::vector<SeriesRow>& series() const { return series_; }
   const std::vector<ExitEvent>& exits() const { return exits_; }
   const std::string& dir() const { return dir_; }
-  int threads() const { return threads_; }
+  int threads() const { return threads_.threads; }  // the count in use now
   uint64_t fingerprint() const { return fingerprint_; }
 
  private:
@@ -52,7 +53,7 @@ class SimCore {
 
   ResolvedCase c_;
   std::string dir_;
-  int threads_;
+  ThreadChoice threads_;
   uint64_t fingerprint_;
   RunState st_;
   std::unique_ptr<RunOutputs> out_;

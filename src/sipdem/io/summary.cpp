@@ -197,6 +197,11 @@ nlohmann::json species_json(const ResolvedCase& r, const RunResult& res) {
 
 }  // namespace
 
+RunInfo run_info(double wall_seconds, const ThreadChoice& threads, int subspheres_at_start) {
+  return RunInfo{wall_seconds, threads.threads, subspheres_at_start, threads.automatic, threads.cores,
+                 threads.steps_on_one, threads.steps_on_cores};
+}
+
 nlohmann::json summary_json(const ResolvedCase& r, const RunResult& res, const RunInfo& info) {
   nlohmann::json j;
   j["inputs"] = resolved_inputs_json(r);
@@ -234,6 +239,8 @@ nlohmann::json summary_json(const ResolvedCase& r, const RunResult& res, const R
                       {"threads", info.threads},
                       {"subspheres_at_start", info.subspheres_at_start},
                       {"neighbor_list_builds", res.neighbor_builds}};
+  if (info.threads_chosen)
+    j["performance"]["steps_by_thread_count"] = {{"1", info.steps_on_one}, {std::to_string(info.cores), info.steps_on_cores}};
   const int total = res.inserted;
   const auto fit = fit_flow_rate(res.exit_times, total);
   j["flow_rate_particles_per_second"] = fit ? nlohmann::json(fit->particles_per_second) : nlohmann::json();
