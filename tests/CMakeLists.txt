@@ -103,6 +103,19 @@ add_test(NAME cli.bench_models COMMAND sipdem bench --models rigid,siphpm --coun
   --steps 10)
 set_tests_properties(cli.bench_models PROPERTIES
   PASS_REGULAR_EXPRESSION "siphpm / rigid, 2000 particles, 1 thread\\(s\\): [0-9]")
+# With one and two threads it also times two one-thread runs at once, the machine's ceiling
+# for the two-thread speed-up.
+add_test(NAME cli.bench_thread_ceiling COMMAND sipdem bench --models rigid --counts 2000 --threads 1,2 --warmup 20
+  --steps 10)
+set_tests_properties(cli.bench_thread_ceiling PROPERTIES RUN_SERIAL TRUE
+  PASS_REGULAR_EXPRESSION "rigid 2000: 2 threads / 1 thread [0-9.]+; two 1-thread runs at once [0-9.]+ x the throughput of one alone; the threads reach [0-9]+ % of that")
+# `sipdem bench --ratio-case CASE --compare threads` runs the case on one thread and on two,
+# slices in turn, and checks that both end bit for bit alike.
+add_test(NAME cli.bench_compare_threads COMMAND sipdem bench --ratio-case ${PROJECT_SOURCE_DIR}/examples/small_hopper.toml
+  --compare threads --set simulation.threads=2 --set particles.count=30 --set simulation.end_time=0.05
+  --set output.frame_interval=0 --slice 500)
+set_tests_properties(cli.bench_compare_threads PROPERTIES RUN_SERIAL TRUE
+  PASS_REGULAR_EXPRESSION "the two runs end bit for bit alike\nwall time per simulated second, 2 threads / 1 thread")
 # `sipdem bench --ratio` times both models in one process, slice by slice in turn, and
 # prints the median ratio; a malformed COUNT:THREADS is refused with exit code 2.
 add_test(NAME cli.bench_ratio COMMAND sipdem bench --ratio 2000:1 --warmup 20 --steps 10)
@@ -124,7 +137,9 @@ add_test(NAME cli.bench_ratio_case_refuses COMMAND sh -c
   "out=$($<TARGET_FILE:sipdem> bench --ratio-case ${E2E_CASE} --set subspheres.model=siphpm 2>&1); rc=$?;
    echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q 'on each side itself' &&
    out=$($<TARGET_FILE:sipdem> bench --set particles.count=60 2>&1); rc=$?;
-   echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q 'requires --ratio-case'")
+   echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q 'requires --ratio-case' &&
+   out=$($<TARGET_FILE:sipdem> bench --ratio-case ${E2E_CASE} --compare threads --set simulation.threads=1 2>&1); rc=$?;
+   echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q 'the case runs on 1 thread'")
 
 # Visual output: a tiny run with frames every 0.05 s, read back with VTK's own readers
 # (tests/check_vtk.py, python3-vtk9), then `sipdem render --movie` and ffprobe on the

@@ -26,6 +26,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -140,6 +141,32 @@ std::vector<int> parse_list(const std::string& s) {
   return v;
 }
 
+// A child running `bench --case spec`, its JSON line read by result().
+class BenchChild {
+ public:
+  BenchChild(const std::filesystem::path& self, const std::string& spec, int warmup, int steps)
+      : spec_(spec),
+        pipe_(popen(fmt::format("'{}' bench --case {} --warmup {} --steps {}", self.string(), spec, warmup, steps).c_str(),
+                    "r"),
+              pclose) {}
+  // Waits for the child; nothing if it failed.
+  std::optional<nlohmann::json> result() {
+    std::string out;
+    char buf[4096];
+    while (pipe_ && std::fgets(buf, sizeof buf, pipe_.get())) out += buf;
+    try {
+      return nlohmann::json::parse(out);
+    } catch (const nlohmann::json::exception&) {
+      fmt::print(stderr, "error: bench case {} failed\n", spec_);
+      return std::nullopt;
+    }
+  }
+
+ private:
+  std::string spec_;
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe_;
+};
+
 int run_all(const std::vector<int>& counts, const std::vector<int>& threads, const std::vector<std::string>& models,
             int warmup, int steps) {
   fmt::print("sipdem bench: hexagons, base angle 70 deg; the bed after {} filling steps, tiled to the count; {} "
@@ -152,19 +179,9 @@ int run_all(const std::vector<int>& counts, const std::vector<int>& threads, con
   for (const std::string& m : models)
     for (int n : counts)
       for (int t : threads) {
-        const std::string spec = fmt::format("{}:{}:{}", m, n, t);
-        const std::string cmd = fmt::format("'{}' bench --case {} --warmup {} --steps {}", self.string(), spec, warmup, steps);
-        std::unique_ptr<FILE, int (*)(FILE*)> p(popen(cmd.c_str(), "r"), pclose);
-        std::string out;
-        char buf[4096];
-        while (p && std::fgets(buf, sizeof buf, p.get())) out += buf;
-        nlohmann::json j;
-        try {
-          j = nlohmann::json::parse(out);
-        } catch (const nlohmann::json::exception&) {
-          fmt::print(stderr, "error: bench case {} failed\n", spec);
-          return exit_runtime;
-        }
+        const std::optional<nlohmann::json> result = BenchChild(self, fmt::format("{}:{}:{}", m, n, t), warmup, steps).result();
+        if (!result) return exit_runtime;
+        const nlohmann::json& j = *result;
         fmt::print("{:<8} {:>7} {:>8} {:>7} {:>14.4g} {:>10.2f} {:>12.0f} {:>9} {:>13.0f} {:>12.0f}\n", m, n,
                    j["subspheres"].get<int64_t>(), t, j["subsphere_steps_per_second"].get<double>(),
                    j["ns_per_subsphere_step"].get<double>(), j["contacts_per_step"].get<double>(),
@@ -178,11 +195,23 @@ int run_all(const std::vector<int>& counts, const std::vector<int>& threads, con
       if (r["case"] == spec) return &r;
     return nullptr;
   };
+  // The machine's ceiling for two threads: two one-thread runs at once, their summed
+  // throughput over that of one alone (shared caches, memory bandwidth, cores that are
+  // hyperthreads of one); the two-thread speed-up as a share of it.
+  const auto throughput = [](const nlohmann::json& j) { return j["subsphere_steps_per_second"].get<double>(); };
   for (const std::string& m : models)
     for (int n : counts)
-      if (const auto *a = find(fmt::format("{}:{}:1", m, n)), *b = find(fmt::format("{}:{}:2", m, n)); a && b)
-        fmt::print("speed-up 2 threads / 1, {} {}: {:.2f}\n", m, n,
-                   (*b)["subsphere_steps_per_second"].get<double>() / (*a)["subsphere_steps_per_second"].get<double>());
+      if (const auto *a = find(fmt::format("{}:{}:1", m, n)), *b = find(fmt::format("{}:{}:2", m, n)); a && b) {
+        const std::string spec = fmt::format("{}:{}:1", m, n);
+        BenchChild first(self, spec, warmup, steps), second(self, spec, warmup, steps);
+        const std::optional<nlohmann::json> x = first.result(), y = second.result();
+        if (!x || !y) return exit_runtime;
+        const double speed_up = throughput(*b) / throughput(*a);
+        const double ceiling = (throughput(*x) + throughput(*y)) / throughput(*a);
+        fmt::print("{} {}: 2 threads / 1 thread {:.2f}; two 1-thread runs at once {:.2f} x the throughput of one "
+                   "alone; the threads reach {:.0f} % of that\n",
+                   m, n, speed_up, ceiling, 100.0 * speed_up / ceiling);
+      }
   for (int n : counts)
     for (int t : threads)
       if (const auto *r = find(fmt::format("rigid:{}:{}", n, t)), *s = find(fmt::format("siphpm:{}:{}", n, t)); r && s)
