@@ -12,9 +12,10 @@ namespace sipdem::study {
 namespace {
 
 // From the most to the least alike: a job's run time is estimated from the first rung
-// that holds a finished job.
+// that holds a finished job. A probe takes a small part of a case's time, so jobs of two
+// kinds are never alike.
 bool alike(const StudyJobKind& a, const StudyJobKind& b, int rung) {
-  if (a.kind != b.kind && rung < 4) return false;
+  if (a.kind != b.kind) return false;
   switch (rung) {
     case 0: return a.configuration == b.configuration && a.shape == b.shape;
     case 1: return a.shape == b.shape;
@@ -40,7 +41,7 @@ void StudyProgress::finished(size_t job, double now) {
 }
 
 std::optional<double> StudyProgress::expected_duration(size_t job) const {
-  for (int rung = 0; rung <= 4; ++rung) {
+  for (int rung = 0; rung <= 3; ++rung) {
     double sum = 0.0;
     int n = 0;
     for (size_t k = 0; k < names_.size(); ++k)
@@ -91,9 +92,12 @@ std::string StudyProgress::status(double now) const {
       running.push_back(fmt::format("{} {}", names_[k], format_duration(now - started_at_[k])));
   if (count > named) running.push_back(fmt::format("+{} more", count - named));
   const auto left = eta(now);
+  std::string unknown;  // the kind of the first job that has no expected run time yet
+  for (size_t k = 0; k < names_.size() && !left && unknown.empty(); ++k)
+    if (finished_at_[k] < 0 && !expected_duration(k)) unknown = kinds_[k].kind;
   return fmt::format("{} elapsed, {} running{}, {}", format_duration(origin_ < 0 ? 0.0 : now - origin_), count,
                      running.empty() ? "" : fmt::format(" ({})", fmt::join(running, ", ")),
-                     left ? "ETA " + format_duration(*left) : std::string("ETA after the first finishes"));
+                     left ? "ETA " + format_duration(*left) : fmt::format("ETA after the first {} finishes", unknown));
 }
 
 std::string format_duration(double seconds) {

@@ -1,8 +1,8 @@
 #pragma once
 // Progress of a study's jobs for the console: elapsed time, the jobs running and an ETA.
 // A job's expected run time is the mean of the finished jobs most like it (same kind,
-// configuration and shape, else the same kind and shape, ...): a triangle case takes
-// several times a circle's, and a probe is not a case.
+// configuration and shape, else the same kind and shape, ...; never a job of another
+// kind): a triangle case takes several times a circle's, and a probe is not a case.
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,7 +22,7 @@ class StudyProgress {
   void started(size_t job, double now);  // times in seconds from any fixed origin
   void finished(size_t job, double now);
 
-  // The expected run time of a job, or nothing before a job of any kind of it has finished.
+  // The expected run time of a job, or nothing before a job of its kind has finished.
   std::optional<double> expected_duration(size_t job) const;
   // Seconds until every job has finished, the queued ones started in order as slots free
   // up; nothing while some job has no expected run time.
