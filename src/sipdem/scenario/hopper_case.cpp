@@ -336,11 +336,9 @@ Stepper case_stepper(const ResolvedCase& c) {
       for (size_t b = 0; b < n; ++b) s.contact.pair_mu.push_back(mixed_friction(c.species[a].friction, c.species[b].friction));
   }
   s.siphpm = c.siphpm;
-  // Half a sub-sphere diameter: the fastest whole discharge of the default case (frames
-  // off, 2 threads: 91 s, against 110 s at a whole diameter with half the rebuilds and
-  // 116 s at a quarter with twice as many). Fewer listed pairs per step outweigh the
-  // cheap host-by-host rebuilds. A spheropolygon takes its rounding, the same by default.
-  // A mixture takes its smallest.
+  // Half a sub-sphere diameter: the fastest whole discharge of the default case among a
+  // quarter, a half and a whole diameter (docs/benchmarks.md, "A whole discharge"). A
+  // spheropolygon takes its rounding, the same by default; a mixture its smallest.
   s.neighbor.skin = HUGE_VAL;
   for (const HostShape& h : c.shapes)
     s.neighbor.skin = std::min(s.neighbor.skin, c.def.particles.representation == Representation::spheropolygon

@@ -268,10 +268,9 @@ std::optional<StudySettings> preset_settings(StudyKind kind, std::string_view pr
   } else if (kind != StudyKind::beverloo) {
     s.shapes = all_shape_names();
     s.base_angles = {65.0, 70.0, 75.0};
-    // 40 mm (13.9 d_eq), as docs/validation.md advises where polygons clog: through the 25 mm of
-    // the example cases, squares clogged at every base angle and pentagons at 65 degrees
-    // (default preset, 2026-12-12), which leaves no flow rate to compare by roundness.
-    // `--orifices` sets others.
+    // 40 mm (13.9 d_eq), as docs/validation.md advises: through the 25 mm of the example
+    // cases squares and pentagons clog in the default preset, which leaves no flow rate to
+    // compare by roundness. `--orifices` sets others.
     s.orifices = {0.040};
     if (kind == StudyKind::fidelity) {
       s.model.clear();
