@@ -8,6 +8,7 @@
 
 #include "sipdem/study/beverloo.hpp"
 #include "sipdem/study/beverloo_summary.hpp"
+#include "sipdem/study/line_fit.hpp"
 #include "sipdem/study/study_plan.hpp"
 #include "sipdem/study/study_results.hpp"
 
@@ -242,6 +243,19 @@ std::vector<BeverlooPoint> law_points(double C, double k, double n, double d) {
     pts.push_back({D, beverloo_flow({C, k, n, 0.0}, D, d, rho_b), rho_b});
   }
   return pts;
+}
+
+// The nested scan of the fits finds a minimum of the residual to within its last cell, and
+// the first of equal residuals wins; it never leaves the range it is given.
+TEST(LineFit, ScanFindsTheLeastResidualInsideItsRange) {
+  const auto line_at = [](double p) { return Line{p, 0.0, (p - 0.3) * (p - 0.3)}; };
+  const ScannedLine s = least_squares_scan(line_at, 0.0, 1.0, 100, 4);
+  EXPECT_NEAR(s.parameter, 0.3, 1e-7);
+  EXPECT_EQ(s.line.slope, s.parameter);
+  const ScannedLine edge = least_squares_scan(line_at, 0.5, 1.0, 100, 4);  // falls towards 0.3
+  EXPECT_EQ(edge.parameter, 0.5);
+  const ScannedLine flat = least_squares_scan([](double p) { return Line{p, 0.0, 1.0}; }, 0.2, 0.9, 10, 2);
+  EXPECT_EQ(flat.parameter, 0.2);
 }
 
 TEST(Beverloo, FitRecoversCAndK) {

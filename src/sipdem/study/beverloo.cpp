@@ -54,37 +54,16 @@ std::optional<BeverlooFit> fit_beverloo_free_exponent(const std::vector<Beverloo
   }
   // k from -5 (an opening wider than the slot: the law's usual k is 1-2) up to just below
   // the smallest D/d, where the narrowest opening closes.
-  auto sse_at = [&](double k, Line& line) {
+  const auto line_at = [&](double k) {
     std::vector<double> x;
     for (const BeverlooPoint& p : points) x.push_back(std::log(p.orifice - k * d));
-    line = fit_line(x, log_w);
-    return line.sse;
+    return fit_line(x, log_w);
   };
-  double lo = -5.0, hi = d_min / d - 1e-6;
-  double best_k = lo;
-  Line best;
-  // Two passes of a grid scan: the residual can have shallow local minima, so no bracketing
-  // method is trusted on its own.
-  for (int pass = 0; pass < 2; ++pass) {
-    constexpr int grid = 2000;
-    double best_sse = std::numeric_limits<double>::infinity();
-    const double step = (hi - lo) / grid;
-    for (int i = 0; i <= grid; ++i) {
-      const double k = lo + step * i;
-      Line l;
-      if (const double sse = sse_at(k, l); sse < best_sse) {
-        best_sse = sse;
-        best_k = k;
-        best = l;
-      }
-    }
-    lo = std::max(lo, best_k - step);
-    hi = std::min(hi, best_k + step);
-  }
+  const ScannedLine best = least_squares_scan(line_at, -5.0, d_min / d - 1e-6, 2000, 2);
   BeverlooFit f;
-  f.C = std::exp(best.intercept);
-  f.k = best_k;
-  f.n = best.slope;
+  f.C = std::exp(best.line.intercept);
+  f.k = best.parameter;
+  f.n = best.line.slope;
   f.rms_relative_error = rms_relative_error(f, points, d);
   return f;
 }

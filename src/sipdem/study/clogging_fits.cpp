@@ -51,26 +51,8 @@ std::optional<PowerDivergenceFit> fit_power_divergence(const std::vector<SizePoi
     for (const SizePoint& p : points) u.push_back(std::log(x_c - p.x));
     return fit_line(u, ln_s);
   };
-  // Nested grid scans: the residual can have shallow local minima, so no bracketing method
-  // is trusted on its own; each pass narrows to the two cells around the best x_c.
-  double lo = x_max + max_gap * 1e-6, hi = x_max + max_gap, best_x = lo;
-  Line best;
-  for (int pass = 0; pass < 4; ++pass) {
-    constexpr int grid = 1000;
-    double best_sse = std::numeric_limits<double>::infinity();
-    const double step = (hi - lo) / grid;
-    for (int i = 0; i <= grid; ++i) {
-      const double x_c = lo + step * i;
-      if (const Line l = line_at(x_c); l.sse < best_sse) {
-        best_sse = l.sse;
-        best_x = x_c;
-        best = l;
-      }
-    }
-    lo = std::max(lo, best_x - step);
-    hi = best_x + step;
-  }
-  PowerDivergenceFit f{std::exp(best.intercept), best_x, -best.slope, 0.0};
+  const ScannedLine best = least_squares_scan(line_at, x_max + max_gap * 1e-6, x_max + max_gap, 1000, 4);
+  PowerDivergenceFit f{std::exp(best.line.intercept), best.parameter, -best.line.slope, 0.0};
   f.rms_log_residual = rms_log_residual(points, [&](double x) { return power_divergence_size(f, x); });
   return f;
 }
