@@ -308,10 +308,10 @@ double advance_all_hosts(World& w, FreeMotion& free, const HostRotations& rot, c
 #pragma omp parallel reduction(max : forced_sq, z0_sq, slope_sq, offset_sq)
   {
     const UpdateArrays a(w, free, rot);
-    // The perturbed sub-spheres crowd into the bed's host range: interleaved chunks of 16
-    // keep the loads even, and they are the contact stage's own split. (Each host's work
-    // is its own and the reductions are maxima, so the split changes no bit.)
-#pragma omp for schedule(static, 16)
+    // The contact stage's split: one contiguous range of hosts per thread, so each thread
+    // updates the sub-spheres its contact stage reads. (Each host's work is its own and
+    // the reductions are maxima, so the split changes no bit.)
+#pragma omp for schedule(static)
     for (long il = 0; il < nh; ++il) {
       const size_t i = static_cast<size_t>(il);
       const size_t shape = static_cast<size_t>(a.shape[i]);

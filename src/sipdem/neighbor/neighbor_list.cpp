@@ -251,7 +251,7 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
   // with the walls of each sub-sphere in index order; hosts in parallel (f writes only
   // at the sub-sphere it is given).
   auto for_each_near_wall = [&](auto&& f) {
-#pragma omp parallel for schedule(static, 16)
+#pragma omp parallel for schedule(static)
     for (long il = 0; il < n_hosts; ++il) {
       const size_t i = static_cast<size_t>(il);
       const Vec2 X{h.x[i], h.y[i]};
@@ -306,7 +306,7 @@ void index_subspheres(const Hosts& h, Keep keep, std::vector<int32_t>& begin, st
   const long n = static_cast<long>(h.size());
   begin.assign(h.size() + 1, 0);
   // Count per host, sum the offsets, then fill per host: hosts in parallel.
-#pragma omp parallel for schedule(static, 16)
+#pragma omp parallel for schedule(static)
   for (long il = 0; il < n; ++il) {
     const size_t i = static_cast<size_t>(il), m0 = static_cast<size_t>(h.sub_begin[i]);
     int32_t c = 0;
@@ -315,7 +315,7 @@ void index_subspheres(const Hosts& h, Keep keep, std::vector<int32_t>& begin, st
   }
   prefix_sum(begin);
   subs.resize(static_cast<size_t>(begin.back()));
-#pragma omp parallel for schedule(static, 16)
+#pragma omp parallel for schedule(static)
   for (long il = 0; il < n; ++il) {
     const size_t i = static_cast<size_t>(il), m0 = static_cast<size_t>(h.sub_begin[i]);
     size_t out = static_cast<size_t>(begin[i]);

@@ -256,7 +256,7 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
 
   int64_t contacts = 0, wall_contacts = 0;
   double max_overlap = 0.0;
-#pragma omp parallel for schedule(static, 16) reduction(+ : contacts, wall_contacts) reduction(max : max_overlap)
+#pragma omp parallel for schedule(static) reduction(+ : contacts, wall_contacts) reduction(max : max_overlap)
   for (long il = 0; il < n_hosts; ++il) {
     const size_t hi = static_cast<size_t>(il);
     const size_t si = static_cast<size_t>(h.sub_begin[hi]);  // the proxy
