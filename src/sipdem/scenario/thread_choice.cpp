@@ -29,7 +29,7 @@ ThreadChoice thread_choice(int requested, int cores) {
   ch.cores = std::max(1, cores);
   ch.automatic = requested <= 0 && ch.cores > 1;
   ch.threads = requested > 0 ? requested : 1;
-  ch.trial_slice = ch.automatic ? 0 : 4;
+  ch.trial_slice = ch.automatic ? 0 : ThreadChoice::trial_slices;
   return ch;
 }
 
@@ -44,10 +44,11 @@ bool record_trial_slice(ThreadChoice& ch, double wall, int64_t steps) {
   // slices 0 and 1 open the trial for their counts, 2 and 3 close it
   ch.least_wall_per_step[on] = k < 2 ? per_step : std::min(ch.least_wall_per_step[on], per_step);
   ch.trial_slice = k + 1;
+  if (k == 0) return false;
   const double ratio = ch.least_wall_per_step[0] / ch.least_wall_per_step[1];  // one thread over all cores
   const bool clear = k == 1 && (ratio > ThreadChoice::clear_ratio || ratio < 1.0 / ThreadChoice::clear_ratio);
-  if (ch.trial_slice < 4 && !clear) return false;
-  ch.trial_slice = 4;
+  if (ch.trial_slice < ThreadChoice::trial_slices && !clear) return false;
+  ch.trial_slice = ThreadChoice::trial_slices;
   ch.threads = ratio > 1.0 ? ch.cores : 1;
   return true;
 }
@@ -63,8 +64,9 @@ void advance_run_on_threads(RunState& st, const ResolvedCase& c, const RunCallba
   int64_t& slice_steps = ch.slice_steps;
   int64_t left = max_steps;  // negative: to the end
   while (!st.done && left != 0) {
-    if (ch.trial_slice == 4 && retime_due(ch, st)) ch.trial_slice = 0, slice_wall = 0.0, slice_steps = 0;
-    const bool timing = ch.trial_slice < 4;
+    if (ch.trial_slice == ThreadChoice::trial_slices && retime_due(ch, st))
+      ch.trial_slice = 0, slice_wall = 0.0, slice_steps = 0;
+    const bool timing = ch.trial_slice < ThreadChoice::trial_slices;
     const int threads = timing ? slice_threads(ch, ch.trial_slice) : ch.threads;
     int64_t n = timing ? ThreadChoice::trial_steps - slice_steps : held_chunk_steps;
     if (left > 0) n = std::min(n, left);

@@ -19,14 +19,15 @@ namespace sipdem {
 
 struct ThreadChoice {
   static constexpr int64_t trial_steps = 500;
+  static constexpr int trial_slices = 4;
   static constexpr int64_t hold_steps = 50000;
   static constexpr double clear_ratio = 1.5;
 
   bool automatic = false;  // simulation.threads = 0 on a machine of several cores
   int cores = 1;           // the other candidate besides one thread
   int threads = 1;         // the count in use
-  // While timing: the slice (0-3) due next; 4 when holding a choice.
-  int trial_slice = 4;
+  // While timing: the slice (0-3) due next; trial_slices when holding a choice.
+  int trial_slice = trial_slices;
   double least_wall_per_step[2] = {0.0, 0.0};  // this trial's, one thread and all cores, s
   // The slice being timed so far (a slice cut short by a caller's step count goes on at
   // the next call and is timed as one).
