@@ -20,7 +20,7 @@ struct SimulationDef {
   uint64_t seed = 1;
   std::optional<double> dt;   // s; empty = "auto"
   double end_time = 20.0;     // s of simulated time since the start of filling
-  int threads = 0;            // 0 = all cores
+  int threads = 0;            // 0: one thread or all cores, chosen by timing (thread_choice.hpp)
 };
 
 // particles.shape: a regular polygon of `sides`, a circle, a rectangle of `aspect_ratio`,
