@@ -38,7 +38,9 @@ struct ThreadChoice {
   size_t chosen_at_hosts = 0;
   Phase chosen_in_phase = Phase::fill;
   bool told = false;  // the first choice has been told (later ones only when they change)
-  int64_t steps_on_one = 0, steps_on_cores = 0;  // steps run on each count so far (automatic)
+  // Steps run on each count so far (automatic) by this process: a resumed run counts from
+  // its resumption, and its first choice is timed afresh.
+  int64_t steps_on_one = 0, steps_on_cores = 0;
 };
 
 // The choice for a requested count (0: automatic) on a machine of `cores` cores (one core:
