@@ -58,8 +58,8 @@ TEST(ThreadChoice, OneSlowSliceDoesNotDecide) {
 
 TEST(ThreadChoice, TimingsArePerStep) {
   ThreadChoice ch = thread_choice(0, 2);
-  record_trial_slice(ch, 1.0, 500);   // one thread: 2 ms a step
-  record_trial_slice(ch, 0.7, 300);   // all cores: 2.33 ms a step (a slice the run's end cut short)
+  record_trial_slice(ch, 1.0, 500);   // one thread
+  record_trial_slice(ch, 0.7, 300);   // all cores: less wall over fewer steps, more per step
   record_trial_slice(ch, 0.7, 300);
   EXPECT_TRUE(record_trial_slice(ch, 1.0, 500));
   EXPECT_EQ(ch.threads, 1);

@@ -50,24 +50,18 @@ Slice timed_slice(RunState& st, const ResolvedCase& c, int steps) {
 }
 
 // The two sides compared: rigid sub-spheres against siphpm or against spheropolygons, or the
-// case on one thread against `threads`.
-std::array<Side, 2> compared_sides(Compared compared, int threads) {
+// case on one thread against its own threads.
+std::array<Side, 2> compared_sides(Compared compared) {
   switch (compared) {
     case Compared::representation:
       return {Side{"rigid", {"particles.representation=subspheres", "subspheres.model=rigid"}},
               Side{"spheropolygon", {"particles.representation=spheropolygon"}}};
     case Compared::threads:
-      return {Side{"1 thread", {}, 1}, Side{fmt::format("{} threads", threads), {}, threads}};
+      return {Side{"1 thread", {}, 1}, Side{"", {}, 0}};  // named once the case's count is known
     case Compared::model:
       break;
   }
   return {Side{"rigid", {"subspheres.model=rigid"}}, Side{"siphpm", {"subspheres.model=siphpm"}}};
-}
-
-// The case's thread count (all cores for simulation.threads = 0) as --set and the file give it.
-int case_threads(const std::string& path, const std::vector<std::string>& sets) {
-  const LoadedCase lc = load_case(path, sets);
-  return lc.ok() && lc.resolved.def.simulation.threads > 0 ? lc.resolved.def.simulation.threads : omp_get_num_procs();
 }
 
 }  // namespace
@@ -79,12 +73,7 @@ double median(std::vector<double> v) {
 }
 
 int run_ratio_case(const std::string& path, const std::vector<std::string>& sets, int slice_steps, Compared compared) {
-  const std::array<Side, 2> models = compared_sides(compared, case_threads(path, sets));
-  if (models[1].threads == 1) {
-    fmt::print(stderr, "error: --compare threads: the case runs on 1 thread (simulation.threads, or a 1-core "
-                       "machine); set simulation.threads to 2 or more\nnothing was written.\n");
-    return exit_bad_input;
-  }
+  std::array<Side, 2> models = compared_sides(compared);
   for (const std::string& s : sets)
     for (const std::string& side_set : models[0].sets)
       if (s.rfind(side_set.substr(0, side_set.find('=')), 0) == 0) {
@@ -101,6 +90,14 @@ int run_ratio_case(const std::string& path, const std::vector<std::string>& sets
     c[m] = std::move(lc.resolved);
   }
   const int case_threads = c[0].def.simulation.threads > 0 ? c[0].def.simulation.threads : omp_get_num_procs();
+  if (compared == Compared::threads) {
+    if (case_threads == 1) {
+      fmt::print(stderr, "error: --compare threads: the case runs on 1 thread (simulation.threads, or a 1-core "
+                         "machine); set simulation.threads to 2 or more\nnothing was written.\n");
+      return exit_bad_input;
+    }
+    models[1].name = fmt::format("{} threads", case_threads);
+  }
   const std::array<int, 2> threads{models[0].threads > 0 ? models[0].threads : case_threads,
                                    models[1].threads > 0 ? models[1].threads : case_threads};
   const std::string &a = models[0].name, &b = models[1].name;
