@@ -51,6 +51,7 @@ add_library(sipdem_core
   src/sipdem/world/world.cpp
   src/sipdem/neighbor/neighbor_list.cpp
   src/sipdem/neighbor/spatial_order.cpp
+  src/sipdem/neighbor/work_split.cpp
   src/sipdem/integrate/time_step.cpp
   src/sipdem/integrate/host_integration.cpp
   src/sipdem/integrate/stepper.cpp

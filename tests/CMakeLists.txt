@@ -28,6 +28,7 @@ add_executable(sipdem_tests
   test_mixture.cpp
   test_mixture_siphpm.cpp
   test_thread_choice.cpp
+  test_work_split.cpp
 )
 target_compile_options(sipdem_tests PRIVATE ${SIPDEM_FLAGS})
 target_link_libraries(sipdem_tests PRIVATE sipdem_io GTest::gtest_main)

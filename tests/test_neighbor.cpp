@@ -113,6 +113,29 @@ TEST(NeighborList, HoldsExactlyThePairsWithinCutoffOfDifferentHosts) {
       EXPECT_EQ(list.partner[static_cast<size_t>(list.col_pair[static_cast<size_t>(k)])], static_cast<int32_t>(j));
 }
 
+// The work the threads split by (work_split.hpp): per host, the contact stage visits its
+// listed sub-spheres, their rows and walls; the gather its sub-spheres' pairs as the j side.
+TEST(NeighborList, HostWorkCountsWhatTheContactStageAndTheGatherVisit) {
+  Scene sc = jittered_hexagons(12, 10, 11);
+  NeighborList none, list;
+  build_neighbor_list(sc.w, sc.s, none, list);
+  const Hosts& h = sc.w.hosts;
+  ASSERT_EQ(list.contact_work.size(), h.size() + 1);
+  ASSERT_EQ(list.gather_work.size(), h.size() + 1);
+  for (size_t i = 0; i < h.size(); ++i) {
+    int64_t listed = 0, rows = 0, cols = 0;
+    for (int32_t m = h.sub_begin[i]; m < h.sub_begin[i] + h.sub_count[i]; ++m) {
+      const size_t sm = static_cast<size_t>(m);
+      const int64_t row = list.row_begin[sm + 1] - list.row_begin[sm], walls = list.wall_begin[sm + 1] - list.wall_begin[sm];
+      listed += row + walls > 0;
+      rows += row + walls;
+      cols += std::count(list.partner.begin(), list.partner.end(), m);
+    }
+    EXPECT_EQ(list.contact_work[i + 1] - list.contact_work[i], 2 + listed + rows) << "host " << i;
+    EXPECT_EQ(list.gather_work[i + 1] - list.gather_work[i], 2 + cols) << "host " << i;
+  }
+}
+
 TEST(SpatialOrder, KeepsEachUndroppedHostOnceAndGroupsNeighboursInMemory) {
   Scene sc = jittered_hexagons(12, 10, 3);
   std::vector<char> drop(sc.w.hosts.size(), 0);

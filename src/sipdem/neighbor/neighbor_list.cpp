@@ -330,6 +330,20 @@ void index_listed_subspheres(const Hosts& h, NeighborList& list) {
     return list.row_begin[m + 1] > list.row_begin[m] || list.wall_begin[m + 1] > list.wall_begin[m];
   };
   index_subspheres(h, listed, list.listed_sub_begin, list.listed_sub);
+  // A host costs a few pair visits by itself (its pose, its sums); each listed sub-sphere,
+  // pair and wall one more.
+  constexpr int64_t host_cost = 2;
+  const size_t n = h.size();
+  list.contact_work.assign(n + 1, 0);
+  list.gather_work.assign(n + 1, 0);
+  for (size_t i = 0; i < n; ++i) {
+    const size_t m0 = static_cast<size_t>(h.sub_begin[i]), m1 = m0 + static_cast<size_t>(h.sub_count[i]);
+    const int64_t listed_subs = list.listed_sub_begin[i + 1] - list.listed_sub_begin[i];
+    const int64_t rows = list.row_begin[m1] - list.row_begin[m0], walls = list.wall_begin[m1] - list.wall_begin[m0];
+    const int64_t cols = list.col_begin[m1] - list.col_begin[m0];
+    list.contact_work[i + 1] = list.contact_work[i] + host_cost + listed_subs + rows + walls;
+    list.gather_work[i + 1] = list.gather_work[i] + host_cost + cols;
+  }
 }
 
 double list_staleness(const World& w, const NeighborList& list, double deviation) {

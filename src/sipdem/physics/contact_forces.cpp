@@ -5,6 +5,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "sipdem/neighbor/work_split.hpp"
 #include "sipdem/physics/contact_law.hpp"
 
 namespace sipdem {
@@ -192,17 +193,17 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
   const double two_zeta_wall_sqrt_k = 2.0 * model.zeta_wall * std::sqrt(model.k_n);
   const long n_hosts = static_cast<long>(w.hosts.size());
 
-  // Each thread takes one contiguous range of hosts (as in every host loop of a step):
-  // hosts near in index are near in space, so what one thread writes the other seldom
-  // reads. Each host's sums are its own, so the split does not change a bit of the result.
+  // Each thread takes one contiguous range of hosts of equal work (work_split.hpp): hosts
+  // near in index are near in space, so what one thread writes the other seldom reads.
+  // Each host's sums are its own, so the split does not change a bit of the result.
   int64_t contacts = 0, wall_contacts = 0;
   double max_overlap = 0.0;
 #pragma omp parallel reduction(+ : contacts, wall_contacts) reduction(max : max_overlap)
   {
     const StageArrays a(w, rot, free, list, out);
     HostPairCounts counts;
-#pragma omp for schedule(static)
-    for (long il = 0; il < n_hosts; ++il) {
+    const HostRange range = thread_work_range(list.contact_work, n_hosts);
+    for (long il = range.begin; il < range.end; ++il) {
       const size_t hi = static_cast<size_t>(il);
       const HostPlacement<Motion> host_i = host_placement<Motion>(a, hi);
       if constexpr (per_host_pair) count_host_pairs<Motion>(w, a, hi, host_i, counts);
@@ -345,8 +346,8 @@ void gather(World& w, const NeighborList& list, const PairForces& pf, double dra
 #pragma omp parallel
   {
     const GatherArrays a(w, list, pf);
-#pragma omp for schedule(static)
-    for (long il = 0; il < n; ++il) {
+    const HostRange range = thread_work_range(list.gather_work, n);
+    for (long il = range.begin; il < range.end; ++il) {
       const size_t i = static_cast<size_t>(il);
       // Rotational drag with the same time constant as the translational one: c I / M.
       // Read only with a drag: a fixed host (inv_inertia = 0) would make it 0/0.

@@ -5,6 +5,7 @@
 
 #include "sipdem/geometry/convex_pieces.hpp"
 #include "sipdem/geometry/spheropolygon.hpp"
+#include "sipdem/neighbor/work_split.hpp"
 #include "sipdem/physics/contact_law.hpp"
 
 namespace sipdem {
@@ -256,126 +257,130 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
 
   int64_t contacts = 0, wall_contacts = 0;
   double max_overlap = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : contacts, wall_contacts) reduction(max : max_overlap)
-  for (long il = 0; il < n_hosts; ++il) {
-    const size_t hi = static_cast<size_t>(il);
-    const size_t si = static_cast<size_t>(h.sub_begin[hi]);  // the proxy
-    const Vec2 Xi{h.x[hi], h.y[hi]};
-    const size_t piece_i = static_cast<size_t>(cores.piece_begin[hi]);
-    const PlacedCore core_i = placed_piece(cores, piece_i);
-    const bool pieces_i = several_pieces(hi);
-    thread_local std::vector<PieceManifold> found;
-    Vec2 f_host;
-    double t_host = 0.0;
-    for (int32_t k = list.row_begin[si]; k < list.row_begin[si + 1]; ++k) {
-      const size_t sk = static_cast<size_t>(k);
-      const size_t hj = static_cast<size_t>(w.subs.host[static_cast<size_t>(list.partner[sk])]);
-      ManifoldHistory& rec = list.manifold_history[sk];
-      const Vec2 d = Xi - Vec2{h.x[hj], h.y[hj]};
-      const double reach = h.reach[hi] + h.reach[hj];
-      const bool i_is_a = h.id[hi] < h.id[hj];
-      const size_t a = i_is_a ? hi : hj, b = i_is_a ? hj : hi;
-      const bool pieces = pieces_i || several_pieces(hj);
-      // the bounding discs first: most listed pairs are apart
-      Manifold m;
-      int points = 0;
-      if (dot(d, d) < reach * reach) {
-        if (pieces) {
-          points = host_manifolds(cores, a, b, found);
-        } else {
-          const PlacedCore core_j = placed_piece(cores, static_cast<size_t>(cores.piece_begin[hj]));
-          m = i_is_a ? collide_spheropolygons(core_i, core_j, rec.axis) : collide_spheropolygons(core_j, core_i, rec.axis);
-          points = m.count;
-        }
-      }
-      if (points == 0) {
-        out.active[sk] = 0;
-        if (pieces) {
-          list.piece_history[sk] = PieceHistory{};
-        } else if (rec.feature[0] != -1 || rec.feature[1] != -1) {
-          forget_springs(rec);
-        }
-        continue;
-      }
-      contacts += points;
-      // m_eff from the inverse masses, so a fixed host (inv_mass 0) acts as a wall
-      const double eta = two_zeta_sqrt_k / std::sqrt(h.inv_mass[hi] + h.inv_mass[hj]);
-      const double mu = pair_friction(model, w, hi, hj);
-      PairResult r;
-      if (pieces) {
-        for (const PieceManifold& f : found)
-          for (int q = 0; q < f.m.count; ++q) max_overlap = std::max(max_overlap, f.m.points[q].overlap);
-        r = piece_forces(h, found, points, a, static_cast<long>(b), model.k_n, model.k_t, eta, mu, dt,
-                         list.piece_history[sk]);
-      } else {
-        for (int q = 0; q < m.count; ++q) max_overlap = std::max(max_overlap, m.points[q].overlap);
-        r = manifold_forces(h, m, a, static_cast<long>(b), model.k_n, model.k_t, eta, mu, dt, rec, m.count);
-        keep_springs(rec, r.rec);
-      }
-      const Vec2 f_i = i_is_a ? r.force : r.force * -1.0;
-      f_host += f_i;
-      t_host += i_is_a ? r.torque_a : r.torque_b;
-      out.active[sk] = f_i.x != 0.0 || f_i.y != 0.0;
-      out.fx[sk] = -f_i.x;
-      out.fy[sk] = -f_i.y;
-      out.t_host[sk] = i_is_a ? r.torque_b : r.torque_a;
-    }
-    for (int32_t k = list.wall_begin[si]; k < list.wall_begin[si + 1]; ++k) {
-      const size_t sk = static_cast<size_t>(k);
-      const Wall& wl = w.walls[static_cast<size_t>(list.wall[sk])];
-      ManifoldHistory& rec = list.wall_manifold_history[sk];
-      Manifold m;
-      int points = 0;
-      if (wl.active) {
-        // the wall as a two-vertex core of its radius (0 for a segment), its edges facing either
-        // way (core_edge_normals)
-        const Vec2 segment[2] = {wl.a, wl.b};
-        const bool disc = wl.a.x == wl.b.x && wl.a.y == wl.b.y;  // a disc wall is a point core of its radius
-        const Vec2 e = wl.b - wl.a;
-        const Vec2 n = disc ? Vec2{} : Vec2{e.y, -e.x} * (1.0 / norm(e));
-        const Vec2 wall_normal[2] = {n, -n};
-        const PlacedCore wall_core{segment, wall_normal, disc ? 1 : 2, wl.radius, 0.0};
-        if (pieces_i) {
-          found.clear();
-          for (int32_t p = cores.piece_begin[hi]; p < cores.piece_begin[hi + 1]; ++p) {
-            Manifold mp = collide_spheropolygons(placed_piece(cores, static_cast<size_t>(p)), wall_core);
-            keep_outline_points(cores, mp, p, -1);
-            if (mp.count == 0) continue;
-            found.push_back({p - cores.piece_begin[hi], 0, mp});
-            points += mp.count;
+#pragma omp parallel reduction(+ : contacts, wall_contacts) reduction(max : max_overlap)
+  {
+    const HostRange range = thread_work_range(list.contact_work, n_hosts);
+    for (long il = range.begin; il < range.end; ++il) {
+      const size_t hi = static_cast<size_t>(il);
+      const size_t si = static_cast<size_t>(h.sub_begin[hi]);  // the proxy
+      const Vec2 Xi{h.x[hi], h.y[hi]};
+      const size_t piece_i = static_cast<size_t>(cores.piece_begin[hi]);
+      const PlacedCore core_i = placed_piece(cores, piece_i);
+      const bool pieces_i = several_pieces(hi);
+      thread_local std::vector<PieceManifold> found;
+      Vec2 f_host;
+      double t_host = 0.0;
+      for (int32_t k = list.row_begin[si]; k < list.row_begin[si + 1]; ++k) {
+        const size_t sk = static_cast<size_t>(k);
+        const size_t hj = static_cast<size_t>(w.subs.host[static_cast<size_t>(list.partner[sk])]);
+        ManifoldHistory& rec = list.manifold_history[sk];
+        const Vec2 d = Xi - Vec2{h.x[hj], h.y[hj]};
+        const double reach = h.reach[hi] + h.reach[hj];
+        const bool i_is_a = h.id[hi] < h.id[hj];
+        const size_t a = i_is_a ? hi : hj, b = i_is_a ? hj : hi;
+        const bool pieces = pieces_i || several_pieces(hj);
+        // the bounding discs first: most listed pairs are apart
+        Manifold m;
+        int points = 0;
+        if (dot(d, d) < reach * reach) {
+          if (pieces) {
+            points = host_manifolds(cores, a, b, found);
+          } else {
+            const PlacedCore core_j = placed_piece(cores, static_cast<size_t>(cores.piece_begin[hj]));
+            m = i_is_a ? collide_spheropolygons(core_i, core_j, rec.axis)
+                       : collide_spheropolygons(core_j, core_i, rec.axis);
+            points = m.count;
           }
+        }
+        if (points == 0) {
+          out.active[sk] = 0;
+          if (pieces) {
+            list.piece_history[sk] = PieceHistory{};
+          } else if (rec.feature[0] != -1 || rec.feature[1] != -1) {
+            forget_springs(rec);
+          }
+          continue;
+        }
+        contacts += points;
+        // m_eff from the inverse masses, so a fixed host (inv_mass 0) acts as a wall
+        const double eta = two_zeta_sqrt_k / std::sqrt(h.inv_mass[hi] + h.inv_mass[hj]);
+        const double mu = pair_friction(model, w, hi, hj);
+        PairResult r;
+        if (pieces) {
+          for (const PieceManifold& f : found)
+            for (int q = 0; q < f.m.count; ++q) max_overlap = std::max(max_overlap, f.m.points[q].overlap);
+          r = piece_forces(h, found, points, a, static_cast<long>(b), model.k_n, model.k_t, eta, mu, dt,
+                           list.piece_history[sk]);
         } else {
-          m = collide_spheropolygons(core_i, wall_core, rec.axis);
-          points = m.count;
+          for (int q = 0; q < m.count; ++q) max_overlap = std::max(max_overlap, m.points[q].overlap);
+          r = manifold_forces(h, m, a, static_cast<long>(b), model.k_n, model.k_t, eta, mu, dt, rec, m.count);
+          keep_springs(rec, r.rec);
         }
+        const Vec2 f_i = i_is_a ? r.force : r.force * -1.0;
+        f_host += f_i;
+        t_host += i_is_a ? r.torque_a : r.torque_b;
+        out.active[sk] = f_i.x != 0.0 || f_i.y != 0.0;
+        out.fx[sk] = -f_i.x;
+        out.fy[sk] = -f_i.y;
+        out.t_host[sk] = i_is_a ? r.torque_b : r.torque_a;
       }
-      if (points == 0) {
+      for (int32_t k = list.wall_begin[si]; k < list.wall_begin[si + 1]; ++k) {
+        const size_t sk = static_cast<size_t>(k);
+        const Wall& wl = w.walls[static_cast<size_t>(list.wall[sk])];
+        ManifoldHistory& rec = list.wall_manifold_history[sk];
+        Manifold m;
+        int points = 0;
+        if (wl.active) {
+          // the wall as a two-vertex core of its radius (0 for a segment), its edges facing either
+          // way (core_edge_normals)
+          const Vec2 segment[2] = {wl.a, wl.b};
+          const bool disc = wl.a.x == wl.b.x && wl.a.y == wl.b.y;  // a disc wall is a point core of its radius
+          const Vec2 e = wl.b - wl.a;
+          const Vec2 n = disc ? Vec2{} : Vec2{e.y, -e.x} * (1.0 / norm(e));
+          const Vec2 wall_normal[2] = {n, -n};
+          const PlacedCore wall_core{segment, wall_normal, disc ? 1 : 2, wl.radius, 0.0};
+          if (pieces_i) {
+            found.clear();
+            for (int32_t p = cores.piece_begin[hi]; p < cores.piece_begin[hi + 1]; ++p) {
+              Manifold mp = collide_spheropolygons(placed_piece(cores, static_cast<size_t>(p)), wall_core);
+              keep_outline_points(cores, mp, p, -1);
+              if (mp.count == 0) continue;
+              found.push_back({p - cores.piece_begin[hi], 0, mp});
+              points += mp.count;
+            }
+          } else {
+            m = collide_spheropolygons(core_i, wall_core, rec.axis);
+            points = m.count;
+          }
+        }
+        if (points == 0) {
+          if (pieces_i) {
+            list.wall_piece_history[sk] = PieceHistory{};
+          } else if (rec.feature[0] != -1 || rec.feature[1] != -1) {
+            forget_springs(rec);
+          }
+          continue;
+        }
+        wall_contacts += points;
+        const double eta = two_zeta_wall_sqrt_k / std::sqrt(h.inv_mass[hi]);
+        PairResult r;
         if (pieces_i) {
-          list.wall_piece_history[sk] = PieceHistory{};
-        } else if (rec.feature[0] != -1 || rec.feature[1] != -1) {
-          forget_springs(rec);
+          for (const PieceManifold& f : found)
+            for (int q = 0; q < f.m.count; ++q) max_overlap = std::max(max_overlap, f.m.points[q].overlap);
+          r = piece_forces(h, found, points, hi, -1, model.k_n, model.k_t, eta, wl.friction, dt,
+                           list.wall_piece_history[sk]);
+        } else {
+          for (int q = 0; q < m.count; ++q) max_overlap = std::max(max_overlap, m.points[q].overlap);
+          r = manifold_forces(h, m, hi, -1, model.k_n, model.k_t, eta, wl.friction, dt, rec, m.count);
+          keep_springs(rec, r.rec);
         }
-        continue;
+        f_host += r.force;
+        t_host += r.torque_a;
       }
-      wall_contacts += points;
-      const double eta = two_zeta_wall_sqrt_k / std::sqrt(h.inv_mass[hi]);
-      PairResult r;
-      if (pieces_i) {
-        for (const PieceManifold& f : found)
-          for (int q = 0; q < f.m.count; ++q) max_overlap = std::max(max_overlap, f.m.points[q].overlap);
-        r = piece_forces(h, found, points, hi, -1, model.k_n, model.k_t, eta, wl.friction, dt,
-                         list.wall_piece_history[sk]);
-      } else {
-        for (int q = 0; q < m.count; ++q) max_overlap = std::max(max_overlap, m.points[q].overlap);
-        r = manifold_forces(h, m, hi, -1, model.k_n, model.k_t, eta, wl.friction, dt, rec, m.count);
-        keep_springs(rec, r.rec);
-      }
-      f_host += r.force;
-      t_host += r.torque_a;
+      w.hosts.fx[hi] = f_host.x;
+      w.hosts.fy[hi] = f_host.y;
+      w.hosts.torque[hi] = t_host;
     }
-    w.hosts.fx[hi] = f_host.x;
-    w.hosts.fy[hi] = f_host.y;
-    w.hosts.torque[hi] = t_host;
   }
   gather_slaved_reactions(w, list, out, drag);
   return {contacts, wall_contacts, max_overlap};
