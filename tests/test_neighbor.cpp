@@ -113,26 +113,33 @@ TEST(NeighborList, HoldsExactlyThePairsWithinCutoffOfDifferentHosts) {
       EXPECT_EQ(list.partner[static_cast<size_t>(list.col_pair[static_cast<size_t>(k)])], static_cast<int32_t>(j));
 }
 
-// The work the threads split by (work_split.hpp): per host, the contact stage visits its
-// listed sub-spheres, their rows and walls; the gather its sub-spheres' pairs as the j side.
-TEST(NeighborList, HostWorkCountsWhatTheContactStageAndTheGatherVisit) {
+// The work the threads split by (work_split.hpp): per host, its listed sub-spheres, its
+// pairs on either side and its walls, with 3 more for a pair of its rows whose spring is
+// set (it touched) and 1 more for such a pair on the j side.
+TEST(NeighborList, HostWorkCountsThePairsEachHostVisitsAndTheirTouches) {
   Scene sc = jittered_hexagons(12, 10, 11);
   NeighborList none, list;
   build_neighbor_list(sc.w, sc.s, none, list);
+  for (size_t k = 0; k < list.history.size(); k += 3) list.history[k] = 1e-9;
+  index_listed_subspheres(sc.w.hosts, list);
   const Hosts& h = sc.w.hosts;
-  ASSERT_EQ(list.contact_work.size(), h.size() + 1);
-  ASSERT_EQ(list.gather_work.size(), h.size() + 1);
+  ASSERT_EQ(list.host_work.size(), h.size() + 1);
+  EXPECT_EQ(list.host_work[0], 0);
   for (size_t i = 0; i < h.size(); ++i) {
-    int64_t listed = 0, rows = 0, cols = 0;
+    int64_t expected = 2;
     for (int32_t m = h.sub_begin[i]; m < h.sub_begin[i] + h.sub_count[i]; ++m) {
       const size_t sm = static_cast<size_t>(m);
-      const int64_t row = list.row_begin[sm + 1] - list.row_begin[sm], walls = list.wall_begin[sm + 1] - list.wall_begin[sm];
-      listed += row + walls > 0;
-      rows += row + walls;
-      cols += std::count(list.partner.begin(), list.partner.end(), m);
+      const int32_t walls = list.wall_begin[sm + 1] - list.wall_begin[sm];
+      expected += walls + (list.row_begin[sm + 1] > list.row_begin[sm] || walls > 0 ? 1 : 0);
+      for (size_t k = 0; k < list.partner.size(); ++k) {
+        const bool row = k >= static_cast<size_t>(list.row_begin[sm]) && k < static_cast<size_t>(list.row_begin[sm + 1]);
+        const bool col = list.partner[k] == m;
+        const bool touched = k % 3 == 0;
+        if (row) expected += touched ? 4 : 1;
+        if (col) expected += touched ? 2 : 1;
+      }
     }
-    EXPECT_EQ(list.contact_work[i + 1] - list.contact_work[i], 2 + listed + rows) << "host " << i;
-    EXPECT_EQ(list.gather_work[i + 1] - list.gather_work[i], 2 + cols) << "host " << i;
+    EXPECT_EQ(list.host_work[i + 1] - list.host_work[i], expected) << "host " << i;
   }
 }
 

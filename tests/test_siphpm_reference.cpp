@@ -106,7 +106,7 @@ void expect_matches_reference(const Variant& v) {
   }
   RestoringReaction reaction;
   RestoringPropagators propagators;
-  advance_subspheres_siphpm(w, free, rot, p, dt, reaction, propagators);
+  advance_subspheres_siphpm(w, free, rot, p, dt, reaction, propagators, {});
   const double rate_scale = dt;  // a rate times dt: a length, to compare with dzeta
   double worst = 0.0;
   for (size_t m = 0; m < b.size(); ++m) {

@@ -1,5 +1,7 @@
 #include "sipdem/integrate/host_integration.hpp"
 
+#include "sipdem/neighbor/work_split.hpp"
+
 namespace sipdem {
 
 namespace {
@@ -11,21 +13,27 @@ inline void kick_host(Hosts& h, size_t i, double half_dt) {
 }
 }  // namespace
 
-void kick_hosts(Hosts& h, double half_dt) {
+void kick_hosts(Hosts& h, double half_dt, const std::vector<int64_t>& host_work) {
   const long n = static_cast<long>(h.size());
-#pragma omp parallel for schedule(static)
-  for (long il = 0; il < n; ++il) kick_host(h, static_cast<size_t>(il), half_dt);
+#pragma omp parallel
+  {
+    const HostRange range = thread_work_range(host_work, n);
+    for (long il = range.begin; il < range.end; ++il) kick_host(h, static_cast<size_t>(il), half_dt);
+  }
 }
 
-void kick_drift_hosts(Hosts& h, double half_dt, double dt) {
+void kick_drift_hosts(Hosts& h, double half_dt, double dt, const std::vector<int64_t>& host_work) {
   const long n = static_cast<long>(h.size());
-#pragma omp parallel for schedule(static)
-  for (long il = 0; il < n; ++il) {
-    const size_t i = static_cast<size_t>(il);
-    kick_host(h, i, half_dt);
-    h.x[i] += dt * h.vx[i];
-    h.y[i] += dt * h.vy[i];
-    h.angle[i] += dt * h.omega[i];
+#pragma omp parallel
+  {
+    const HostRange range = thread_work_range(host_work, n);
+    for (long il = range.begin; il < range.end; ++il) {
+      const size_t i = static_cast<size_t>(il);
+      kick_host(h, i, half_dt);
+      h.x[i] += dt * h.vx[i];
+      h.y[i] += dt * h.vy[i];
+      h.angle[i] += dt * h.omega[i];
+    }
   }
 }
 

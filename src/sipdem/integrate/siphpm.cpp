@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "sipdem/geometry/packed_vec2.hpp"
+#include "sipdem/neighbor/work_split.hpp"
 
 namespace sipdem {
 
@@ -300,7 +301,8 @@ namespace {
 // that each carries only the state its sub-sphere step reads.
 template <bool Linear>
 double advance_all_hosts(World& w, FreeMotion& free, const HostRotations& rot, const SiphpmParams& p, double dt,
-                         RestoringReaction& reaction, const RestoringPropagators& cache) {
+                         RestoringReaction& reaction, const RestoringPropagators& cache,
+                         const std::vector<int64_t>& host_work) {
   const Vec2 g = w.gravity;
   const bool keep_all = steps_every_subsphere(p);
   const long nh = static_cast<long>(w.hosts.size());
@@ -311,8 +313,8 @@ double advance_all_hosts(World& w, FreeMotion& free, const HostRotations& rot, c
     // The contact stage's split: one contiguous range of hosts per thread, so each thread
     // updates the sub-spheres its contact stage reads. (Each host's work is its own and
     // the reductions are maxima, so the split changes no bit.)
-#pragma omp for schedule(static)
-    for (long il = 0; il < nh; ++il) {
+    const HostRange range = thread_work_range(host_work, nh);
+    for (long il = range.begin; il < range.end; ++il) {
       const size_t i = static_cast<size_t>(il);
       const size_t shape = static_cast<size_t>(a.shape[i]);
       const RestoringSpring& sp = p.springs[shape];
@@ -372,7 +374,8 @@ double advance_all_hosts(World& w, FreeMotion& free, const HostRotations& rot, c
 }  // namespace
 
 double advance_subspheres_siphpm(World& w, FreeMotion& free, const HostRotations& rot, const SiphpmParams& p,
-                                 double dt, RestoringReaction& reaction, RestoringPropagators& cache) {
+                                 double dt, RestoringReaction& reaction, RestoringPropagators& cache,
+                                 const std::vector<int64_t>& host_work) {
   if (p.reaction) {
     reaction.fx.assign(w.hosts.size(), 0.0);
     reaction.fy.assign(w.hosts.size(), 0.0);
@@ -380,8 +383,8 @@ double advance_subspheres_siphpm(World& w, FreeMotion& free, const HostRotations
   }
   free.frames.resize(w.hosts.size());
   update_propagators(cache, p, dt);
-  if (uses_free_response(p)) return advance_all_hosts<true>(w, free, rot, p, dt, reaction, cache);
-  return advance_all_hosts<false>(w, free, rot, p, dt, reaction, cache);
+  if (uses_free_response(p)) return advance_all_hosts<true>(w, free, rot, p, dt, reaction, cache, host_work);
+  return advance_all_hosts<false>(w, free, rot, p, dt, reaction, cache, host_work);
 }
 
 void index_perturbed_subspheres(World& w, const SiphpmParams& p, PerturbedSubSpheres& out) {

@@ -111,9 +111,11 @@ bool steps_every_subsphere(const SiphpmParams& p);
 // sub-spheres' prev_vx, prev_vy). Returns a bound on the largest |dzeta| (the largest
 // itself over the sub-spheres that advance_one steps, the explicit integrator's and the
 // reaction's).
-// `cache` holds each shape's propagators between calls.
+// `cache` holds each shape's propagators between calls. Each thread takes the hosts of the
+// contact stage's range (`host_work`, the neighbour list's; work_split.hpp).
 double advance_subspheres_siphpm(World& w, FreeMotion& free, const HostRotations& rot, const SiphpmParams& p,
-                                 double dt, RestoringReaction& reaction, RestoringPropagators& cache);
+                                 double dt, RestoringReaction& reaction, RestoringPropagators& cache,
+                                 const std::vector<int64_t>& host_work);
 
 // Lists each host's perturbed sub-spheres from their flags (all of them flagged first where
 // steps_every_subsphere): at every neighbour-list build, after which sub-spheres may

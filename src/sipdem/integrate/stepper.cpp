@@ -58,21 +58,22 @@ void prepare(World& w, Stepper& s) {
 
 void step(World& w, Stepper& s) {
   Hosts& h = w.hosts;
-  kick_drift_hosts(h, 0.5 * s.dt, s.dt);
+  kick_drift_hosts(h, 0.5 * s.dt, s.dt, s.list.host_work);
   w.time += s.dt;  // the poses, and below the deviations, are those of the step's end
   compute_host_rotations(h, s.rotations);
   // No sub-sphere is placed here: the contact stage places the listed ones from the host
   // poses (siphpm: from the free frames and placement offsets this update writes),
   // sync_subspheres all of them on demand.
   if (s.model == Model::siphpm)
-    s.max_deviation = advance_subspheres_siphpm(w, s.free, s.rotations, s.siphpm, s.dt, s.reaction, s.propagators);
+    s.max_deviation = advance_subspheres_siphpm(w, s.free, s.rotations, s.siphpm, s.dt, s.reaction, s.propagators,
+                                               s.list.host_work);
   s.staleness = list_staleness(w, s.list, s.max_deviation);
   if (s.staleness > 1.0) {  // some sub-sphere may have moved more than skin/2
     rebuild_neighbors(w, s);
     s.staleness = list_staleness(w, s.list, s.max_deviation);
   }
   compute_forces(w, s);
-  kick_hosts(h, 0.5 * s.dt);
+  kick_hosts(h, 0.5 * s.dt, s.list.host_work);
 }
 
 }  // namespace sipdem

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 #include <utility>
 
@@ -330,20 +331,32 @@ void index_listed_subspheres(const Hosts& h, NeighborList& list) {
     return list.row_begin[m + 1] > list.row_begin[m] || list.wall_begin[m + 1] > list.wall_begin[m];
   };
   index_subspheres(h, listed, list.listed_sub_begin, list.listed_sub);
-  // A host costs a few pair visits by itself (its pose, its sums); each listed sub-sphere,
-  // pair and wall one more.
-  constexpr int64_t host_cost = 2;
-  const size_t n = h.size();
-  list.contact_work.assign(n + 1, 0);
-  list.gather_work.assign(n + 1, 0);
-  for (size_t i = 0; i < n; ++i) {
+  // A host's work in pair visits: a few for itself (its pose, its sums), one per listed
+  // sub-sphere, per pair on either side and per wall, and touch_cost more per pair or wall
+  // whose spring is set (it touched at the last step): the contact law costs several
+  // distance tests.
+  constexpr int64_t host_cost = 2, touch_cost = 3;
+  const auto touched = [&](const std::vector<double>& spring, const std::vector<ManifoldHistory>& manifold, size_t k) {
+    return (k < spring.size() && spring[k] != 0.0) || (k < manifold.size() && manifold[k].feature[0] >= 0);
+  };
+  const long n = static_cast<long>(h.size());
+  list.host_work.assign(h.size() + 1, 0);
+#pragma omp parallel for schedule(static)
+  for (long il = 0; il < n; ++il) {
+    const size_t i = static_cast<size_t>(il);
     const size_t m0 = static_cast<size_t>(h.sub_begin[i]), m1 = m0 + static_cast<size_t>(h.sub_count[i]);
-    const int64_t listed_subs = list.listed_sub_begin[i + 1] - list.listed_sub_begin[i];
-    const int64_t rows = list.row_begin[m1] - list.row_begin[m0], walls = list.wall_begin[m1] - list.wall_begin[m0];
-    const int64_t cols = list.col_begin[m1] - list.col_begin[m0];
-    list.contact_work[i + 1] = list.contact_work[i] + host_cost + listed_subs + rows + walls;
-    list.gather_work[i + 1] = list.gather_work[i] + host_cost + cols;
+    int64_t work = host_cost + (list.listed_sub_begin[i + 1] - list.listed_sub_begin[i]);
+    for (size_t k = static_cast<size_t>(list.row_begin[m0]); k < static_cast<size_t>(list.row_begin[m1]); ++k)
+      work += 1 + (touched(list.history, list.manifold_history, k) ? touch_cost : 0);
+    for (size_t k = static_cast<size_t>(list.wall_begin[m0]); k < static_cast<size_t>(list.wall_begin[m1]); ++k)
+      work += 1 + (touched(list.wall_history, list.wall_manifold_history, k) ? touch_cost : 0);
+    for (int32_t c = list.col_begin[m0]; c < list.col_begin[m1]; ++c) {
+      const size_t k = static_cast<size_t>(list.col_pair[static_cast<size_t>(c)]);
+      work += 1 + (touched(list.history, list.manifold_history, k) ? 1 : 0);
+    }
+    list.host_work[i + 1] = work;
   }
+  std::partial_sum(list.host_work.begin(), list.host_work.end(), list.host_work.begin());
 }
 
 double list_staleness(const World& w, const NeighborList& list, double deviation) {

@@ -74,10 +74,11 @@ struct NeighborList {
   // the ones the contact stage visits.
   std::vector<int32_t> listed_sub_begin;  // size n_host + 1: each host's range of listed_sub
   std::vector<int32_t> listed_sub;        // sub-sphere indices, ascending
-  // The work of each host in the contact stage (its listed sub-spheres, their pairs as the
-  // i side and their walls) and in the gather (its pairs as the j side), as prefix sums
-  // over hosts (size n_host + 1), from which each thread takes its range (work_split.hpp).
-  std::vector<int64_t> contact_work, gather_work;
+  // The work of each host in a step, as prefix sums over hosts (size n_host + 1): its
+  // listed sub-spheres, their pairs as the i side and their walls (the contact stage), its
+  // pairs as the j side (the gather), more for those that touched at the last step. Every
+  // host loop of a step gives each thread the range of equal work (work_split.hpp).
+  std::vector<int64_t> host_work;
   std::vector<double> x_ref, y_ref, angle_ref;  // host poses at the build
   double skin = 0.0;
   double deviation_ref = 0.0;       // largest |dzeta| at the build (siphpm), m
@@ -94,7 +95,7 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
 
 // Fills listed_sub_begin and listed_sub from the rows and wall lists: the sub-spheres the
 // contact stage visits, those with a row of pairs or a wall (one that is only ever the
-// j side gets its share through the gather); then contact_work and gather_work. Part of
+// j side gets its share through the gather); then host_work. Part of
 // every build; derived, so a checkpoint does not store it.
 void index_listed_subspheres(const Hosts& h, NeighborList& list);
 

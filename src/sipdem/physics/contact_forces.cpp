@@ -202,7 +202,7 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
   {
     const StageArrays a(w, rot, free, list, out);
     HostPairCounts counts;
-    const HostRange range = thread_work_range(list.contact_work, n_hosts);
+    const HostRange range = thread_work_range(list.host_work, n_hosts);
     for (long il = range.begin; il < range.end; ++il) {
       const size_t hi = static_cast<size_t>(il);
       const HostPlacement<Motion> host_i = host_placement<Motion>(a, hi);
@@ -346,7 +346,7 @@ void gather(World& w, const NeighborList& list, const PairForces& pf, double dra
 #pragma omp parallel
   {
     const GatherArrays a(w, list, pf);
-    const HostRange range = thread_work_range(list.gather_work, n);
+    const HostRange range = thread_work_range(list.host_work, n);
     for (long il = range.begin; il < range.end; ++il) {
       const size_t i = static_cast<size_t>(il);
       // Rotational drag with the same time constant as the translational one: c I / M.

@@ -259,7 +259,7 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
   double max_overlap = 0.0;
 #pragma omp parallel reduction(+ : contacts, wall_contacts) reduction(max : max_overlap)
   {
-    const HostRange range = thread_work_range(list.contact_work, n_hosts);
+    const HostRange range = thread_work_range(list.host_work, n_hosts);
     for (long il = range.begin; il < range.end; ++il) {
       const size_t hi = static_cast<size_t>(il);
       const size_t si = static_cast<size_t>(h.sub_begin[hi]);  // the proxy
