@@ -69,8 +69,8 @@ void BM_SiphpmUpdate(benchmark::State& state) {
   compute_host_rotations(st.world.hosts, s.rotations);
   int64_t perturbed = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(advance_subspheres_siphpm(st.world, s.free, s.rotations, s.siphpm, s.dt, s.reaction, s.propagators,
-                                                       s.list.host_work));
+    benchmark::DoNotOptimize(advance_subspheres_siphpm(st.world, s.free, s.rotations, s.siphpm, s.dt, s.reaction,
+                                                       s.propagators, s.list.host_work));
     state.PauseTiming();
     for (int32_t n : s.free.perturbed.count) perturbed += n;
     compute_contact_forces(st.world, s.list, s.rotations, s.contact, s.dt, 0.0, &s.free, nullptr, s.pair_forces);

@@ -131,8 +131,9 @@ TEST(NeighborList, HostWorkCountsThePairsEachHostVisitsAndTheirTouches) {
       const size_t sm = static_cast<size_t>(m);
       const int32_t walls = list.wall_begin[sm + 1] - list.wall_begin[sm];
       expected += walls + (list.row_begin[sm + 1] > list.row_begin[sm] || walls > 0 ? 1 : 0);
+      const size_t row0 = static_cast<size_t>(list.row_begin[sm]), row1 = static_cast<size_t>(list.row_begin[sm + 1]);
       for (size_t k = 0; k < list.partner.size(); ++k) {
-        const bool row = k >= static_cast<size_t>(list.row_begin[sm]) && k < static_cast<size_t>(list.row_begin[sm + 1]);
+        const bool row = k >= row0 && k < row1;
         const bool col = list.partner[k] == m;
         const bool touched = k % 3 == 0;
         if (row) expected += touched ? 4 : 1;

@@ -95,8 +95,8 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
 
 // Fills listed_sub_begin and listed_sub from the rows and wall lists: the sub-spheres the
 // contact stage visits, those with a row of pairs or a wall (one that is only ever the
-// j side gets its share through the gather); then host_work. Part of
-// every build; derived, so a checkpoint does not store it.
+// j side gets its share through the gather); then host_work. Part of every build;
+// derived, so a checkpoint does not store it.
 void index_listed_subspheres(const Hosts& h, NeighborList& list);
 
 // How far the list is towards a rebuild: the largest displacement any sub-sphere may
