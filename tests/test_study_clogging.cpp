@@ -137,4 +137,25 @@ TEST(CloggingStudyResults, PlotHasPointsAndBothFitsPerShape) {
   EXPECT_TRUE(j["shapes"][0]["power_divergence"].is_object());
 }
 
+// Three widths leave the exponential form one spare width and the power law none: the
+// power law then passes through every point, and the report says its rms tests nothing.
+TEST(CloggingStudyResults, AFitWithNoSpareWidthIsMarked) {
+  std::vector<SizePoint> pts;
+  for (double x : {3.0, 3.5, 4.0})  // the middle point off the form, so that one spare width shows a residual
+    pts.push_back({x, exponential_square_size({2.0, 0.3, 0.0}, x) * (x == 3.5 ? 1.5 : 1.0)});
+  EXPECT_EQ(spare_widths(pts, kExponentialSquareParameters), 1);
+  EXPECT_EQ(spare_widths(pts, kPowerDivergenceParameters), 0);
+  const nlohmann::json j = clogging_fits_json(rows_of(pts));
+  EXPECT_EQ(j["shapes"][0]["exponential_square"]["spare_widths"].get<int>(), 1);
+  EXPECT_EQ(j["shapes"][0]["power_divergence"]["spare_widths"].get<int>(), 0);
+  EXPECT_GT(j["shapes"][0]["exponential_square"]["rms_log_residual"].get<double>(), 0.05);
+  // The fit row is the last row of the circle; its last cell, the power law's rms, alone is marked.
+  const std::string md = clogging_markdown(rows_of(pts));
+  const size_t row = md.rfind("| circle |");
+  const std::string fit_row = md.substr(row, md.find('\n', row) - row);
+  EXPECT_EQ(fit_row.find("(no spare width)"), fit_row.size() - std::string("(no spare width) |").size()) << fit_row;
+  pts.push_back({4.5, exponential_square_size({2.0, 0.3, 0.0}, 4.5)});
+  EXPECT_EQ(clogging_markdown(rows_of(pts)).find("(no spare width) |"), std::string::npos);
+}
+
 }  // namespace

@@ -19,6 +19,10 @@ double rms_log_residual(const std::vector<SizePoint>& points, F size) {
 
 }  // namespace
 
+int spare_widths(const std::vector<SizePoint>& points, int parameters) {
+  return static_cast<int>(distinct_values(points, &SizePoint::x)) - parameters;
+}
+
 double exponential_square_size(const ExponentialSquareFit& f, double x) { return f.A * std::exp(f.B * x * x); }
 
 double power_divergence_size(const PowerDivergenceFit& f, double x) {
@@ -26,7 +30,7 @@ double power_divergence_size(const PowerDivergenceFit& f, double x) {
 }
 
 std::optional<ExponentialSquareFit> fit_exponential_square(const std::vector<SizePoint>& points) {
-  if (distinct_values(points, &SizePoint::x) < 2) return std::nullopt;
+  if (spare_widths(points, kExponentialSquareParameters) < 0) return std::nullopt;
   std::vector<double> x2, ln_s;
   for (const SizePoint& p : points) {
     x2.push_back(p.x * p.x);
@@ -39,7 +43,7 @@ std::optional<ExponentialSquareFit> fit_exponential_square(const std::vector<Siz
 }
 
 std::optional<PowerDivergenceFit> fit_power_divergence(const std::vector<SizePoint>& points, double max_gap) {
-  if (distinct_values(points, &SizePoint::x) < 3) return std::nullopt;
+  if (spare_widths(points, kPowerDivergenceParameters) < 0) return std::nullopt;
   double x_max = -std::numeric_limits<double>::infinity();
   std::vector<double> ln_s;
   for (const SizePoint& p : points) {

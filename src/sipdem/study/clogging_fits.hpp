@@ -23,6 +23,13 @@ struct PowerDivergenceFit {
   double rms_log_residual = 0.0;
 };
 
+// The parameters of each form. A fit to as many distinct widths has no spare width: it
+// passes through (or as near as its range allows) every point, and its residual tests
+// nothing.
+inline constexpr int kExponentialSquareParameters = 2, kPowerDivergenceParameters = 3;
+// Distinct widths beyond a form's parameters: the degrees of freedom of its residual.
+int spare_widths(const std::vector<SizePoint>& points, int parameters);
+
 double exponential_square_size(const ExponentialSquareFit& f, double x);
 double power_divergence_size(const PowerDivergenceFit& f, double x);  // infinite at and above x_c
 

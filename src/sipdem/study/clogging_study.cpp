@@ -106,9 +106,16 @@ nlohmann::json clogging_fits_json(const std::vector<CloggingRow>& rows) {
     for (const SizePoint& p : pts) points.push_back({{"D_over_d", p.x}, {"mean_avalanche_size", p.mean}});
     nlohmann::json exp_fit, power_fit;
     if (const auto f = fit_exponential_square(pts))
-      exp_fit = {{"A", f->A}, {"B", f->B}, {"rms_log_residual", f->rms_log_residual}};
+      exp_fit = {{"A", f->A},
+                 {"B", f->B},
+                 {"rms_log_residual", f->rms_log_residual},
+                 {"spare_widths", spare_widths(pts, kExponentialSquareParameters)}};
     if (const auto f = fit_power_divergence(pts))
-      power_fit = {{"C", f->C}, {"D_c_over_d", f->x_c}, {"gamma", f->gamma}, {"rms_log_residual", f->rms_log_residual}};
+      power_fit = {{"C", f->C},
+                   {"D_c_over_d", f->x_c},
+                   {"gamma", f->gamma},
+                   {"rms_log_residual", f->rms_log_residual},
+                   {"spare_widths", spare_widths(pts, kPowerDivergenceParameters)}};
     shapes.push_back({{"shape", shape}, {"points", points}, {"exponential_square", exp_fit}, {"power_divergence", power_fit}});
   }
   return {{"exponential_square_form", "<s> = A exp(B (D/d)^2)"},
@@ -175,13 +182,19 @@ std::string clogging_markdown(const std::vector<CloggingRow>& rows) {
     const std::vector<SizePoint> pts = size_points(rows, shape);
     const auto e = fit_exponential_square(pts);
     const auto w = fit_power_divergence(pts);
+    const auto rms = [&](double r, int parameters) {
+      return fmt::format("{:.3g}{}", r, spare_widths(pts, parameters) == 0 ? " (no spare width)" : "");
+    };
     md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |\n", shape, e ? fmt::format("{:.4g}", e->A) : "-",
-                      e ? fmt::format("{:.4g}", e->B) : "-", e ? fmt::format("{:.3g}", e->rms_log_residual) : "-",
+                      e ? fmt::format("{:.4g}", e->B) : "-",
+                      e ? rms(e->rms_log_residual, kExponentialSquareParameters) : "-",
                       w ? fmt::format("{:.4g}", w->C) : "-", w ? fmt::format("{:.4g}", w->x_c) : "-",
-                      w ? fmt::format("{:.4g}", w->gamma) : "-", w ? fmt::format("{:.3g}", w->rms_log_residual) : "-");
+                      w ? fmt::format("{:.4g}", w->gamma) : "-",
+                      w ? rms(w->rms_log_residual, kPowerDivergenceParameters) : "-");
   }
-  md += "\nThe exponential form needs two widths, the power law three; `-` where a shape has fewer. Plot: "
-        "clogging.svg.\n";
+  md += "\nThe exponential form needs two widths, the power law three; `-` where a shape has fewer. A form "
+        "fitted to as many widths as it has parameters has no spare width: it passes through (or as near as its "
+        "range allows) every point, and its rms does not test it. Plot: clogging.svg.\n";
   return md;
 }
 
