@@ -71,14 +71,16 @@ std::string save_checkpoint(const std::string& dir, int64_t step, const std::str
   const std::string path = fmt::format("{}/{}{:012d}{}", dir, prefix, step, suffix);
   const std::string tmp = path + ".tmp";
   write_durably(tmp, bytes);
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail("rename into place", path);
-  sync_file(dir);  // the rename itself reaches the disk
+  // The oldest go before the new one takes its name, so a run killed at any moment leaves
+  // at most checkpoints_kept of them, the newest whole one among them.
   const std::vector<std::string> all = list_checkpoints(dir);
-  for (size_t i = checkpoints_kept; i < all.size(); ++i) {
+  for (size_t i = checkpoints_kept - 1; i < all.size(); ++i) {
     std::error_code ec;
     fs::remove(all[i], ec);
     if (ec) throw OutputError(fmt::format("cannot remove the old checkpoint {}: {}", all[i], ec.message()));
   }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail("rename into place", path);
+  sync_file(dir);  // the rename itself reaches the disk
   return path;
 }
 
