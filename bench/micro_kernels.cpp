@@ -51,7 +51,7 @@ void BM_ContactStage(benchmark::State& state) {
   RunState& st = bed(free ? Model::siphpm : Model::rigid);
   omp_set_num_threads(static_cast<int>(state.range(0)));
   for (auto _ : state)
-    compute_contact_forces(st.world, st.stepper.list, st.stepper.rotations, st.stepper.contact, st.stepper.dt, 0.0,
+    compute_contact_forces(st.world, st.stepper.list, st.stepper.rotations, st.stepper.contact, st.stepper.dt, 0.0, 0.0,
                            free ? &st.stepper.free : nullptr, nullptr, st.stepper.pair_forces);
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(st.world.subs.size()));
   state.counters["pairs"] = static_cast<double>(st.stepper.list.pair_count());
@@ -73,7 +73,7 @@ void BM_SiphpmUpdate(benchmark::State& state) {
                                                        s.propagators, s.list.host_work));
     state.PauseTiming();
     for (int32_t n : s.free.perturbed.count) perturbed += n;
-    compute_contact_forces(st.world, s.list, s.rotations, s.contact, s.dt, 0.0, &s.free, nullptr, s.pair_forces);
+    compute_contact_forces(st.world, s.list, s.rotations, s.contact, s.dt, 0.0, 0.0, &s.free, nullptr, s.pair_forces);
     state.ResumeTiming();
   }
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(st.world.subs.size()));

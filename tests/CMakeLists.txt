@@ -82,9 +82,12 @@ sipdem_e2e_run(rigid_2threads --threads 2)
 sipdem_e2e_run(siphpm_2threads --threads 2 --set subspheres.model=siphpm)
 # And with the thread count chosen by timing (simulation.threads = 0).
 sipdem_e2e_run(rigid_auto_threads --threads 0)
-# The spheropolygon representation, on one and two threads.
-sipdem_e2e_run(spheropolygon --set particles.representation=spheropolygon)
-sipdem_e2e_run(spheropolygon_2threads --threads 2 --set particles.representation=spheropolygon)
+# The spheropolygon representation, on one and two threads. Seed 2: under this
+# representation seed 1 clogs the 25 mm orifice (8.7 d_eq, where clogs happen now and
+# then), and these tests need a run that empties.
+sipdem_e2e_run(spheropolygon --set particles.representation=spheropolygon --set simulation.seed=2)
+sipdem_e2e_run(spheropolygon_2threads --threads 2 --set particles.representation=spheropolygon
+  --set simulation.seed=2)
 # Concave crosses under the spheropolygon representation (convex pieces on one host).
 set(E2E_CASE ${PROJECT_SOURCE_DIR}/examples/hopper_cross.toml)
 sipdem_e2e_run(cross_spheropolygon --set particles.representation=spheropolygon --set particles.count=300

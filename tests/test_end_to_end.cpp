@@ -194,7 +194,8 @@ struct FlowRateBand {
 constexpr FlowRateBand flow_rate_bands[] = {
     {"rigid", 890.0, 80.6}, {"siphpm", 925.5, 90.3}, {"spheropolygon", 1260.5, 109.7}};
 
-TEST(EndToEndFlowRate, SeedOneLiesWithinThreeStandardDeviationsOfTheSeedMean) {
+// One seed of each model (seed 1; seed 2 for the spheropolygon, tests/CMakeLists.txt).
+TEST(EndToEndFlowRate, OneSeedLiesWithinThreeStandardDeviationsOfTheSeedMean) {
   for (const FlowRateBand& b : flow_rate_bands) {
     const double w = summary_of(b.run)["flow_rate_particles_per_second"].get<double>();
     EXPECT_NEAR(w, b.mean, 3.0 * b.sd) << b.run;
@@ -273,7 +274,7 @@ TEST(DeterminismAutoThreads, ChosenThreadsGiveTheResultOfOne) {
 // the physics or the pour may change this value; its source is `sipdem run
 // examples/small_hopper.toml --threads 1 --set output.frame_interval=0`.
 TEST(EndToEndFingerprint, DefaultCaseKeepsItsResults) {
-  EXPECT_EQ(summary_of("rigid_no_frames")["fingerprint"], "5e73debba97da7f2");
+  EXPECT_EQ(summary_of("rigid_no_frames")["fingerprint"], "4cf0029e72095e7b");
 }
 
 }  // namespace

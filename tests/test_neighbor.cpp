@@ -123,8 +123,8 @@ TEST(NeighborList, HostWorkCountsThePairsEachHostVisitsAndTheirTouches) {
   for (size_t k = 0; k < list.history.size(); k += 3) list.history[k] = 1e-9;
   index_listed_subspheres(sc.w.hosts, list);
   const Hosts& h = sc.w.hosts;
-  ASSERT_EQ(list.host_work.size(), h.size() + 1);
-  EXPECT_EQ(list.host_work[0], 0);
+  ASSERT_EQ(list.host_work.prefix.size(), h.size() + 1);
+  EXPECT_EQ(list.host_work.prefix[0], 0);
   for (size_t i = 0; i < h.size(); ++i) {
     int64_t expected = 2;
     for (int32_t m = h.sub_begin[i]; m < h.sub_begin[i] + h.sub_count[i]; ++m) {
@@ -140,8 +140,72 @@ TEST(NeighborList, HostWorkCountsThePairsEachHostVisitsAndTheirTouches) {
         if (col) expected += touched ? 2 : 1;
       }
     }
-    EXPECT_EQ(list.host_work[i + 1] - list.host_work[i], expected) << "host " << i;
+    EXPECT_EQ(list.host_work.prefix[i + 1] - list.host_work.prefix[i], expected) << "host " << i;
   }
+}
+
+// The pairs of sub-spheres of different hosts that touch now (r_a + r_b).
+PairSet touching_pairs(const World& w) { return brute_force_pairs(w, 0.0); }
+
+// Moves host i by d and turns it by dphi, its sub-spheres with it.
+void move_host(World& w, size_t i, Vec2 d, double dphi) {
+  w.hosts.x[i] += d.x;
+  w.hosts.y[i] += d.y;
+  w.hosts.angle[i] += dphi;
+  place_subspheres_rigidly(w, i, i + 1);
+}
+
+// The staleness is the most an unlisted gap may have closed over the skin: a bed that
+// moves as a whole closes none but its wall gaps (by one displacement), two hosts that
+// part close no more than the spread of the displacements, a turn by reach dphi closes
+// the gaps on each side.
+TEST(ListStaleness, MeasuresTheMostAnUnlistedGapMayHaveClosed) {
+  Scene sc = jittered_hexagons(6, 5, 3);
+  NeighborList none, list;
+  build_neighbor_list(sc.w, sc.s, none, list);
+  EXPECT_EQ(list_staleness(sc.w, list), 0.0);
+  for (size_t i = 0; i < sc.w.hosts.size(); ++i) move_host(sc.w, i, {0.2 * kSkin, 0.0}, 0.0);
+  EXPECT_NEAR(list_staleness(sc.w, list), 0.2, 1e-12) << "a common translation closes only the wall gaps";
+  move_host(sc.w, 0, {0.3 * kSkin, 0.0}, 0.0);
+  move_host(sc.w, 1, {-0.3 * kSkin, 0.0}, 0.0);
+  EXPECT_NEAR(list_staleness(sc.w, list), 0.6, 1e-12) << "the spread 0.6 skin, not twice the worst 0.5 skin";
+  move_host(sc.w, 2, {}, 0.1 * kSkin / sc.w.hosts.reach[2]);
+  EXPECT_NEAR(list_staleness(sc.w, list), 0.8, 1e-12) << "and a turn of 0.1 skin at each side of a pair";
+  EXPECT_NEAR(list_staleness(sc.w, list, 0.05 * kSkin), 0.9, 1e-12) << "and sub-spheres off their anchors";
+  add_host(sc.w, 0, {0.0, 0.0}, 0.0, 0);
+  EXPECT_EQ(list_staleness(sc.w, list), HUGE_VAL) << "a list of another host count";
+}
+
+// The rebuild rule never misses a contact: columns of hosts that close on each other
+// (alternate columns move left and right) with random turns, a little at a time; while
+// the staleness is at most 1, every pair that touches is listed. A rule that allowed the
+// gaps to close by more than the skin (one displacement for a pair) lets pairs touch
+// unlisted here.
+TEST(ListStaleness, NoPairTouchesUnlistedWhileAtMostOne) {
+  Scene sc = jittered_hexagons(8, 6, 5);
+  const double pitch = 1.85 * sc.w.shapes[0].decoration.max_reach;
+  std::vector<double> vx;
+  for (double x : sc.w.hosts.x) vx.push_back(static_cast<long>(std::lround(x / pitch)) % 2 ? 0.02 * kSkin : -0.02 * kSkin);
+  std::mt19937 rng(17);
+  std::normal_distribution<double> turn(0.0, 0.01 * kSkin);
+  NeighborList none, list;
+  build_neighbor_list(sc.w, sc.s, none, list);
+  int checked = 0, rebuilds = 0;
+  for (int step = 0; step < 300; ++step) {
+    for (size_t i = 0; i < sc.w.hosts.size(); ++i) move_host(sc.w, i, {vx[i], 0.0}, turn(rng) / sc.w.hosts.reach[i]);
+    if (list_staleness(sc.w, list) > 1.0) {
+      NeighborList next;
+      build_neighbor_list(sc.w, sc.s, list, next);
+      list = std::move(next);
+      ++rebuilds;
+      continue;
+    }
+    const PairSet listed = listed_pairs(list);
+    for (const auto& p : touching_pairs(sc.w)) ASSERT_TRUE(listed.count(p)) << "step " << step;
+    ++checked;
+  }
+  EXPECT_GT(rebuilds, 5);
+  EXPECT_GT(checked, 200);
 }
 
 TEST(SpatialOrder, KeepsEachUndroppedHostOnceAndGroupsNeighboursInMemory) {

@@ -1,6 +1,6 @@
 // Contiguous host ranges of equal work (neighbor/work_split.hpp): the parts cover every
-// host once and in order, each holds its share of the work to within one host's, and
-// without a work count they are of equal host count.
+// host once and in order, each holds its share of the work to within one host's, without
+// a work count they are of equal host count, and the shares follow the threads' speeds.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -33,7 +33,7 @@ TEST(WorkSplit, PartsCoverEveryHostOnceInOrderWithTheirShareOfTheWork) {
     const int64_t heaviest = *std::max_element(work.begin(), work.end());
     long next = 0;
     for (int p = 0; p < parts; ++p) {
-      const HostRange r = work_range(prefix, n, p, parts);
+      const HostRange r = work_range(HostWork{prefix, {}}, n, p, parts);
       ASSERT_EQ(r.begin, next) << "trial " << trial << " part " << p;
       ASSERT_LE(r.begin, r.end);
       const int64_t share = prefix[static_cast<size_t>(r.end)] - prefix[static_cast<size_t>(r.begin)];
@@ -50,7 +50,7 @@ TEST(WorkSplit, HeavyHostsAtLowIndicesGetAThreadOfTheirOwn) {
   std::vector<int64_t> work(100, 1);
   std::fill(work.begin(), work.begin() + 10, 10);
   const std::vector<int64_t> prefix = prefix_of(work);
-  const HostRange first = work_range(prefix, 100, 0, 2), second = work_range(prefix, 100, 1, 2);
+  const HostRange first = work_range(HostWork{prefix, {}}, 100, 0, 2), second = work_range(HostWork{prefix, {}}, 100, 1, 2);
   EXPECT_EQ(first.begin, 0);
   EXPECT_EQ(first.end, 10);
   EXPECT_EQ(second.begin, 10);
@@ -59,17 +59,52 @@ TEST(WorkSplit, HeavyHostsAtLowIndicesGetAThreadOfTheirOwn) {
 
 TEST(WorkSplit, WithoutAWorkCountThePartsAreOfEqualHostCount) {
   for (const std::vector<int64_t>& prefix : {std::vector<int64_t>{}, std::vector<int64_t>(101, 0)}) {
-    EXPECT_EQ(work_range(prefix, 100, 0, 4).end, 25);
-    EXPECT_EQ(work_range(prefix, 100, 3, 4).begin, 75);
-    EXPECT_EQ(work_range(prefix, 100, 3, 4).end, 100);
+    EXPECT_EQ(work_range(HostWork{prefix, {}}, 100, 0, 4).end, 25);
+    EXPECT_EQ(work_range(HostWork{prefix, {}}, 100, 3, 4).begin, 75);
+    EXPECT_EQ(work_range(HostWork{prefix, {}}, 100, 3, 4).end, 100);
   }
   // a prefix of another host count (a list not yet rebuilt) is not used
-  EXPECT_EQ(work_range(prefix_of(std::vector<int64_t>(50, 1)), 100, 1, 2).begin, 50);
-  EXPECT_EQ(work_range(prefix_of(std::vector<int64_t>(50, 1)), 100, 1, 2).end, 100);
+  EXPECT_EQ(work_range(HostWork{prefix_of(std::vector<int64_t>(50, 1)), {}}, 100, 1, 2).begin, 50);
+  EXPECT_EQ(work_range(HostWork{prefix_of(std::vector<int64_t>(50, 1)), {}}, 100, 1, 2).end, 100);
+}
+
+// Times of a pass in which thread 0 took `slower` times as long per unit of work as
+// thread 1, for the split the shares give now.
+PassTimes times_of(const HostWork& work, long n, double slower, HostPass pass) {
+  PassTimes t;
+  t.threads = 2;
+  t.seconds.assign(2, 0.0);
+  for (int k = 0; k < 2; ++k) {
+    const HostRange r = work_range(work, n, k, 2, pass);
+    const double units = static_cast<double>(work.prefix[static_cast<size_t>(r.end)] - work.prefix[static_cast<size_t>(r.begin)]);
+    t.seconds[static_cast<size_t>(k)] = units * (k == 0 ? slower : 1.0) * 1e-9;
+  }
+  return t;
+}
+
+// A thread twice as slow ends with a third of the work, within a host's; the other
+// pass's split is its own; a pass with a thread that measured nothing moves nothing.
+TEST(WorkSplit, SharesFollowTheThreadsMeasuredSpeeds) {
+  HostWork work{prefix_of(std::vector<int64_t>(300, 4)), {}};
+  for (int pass = 0; pass < 100; ++pass) work.adapt(HostPass::contact, times_of(work, 300, 2.0, HostPass::contact), 300);
+  const HostRange slow = work_range(work, 300, 0, 2, HostPass::contact);
+  EXPECT_EQ(slow.begin, 0);
+  EXPECT_NEAR(static_cast<double>(slow.end), 100.0, 1.0);
+  EXPECT_EQ(work_range(work, 300, 1, 2, HostPass::contact).end, 300);
+  EXPECT_EQ(work_range(work, 300, 0, 2, HostPass::gather).end, 150) << "the gather keeps equal shares";
+  const std::vector<double> before = work.share[0];
+  PassTimes stalled = times_of(work, 300, 2.0, HostPass::contact);
+  stalled.seconds[1] = 0.0;
+  work.adapt(HostPass::contact, stalled, 300);
+  EXPECT_EQ(work.share[0], before);
+  PassTimes one;
+  one.threads = 1;
+  work.adapt(HostPass::contact, one, 300);
+  EXPECT_TRUE(work.share[0].empty()) << "one thread: no shares";
 }
 
 TEST(WorkSplit, OutsideAParallelRegionTheThreadTakesEveryHost) {
-  const HostRange all = thread_work_range(prefix_of(std::vector<int64_t>(7, 3)), 7);
+  const HostRange all = thread_work_range(HostWork{prefix_of(std::vector<int64_t>(7, 3)), {}}, 7);
   EXPECT_EQ(all.begin, 0);
   EXPECT_EQ(all.end, 7);
 }

@@ -302,7 +302,7 @@ namespace {
 template <bool Linear>
 double advance_all_hosts(World& w, FreeMotion& free, const HostRotations& rot, const SiphpmParams& p, double dt,
                          RestoringReaction& reaction, const RestoringPropagators& cache,
-                         const std::vector<int64_t>& host_work) {
+                         const HostWork& host_work) {
   const Vec2 g = w.gravity;
   const bool keep_all = steps_every_subsphere(p);
   const long nh = static_cast<long>(w.hosts.size());
@@ -375,7 +375,7 @@ double advance_all_hosts(World& w, FreeMotion& free, const HostRotations& rot, c
 
 double advance_subspheres_siphpm(World& w, FreeMotion& free, const HostRotations& rot, const SiphpmParams& p,
                                  double dt, RestoringReaction& reaction, RestoringPropagators& cache,
-                                 const std::vector<int64_t>& host_work) {
+                                 const HostWork& host_work) {
   if (p.reaction) {
     reaction.fx.assign(w.hosts.size(), 0.0);
     reaction.fy.assign(w.hosts.size(), 0.0);

@@ -39,6 +39,7 @@
 #include <vector>
 
 #include "sipdem/geometry/packed_vec2.hpp"
+#include "sipdem/neighbor/work_split.hpp"
 #include "sipdem/physics/free_motion.hpp"
 #include "sipdem/physics/restoring_spring.hpp"
 #include "sipdem/world/world.hpp"
@@ -115,7 +116,7 @@ bool steps_every_subsphere(const SiphpmParams& p);
 // contact stage's range (`host_work`, the neighbour list's; work_split.hpp).
 double advance_subspheres_siphpm(World& w, FreeMotion& free, const HostRotations& rot, const SiphpmParams& p,
                                  double dt, RestoringReaction& reaction, RestoringPropagators& cache,
-                                 const std::vector<int64_t>& host_work);
+                                 const HostWork& host_work);
 
 // Lists each host's perturbed sub-spheres from their flags (all of them flagged first where
 // steps_every_subsphere): at every neighbour-list build, after which sub-spheres may

@@ -7,15 +7,19 @@
 namespace sipdem {
 
 namespace {
-void compute_forces(World& w, Stepper& s) {
+// The forces of the current poses into the host sums; closing_half_dt > 0 then kicks each
+// host as its sums are whole (the step's last stage).
+void compute_forces(World& w, Stepper& s, double closing_half_dt) {
   if (s.representation == Representation::spheropolygon) {
     place_cores(w, s.rotations, s.cores);
-    s.contacts = compute_spheropolygon_forces(w, s.list, s.cores, s.contact, s.dt, s.drag, s.pair_forces);
+    s.contacts =
+        compute_spheropolygon_forces(w, s.list, s.cores, s.contact, s.dt, s.drag, closing_half_dt, s.pair_forces);
     return;
   }
   const bool siphpm = s.model == Model::siphpm;
-  s.contacts = compute_contact_forces(w, s.list, s.rotations, s.contact, s.dt, s.drag, siphpm ? &s.free : nullptr,
-                                      siphpm && s.siphpm.reaction ? &s.reaction : nullptr, s.pair_forces);
+  s.contacts = compute_contact_forces(w, s.list, s.rotations, s.contact, s.dt, s.drag, closing_half_dt,
+                                      siphpm ? &s.free : nullptr, siphpm && s.siphpm.reaction ? &s.reaction : nullptr,
+                                      s.pair_forces);
 }
 
 void place_all(World& w, const Stepper& s) {
@@ -53,27 +57,24 @@ void prepare(World& w, Stepper& s) {
     for (auto* v : {&s.reaction.fx, &s.reaction.fy, &s.reaction.torque}) v->assign(w.hosts.size(), 0.0);
     compute_free_frames(w, s.rotations, s.free.frames);  // in a step the update fills them
   }
-  compute_forces(w, s);
+  compute_forces(w, s, 0.0);
 }
 
 void step(World& w, Stepper& s) {
-  Hosts& h = w.hosts;
-  kick_drift_hosts(h, 0.5 * s.dt, s.dt, s.list.host_work);
+  const HostDisplacement moved = kick_drift_hosts(w.hosts, 0.5 * s.dt, s.dt, s.list, s.rotations);
   w.time += s.dt;  // the poses, and below the deviations, are those of the step's end
-  compute_host_rotations(h, s.rotations);
   // No sub-sphere is placed here: the contact stage places the listed ones from the host
   // poses (siphpm: from the free frames and placement offsets this update writes),
   // sync_subspheres all of them on demand.
   if (s.model == Model::siphpm)
     s.max_deviation = advance_subspheres_siphpm(w, s.free, s.rotations, s.siphpm, s.dt, s.reaction, s.propagators,
                                                s.list.host_work);
-  s.staleness = list_staleness(w, s.list, s.max_deviation);
-  if (s.staleness > 1.0) {  // some sub-sphere may have moved more than skin/2
+  s.staleness = moved.staleness(s.list, s.max_deviation);
+  if (s.staleness > 1.0) {  // some unlisted pair may have closed its gap by the skin
     rebuild_neighbors(w, s);
     s.staleness = list_staleness(w, s.list, s.max_deviation);
   }
-  compute_forces(w, s);
-  kick_hosts(h, 0.5 * s.dt, s.list.host_work);
+  compute_forces(w, s, 0.5 * s.dt);
 }
 
 }  // namespace sipdem

@@ -85,13 +85,16 @@ void facing_subspheres(const World& w, size_t of, Vec2 other, double other_bound
                        std::vector<int32_t>& out) {
   const Hosts& h = w.hosts;
   const SubSpheres& b = w.subs;
-  out.clear();
   const size_t m0 = static_cast<size_t>(h.sub_begin[of]), m1 = m0 + static_cast<size_t>(h.sub_count[of]);
-  for (size_t m = m0; m < m1; ++m) {
+  out.resize(m1 - m0);
+  size_t kept = 0;
+  for (size_t m = m0; m < m1; ++m) {  // every slot written, the count advanced on a hit: no branch
     const double dx = b.x[m] - other.x, dy = b.y[m] - other.y;
     const double cut = other_bound + b.radius[m] + skin;
-    if (dx * dx + dy * dy < cut * cut) out.push_back(static_cast<int32_t>(m));
+    out[kept] = static_cast<int32_t>(m);
+    kept += dx * dx + dy * dy < cut * cut;
   }
+  out.resize(kept);
 }
 
 void prefix_sum(std::vector<int32_t>& v) {
@@ -131,6 +134,7 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
 
   list.skin = s.skin;
   list.builds = old.builds + 1;
+  list.host_work.share = old.host_work.share;  // the threads' speeds, not the list's
   list.row_begin.assign(static_cast<size_t>(n) + 1, 0);
 
   // One search pass, host by host: for each host A, the hosts B > A within reach
@@ -173,13 +177,17 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
         facing_subspheres(w, A, {h.x[B], h.y[B]}, bound[B], s.skin, side_a);
         if (side_a.empty()) continue;
         facing_subspheres(w, B, XA, bound[A], s.skin, side_b);
+        size_t kept = pairs.size();
+        pairs.resize(kept + side_a.size() * side_b.size());
         for (int32_t a : side_a)
-          for (int32_t bb : side_b) {
+          for (int32_t bb : side_b) {  // as in facing_subspheres, without a branch
             const size_t ua = static_cast<size_t>(a), ub = static_cast<size_t>(bb);
             const double dx = b.x[ua] - b.x[ub], dy = b.y[ua] - b.y[ub];
             const double cut = b.radius[ua] + b.radius[ub] + s.skin;
-            if (dx * dx + dy * dy < cut * cut) pairs.emplace_back(a, bb);
+            pairs[kept] = {a, bb};
+            kept += dx * dx + dy * dy < cut * cut;
           }
+        pairs.resize(kept);
       }
       std::sort(pairs.begin(), pairs.end());  // by row, then partner
       for (const auto& [a, bb] : pairs) {
@@ -340,7 +348,8 @@ void index_listed_subspheres(const Hosts& h, NeighborList& list) {
     return (k < spring.size() && spring[k] != 0.0) || (k < manifold.size() && manifold[k].feature[0] >= 0);
   };
   const long n = static_cast<long>(h.size());
-  list.host_work.assign(h.size() + 1, 0);
+  std::vector<int64_t>& work_prefix = list.host_work.prefix;
+  work_prefix.assign(h.size() + 1, 0);
 #pragma omp parallel for schedule(static)
   for (long il = 0; il < n; ++il) {
     const size_t i = static_cast<size_t>(il);
@@ -354,24 +363,54 @@ void index_listed_subspheres(const Hosts& h, NeighborList& list) {
       const size_t k = static_cast<size_t>(list.col_pair[static_cast<size_t>(c)]);
       work += 1 + (touched(list.history, list.manifold_history, k) ? 1 : 0);
     }
-    list.host_work[i + 1] = work;
+    work_prefix[i + 1] = work;
   }
-  std::partial_sum(list.host_work.begin(), list.host_work.end(), list.host_work.begin());
+  std::partial_sum(work_prefix.begin(), work_prefix.end(), work_prefix.begin());
+}
+
+void HostDisplacement::add(const Hosts& h, const NeighborList& list, size_t i) {
+  if (list.x_ref.size() != h.size()) {
+    poses_listed = false;
+    return;
+  }
+  const double dx = h.x[i] - list.x_ref[i], dy = h.y[i] - list.y_ref[i];
+  const double turn = h.reach[i] * std::abs(h.angle[i] - list.angle_ref[i]);
+  worst = std::max(worst, std::sqrt(dx * dx + dy * dy) + turn);
+  turn_max = std::max(turn_max, turn);
+  lo_x = std::min(lo_x, dx);
+  hi_x = std::max(hi_x, dx);
+  lo_y = std::min(lo_y, dy);
+  hi_y = std::max(hi_y, dy);
+}
+
+void HostDisplacement::merge(const HostDisplacement& o) {
+  worst = std::max(worst, o.worst);
+  turn_max = std::max(turn_max, o.turn_max);
+  lo_x = std::min(lo_x, o.lo_x);
+  hi_x = std::max(hi_x, o.hi_x);
+  lo_y = std::min(lo_y, o.lo_y);
+  hi_y = std::max(hi_y, o.hi_y);
+  poses_listed = poses_listed && o.poses_listed;
+}
+
+double HostDisplacement::staleness(const NeighborList& list, double deviation) const {
+  if (!poses_listed) return HUGE_VAL;
+  // no host: an empty box, no pair
+  const double diagonal = lo_x <= hi_x ? std::sqrt((hi_x - lo_x) * (hi_x - lo_x) + (hi_y - lo_y) * (hi_y - lo_y)) : 0.0;
+  const double off_anchor = deviation + list.deviation_ref;
+  const double pair = std::min(2.0 * worst, diagonal + 2.0 * turn_max) + 2.0 * off_anchor;
+  const double wall = worst + off_anchor;  // walls do not move
+  return std::max(pair, wall) / list.skin;
 }
 
 double list_staleness(const World& w, const NeighborList& list, double deviation) {
   const Hosts& h = w.hosts;
   if (list.x_ref.size() != h.size()) return HUGE_VAL;
-  const double limit = 0.5 * list.skin;
   const long n = static_cast<long>(h.size());
-  double worst = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : worst)
-  for (long il = 0; il < n; ++il) {
-    const size_t i = static_cast<size_t>(il);
-    const double dx = h.x[i] - list.x_ref[i], dy = h.y[i] - list.y_ref[i];
-    worst = std::max(worst, std::sqrt(dx * dx + dy * dy) + h.reach[i] * std::abs(h.angle[i] - list.angle_ref[i]));
-  }
-  return (worst + deviation + list.deviation_ref) / limit;
+  HostDisplacement moved;
+#pragma omp parallel for schedule(static) reduction(merge : moved)
+  for (long il = 0; il < n; ++il) moved.add(h, list, static_cast<size_t>(il));
+  return moved.staleness(list, deviation);
 }
 
 }  // namespace sipdem

@@ -3,8 +3,8 @@
 //
 // Pairs are stored as a half list in CSR form: row i holds the partners j > i (sorted)
 // whose centres were within r_i + r_j + skin at the last build, excluding pairs within
-// one host (a host never collides with itself). The list stays valid until some
-// sub-sphere has moved more than skin/2 since the build, which `list_staleness` measures.
+// one host (a host never collides with itself). The list stays valid until some unlisted
+// pair may have closed its gap by the skin since the build, which `list_staleness` measures.
 //
 // Tangential contact history lives in arrays parallel to the pair list (one scalar per
 // pair, see contact_law.hpp), so a step reads it by pair index with no lookup. A rebuild
@@ -20,9 +20,11 @@
 // The transpose (for each sub-sphere, the pairs in which it is the j side) is built with
 // the list, so forces can be gathered per sub-sphere in a fixed order: the sum, and so
 // the trajectory, is bitwise the same for any number of threads.
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
+#include "sipdem/neighbor/work_split.hpp"
 #include "sipdem/world/world.hpp"
 
 namespace sipdem {
@@ -74,11 +76,12 @@ struct NeighborList {
   // the ones the contact stage visits.
   std::vector<int32_t> listed_sub_begin;  // size n_host + 1: each host's range of listed_sub
   std::vector<int32_t> listed_sub;        // sub-sphere indices, ascending
-  // The work of each host in a step, as prefix sums over hosts (size n_host + 1): its
-  // listed sub-spheres, their pairs as the i side and their walls (the contact stage), its
-  // pairs as the j side (the gather), more for those that touched at the last step. Every
-  // host loop of a step gives each thread the range of equal work (work_split.hpp).
-  std::vector<int64_t> host_work;
+  // The work of each host in a step, as prefix sums over hosts: its listed sub-spheres,
+  // their pairs as the i side and their walls (the contact stage), its pairs as the j side
+  // (the gather), more for those that touched at the last step; and each thread's share,
+  // which the contact stage adapts. Every host loop of a step takes its ranges from it
+  // (work_split.hpp).
+  HostWork host_work;
   std::vector<double> x_ref, y_ref, angle_ref;  // host poses at the build
   double skin = 0.0;
   double deviation_ref = 0.0;       // largest |dzeta| at the build (siphpm), m
@@ -99,13 +102,32 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
 // derived, so a checkpoint does not store it.
 void index_listed_subspheres(const Hosts& h, NeighborList& list);
 
-// How far the list is towards a rebuild: the largest displacement any sub-sphere may
-// have made since the last build, over skin/2 (0 just after a build; above 1, a pair may
-// have come within reach unlisted, so a rebuild is due). For sub-spheres slaved to their
-// host the displacement is bounded by |dX| + reach |dphi| (a rotation by dphi moves a
-// point at lever s by 2 |s| sin(dphi/2) <= |s| dphi), so the check runs over hosts, not
-// sub-spheres. Sub-spheres that deviate from their anchors (siphpm) add at most
-// `deviation` (the largest |dzeta| now) plus the largest at the build.
+// How far the hosts have moved since the list's build, gathered host by host (`add`) and
+// over threads (`merge`; min and max, so exact in any order). A slaved sub-sphere moves by
+// dX + a turn of at most reach |dphi| (a rotation by dphi moves a point at lever s by
+// 2 |s| sin(dphi/2) <= |s| dphi).
+struct HostDisplacement {
+  double worst = 0.0;     // largest |dX| + turn
+  double turn_max = 0.0;  // largest turn
+  double lo_x = HUGE_VAL, hi_x = -HUGE_VAL, lo_y = HUGE_VAL, hi_y = -HUGE_VAL;  // box of the dX
+  bool poses_listed = true;  // false: the list has another host count, so a rebuild is due
+
+  void add(const Hosts& h, const NeighborList& list, size_t i);
+  void merge(const HostDisplacement& o);
+  // How far the list is towards a rebuild: the most that the gap of any unlisted pair may
+  // have closed, over the skin (0 just after a build; above 1, a pair may have come within
+  // reach unlisted, so a rebuild is due). Sub-spheres of hosts A and B close theirs by at
+  // most |dX_A - dX_B| + both turns: over all pairs, twice the worst displacement or the
+  // box's diagonal plus twice the largest turn, whichever is less. A wall closes its gap by
+  // one displacement. Sub-spheres that deviate from their anchors (siphpm) add at most
+  // `deviation` (the largest |dzeta| now) plus the largest at the build, each.
+  double staleness(const NeighborList& list, double deviation) const;
+};
+
+// `reduction(merge : HostDisplacement)` in a host loop gathers each thread's hosts.
+#pragma omp declare reduction(merge : HostDisplacement : omp_out.merge(omp_in))
+
+// HostDisplacement over all hosts, then its staleness.
 double list_staleness(const World& w, const NeighborList& list, double deviation = 0.0);
 
 // Distance from point p to the segment [a, b], and the closest point.

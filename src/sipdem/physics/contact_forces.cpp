@@ -5,6 +5,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "sipdem/integrate/host_integration.hpp"
 #include "sipdem/neighbor/work_split.hpp"
 #include "sipdem/physics/contact_law.hpp"
 
@@ -198,8 +199,10 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
   // Each host's sums are its own, so the split does not change a bit of the result.
   int64_t contacts = 0, wall_contacts = 0;
   double max_overlap = 0.0;
+  PassTimes times;
 #pragma omp parallel reduction(+ : contacts, wall_contacts) reduction(max : max_overlap)
   {
+    const double started = times.start();
     const StageArrays a(w, rot, free, list, out);
     HostPairCounts counts;
     const HostRange range = thread_work_range(list.host_work, n_hosts);
@@ -309,7 +312,9 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
       a.host_fy[hi] = f_host.y;
       a.host_torque[hi] = t_host;
     }
+    times.stop(started);
   }
+  list.host_work.adapt(HostPass::contact, times, n_hosts);
   return {contacts, wall_contacts, max_overlap};
 }
 
@@ -338,15 +343,17 @@ struct GatherArrays {
 // contiguous), the body forces, and the restoring reaction; free sub-spheres receive
 // their j-side shares too, in the same fixed order, and join the perturbed ones.
 template <SubSphereMotion Motion>
-void gather(World& w, const NeighborList& list, const PairForces& pf, double drag, FreeMotion* free,
-            const RestoringReaction* reaction) {
+void gather(World& w, NeighborList& list, const PairForces& pf, double drag, double closing_half_dt,
+            FreeMotion* free, const RestoringReaction* reaction) {
   constexpr bool free_subs = Motion == SubSphereMotion::free;
   const Vec2 gravity = w.gravity;
   const long n = static_cast<long>(w.hosts.size());
+  PassTimes times;
 #pragma omp parallel
   {
+    const double started = times.start();
     const GatherArrays a(w, list, pf);
-    const HostRange range = thread_work_range(list.host_work, n);
+    const HostRange range = thread_work_range(list.host_work, n, HostPass::gather);
     for (long il = range.begin; il < range.end; ++il) {
       const size_t i = static_cast<size_t>(il);
       // Rotational drag with the same time constant as the translational one: c I / M.
@@ -374,19 +381,23 @@ void gather(World& w, const NeighborList& list, const PairForces& pf, double dra
       a.fx[i] = f.x;
       a.fy[i] = f.y;
       a.torque[i] = t;
+      if (closing_half_dt > 0.0) kick_host(w.hosts, i, closing_half_dt);
     }
+    times.stop(started);
   }
+  list.host_work.adapt(HostPass::gather, times, n);
 }
 
 }  // namespace
 
-void gather_slaved_reactions(World& w, const NeighborList& list, const PairForces& pf, double drag) {
-  gather<SubSphereMotion::slaved>(w, list, pf, drag, nullptr, nullptr);
+void gather_slaved_reactions(World& w, NeighborList& list, const PairForces& pf, double drag,
+                             double closing_half_dt) {
+  gather<SubSphereMotion::slaved>(w, list, pf, drag, closing_half_dt, nullptr, nullptr);
 }
 
 ContactStats compute_contact_forces(World& w, NeighborList& list, const HostRotations& rot, const ContactModel& model,
-                                    double dt, double drag, FreeMotion* free, const RestoringReaction* reaction,
-                                    PairForces& out) {
+                                    double dt, double drag, double closing_half_dt, FreeMotion* free,
+                                    const RestoringReaction* reaction, PairForces& out) {
   const size_t pairs = list.pair_count();
   out.fx.resize(pairs);
   out.fy.resize(pairs);
@@ -398,14 +409,14 @@ ContactStats compute_contact_forces(World& w, NeighborList& list, const HostRota
         per_host_pair ? contact_stage<SubSphereMotion::free, Damping::per_host_pair>(w, list, rot, model, dt, free, out)
                       : contact_stage<SubSphereMotion::free, Damping::per_subsphere_pair>(w, list, rot, model, dt, free,
                                                                                           out);
-    gather<SubSphereMotion::free>(w, list, out, drag, free, reaction);
+    gather<SubSphereMotion::free>(w, list, out, drag, closing_half_dt, free, reaction);
     return stats;
   }
   const ContactStats stats =
       per_host_pair ? contact_stage<SubSphereMotion::slaved, Damping::per_host_pair>(w, list, rot, model, dt, nullptr, out)
                     : contact_stage<SubSphereMotion::slaved, Damping::per_subsphere_pair>(w, list, rot, model, dt,
                                                                                           nullptr, out);
-  gather_slaved_reactions(w, list, out, drag);
+  gather_slaved_reactions(w, list, out, drag, closing_half_dt);
   return stats;
 }
 

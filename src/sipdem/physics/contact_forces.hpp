@@ -64,7 +64,9 @@ struct ContactStats {
 // offsets; neither reads w.subs.x, y, vx, vy) and sums the right-hand sides of eq. 5-6
 // into hosts.fx, fy, torque: the contact forces on the host's sub-spheres, their torques
 // r x F about the centroid with the lever to the contact point (eq. 2), plus M g, and
-// `drag` (-c V, -c (I/M) Omega; filling only). The force sums of free sub-spheres must
+// `drag` (-c V, -c (I/M) Omega; filling only); with closing_half_dt > 0 each host then
+// takes its half kick (kick_host, host_integration.hpp), the last stage of a step, as
+// soon as its sums are whole. The force sums of free sub-spheres must
 // be zero on entry, as the siphpm update leaves them, and are filled here; a free
 // sub-sphere given its first force is flagged perturbed and added to free->perturbed.
 // The slip velocity at a contact is the sub-sphere's velocity plus the host spin times
@@ -74,12 +76,13 @@ struct ContactStats {
 // so the restoring springs conserve momentum.
 // Returns the touching pairs and the largest overlap of this configuration.
 ContactStats compute_contact_forces(World& w, NeighborList& list, const HostRotations& rot, const ContactModel& model,
-                                    double dt, double drag, FreeMotion* free, const RestoringReaction* reaction,
-                                    PairForces& out);
+                                    double dt, double drag, double closing_half_dt, FreeMotion* free,
+                                    const RestoringReaction* reaction, PairForces& out);
 
 // The gather of a stage whose sub-spheres are slaved: adds to each host the reactions of
 // the active pairs where one of its sub-spheres is the j side, in list order, plus M g and
-// `drag`, onto the host sums the stage wrote.
-void gather_slaved_reactions(World& w, const NeighborList& list, const PairForces& pf, double drag);
+// `drag`, onto the host sums the stage wrote; then the closing half kick if closing_half_dt > 0.
+void gather_slaved_reactions(World& w, NeighborList& list, const PairForces& pf, double drag,
+                             double closing_half_dt);
 
 }  // namespace sipdem

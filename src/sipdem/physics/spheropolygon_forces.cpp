@@ -243,7 +243,8 @@ int host_manifolds(const WorldCores& c, size_t a, size_t b, std::vector<PieceMan
 }
 
 ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const WorldCores& cores,
-                                          const ContactModel& model, double dt, double drag, PairForces& out) {
+                                          const ContactModel& model, double dt, double drag, double closing_half_dt,
+                                          PairForces& out) {
   const size_t pairs = list.pair_count();
   out.fx.resize(pairs);
   out.fy.resize(pairs);
@@ -257,8 +258,10 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
 
   int64_t contacts = 0, wall_contacts = 0;
   double max_overlap = 0.0;
+  PassTimes times;
 #pragma omp parallel reduction(+ : contacts, wall_contacts) reduction(max : max_overlap)
   {
+    const double started = times.start();
     const HostRange range = thread_work_range(list.host_work, n_hosts);
     for (long il = range.begin; il < range.end; ++il) {
       const size_t hi = static_cast<size_t>(il);
@@ -381,8 +384,10 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
       w.hosts.fy[hi] = f_host.y;
       w.hosts.torque[hi] = t_host;
     }
+    times.stop(started);
   }
-  gather_slaved_reactions(w, list, out, drag);
+  list.host_work.adapt(HostPass::contact, times, n_hosts);
+  gather_slaved_reactions(w, list, out, drag, closing_half_dt);
   return {contacts, wall_contacts, max_overlap};
 }
 

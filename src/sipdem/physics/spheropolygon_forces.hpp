@@ -88,9 +88,11 @@ void place_cores(const World& w, const HostRotations& rot, WorldCores& out);
 
 // Computes the contact forces of every listed host pair and host-wall pair at the
 // current poses (cores placed by place_cores) and sums the right-hand sides of eq. 5-6
-// into hosts.fx, fy, torque, with M g and `drag` as compute_contact_forces does.
+// into hosts.fx, fy, torque, with M g, `drag` and the closing half kick as
+// compute_contact_forces does.
 // The counts of the returned stats are manifold points.
 ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const WorldCores& cores,
-                                          const ContactModel& model, double dt, double drag, PairForces& out);
+                                          const ContactModel& model, double dt, double drag, double closing_half_dt,
+                                          PairForces& out);
 
 }  // namespace sipdem
