@@ -21,7 +21,7 @@ inline void kick_host(Hosts& h, size_t i, double half_dt) {
 
 // The opening half kick and drift of every host, then its rotation (one sincos) into
 // `rot` and its displacement since `list`'s build. Each thread takes the hosts of its
-// contact-stage range (`list.host_work`; work_split.hpp), whose forces it summed.
+// contact-stage range (`list.host_work`; work_split.hpp).
 HostDisplacement kick_drift_hosts(Hosts& h, double half_dt, double dt, const NeighborList& list, HostRotations& rot);
 
 }  // namespace sipdem

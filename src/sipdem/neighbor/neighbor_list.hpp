@@ -79,8 +79,8 @@ struct NeighborList {
   // The work of each host in a step, as prefix sums over hosts: its listed sub-spheres,
   // their pairs as the i side and their walls (the contact stage), its pairs as the j side
   // (the gather), more for those that touched at the last step; and each thread's share,
-  // which the contact stage adapts. Every host loop of a step takes its ranges from it
-  // (work_split.hpp).
+  // which the contact stage and the gather adapt. Every host loop of a step takes its
+  // ranges from it (work_split.hpp).
   HostWork host_work;
   std::vector<double> x_ref, y_ref, angle_ref;  // host poses at the build
   double skin = 0.0;
