@@ -368,21 +368,6 @@ void index_listed_subspheres(const Hosts& h, NeighborList& list) {
   std::partial_sum(work_prefix.begin(), work_prefix.end(), work_prefix.begin());
 }
 
-void HostDisplacement::add(const Hosts& h, const NeighborList& list, size_t i) {
-  if (list.x_ref.size() != h.size()) {
-    poses_listed = false;
-    return;
-  }
-  const double dx = h.x[i] - list.x_ref[i], dy = h.y[i] - list.y_ref[i];
-  const double turn = h.reach[i] * std::abs(h.angle[i] - list.angle_ref[i]);
-  worst = std::max(worst, std::sqrt(dx * dx + dy * dy) + turn);
-  turn_max = std::max(turn_max, turn);
-  lo_x = std::min(lo_x, dx);
-  hi_x = std::max(hi_x, dx);
-  lo_y = std::min(lo_y, dy);
-  hi_y = std::max(hi_y, dy);
-}
-
 void HostDisplacement::merge(const HostDisplacement& o) {
   worst = std::max(worst, o.worst);
   turn_max = std::max(turn_max, o.turn_max);

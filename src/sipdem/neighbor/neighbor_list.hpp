@@ -20,6 +20,7 @@
 // The transpose (for each sub-sphere, the pairs in which it is the j side) is built with
 // the list, so forces can be gathered per sub-sphere in a fixed order: the sum, and so
 // the trajectory, is bitwise the same for any number of threads.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -123,6 +124,22 @@ struct HostDisplacement {
   // `deviation` (the largest |dzeta| now) plus the largest at the build, each.
   double staleness(const NeighborList& list, double deviation) const;
 };
+
+// Inline: the opening kick's pass over the hosts (host_integration.hpp) calls it for each.
+inline void HostDisplacement::add(const Hosts& h, const NeighborList& list, size_t i) {
+  if (list.x_ref.size() != h.size()) {
+    poses_listed = false;
+    return;
+  }
+  const double dx = h.x[i] - list.x_ref[i], dy = h.y[i] - list.y_ref[i];
+  const double turn = h.reach[i] * std::abs(h.angle[i] - list.angle_ref[i]);
+  worst = std::max(worst, std::sqrt(dx * dx + dy * dy) + turn);
+  turn_max = std::max(turn_max, turn);
+  lo_x = std::min(lo_x, dx);
+  hi_x = std::max(hi_x, dx);
+  lo_y = std::min(lo_y, dy);
+  hi_y = std::max(hi_y, dy);
+}
 
 // `reduction(merge : HostDisplacement)` in a host loop gathers each thread's hosts.
 #pragma omp declare reduction(merge : HostDisplacement : omp_out.merge(omp_in))
