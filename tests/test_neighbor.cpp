@@ -185,7 +185,8 @@ TEST(ListStaleness, NoPairTouchesUnlistedWhileAtMostOne) {
   Scene sc = jittered_hexagons(8, 6, 5);
   const double pitch = 1.85 * sc.w.shapes[0].decoration.max_reach;
   std::vector<double> vx;
-  for (double x : sc.w.hosts.x) vx.push_back(static_cast<long>(std::lround(x / pitch)) % 2 ? 0.02 * kSkin : -0.02 * kSkin);
+  for (double x : sc.w.hosts.x)
+    vx.push_back(static_cast<long>(std::lround(x / pitch)) % 2 ? 0.02 * kSkin : -0.02 * kSkin);
   std::mt19937 rng(17);
   std::normal_distribution<double> turn(0.0, 0.01 * kSkin);
   NeighborList none, list;

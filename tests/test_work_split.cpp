@@ -50,7 +50,8 @@ TEST(WorkSplit, HeavyHostsAtLowIndicesGetAThreadOfTheirOwn) {
   std::vector<int64_t> work(100, 1);
   std::fill(work.begin(), work.begin() + 10, 10);
   const std::vector<int64_t> prefix = prefix_of(work);
-  const HostRange first = work_range(HostWork{prefix, {}}, 100, 0, 2), second = work_range(HostWork{prefix, {}}, 100, 1, 2);
+  const HostWork w{prefix, {}};
+  const HostRange first = work_range(w, 100, 0, 2), second = work_range(w, 100, 1, 2);
   EXPECT_EQ(first.begin, 0);
   EXPECT_EQ(first.end, 10);
   EXPECT_EQ(second.begin, 10);
@@ -76,7 +77,8 @@ PassTimes times_of(const HostWork& work, long n, double slower, HostPass pass) {
   t.seconds.assign(2, 0.0);
   for (int k = 0; k < 2; ++k) {
     const HostRange r = work_range(work, n, k, 2, pass);
-    const double units = static_cast<double>(work.prefix[static_cast<size_t>(r.end)] - work.prefix[static_cast<size_t>(r.begin)]);
+    const auto& p = work.prefix;
+    const double units = static_cast<double>(p[static_cast<size_t>(r.end)] - p[static_cast<size_t>(r.begin)]);
     t.seconds[static_cast<size_t>(k)] = units * (k == 0 ? slower : 1.0) * 1e-9;
   }
   return t;
@@ -86,7 +88,8 @@ PassTimes times_of(const HostWork& work, long n, double slower, HostPass pass) {
 // pass's split is its own; a pass with a thread that measured nothing moves nothing.
 TEST(WorkSplit, SharesFollowTheThreadsMeasuredSpeeds) {
   HostWork work{prefix_of(std::vector<int64_t>(300, 4)), {}};
-  for (int pass = 0; pass < 100; ++pass) work.adapt(HostPass::contact, times_of(work, 300, 2.0, HostPass::contact), 300);
+  for (int pass = 0; pass < 100; ++pass)
+    work.adapt(HostPass::contact, times_of(work, 300, 2.0, HostPass::contact), 300);
   const HostRange slow = work_range(work, 300, 0, 2, HostPass::contact);
   EXPECT_EQ(slow.begin, 0);
   EXPECT_NEAR(static_cast<double>(slow.end), 100.0, 1.0);

@@ -1,11 +1,11 @@
 #pragma once
-// Contiguous ranges of hosts of equal work, one per thread. Hosts near in index are near
-// in space (spatial_order.hpp), so a range of equal host count can hold most of the bed
-// while another holds falling grains: its thread finishes late and the other waits.
-// The work of a host is what the loop body visits, counted at the list build. Each
-// thread's share of the work then follows how fast it got through its last one, so a
-// thread on a slower or busier core takes less. No result depends on the split: each
-// host's sums are its own, whichever thread computes them.
+// Contiguous ranges of hosts, one per thread, each its share of the work. Hosts near in
+// index are near in space (spatial_order.hpp), so a range of equal host count can hold most
+// of the bed while another holds falling grains: its thread finishes late and the other
+// waits. The work of a host is what the loop body visits, counted at the list build. Each
+// thread's share then follows how fast it got through its last one, so a thread on a
+// slower or busier core takes less. No result depends on the split: each host's sums are
+// its own, whichever thread computes them.
 #include <array>
 #include <cstdint>
 #include <vector>

@@ -194,9 +194,10 @@ ContactStats contact_stage(World& w, NeighborList& list, const HostRotations& ro
   const double two_zeta_wall_sqrt_k = 2.0 * model.zeta_wall * std::sqrt(model.k_n);
   const long n_hosts = static_cast<long>(w.hosts.size());
 
-  // Each thread takes one contiguous range of hosts of equal work (work_split.hpp): hosts
-  // near in index are near in space, so what one thread writes the other seldom reads.
-  // Each host's sums are its own, so the split does not change a bit of the result.
+  // Each thread takes one contiguous range of hosts, its share of the work (work_split.hpp,
+  // adapted from this stage's times): hosts near in index are near in space, so what one
+  // thread writes the other seldom reads. Each host's sums are its own, so the split does
+  // not change a bit of the result.
   int64_t contacts = 0, wall_contacts = 0;
   double max_overlap = 0.0;
   PassTimes times;
