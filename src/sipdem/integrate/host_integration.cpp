@@ -1,7 +1,5 @@
 #include "sipdem/integrate/host_integration.hpp"
 
-#include <cmath>
-
 #include "sipdem/neighbor/work_split.hpp"
 
 namespace sipdem {
@@ -10,6 +8,7 @@ HostDisplacement kick_drift_hosts(Hosts& h, double half_dt, double dt, const Nei
   const long n = static_cast<long>(h.size());
   rot.cos.resize(h.size());
   rot.sin.resize(h.size());
+  const bool listed = list.x_ref.size() == h.size();  // else a rebuild is due whatever the poses
   HostDisplacement moved;
 #pragma omp parallel reduction(merge : moved)
   {
@@ -20,12 +19,11 @@ HostDisplacement kick_drift_hosts(Hosts& h, double half_dt, double dt, const Nei
       h.x[i] += dt * h.vx[i];
       h.y[i] += dt * h.vy[i];
       h.angle[i] += dt * h.omega[i];
-      const double c = std::cos(h.angle[i]), s = std::sin(h.angle[i]);  // one sincos call
-      rot.cos[i] = c;
-      rot.sin[i] = s;
-      moved.add(h, list, i);
+      store_host_rotation(h, i, rot);
+      if (listed) moved.add(h, list, i);
     }
   }
+  moved.poses_listed = listed;
   return moved;
 }
 

@@ -113,7 +113,7 @@ struct HostDisplacement {
   double lo_x = HUGE_VAL, hi_x = -HUGE_VAL, lo_y = HUGE_VAL, hi_y = -HUGE_VAL;  // box of the dX
   bool poses_listed = true;  // false: the list has another host count, so a rebuild is due
 
-  void add(const Hosts& h, const NeighborList& list, size_t i);
+  void add(const Hosts& h, const NeighborList& list, size_t i);  // callers check the list has these hosts
   void merge(const HostDisplacement& o);
   // How far the list is towards a rebuild: the most that the gap of any unlisted pair may
   // have closed, over the skin (0 just after a build; above 1, a pair may have come within
@@ -127,10 +127,6 @@ struct HostDisplacement {
 
 // Inline: the opening kick's pass over the hosts (host_integration.hpp) calls it for each.
 inline void HostDisplacement::add(const Hosts& h, const NeighborList& list, size_t i) {
-  if (list.x_ref.size() != h.size()) {
-    poses_listed = false;
-    return;
-  }
   const double dx = h.x[i] - list.x_ref[i], dy = h.y[i] - list.y_ref[i];
   const double turn = h.reach[i] * std::abs(h.angle[i] - list.angle_ref[i]);
   worst = std::max(worst, std::sqrt(dx * dx + dy * dy) + turn);

@@ -16,6 +16,11 @@ const std::vector<double>& shares(const HostWork& work, HostPass pass) {
   return work.share[static_cast<size_t>(pass)];
 }
 
+// Whether the prefix weighs these n hosts (else the shares are of the host count).
+bool weighed(const HostWork& work, long n) {
+  return work.prefix.size() == static_cast<size_t>(n) + 1 && work.prefix.back() > 0;
+}
+
 // The shares of the parts before `part`.
 double shares_before(const std::vector<double>& share, int part) {
   return std::accumulate(share.begin(), share.begin() + part, 0.0);
@@ -25,10 +30,9 @@ long boundary(const HostWork& work, long n, int part, int parts, HostPass pass) 
   if (part <= 0) return 0;
   if (part >= parts) return n;
   const std::vector<int64_t>& p = work.prefix;
-  const bool weighed = p.size() == static_cast<size_t>(n) + 1 && p.back() > 0;
   const std::vector<double>& share = shares(work, pass);
   const bool shared = share.size() == static_cast<size_t>(parts);
-  if (!weighed)
+  if (!weighed(work, n))
     return shared ? std::clamp(static_cast<long>(std::floor(n * shares_before(share, part))), 0L, n)
                   : n * part / parts;
   const int64_t target = shared ? static_cast<int64_t>(std::ceil(p.back() * shares_before(share, part)))
@@ -55,11 +59,11 @@ void HostWork::adapt(HostPass pass, const PassTimes& times, long n) {
     return;
   }
   if (shares_now.size() != static_cast<size_t>(parts)) shares_now.assign(static_cast<size_t>(parts), 1.0 / parts);
-  const bool weighed = prefix.size() == static_cast<size_t>(n) + 1 && prefix.back() > 0;
+  const bool by_work = weighed(*this, n);
   std::vector<double> rate(static_cast<size_t>(parts));
   for (int k = 0; k < parts; ++k) {
     const HostRange r = work_range(*this, n, k, parts, pass);
-    const double work = weighed ? static_cast<double>(prefix[static_cast<size_t>(r.end)] -
+    const double work = by_work ? static_cast<double>(prefix[static_cast<size_t>(r.end)] -
                                                       prefix[static_cast<size_t>(r.begin)])
                                 : static_cast<double>(r.end - r.begin);
     const double t = times.seconds[static_cast<size_t>(k)];

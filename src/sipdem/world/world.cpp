@@ -148,12 +148,7 @@ void compute_host_rotations(const Hosts& h, HostRotations& out) {
   out.sin.resize(h.size());
   const long n = static_cast<long>(h.size());
 #pragma omp parallel for schedule(static)
-  for (long il = 0; il < n; ++il) {
-    const size_t i = static_cast<size_t>(il);
-    const double c = std::cos(h.angle[i]), s = std::sin(h.angle[i]);  // one sincos call
-    out.cos[i] = c;
-    out.sin[i] = s;
-  }
+  for (long il = 0; il < n; ++il) store_host_rotation(h, static_cast<size_t>(il), out);
 }
 
 void place_subspheres_rigidly(World& w, size_t host_begin, size_t host_end) {

@@ -3,6 +3,7 @@
 // paper's terms: hosts Omega_i (the polygons) and their sub-spheres S_{i,m}, with the
 // sub-spheres of one host contiguous and each carrying its owner's index.
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -212,6 +213,12 @@ struct HostRotations {
   std::vector<double> cos, sin;
 };
 void compute_host_rotations(const Hosts& h, HostRotations& out);
+// Host i's entry of `out` (sized for the hosts) from its angle: one sincos call.
+inline void store_host_rotation(const Hosts& h, size_t i, HostRotations& out) {
+  const double c = std::cos(h.angle[i]), s = std::sin(h.angle[i]);
+  out.cos[i] = c;
+  out.sin[i] = s;
+}
 
 // Places every sub-sphere of hosts [begin, end) at its anchor X_i + R(phi_i) s_m with the
 // anchor's velocity u_m = V_i + Omega_i x R(phi_i) s_m: the `rigid` model's slaving
