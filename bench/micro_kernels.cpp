@@ -1,25 +1,27 @@
 // Micro-benchmarks (Google Benchmark) of the hot kernels: the contact law as a pure
-// function, the whole contact stage (rigid and siphpm), the siphpm sub-sphere update
-// and the neighbour-list build, on a hopper bed of 2000 hexagons (60000 sub-spheres)
-// taken after 8000 steps of filling, when the lower bed is in contact. Throughput
-// figures of whole runs come from `sipdem bench`.
+// function, the whole contact stage (rigid, siphpm and spheropolygon), the siphpm sub-sphere
+// update and the neighbour-list build, on a hopper bed of 2000 hexagons (60000 sub-spheres)
+// taken after 16000 steps of filling, when the lower bed is in contact (the spheropolygons
+// after 48000, a settled bed). Throughput figures of whole runs come from `sipdem bench`.
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
 #include "sipdem/physics/contact_law.hpp"
+#include "sipdem/physics/spheropolygon_forces.hpp"
 #include "sipdem/scenario/run.hpp"
 
 namespace {
 
 using namespace sipdem;
 
-RunState make_bed(Model model) {
+RunState make_bed(Model model, Representation representation = Representation::subspheres, int64_t steps = 16000) {
   omp_set_num_threads(1);
   HopperCase d;
   d.subspheres.model = model;
+  d.particles.representation = representation;
   const ResolvedCase c = resolve(d);
   RunState s = start_run(c);
-  advance_run(s, c, {}, 16000);
+  advance_run(s, c, {}, steps);
   return s;
 }
 
@@ -28,6 +30,11 @@ RunState& bed(Model model = Model::rigid) {
   if (model == Model::rigid) return rigid;
   static RunState siphpm = make_bed(Model::siphpm);
   return siphpm;
+}
+
+RunState& spheropolygon_bed() {
+  static RunState bed = make_bed(Model::rigid, Representation::spheropolygon, 48000);
+  return bed;
 }
 
 void BM_ContactLaw(benchmark::State& state) {
@@ -57,6 +64,23 @@ void BM_ContactStage(benchmark::State& state) {
   state.counters["pairs"] = static_cast<double>(st.stepper.list.pair_count());
 }
 BENCHMARK(BM_ContactStage)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
+
+// The spheropolygon contact stage: the cores placed at the poses, then every listed host pair
+// and host-wall pair collided and its manifold's forces summed (arg: threads).
+void BM_SpheropolygonContactStage(benchmark::State& state) {
+  RunState& st = spheropolygon_bed();
+  omp_set_num_threads(static_cast<int>(state.range(0)));
+  Stepper& s = st.stepper;
+  ContactStats stats;
+  for (auto _ : state) {
+    place_cores(st.world, s.rotations, s.cores);
+    stats = compute_spheropolygon_forces(st.world, s.list, s.cores, s.contact, s.dt, 0.0, 0.0, s.pair_forces);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(st.world.hosts.size()));
+  state.counters["pairs"] = static_cast<double>(s.list.pair_count());
+  state.counters["contacts"] = static_cast<double>(stats.contacts);
+}
+BENCHMARK(BM_SpheropolygonContactStage)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 // The siphpm sub-sphere update (eq. 4, 7), one step's worth: every host's free response
 // and every perturbed sub-sphere. The contact stage runs between the timed updates, as in

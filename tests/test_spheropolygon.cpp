@@ -52,8 +52,10 @@ Placed placed_core(const std::vector<Vec2>& body, double angle, Vec2 at) {
 // The engine's path.
 Manifold collide(const Placed& a, double ra, const Placed& b, double rb) {
   return collide_spheropolygons(
-      PlacedCore{a.vertex.data(), a.normal.data(), static_cast<int>(a.vertex.size()), ra, a.inradius},
-      PlacedCore{b.vertex.data(), b.normal.data(), static_cast<int>(b.vertex.size()), rb, b.inradius});
+      PlacedCore{a.vertex.data(), a.normal.data(), static_cast<int>(a.vertex.size()), ra, a.inradius,
+                 vertex_mean(a.vertex.data(), static_cast<int>(a.vertex.size()))},
+      PlacedCore{b.vertex.data(), b.normal.data(), static_cast<int>(b.vertex.size()), rb, b.inradius,
+                 vertex_mean(b.vertex.data(), static_cast<int>(b.vertex.size()))});
 }
 
 double deepest_overlap(const Manifold& m) {
@@ -329,11 +331,13 @@ TEST(SpheropolygonManifold, PairCacheChangesNoResult) {
     const std::vector<Vec2> b_body = in_world_frame(body_b, angle_b, {0.0, 0.0});
     Vec2 centre_b = centre_a + u * (support(a_world, u) - dot(centre_a, u) + support(b_body, -u) + r * (1.8 * unit(rng) - 0.3));
     const Placed pa = placed_core(body_a, angle_a, centre_a);
-    const PlacedCore core_a{pa.vertex.data(), pa.normal.data(), static_cast<int>(pa.vertex.size()), ra, pa.inradius};
+    const PlacedCore core_a{pa.vertex.data(), pa.normal.data(), static_cast<int>(pa.vertex.size()), ra, pa.inradius,
+                            vertex_mean(pa.vertex.data(), static_cast<int>(pa.vertex.size()))};
     int32_t cache = -1;
     for (int step = 0; step < 40; ++step) {
       const Placed pb = placed_core(body_b, angle_b, centre_b);
-      const PlacedCore core_b{pb.vertex.data(), pb.normal.data(), static_cast<int>(pb.vertex.size()), rb, pb.inradius};
+      const PlacedCore core_b{pb.vertex.data(), pb.normal.data(), static_cast<int>(pb.vertex.size()), rb, pb.inradius,
+                              vertex_mean(pb.vertex.data(), static_cast<int>(pb.vertex.size()))};
       const Manifold plain = collide_spheropolygons(core_a, core_b);
       const Manifold cached = collide_spheropolygons(core_a, core_b, cache);
       const std::string what = "path " + std::to_string(path) + " step " + std::to_string(step) + ": " +

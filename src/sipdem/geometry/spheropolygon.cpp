@@ -47,9 +47,12 @@ struct CorePoints {
   };
 };
 
+// The separation of the other core across one edge, and the other core's vertex that has it
+// (-1: not kept).
 struct FaceSeparation {
   double separation = -std::numeric_limits<double>::infinity();
   int edge = -1;
+  int vertex = -1;
 };
 
 // The pair cache that collide_spheropolygons keeps in `axis`: the separating axis in bits 0-16
@@ -61,22 +64,12 @@ int32_t pair_cache(int32_t separating, int facing_a, int facing_b) {
   return separating | ((facing_a + 1) << kFacingAShift) | ((facing_b + 1) << kFacingBShift);
 }
 
-// The mean of n points.
-Vec2 vertex_mean(const Vec2* v, int n) {
-  Vec2 mean;
-  for (int j = 0; j < n; ++j) mean += v[j];
-  return mean * (1.0 / n);
-}
-
-// Writes v[k] - origin to out[k] and returns their mean (vertex_mean of out).
-Vec2 relative_points(const Vec2* v, int n, Vec2 origin, Vec2* out) {
-  Vec2 mean;
-  for (int k = 0; k < n; ++k) {
-    out[k] = v[k] - origin;
-    mean += out[k];
-  }
-  return mean * (1.0 / n);
-}
+// A placed core's vertices relative to `origin`, each worked out where it is read.
+struct RelativePoints {
+  const Vec2* vertex;
+  Vec2 origin;
+  Vec2 operator[](int k) const { return vertex[k] - origin; }
+};
 
 // The edge (of `edges` >= 2) whose outward normal most faces direction d (the first of equal
 // ones), and the most that any other edge's normal goes along d.
@@ -107,16 +100,9 @@ struct Facing {
   return f;
 }
 
-// Separating-axis search: the edge of `core` whose line the other core's vertices clear by the
-// most (the least vertex separation per edge, maximised over the edges; of equal ones the
-// first), from `facing`, the separation across the edge facing the other core. The cores hold
-// discs of radii summing to `inradii` about their vertex means, d apart, so the least
-// separation across edge k is at most normal[k] . d - inradii: an edge whose bound, widened by
-// `slack` for round-off, misses the best so far is skipped, and all others at once when the
-// runner-up's does (facing_edge).
-FaceSeparation max_separation(const Vec2* core, const Vec2* normal, int edges, const Vec2* other, int m, Vec2 d,
-                              double runner_up, double inradii, double slack, FaceSeparation facing) {
-  if (runner_up - inradii + slack < facing.separation) return facing;
+// The search of max_separation past the edge facing the other core.
+FaceSeparation search_separation(RelativePoints core, const Vec2* normal, int edges, RelativePoints other, int m,
+                                 Vec2 d, double inradii, double slack, FaceSeparation facing) {
   FaceSeparation best = facing;
   for (int k = 0; k < edges; ++k) {
     if (k == facing.edge || dot(normal[k], d) - inradii + slack < best.separation) continue;
@@ -127,25 +113,58 @@ FaceSeparation max_separation(const Vec2* core, const Vec2* normal, int edges, c
   return best;
 }
 
-// The least separation of the other core's vertices across edge k of `core`: a lower bound of
-// the maximum that max_separation finds.
-FaceSeparation edge_separation(const Vec2* core, const Vec2* normal, int k, const Vec2* other, int m) {
-  double s = std::numeric_limits<double>::infinity();
-  for (int j = 0; j < m; ++j) s = std::min(s, dot(normal[k], other[j] - core[k]));
-  return {s, k};
+// Separating-axis search: the edge of `core` whose line the other core's vertices clear by the
+// most (the least vertex separation per edge, maximised over the edges; of equal ones the
+// first), from `facing`, the separation across the edge facing the other core. The cores hold
+// discs of radii summing to `inradii` about their vertex means, d apart, so the least
+// separation across edge k is at most normal[k] . d - inradii: an edge whose bound, widened by
+// `slack` for round-off, misses the best so far is skipped, and all others at once when the
+// runner-up's does (facing_edge).
+[[gnu::always_inline]] inline FaceSeparation max_separation(RelativePoints core, const Vec2* normal, int edges,
+                                                            RelativePoints other, int m, Vec2 d, double runner_up,
+                                                            double inradii, double slack, FaceSeparation facing) {
+  if (runner_up - inradii + slack < facing.separation) return facing;
+  return search_separation(core, normal, edges, other, m, d, inradii, slack, facing);
 }
 
-// edge_separation of placed cores, their points taken relative to `origin` on the way (the same
-// operations, so the same value).
-double world_edge_separation(const PlacedCore& core, int k, const PlacedCore& other, Vec2 origin) {
-  const Vec2 v = core.vertex[k] - origin, n = core.normal[k];
-  double s = std::numeric_limits<double>::infinity();
-  for (int j = 0; j < other.n; ++j) s = std::min(s, dot(n, (other.vertex[j] - origin) - v));
-  return s;
+// The least separation of the other core's m vertices across edge k of a core, of normal n and
+// through `base`: min over j of n . (point(j) - base), with the vertex that has it (the first of
+// equal ones when every vertex is tried). Around a convex core these values fall to one trough
+// and rise once, so from a vertex `start` near the trough (one of the other core's facing edge,
+// the last step's or this one's) a descent finds it; with m <= 3 or no start (-1) every vertex is
+// tried. A lower bound of what max_separation finds.
+template <class Point>
+FaceSeparation separation_across(Vec2 n, Vec2 base, int k, int m, int start, Point point) {
+  const auto along = [&](int j) { return dot(n, point(j) - base); };
+  if (m <= 3 || start < 0 || start >= m) {
+    FaceSeparation s{std::numeric_limits<double>::infinity(), k, 0};
+    for (int j = 0; j < m; ++j) {
+      const double x = along(j);
+      s.vertex = x < s.separation ? j : s.vertex;
+      s.separation = std::min(s.separation, x);
+    }
+    return s;
+  }
+  int j = start, ahead = next(j, m);
+  double at = along(j), value = along(ahead);
+  if (value < at) {
+    do {
+      j = ahead, at = value;
+      ahead = next(j, m), value = along(ahead);
+    } while (value < at);
+    return {at, k, j};
+  }
+  int behind = j > 0 ? j - 1 : m - 1;
+  value = along(behind);
+  while (value < at) {
+    j = behind, at = value;
+    behind = j > 0 ? j - 1 : m - 1, value = along(behind);
+  }
+  return {at, k, j};
 }
 
 // The incident edge: the one of `core` whose normal is most anti-parallel to the reference
-// normal (0 for a point core, whose "edge" is its vertex).
+// normal (0 for a point core, whose "edge" is its vertex; the first of equal ones).
 int incident_edge(const Vec2* normal, int edges, Vec2 reference_normal) {
   int best = 0;
   double least = std::numeric_limits<double>::infinity();
@@ -155,6 +174,16 @@ int incident_edge(const Vec2* normal, int edges, Vec2 reference_normal) {
     least = std::min(d, least);
   }
   return best;
+}
+
+// incident_edge when the incident core's vertex nearest the reference edge is known: that
+// vertex's normal cone holds the reference normal reversed, so the edge is one of the two
+// that meet there.
+int incident_edge_at(const Vec2* normal, int edges, Vec2 reference_normal, int vertex) {
+  if (edges == 0) return 0;
+  const int before = vertex > 0 ? vertex - 1 : edges - 1;
+  const double d_before = dot(normal[before], reference_normal), d_at = dot(normal[vertex], reference_normal);
+  return d_before < d_at || (d_before == d_at && before < vertex) ? before : vertex;
 }
 
 // Closest point of segment [p, q] to x: squared distance and where it lies (0 at p, 1 at q,
@@ -289,7 +318,8 @@ Manifold collide_spheropolygons(const Vec2* core_a, int na, double ra, const Vec
   CorePoints normals_a, normals_b;
   if (na > 1) edge_normals(core_a, na, normals_a.p);
   if (nb > 1) edge_normals(core_b, nb, normals_b.p);
-  return collide_spheropolygons(PlacedCore{core_a, normals_a.p, na, ra, 0.0}, PlacedCore{core_b, normals_b.p, nb, rb, 0.0});
+  return collide_spheropolygons(PlacedCore{core_a, normals_a.p, na, ra, 0.0, vertex_mean(core_a, na)},
+                                PlacedCore{core_b, normals_b.p, nb, rb, 0.0, vertex_mean(core_b, nb)});
 }
 
 Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core_b) {
@@ -313,14 +343,12 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
     const PlacedCore& other = hint_on_b ? core_a : core_b;
     const int edge = axis & 0xff;
     if (ref.n > 1 && edge < ref.n) {
-      hinted = {world_edge_separation(ref, edge, other, origin), edge};
+      hinted = separation_across(ref.normal[edge], ref.vertex[edge] - origin, edge, other.n,
+                                 hint_on_b ? guess_a : guess_b, [&](int j) { return other.vertex[j] - origin; });
       if (hinted.separation > r) return {};
     }
   }
-  CorePoints a_points, b_points;
-  Vec2 *a = a_points.p, *b = b_points.p;
-  const Vec2 mean_a = relative_points(core_a.vertex, na, origin, a);
-  const Vec2 mean_b = relative_points(core_b.vertex, nb, origin, b);
+  const RelativePoints a{core_a.vertex, origin}, b{core_b.vertex, origin};
   if (na == 1 && nb == 1) {
     axis = -1;
     return vertex_vertex(a[0], b[0], 0, 0, ra, rb, origin);
@@ -330,12 +358,14 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
   // the other; the search below would find a separation at least as large, so returns the same.
   const Vec2 *normal_a = core_a.normal, *normal_b = core_b.normal;
   const int edges_a = na > 1 ? na : 0, edges_b = nb > 1 ? nb : 0;
-  const Vec2 d = mean_b - mean_a;
+  const Vec2 d = core_b.mean - core_a.mean;
   Facing fa, fb;
   FaceSeparation sa, sb;  // across the edges facing the other core, then the most
   if (edges_a > 0) {
     fa = facing_edge(normal_a, edges_a, d, guess_a);
-    sa = !hint_on_b && hinted.edge == fa.edge ? hinted : edge_separation(a, normal_a, fa.edge, b, nb);
+    sa = !hint_on_b && hinted.edge == fa.edge
+             ? hinted
+             : separation_across(normal_a[fa.edge], a[fa.edge], fa.edge, nb, guess_b, [&](int j) { return b[j]; });
     if (sa.separation > r) {
       axis = pair_cache(separating_axis(false, sa.edge), fa.edge, guess_b);
       return {};
@@ -344,7 +374,9 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
   const int facing_a = edges_a > 0 ? fa.edge : -1;
   if (edges_b > 0) {
     fb = facing_edge(normal_b, edges_b, -d, guess_b);
-    sb = hint_on_b && hinted.edge == fb.edge ? hinted : edge_separation(b, normal_b, fb.edge, a, na);
+    sb = hint_on_b && hinted.edge == fb.edge
+             ? hinted
+             : separation_across(normal_b[fb.edge], b[fb.edge], fb.edge, na, facing_a, [&](int j) { return a[j]; });
     if (sb.separation > r) {
       axis = pair_cache(separating_axis(true, sb.edge), facing_a, fb.edge);
       return {};
@@ -364,29 +396,37 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
   const double length_a = edges_a > 0 ? dot(a[next(sa.edge, na)] - a[sa.edge], perp(normal_a[sa.edge])) : 0.0;
   const double tolerance = kReferenceTolerance * (r + length_a);
   const bool flip = sb.separation > sa.separation + tolerance;  // B's edge is the reference
-  const Vec2* ref = flip ? b : a;
-  const Vec2* inc = flip ? a : b;
+  const RelativePoints ref = flip ? b : a;
+  const RelativePoints inc = flip ? a : b;
   const int n_ref = flip ? nb : na, n_inc = flip ? na : nb;
   const double r_ref = flip ? rb : ra, r_inc = flip ? ra : rb;
   const FaceSeparation face = flip ? sb : sa;
   const Vec2 n = flip ? normal_b[sb.edge] : normal_a[sa.edge];
   const Vec2* normal_inc = flip ? normal_a : normal_b;
-  const int ie = incident_edge(normal_inc, flip ? edges_a : edges_b, n);
+  const int edges_inc = flip ? edges_a : edges_b;
+  const int ie = face.vertex >= 0 ? incident_edge_at(normal_inc, edges_inc, n, face.vertex)
+                                  : incident_edge(normal_inc, edges_inc, n);
   const Vec2 t = perp(n);  // the reference edge's direction
 
   const int i1 = face.edge, i2 = next(face.edge, n_ref);  // reference edge v1 -> v2
   const int j1 = ie, j2 = next(ie, n_inc);                // incident edge w1 -> w2 (w1 == w2 for a point)
   const Vec2 v1 = ref[i1], v2 = ref[i2], w1 = inc[j1], w2 = inc[j2];
+  const double length = dot(v2 - v1, t);
+  const double x1 = dot(w1 - v1, t), x2 = dot(w2 - v1, t);  // the incident edge's ends along the reference edge
 
   // Cores apart: if the two edges are closest at an end of each, the contact is vertex-vertex.
-  if (face.separation > tolerance) {
+  // Not so when the incident core's vertex of least separation lies over the reference edge:
+  // its distance to the edge, that separation, is the least distance of the cores.
+  const double x_nearest = face.vertex == j2 ? x2 : x1;
+  const bool nearest_over_edge = face.vertex >= 0 && x_nearest >= 0.0 && x_nearest <= length;
+  if (face.separation > tolerance && !nearest_over_edge) {
     struct Candidate {
       SegmentClosest c;
       int ref_vertex, inc_vertex;  // the pair's vertices when c.end >= 0
     };
     Candidate cand[4];
     int count = 0;
-    const double margin_ref = tolerance * dot(v2 - v1, t);
+    const double margin_ref = tolerance * length;
     SegmentClosest c = closest_on_segment(w1, v1, v2, margin_ref);
     cand[count++] = {c, c.end == 1 ? i2 : i1, j1};
     if (n_inc > 1) {
@@ -414,8 +454,6 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
   // Face contact: clip the incident edge to the reference edge's extent 0 <= x <= L along its
   // tangent; each end keeps its separation y along the reference normal.
   m.normal = flip ? n : -n;
-  const double length = dot(v2 - v1, t);
-  const double x1 = dot(w1 - v1, t), x2 = dot(w2 - v1, t);
   double lo = 0.0, hi = 1.0;
   if (x1 != x2) {
     const double l0 = -x1 / (x2 - x1), l1 = (length - x1) / (x2 - x1);

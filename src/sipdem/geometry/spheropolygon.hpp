@@ -108,7 +108,15 @@ struct PlacedCore {
   int n;
   double rounding;  // m
   double inradius;  // m: of a disc about the vertex mean inside the core (core_inradius; 0 always does)
+  Vec2 mean;        // the vertex mean (vertex_mean), m
 };
+
+// The mean of n >= 1 points.
+inline Vec2 vertex_mean(const Vec2* v, int n) {
+  Vec2 mean;
+  for (int j = 0; j < n; ++j) mean += v[j];
+  return mean * (1.0 / n);
+}
 
 // The contacts between two dilated convex cores. No heap allocation.
 Manifold collide_spheropolygons(const PlacedCore& a, const PlacedCore& b);

@@ -26,6 +26,7 @@ void place_cores(const World& w, const HostRotations& rot, WorldCores& out) {
   out.rounding.resize(np);
   out.inradius.resize(np);
   out.centre.resize(np);
+  out.mean.resize(np);
   out.reach.resize(np);
   int32_t next = 0;
   for (size_t i = 0; i < n; ++i) {
@@ -74,6 +75,7 @@ void place_cores(const World& w, const HostRotations& rot, WorldCores& out) {
     for (int k = 0; k < edges; ++k) normal[k] = rotate(body_normal[k], c, s);
     if (whole) {
       out.centre[p0] = X;
+      out.mean[p0] = vertex_mean(v, count);
       if (!outline) continue;
       for (int k = 0; k < count; ++k) {  // a convex core is all outline, each vertex its own
         out.outline[first + static_cast<size_t>(k)] = kOutlineSide | kOwnedVertex;
@@ -85,6 +87,7 @@ void place_cores(const World& w, const HostRotations& rot, WorldCores& out) {
     const int32_t core_n = static_cast<int32_t>(sp.core.size());
     for (size_t q = 0; q + 1 < sp.piece_begin.size(); ++q) {
       out.centre[p0 + q] = X + rotate(sp.piece_centre[q], c, s);
+      out.mean[p0 + q] = vertex_mean(v + sp.piece_begin[q], sp.piece_begin[q + 1] - sp.piece_begin[q]);
       const int32_t b = sp.piece_begin[q], e = sp.piece_begin[q + 1];
       for (int32_t k = b; k < e; ++k) {
         const int32_t cv = sp.piece_core_vertex[static_cast<size_t>(k)];
@@ -341,7 +344,7 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
           const Vec2 e = wl.b - wl.a;
           const Vec2 n = disc ? Vec2{} : Vec2{e.y, -e.x} * (1.0 / norm(e));
           const Vec2 wall_normal[2] = {n, -n};
-          const PlacedCore wall_core{segment, wall_normal, disc ? 1 : 2, wl.radius, 0.0};
+          const PlacedCore wall_core{segment, wall_normal, disc ? 1 : 2, wl.radius, 0.0, vertex_mean(segment, disc ? 1 : 2)};
           if (pieces_i) {
             found.clear();
             for (int32_t p = cores.piece_begin[hi]; p < cores.piece_begin[hi + 1]; ++p) {

@@ -46,6 +46,7 @@ struct WorldCores {
   std::vector<double> rounding;      // per piece, m
   std::vector<double> inradius;      // per piece, m (core_inradius)
   std::vector<Vec2> centre;          // per piece: its bounding disc's centre, m
+  std::vector<Vec2> mean;            // per piece: its vertex mean, m
   std::vector<double> reach;         // per piece: its bounding disc's radius (rounding included), m
   // Where some host has several pieces (else empty), per vertex: kOutlineSide if the edge
   // from it is a side of the core's outline, kOwnedVertex if the piece is the vertex's
@@ -59,7 +60,7 @@ inline constexpr uint8_t kOutlineSide = 1, kOwnedVertex = 2;
 // Piece p as the collision takes it.
 inline PlacedCore placed_piece(const WorldCores& c, size_t p) {
   return PlacedCore{c.vertex.data() + c.begin[p], c.normal.data() + c.begin[p], c.begin[p + 1] - c.begin[p],
-                    c.rounding[p], c.inradius[p]};
+                    c.rounding[p], c.inradius[p], c.mean[p]};
 }
 
 // Whether manifold point feature `feature` of piece p (side A of the manifold if on_a) is a
