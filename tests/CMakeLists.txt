@@ -4,6 +4,7 @@ include(GoogleTest)
 # Unit and physics tests: one executable, explicit source list.
 add_executable(sipdem_tests
   test_geometry.cpp
+  test_host_rotation.cpp
   test_spheropolygon.cpp
   test_convex_pieces.cpp
   test_cover.cpp

@@ -192,7 +192,7 @@ struct FlowRateBand {
   double mean, sd;
 };
 constexpr FlowRateBand flow_rate_bands[] = {
-    {"rigid", 890.0, 80.6}, {"siphpm", 925.5, 90.3}, {"spheropolygon", 1260.5, 109.7}};
+    {"rigid", 953.7, 107.1}, {"siphpm", 915.4, 76.4}, {"spheropolygon", 1282.0, 89.3}};
 
 // One seed of each model (seed 1; seed 2 for the spheropolygon, tests/CMakeLists.txt).
 TEST(EndToEndFlowRate, OneSeedLiesWithinThreeStandardDeviationsOfTheSeedMean) {
@@ -202,7 +202,7 @@ TEST(EndToEndFlowRate, OneSeedLiesWithinThreeStandardDeviationsOfTheSeedMean) {
   }
 }
 
-// The mean of seeds 1-5 has the standard error sd / sqrt 5: a band of +-12 % for rigid.
+// The mean of seeds 1-5 has the standard error sd / sqrt 5: a band of +-15 % for rigid.
 TEST(EndToEndFlowRate, MeanOfFiveSeedsLiesWithinThreeStandardErrors) {
   double mean = 0.0;
   for (int seed = 1; seed <= 5; ++seed)
@@ -274,7 +274,7 @@ TEST(DeterminismAutoThreads, ChosenThreadsGiveTheResultOfOne) {
 // the physics or the pour may change this value; its source is `sipdem run
 // examples/small_hopper.toml --threads 1 --set output.frame_interval=0`.
 TEST(EndToEndFingerprint, DefaultCaseKeepsItsResults) {
-  EXPECT_EQ(summary_of("rigid_no_frames")["fingerprint"], "4cf0029e72095e7b");
+  EXPECT_EQ(summary_of("rigid_no_frames")["fingerprint"], "b82386e0af866cd6");
 }
 
 }  // namespace

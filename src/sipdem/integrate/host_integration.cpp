@@ -6,8 +6,7 @@ namespace sipdem {
 
 HostDisplacement kick_drift_hosts(Hosts& h, double half_dt, double dt, const NeighborList& list, HostRotations& rot) {
   const long n = static_cast<long>(h.size());
-  rot.cos.resize(h.size());
-  rot.sin.resize(h.size());
+  size_host_rotations(rot, h.size());
   const bool listed = list.x_ref.size() == h.size();  // else a rebuild is due whatever the poses
   HostDisplacement moved;
 #pragma omp parallel reduction(merge : moved)

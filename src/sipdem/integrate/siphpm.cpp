@@ -422,7 +422,8 @@ void place_subspheres_siphpm(World& w) {
   for (long il = 0; il < nh; ++il) {
     const size_t i = static_cast<size_t>(il);
     // the contact stage's frame, from the same cos and sin
-    const FreeFrame f = free_frame(h, i, std::cos(h.angle[i]), std::sin(h.angle[i]));
+    const Rotation r = host_rotation(h.angle[i]);
+    const FreeFrame f = free_frame(h, i, r.cos, r.sin);
     for (int32_t mi = h.sub_begin[i]; mi < h.sub_begin[i] + h.sub_count[i]; ++mi) {
       const size_t m = static_cast<size_t>(mi);
       const Vec2 x = frame_position(f, b.placement_offset[m]);

@@ -37,7 +37,8 @@ bool touches_wall(const World& w, size_t i, const Wall& wall, Representation rep
   const Hosts& h = w.hosts;
   if (rep == Representation::spheropolygon) {
     const Spheropolygon& sp = w.shapes[static_cast<size_t>(h.shape[i])].spheropolygon;
-    const double c = std::cos(h.angle[i]), s = std::sin(h.angle[i]);
+    const Rotation r = host_rotation(h.angle[i]);
+    const double c = r.cos, s = r.sin;
     const bool disc = wall.a.x == wall.b.x && wall.a.y == wall.b.y;
     const Vec2 segment[2] = {wall.a, wall.b};
     Vec2 core[kMaxCoreVertices];

@@ -10,8 +10,9 @@ namespace {
 // Piece q of host i's spheropolygon core in the world frame, into `out` (kMaxCoreVertices long).
 int world_core(const World& w, size_t i, size_t q, Vec2* out) {
   const Hosts& h = w.hosts;
-  return world_piece(w.shapes[static_cast<size_t>(h.shape[i])].spheropolygon, q, Vec2{h.x[i], h.y[i]},
-                     std::cos(h.angle[i]), std::sin(h.angle[i]), out);
+  const Rotation r = host_rotation(h.angle[i]);
+  return world_piece(w.shapes[static_cast<size_t>(h.shape[i])].spheropolygon, q, Vec2{h.x[i], h.y[i]}, r.cos, r.sin,
+                     out);
 }
 
 bool hosts_touch(const World& w, size_t i, size_t j) {

@@ -36,9 +36,9 @@ std::vector<double> outline_extents(const std::vector<std::vector<Vec2>>& body) 
 
 void host_outline(const World& w, const std::vector<std::vector<Vec2>>& body, size_t i, std::vector<Vec2>& out) {
   const Hosts& h = w.hosts;
-  const double c = std::cos(h.angle[i]), s = std::sin(h.angle[i]);
+  const Rotation r = host_rotation(h.angle[i]);
   const Vec2 X{h.x[i], h.y[i]};
-  for (Vec2 v : body[static_cast<size_t>(h.shape[i])]) out.push_back(X + rotate(v, c, s));
+  for (Vec2 v : body[static_cast<size_t>(h.shape[i])]) out.push_back(X + rotate(v, r.cos, r.sin));
 }
 
 std::vector<size_t> hosts_above(const Hosts& h, double y_floor) {

@@ -143,9 +143,16 @@ void reorder_hosts(World& w, const std::vector<int32_t>& order, std::vector<int3
   for (auto* v : free_ints(b)) renumber(*v, sub_map, n_subs, scratch_s);
 }
 
+void size_host_rotations(HostRotations& out, size_t n) {
+  out.cos.resize(n);
+  out.sin.resize(n);
+  out.anchor.resize(n, std::nan(""));
+  out.anchor_cos.resize(n);
+  out.anchor_sin.resize(n);
+}
+
 void compute_host_rotations(const Hosts& h, HostRotations& out) {
-  out.cos.resize(h.size());
-  out.sin.resize(h.size());
+  size_host_rotations(out, h.size());
   const long n = static_cast<long>(h.size());
 #pragma omp parallel for schedule(static)
   for (long il = 0; il < n; ++il) store_host_rotation(h, static_cast<size_t>(il), out);
@@ -158,10 +165,10 @@ void place_subspheres_rigidly(World& w, size_t host_begin, size_t host_end) {
     const Vec2 X{h.x[i], h.y[i]};
     const Vec2 V{h.vx[i], h.vy[i]};
     const double om = h.omega[i];
-    const double c = std::cos(h.angle[i]), s = std::sin(h.angle[i]);
+    const Rotation rot = host_rotation(h.angle[i]);
     const size_t end = static_cast<size_t>(h.sub_begin[i] + h.sub_count[i]);
     for (size_t m = static_cast<size_t>(h.sub_begin[i]); m < end; ++m) {
-      const Vec2 r = rotate(Vec2{b.ox[m], b.oy[m]}, c, s);
+      const Vec2 r = rotate(Vec2{b.ox[m], b.oy[m]}, rot.cos, rot.sin);
       const Vec2 v = V + cross(om, r);
       b.x[m] = X.x + r.x;
       b.y[m] = X.y + r.y;

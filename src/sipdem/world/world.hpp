@@ -207,17 +207,53 @@ void append_shifted_copy(World& w, const World& src, Vec2 offset);
 // index of each old sub-sphere (-1 if dropped), for build_neighbor_list.
 void reorder_hosts(World& w, const std::vector<int32_t>& order, std::vector<int32_t>& sub_map);
 
-// cos phi_i and sin phi_i of every host: one sincos per host and step, shared by the
-// stages that place sub-spheres from the host poses (the siphpm update, the contacts).
+// cos and sin of a host's angle phi as the engine places its sub-spheres and core. A host
+// turns by far less than a degree per step, so phi = phi_0 + delta with phi_0 the nearest
+// multiple of 2^-7 rad: cos and sin of phi_0 come from libm (HostRotations keeps them until
+// phi_0 changes), those of |delta| <= 2^-8 from their Taylor series to delta^7 (the next
+// term is below 1e-20), joined by the angle-addition formulas. Within an ulp or two of libm,
+// and a function of phi alone: every path gets the same bits for the same angle.
+struct Rotation {
+  double cos, sin;
+};
+inline double rotation_anchor(double angle) { return std::nearbyint(angle * 128.0) * (1.0 / 128.0); }
+// The rotation by `angle` from the cos and sin of its anchor (rotation_anchor); angle - anchor
+// is exact (Sterbenz).
+inline Rotation rotation_from_anchor(double angle, double anchor, double anchor_cos, double anchor_sin) {
+  const double d = angle - anchor, d2 = d * d;
+  const double sin_d = d * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 * (1.0 / 5040.0))));
+  const double one_less_cos_d = d2 * (0.5 - d2 * (1.0 / 24.0 - d2 * (1.0 / 720.0)));
+  return {anchor_cos - (anchor_cos * one_less_cos_d + anchor_sin * sin_d),
+          anchor_sin - (anchor_sin * one_less_cos_d - anchor_cos * sin_d)};
+}
+inline Rotation host_rotation(double angle) {
+  const double anchor = rotation_anchor(angle);
+  return rotation_from_anchor(angle, anchor, std::cos(anchor), std::sin(anchor));
+}
+
+// host_rotation of every host, shared by the stages that place sub-spheres or cores from the
+// host poses (the siphpm update, the contacts), with each host's anchor and its cos and sin
+// (NaN: none yet). A cached anchor is right for whichever host finds it, so hosts may be
+// removed or re-sorted without clearing it.
 struct HostRotations {
   std::vector<double> cos, sin;
+  std::vector<double> anchor, anchor_cos, anchor_sin;
 };
+// Sizes `out` for n hosts.
+void size_host_rotations(HostRotations& out, size_t n);
 void compute_host_rotations(const Hosts& h, HostRotations& out);
-// Host i's entry of `out` (sized for the hosts) from its angle: one sincos call.
+// Host i's entry of `out` (sized for the hosts) from its angle: host_rotation, libm called
+// only when the anchor changes.
 inline void store_host_rotation(const Hosts& h, size_t i, HostRotations& out) {
-  const double c = std::cos(h.angle[i]), s = std::sin(h.angle[i]);
-  out.cos[i] = c;
-  out.sin[i] = s;
+  const double angle = h.angle[i], anchor = rotation_anchor(angle);
+  if (!(anchor == out.anchor[i])) {
+    out.anchor[i] = anchor;
+    out.anchor_cos[i] = std::cos(anchor);
+    out.anchor_sin[i] = std::sin(anchor);
+  }
+  const Rotation r = rotation_from_anchor(angle, anchor, out.anchor_cos[i], out.anchor_sin[i]);
+  out.cos[i] = r.cos;
+  out.sin[i] = r.sin;
 }
 
 // Places every sub-sphere of hosts [begin, end) at its anchor X_i + R(phi_i) s_m with the
