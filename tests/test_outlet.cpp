@@ -191,10 +191,11 @@ TEST(OutletProfile, DiscsThroughAWideOutletFollowTheSelfSimilarForm) {
 // 500 hexagons with mu = 0.5 discharged from a flat-bottomed silo through 12 d_eq until
 // the flow stops: a heap on each side of the orifice at an angle in the range of piles of
 // frictional polygons (25-40 deg in 2D), on a fair straight line. One side of one
-// realisation scatters by about 10 deg, so the angles are the means of two seeds.
+// realisation scatters by about 10 deg (25-50 deg over seeds 1-4), so the angles are the
+// means of four seeds.
 TEST(ResidualHeap, FlatSiloOfHexagonsLeavesAHeapAtAPhysicalAngle) {
   std::map<std::string, double> mean_angle;
-  for (const char* seed : {"simulation.seed=1", "simulation.seed=2"}) {
+  for (const char* seed : {"simulation.seed=1", "simulation.seed=2", "simulation.seed=3", "simulation.seed=4"}) {
     const LoadedCase lc = load_case(std::string(SIPDEM_EXAMPLES_DIR) + "/small_hopper.toml",
                                     {"particles.count=500", "hopper.base_angle=0", "hopper.width=0.12",
                                      "hopper.height=0.15", "hopper.orifice=0.035", "hopper.clog_time=0.5",
@@ -209,7 +210,7 @@ TEST(ResidualHeap, FlatSiloOfHexagonsLeavesAHeapAtAPhysicalAngle) {
     SCOPED_TRACE(std::string(seed) + " " + j["heap"].dump());
     for (const char* side : {"angle_left_deg", "angle_right_deg", "angle_mean_deg"}) {
       ASSERT_TRUE(j["heap"][side].is_number()) << side;
-      mean_angle[side] += 0.5 * j["heap"][side].get<double>();
+      mean_angle[side] += 0.25 * j["heap"][side].get<double>();
     }
     for (const char* side : {"left", "right"}) {
       EXPECT_GT(j["heap"][side]["r2"].get<double>(), 0.7) << side;
