@@ -63,6 +63,7 @@ int facing_guess(int32_t cache, int shift) { return cache < 0 ? -1 : ((cache >> 
 int32_t pair_cache(int32_t separating, int facing_a, int facing_b) {
   return separating | ((facing_a + 1) << kFacingAShift) | ((facing_b + 1) << kFacingBShift);
 }
+constexpr int32_t kSeparatingAxisBits = (1 << kFacingAShift) - 1;
 
 // A placed core's vertices relative to `origin`, each worked out where it is read.
 struct RelativePoints {
@@ -345,7 +346,12 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
     if (ref.n > 1 && edge < ref.n) {
       hinted = separation_across(ref.normal[edge], ref.vertex[edge] - origin, edge, other.n,
                                  hint_on_b ? guess_a : guess_b, [&](int j) { return other.vertex[j] - origin; });
-      if (hinted.separation > r) return {};
+      if (hinted.separation > r) {
+        // the other core's vertex nearest the edge stands in for its facing edge while that is not known
+        if (!hint_on_b && guess_b < 0) axis = pair_cache(axis & kSeparatingAxisBits, guess_a, hinted.vertex);
+        if (hint_on_b && guess_a < 0) axis = pair_cache(axis & kSeparatingAxisBits, hinted.vertex, guess_b);
+        return {};
+      }
     }
   }
   const RelativePoints a{core_a.vertex, origin}, b{core_b.vertex, origin};
@@ -367,7 +373,7 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
              ? hinted
              : separation_across(normal_a[fa.edge], a[fa.edge], fa.edge, nb, guess_b, [&](int j) { return b[j]; });
     if (sa.separation > r) {
-      axis = pair_cache(separating_axis(false, sa.edge), fa.edge, guess_b);
+      axis = pair_cache(separating_axis(false, sa.edge), fa.edge, guess_b >= 0 ? guess_b : sa.vertex);
       return {};
     }
   }
