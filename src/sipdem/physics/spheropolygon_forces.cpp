@@ -344,7 +344,8 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
           const Vec2 e = wl.b - wl.a;
           const Vec2 n = disc ? Vec2{} : Vec2{e.y, -e.x} * (1.0 / norm(e));
           const Vec2 wall_normal[2] = {n, -n};
-          const PlacedCore wall_core{segment, wall_normal, disc ? 1 : 2, wl.radius, 0.0, vertex_mean(segment, disc ? 1 : 2)};
+          const int ends = disc ? 1 : 2;
+          const PlacedCore wall_core{segment, wall_normal, ends, wl.radius, 0.0, vertex_mean(segment, ends)};
           if (pieces_i) {
             found.clear();
             for (int32_t p = cores.piece_begin[hi]; p < cores.piece_begin[hi + 1]; ++p) {
