@@ -57,7 +57,8 @@ struct FaceSeparation {
 
 // The pair cache that collide_spheropolygons keeps in `axis`: the separating axis in bits 0-16
 // (separating_axis), and the edges of A and B that faced the other core, plus one, in bits
-// 17-23 and 24-30 (0: not known).
+// 17-23 and 24-30 (0: not known; until a facing edge is found, the core's vertex nearest the
+// separating edge stands in for it).
 constexpr int32_t kFacingAShift = 17, kFacingBShift = 24;
 int facing_guess(int32_t cache, int shift) { return cache < 0 ? -1 : ((cache >> shift) & 0x7f) - 1; }
 int32_t pair_cache(int32_t separating, int facing_a, int facing_b) {

@@ -125,7 +125,8 @@ Manifold collide_spheropolygons(const PlacedCore& a, const PlacedCore& b);
 // an edge keyed as separating_axis writes it in bits 0-16 (a pair still cleared across it by
 // more than the roundings is returned at once), and the edges that faced the other core above
 // (tried first in the search). On return it holds the edge of the larger separation found and
-// the facing edges (-1 for two point cores). The manifold does not depend on it.
+// the facing edges, or a core's vertex nearest that edge while its facing edge is not known
+// (-1 for two point cores). The manifold does not depend on it.
 Manifold collide_spheropolygons(const PlacedCore& a, const PlacedCore& b, int32_t& axis);
 
 // A separating-axis key: bits 0-7 the edge, bit 16 set when it is one of B's.

@@ -19,7 +19,7 @@ inline void kick_host(Hosts& h, size_t i, double half_dt) {
   h.omega[i] += half_dt * h.torque[i] * h.inv_inertia[i];
 }
 
-// The opening half kick and drift of every host, then its rotation (one sincos) into
+// The opening half kick and drift of every host, then its rotation (store_host_rotation) into
 // `rot` and its displacement since `list`'s build. Each thread takes the hosts of its
 // contact-stage range (`list.host_work`; work_split.hpp).
 HostDisplacement kick_drift_hosts(Hosts& h, double half_dt, double dt, const NeighborList& list, HostRotations& rot);
