@@ -72,7 +72,7 @@ void step(World& w, Stepper& s) {
   s.staleness = moved.staleness(s.list, s.max_deviation);
   if (s.staleness > 1.0) {  // some unlisted pair may have closed its gap by the skin
     rebuild_neighbors(w, s);
-    s.staleness = list_staleness(w, s.list, s.max_deviation);
+    s.staleness = HostDisplacement{}.staleness(s.list, s.max_deviation);  // no host has moved since
   }
   compute_forces(w, s, 0.5 * s.dt);
 }
