@@ -9,6 +9,7 @@ add_executable(sipdem_tests
   test_convex_pieces.cpp
   test_cover.cpp
   test_spheropolygon_dynamics.cpp
+  test_pair_clearance.cpp
   test_contact_law.cpp
   test_friction.cpp
   test_measures.cpp

@@ -206,6 +206,13 @@ struct SegmentClosest {
   return {dot(d, d), -1};
 }
 
+// No contact: the cores clear each other across an edge by `gap` more than the roundings.
+Manifold apart(double gap) {
+  Manifold m;
+  m.gap = gap;
+  return m;
+}
+
 // One point between vertex ia of A (at va) and ib of B (at vb), normal along the line between
 // them; coincident vertices (two concentric discs) take +y.
 Manifold vertex_vertex(Vec2 va, Vec2 vb, int ia, int ib, double ra, double rb, Vec2 origin) {
@@ -213,7 +220,10 @@ Manifold vertex_vertex(Vec2 va, Vec2 vb, int ia, int ib, double ra, double rb, V
   const Vec2 d = va - vb;
   const double dist = norm(d);
   m.normal = dist > 0.0 ? d * (1.0 / dist) : Vec2{0.0, 1.0};
-  if (!(dist < ra + rb)) return m;
+  if (!(dist < ra + rb)) {
+    m.gap = dist - (ra + rb);
+    return m;
+  }
   m.count = 1;
   m.points[0] = {origin + (va + vb) * 0.5 + m.normal * (0.5 * (rb - ra)), ra + rb - dist,
                  vertex_vertex_feature(ia, ib)};
@@ -351,7 +361,7 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
         // the other core's vertex nearest the edge stands in for its facing edge while that is not known
         if (!hint_on_b && guess_b < 0) axis = pair_cache(axis & kSeparatingAxisBits, guess_a, hinted.vertex);
         if (hint_on_b && guess_a < 0) axis = pair_cache(axis & kSeparatingAxisBits, hinted.vertex, guess_b);
-        return {};
+        return apart(hinted.separation - r);
       }
     }
   }
@@ -375,7 +385,7 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
              : separation_across(normal_a[fa.edge], a[fa.edge], fa.edge, nb, guess_b, [&](int j) { return b[j]; });
     if (sa.separation > r) {
       axis = pair_cache(separating_axis(false, sa.edge), fa.edge, guess_b >= 0 ? guess_b : sa.vertex);
-      return {};
+      return apart(sa.separation - r);
     }
   }
   const int facing_a = edges_a > 0 ? fa.edge : -1;
@@ -386,7 +396,7 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
              : separation_across(normal_b[fb.edge], b[fb.edge], fb.edge, na, facing_a, [&](int j) { return a[j]; });
     if (sb.separation > r) {
       axis = pair_cache(separating_axis(true, sb.edge), facing_a, fb.edge);
-      return {};
+      return apart(sb.separation - r);
     }
   }
   const int facing_b = edges_b > 0 ? fb.edge : -1;
@@ -396,8 +406,9 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
   if (edges_b > 0) sb = max_separation(b, normal_b, edges_b, a, na, -d, fb.runner_up, inradii, slack, sb);
   axis = pair_cache(sb.separation > sa.separation ? separating_axis(true, sb.edge) : separating_axis(false, sa.edge),
                     facing_a, facing_b);
+  const double separation = std::max(sa.separation, sb.separation);
+  if (separation > r) return apart(separation - r);
   Manifold m;
-  if (std::max(sa.separation, sb.separation) > r) return m;
 
   // An edge's direction is its outward normal turned by +90 degrees.
   const double length_a = edges_a > 0 ? dot(a[next(sa.edge, na)] - a[sa.edge], perp(normal_a[sa.edge])) : 0.0;

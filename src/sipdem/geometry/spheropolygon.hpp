@@ -93,10 +93,13 @@ struct ManifoldPoint {
 };
 
 // normal: unit, pointing from B towards A (the force on A is along +normal). count = 0, 1 or 2.
+// With count = 0, gap is a lower bound of the distance between the dilated cores (the core
+// separation across an edge less the roundings; 0 where none is known).
 struct Manifold {
   Vec2 normal;
   int count = 0;
   ManifoldPoint points[2];
+  double gap = 0.0;  // m
 };
 
 // A dilated convex core in world coordinates: n vertices counter-clockwise, 1 <= n <=

@@ -20,8 +20,9 @@ inline void kick_host(Hosts& h, size_t i, double half_dt) {
 }
 
 // The opening half kick and drift of every host, then its rotation (store_host_rotation) into
-// `rot` and its displacement since `list`'s build. Each thread takes the hosts of its
-// contact-stage range (`list.host_work`; work_split.hpp).
-HostDisplacement kick_drift_hosts(Hosts& h, double half_dt, double dt, const NeighborList& list, HostRotations& rot);
+// `rot`, its displacement since `list`'s build and, where the list keeps them, its travel
+// (NeighborList::host_travel). Each thread takes the hosts of its contact-stage range
+// (`list.host_work`; work_split.hpp).
+HostDisplacement kick_drift_hosts(Hosts& h, double half_dt, double dt, NeighborList& list, HostRotations& rot);
 
 }  // namespace sipdem

@@ -647,6 +647,7 @@ Checkpoint decode_checkpoint_payload(std::string_view payload) {
   if (r.left() != 0) throw DecodeError(fmt::format("{} bytes follow the state: corrupt", r.left()));
   validate(cp.state);
   index_listed_subspheres(cp.state.world.hosts, cp.state.stepper.list);  // derived, not saved
+  reset_clearances(cp.state.stepper.neighbor, cp.state.world.hosts.size(), cp.state.stepper.list);
   require_perturbed_set(cp.state);
   if (cp.state.stepper.model == Model::siphpm) {
     allocate_free_state(cp.state.world);

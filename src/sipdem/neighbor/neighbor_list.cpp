@@ -303,9 +303,16 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
   });
 
   index_listed_subspheres(h, list);
+  reset_clearances(s, h.size(), list);
   list.x_ref = h.x;
   list.y_ref = h.y;
   list.angle_ref = h.angle;
+}
+
+void reset_clearances(const NeighborSettings& s, size_t hosts, NeighborList& list) {
+  list.host_travel.assign(s.manifold_history ? hosts : 0, 0.0);
+  list.pair_clearance.assign(s.manifold_history ? list.partner.size() : 0, 0.0);
+  list.wall_clearance.assign(s.manifold_history ? list.wall.size() : 0, 0.0);
 }
 
 namespace {

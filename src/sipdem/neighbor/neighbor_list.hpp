@@ -84,6 +84,11 @@ struct NeighborList {
   // ranges from it (work_split.hpp).
   HostWork host_work;
   std::vector<double> x_ref, y_ref, angle_ref;  // host poses at the build
+  // With manifold_history, a cache that changes no result (reset_clearances): each host's
+  // travel since the build, a bound on how far any point of its core has moved
+  // (kick_drift_hosts), and for each pair and wall pair the travel, of both hosts, below
+  // which it stays apart (compute_spheropolygon_forces).
+  std::vector<double> host_travel, pair_clearance, wall_clearance;  // m
   double skin = 0.0;
   double deviation_ref = 0.0;       // largest |dzeta| at the build (siphpm), m
   int64_t builds = 0;
@@ -102,6 +107,11 @@ void build_neighbor_list(const World& w, const NeighborSettings& s, const Neighb
 // j side gets its share through the gather); then host_work. Part of every build;
 // derived, so a checkpoint does not store it.
 void index_listed_subspheres(const Hosts& h, NeighborList& list);
+
+// With s.manifold_history, every host's travel and every pair's clearance set to zero, so
+// that each pair is collided at the next contact stage (else all empty). Part of every
+// build; a checkpoint does not store them.
+void reset_clearances(const NeighborSettings& s, size_t hosts, NeighborList& list);
 
 // How far the hosts have moved since the list's build, gathered host by host (`add`) and
 // over threads (`merge`; min and max, so exact in any order). A slaved sub-sphere moves by

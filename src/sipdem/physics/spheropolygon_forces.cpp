@@ -127,6 +127,10 @@ bool outline_contact(const WorldCores& c, size_t p, bool on_a, int32_t feature, 
 
 namespace {
 
+// The part of the hosts' reach by which a pair's clearance falls short of its gap: a margin for
+// the round-off of the poses, the placed cores and the travel (NeighborList::pair_clearance).
+constexpr double kClearanceSlack = 1e-9;
+
 // The spring of manifold point `feature` from the pair's record of the last step (zero
 // for a contact that is new).
 double spring_of(const ManifoldHistory& rec, int32_t feature) {
@@ -227,21 +231,27 @@ PairResult piece_forces(const Hosts& h, const std::vector<PieceManifold>& found,
 
 }  // namespace
 
-int host_manifolds(const WorldCores& c, size_t a, size_t b, std::vector<PieceManifold>& found) {
+int host_manifolds(const WorldCores& c, size_t a, size_t b, std::vector<PieceManifold>& found, double* gap) {
   found.clear();
   const int32_t a0 = c.piece_begin[a], a1 = c.piece_begin[a + 1], b0 = c.piece_begin[b], b1 = c.piece_begin[b + 1];
   int points = 0;
+  double least = HUGE_VAL;
   for (int32_t pa = a0; pa < a1; ++pa)
     for (int32_t pb = b0; pb < b1; ++pb) {
       const Vec2 d = c.centre[static_cast<size_t>(pa)] - c.centre[static_cast<size_t>(pb)];
       const double reach = c.reach[static_cast<size_t>(pa)] + c.reach[static_cast<size_t>(pb)];
-      if (!(dot(d, d) < reach * reach)) continue;
+      if (const double dd = dot(d, d); !(dd < reach * reach)) {
+        least = std::min(least, std::sqrt(dd) - reach);
+        continue;
+      }
       Manifold m = collide_spheropolygons(placed_piece(c, static_cast<size_t>(pa)), placed_piece(c, static_cast<size_t>(pb)));
+      least = std::min(least, m.count == 0 ? m.gap : 0.0);  // a piece pair that touches only on a diagonal: 0
       keep_outline_points(c, m, a1 - a0 > 1 ? pa : -1, b1 - b0 > 1 ? pb : -1);
       if (m.count == 0) continue;
       found.push_back({pa - a0, pb - b0, m});
       points += m.count;
     }
+  if (gap) *gap = points == 0 ? least : 0.0;
   return points;
 }
 
@@ -279,6 +289,12 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
       for (int32_t k = list.row_begin[si]; k < list.row_begin[si + 1]; ++k) {
         const size_t sk = static_cast<size_t>(k);
         const size_t hj = static_cast<size_t>(w.subs.host[static_cast<size_t>(list.partner[sk])]);
+        // a pair found apart stays so while its hosts' travel is less than the gap it had
+        const double travel = list.host_travel[hi] + list.host_travel[hj];
+        if (travel < list.pair_clearance[sk]) {
+          out.active[sk] = 0;
+          continue;
+        }
         ManifoldHistory& rec = list.manifold_history[sk];
         const Vec2 d = Xi - Vec2{h.x[hj], h.y[hj]};
         const double reach = h.reach[hi] + h.reach[hj];
@@ -288,17 +304,17 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
         // the bounding discs first: most listed pairs are apart
         Manifold m;
         int points = 0;
-        if (dot(d, d) < reach * reach) {
-          if (pieces) {
-            points = host_manifolds(cores, a, b, found);
-          } else {
-            const PlacedCore core_j = placed_piece(cores, static_cast<size_t>(cores.piece_begin[hj]));
-            m = i_is_a ? collide_spheropolygons(core_i, core_j, rec.axis)
-                       : collide_spheropolygons(core_j, core_i, rec.axis);
-            points = m.count;
-          }
+        if (const double dd = dot(d, d); !(dd < reach * reach)) {
+          m.gap = std::sqrt(dd) - reach;
+        } else if (pieces) {
+          points = host_manifolds(cores, a, b, found, &m.gap);
+        } else {
+          const PlacedCore core_j = placed_piece(cores, static_cast<size_t>(cores.piece_begin[hj]));
+          m = i_is_a ? collide_spheropolygons(core_i, core_j, rec.axis) : collide_spheropolygons(core_j, core_i, rec.axis);
+          points = m.count;
         }
         if (points == 0) {
+          list.pair_clearance[sk] = travel + m.gap - kClearanceSlack * reach;
           out.active[sk] = 0;
           if (pieces) {
             list.piece_history[sk] = PieceHistory{};
@@ -332,6 +348,8 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
       }
       for (int32_t k = list.wall_begin[si]; k < list.wall_begin[si + 1]; ++k) {
         const size_t sk = static_cast<size_t>(k);
+        const double travel = list.host_travel[hi];
+        if (travel < list.wall_clearance[sk]) continue;
         const Wall& wl = w.walls[static_cast<size_t>(list.wall[sk])];
         ManifoldHistory& rec = list.wall_manifold_history[sk];
         Manifold m;
@@ -348,19 +366,23 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
           const PlacedCore wall_core{segment, wall_normal, ends, wl.radius, 0.0, vertex_mean(segment, ends)};
           if (pieces_i) {
             found.clear();
+            double least = HUGE_VAL;
             for (int32_t p = cores.piece_begin[hi]; p < cores.piece_begin[hi + 1]; ++p) {
               Manifold mp = collide_spheropolygons(placed_piece(cores, static_cast<size_t>(p)), wall_core);
+              least = std::min(least, mp.count == 0 ? mp.gap : 0.0);
               keep_outline_points(cores, mp, p, -1);
               if (mp.count == 0) continue;
               found.push_back({p - cores.piece_begin[hi], 0, mp});
               points += mp.count;
             }
+            m.gap = points == 0 ? least : 0.0;
           } else {
             m = collide_spheropolygons(core_i, wall_core, rec.axis);
             points = m.count;
           }
         }
         if (points == 0) {
+          list.wall_clearance[sk] = travel + m.gap - kClearanceSlack * h.reach[hi];
           if (pieces_i) {
             list.wall_piece_history[sk] = PieceHistory{};
           } else if (rec.feature[0] != -1 || rec.feature[1] != -1) {

@@ -80,8 +80,9 @@ struct PieceManifold {
 
 // The contact of hosts a (side A) and b at the placed cores: the manifolds of their piece
 // pairs whose bounding discs overlap, each with only its points of the outlines
-// (outline_contact), into `found` (those with points); returns the points in all.
-int host_manifolds(const WorldCores& c, size_t a, size_t b, std::vector<PieceManifold>& found);
+// (outline_contact), into `found` (those with points); returns the points in all. With no
+// point, `gap` (if given) takes a lower bound of the hosts' distance (Manifold::gap; else 0).
+int host_manifolds(const WorldCores& c, size_t a, size_t b, std::vector<PieceManifold>& found, double* gap = nullptr);
 
 // Places every host's core at X_i + R(phi_i) v and turns its edge normals by R(phi_i) (`rot`
 // the rotations of the current angles).
