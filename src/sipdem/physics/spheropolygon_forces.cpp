@@ -10,10 +10,14 @@
 
 namespace sipdem {
 
-void place_cores(const World& w, const HostRotations& rot, WorldCores& out) {
+namespace {
+
+// Where each host's pieces and their vertices lie in `out`, and each piece's bounding disc
+// radius: these depend on the host shapes only.
+void lay_out_cores(const World& w, WorldCores& out) {
   const Hosts& h = w.hosts;
   const size_t n = h.size();
-  const bool outline = has_piece_shapes(w);
+  out.layout_shape = h.shape;
   out.piece_begin.resize(n + 1);
   int32_t pieces = 0;
   for (size_t i = 0; i < n; ++i) {
@@ -23,10 +27,8 @@ void place_cores(const World& w, const HostRotations& rot, WorldCores& out) {
   out.piece_begin[n] = pieces;
   const size_t np = static_cast<size_t>(pieces);
   out.begin.resize(np + 1);
-  out.rounding.resize(np);
-  out.inradius.resize(np);
+  out.placed.resize(np);
   out.centre.resize(np);
-  out.mean.resize(np);
   out.reach.resize(np);
   int32_t next = 0;
   for (size_t i = 0; i < n; ++i) {
@@ -34,16 +36,12 @@ void place_cores(const World& w, const HostRotations& rot, WorldCores& out) {
     const size_t p0 = static_cast<size_t>(out.piece_begin[i]);
     if (sp.piece_begin.empty()) {
       out.begin[p0] = next;
-      out.rounding[p0] = sp.rounding;
-      out.inradius[p0] = sp.inradius;
       out.reach[p0] = h.reach[i];
       next += static_cast<int32_t>(sp.core.size());
       continue;
     }
     for (size_t q = 0; q + 1 < sp.piece_begin.size(); ++q) {
       out.begin[p0 + q] = next + sp.piece_begin[q];
-      out.rounding[p0 + q] = sp.rounding;
-      out.inradius[p0 + q] = sp.piece_inradius[q];
       out.reach[p0 + q] = sp.piece_reach[q];
     }
     next += sp.piece_begin.back();
@@ -51,10 +49,19 @@ void place_cores(const World& w, const HostRotations& rot, WorldCores& out) {
   out.begin[np] = next;
   out.vertex.resize(static_cast<size_t>(next));
   out.normal.resize(static_cast<size_t>(next));
+  const bool outline = has_piece_shapes(w);
   out.outline.resize(outline ? static_cast<size_t>(next) : 0);
   out.side_in.resize(out.outline.size());
   out.side_out.resize(out.outline.size());
-  const long nl = static_cast<long>(n);
+}
+
+}  // namespace
+
+void place_cores(const World& w, const HostRotations& rot, WorldCores& out) {
+  const Hosts& h = w.hosts;
+  if (out.layout_shape != h.shape || out.placed.size() != out.reach.size()) lay_out_cores(w, out);
+  const bool outline = !out.outline.empty();
+  const long nl = static_cast<long>(h.size());
 #pragma omp parallel for schedule(static)
   for (long il = 0; il < nl; ++il) {
     const size_t i = static_cast<size_t>(il);
@@ -75,7 +82,7 @@ void place_cores(const World& w, const HostRotations& rot, WorldCores& out) {
     for (int k = 0; k < edges; ++k) normal[k] = rotate(body_normal[k], c, s);
     if (whole) {
       out.centre[p0] = X;
-      out.mean[p0] = vertex_mean(v, count);
+      out.placed[p0] = PlacedCore{v, normal, count, sp.rounding, sp.inradius, vertex_mean(v, count)};
       if (!outline) continue;
       for (int k = 0; k < count; ++k) {  // a convex core is all outline, each vertex its own
         out.outline[first + static_cast<size_t>(k)] = kOutlineSide | kOwnedVertex;
@@ -86,9 +93,9 @@ void place_cores(const World& w, const HostRotations& rot, WorldCores& out) {
     }
     const int32_t core_n = static_cast<int32_t>(sp.core.size());
     for (size_t q = 0; q + 1 < sp.piece_begin.size(); ++q) {
-      out.centre[p0 + q] = X + rotate(sp.piece_centre[q], c, s);
-      out.mean[p0 + q] = vertex_mean(v + sp.piece_begin[q], sp.piece_begin[q + 1] - sp.piece_begin[q]);
       const int32_t b = sp.piece_begin[q], e = sp.piece_begin[q + 1];
+      out.centre[p0 + q] = X + rotate(sp.piece_centre[q], c, s);
+      out.placed[p0 + q] = PlacedCore{v + b, normal + b, e - b, sp.rounding, sp.piece_inradius[q], vertex_mean(v + b, e - b)};
       for (int32_t k = b; k < e; ++k) {
         const int32_t cv = sp.piece_core_vertex[static_cast<size_t>(k)];
         const int32_t cn = sp.piece_core_vertex[static_cast<size_t>(k + 1 < e ? k + 1 : b)];
@@ -281,7 +288,7 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
       const size_t si = static_cast<size_t>(h.sub_begin[hi]);  // the proxy
       const Vec2 Xi{h.x[hi], h.y[hi]};
       const size_t piece_i = static_cast<size_t>(cores.piece_begin[hi]);
-      const PlacedCore core_i = placed_piece(cores, piece_i);
+      const PlacedCore& core_i = placed_piece(cores, piece_i);
       const bool pieces_i = several_pieces(hi);
       thread_local std::vector<PieceManifold> found;
       Vec2 f_host;
@@ -309,7 +316,7 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
         } else if (pieces) {
           points = host_manifolds(cores, a, b, found, &m.gap);
         } else {
-          const PlacedCore core_j = placed_piece(cores, static_cast<size_t>(cores.piece_begin[hj]));
+          const PlacedCore& core_j = placed_piece(cores, static_cast<size_t>(cores.piece_begin[hj]));
           m = i_is_a ? collide_spheropolygons(core_i, core_j, rec.axis) : collide_spheropolygons(core_j, core_i, rec.axis);
           points = m.count;
         }

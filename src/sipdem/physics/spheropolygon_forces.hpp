@@ -35,18 +35,30 @@
 
 namespace sipdem {
 
+// The pieces as the collision takes them. They point into WorldCores' vertex and normal arrays,
+// so a copy starts empty (and place_cores lays the copy out anew).
+struct PlacedPieces : std::vector<PlacedCore> {
+  PlacedPieces() = default;
+  PlacedPieces(const PlacedPieces&) {}
+  PlacedPieces& operator=(const PlacedPieces&) {
+    clear();
+    return *this;
+  }
+  PlacedPieces(PlacedPieces&&) = default;
+  PlacedPieces& operator=(PlacedPieces&&) = default;
+};
+
 // Every host's convex pieces in the world frame at the current poses (a convex core is one
 // piece): host i's pieces are piece_begin[i] .. piece_begin[i + 1] - 1, piece p's vertices
 // vertex[begin[p]] .. vertex[begin[p + 1] - 1], counter-clockwise.
 struct WorldCores {
+  std::vector<int32_t> layout_shape; // n_host: the host shapes that the layout below (to `reach`) is of
   std::vector<int32_t> piece_begin;  // n_host + 1
   std::vector<int32_t> begin;        // n_piece + 1
   std::vector<Vec2> vertex;          // m
   std::vector<Vec2> normal;          // m: the outward unit normal of the edge from each vertex (none for a disc)
-  std::vector<double> rounding;      // per piece, m
-  std::vector<double> inradius;      // per piece, m (core_inradius)
+  PlacedPieces placed;               // per piece
   std::vector<Vec2> centre;          // per piece: its bounding disc's centre, m
-  std::vector<Vec2> mean;            // per piece: its vertex mean, m
   std::vector<double> reach;         // per piece: its bounding disc's radius (rounding included), m
   // Where some host has several pieces (else empty), per vertex: kOutlineSide if the edge
   // from it is a side of the core's outline, kOwnedVertex if the piece is the vertex's
@@ -58,10 +70,7 @@ struct WorldCores {
 inline constexpr uint8_t kOutlineSide = 1, kOwnedVertex = 2;
 
 // Piece p as the collision takes it.
-inline PlacedCore placed_piece(const WorldCores& c, size_t p) {
-  return PlacedCore{c.vertex.data() + c.begin[p], c.normal.data() + c.begin[p], c.begin[p + 1] - c.begin[p],
-                    c.rounding[p], c.inradius[p], c.mean[p]};
-}
+inline const PlacedCore& placed_piece(const WorldCores& c, size_t p) { return c.placed[p]; }
 
 // Whether manifold point feature `feature` of piece p (side A of the manifold if on_a) is a
 // contact of the host's core outline, `outward` the piece's outward normal there: a
