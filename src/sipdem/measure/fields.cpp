@@ -84,7 +84,7 @@ Grid hopper_field_grid(double width, double height, double d_eq) {
 }
 
 double clipped_area(const std::vector<Vec2>& polygon, Vec2 lo, Vec2 hi) {
-  std::vector<Vec2> a, b;
+  thread_local std::vector<Vec2> a, b;  // kept: the outlet profile clips hosts at every step
   return clipped_area(polygon, lo, hi, a, b);
 }
 
