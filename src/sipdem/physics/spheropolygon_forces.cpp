@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "sipdem/geometry/convex_pieces.hpp"
+#include "sipdem/geometry/packed_vec2.hpp"
 #include "sipdem/geometry/spheropolygon.hpp"
 #include "sipdem/neighbor/work_split.hpp"
 #include "sipdem/physics/contact_law.hpp"
@@ -74,15 +75,23 @@ void place_cores(const World& w, const HostRotations& rot, WorldCores& out) {
     const Vec2* body = whole ? sp.core.data() : sp.piece_vertex.data();
     const int count = whole ? static_cast<int>(sp.core.size()) : sp.piece_begin.back();
     const size_t first = static_cast<size_t>(out.begin[p0]);
+    // X + R v and R n in both lanes at once (packed_vec2.hpp: the bits of the Vec2 form), with
+    // the sum of vertex_mean
     Vec2* v = out.vertex.data() + first;
-    for (int k = 0; k < count; ++k) v[k] = X + rotate(body[k], c, s);
+    const PackedVec2 X_packed = packed(X);
+    PackedVec2 sum = splat(0.0);
+    for (int k = 0; k < count; ++k) {
+      const PackedVec2 world_vertex = X_packed + rotated(packed(body[k]), c, s);
+      store(v[k], world_vertex);
+      sum += world_vertex;
+    }
     const Vec2* body_normal = whole ? sp.normal.data() : sp.piece_normal.data();
     const int edges = whole ? static_cast<int>(sp.normal.size()) : count;
     Vec2* normal = out.normal.data() + first;
-    for (int k = 0; k < edges; ++k) normal[k] = rotate(body_normal[k], c, s);
+    for (int k = 0; k < edges; ++k) store(normal[k], rotated(packed(body_normal[k]), c, s));
     if (whole) {
       out.centre[p0] = X;
-      out.placed[p0] = PlacedCore{v, normal, count, sp.rounding, sp.inradius, vertex_mean(v, count)};
+      out.placed[p0] = PlacedCore{v, normal, count, sp.rounding, sp.inradius, vec2(sum * (1.0 / count))};
       if (!outline) continue;
       for (int k = 0; k < count; ++k) {  // a convex core is all outline, each vertex its own
         out.outline[first + static_cast<size_t>(k)] = kOutlineSide | kOwnedVertex;

@@ -39,7 +39,7 @@ namespace sipdem {
 // so a copy starts empty (and place_cores lays the copy out anew).
 struct PlacedPieces : std::vector<PlacedCore> {
   PlacedPieces() = default;
-  PlacedPieces(const PlacedPieces&) {}
+  PlacedPieces(const PlacedPieces&) : std::vector<PlacedCore>() {}
   PlacedPieces& operator=(const PlacedPieces&) {
     clear();
     return *this;
