@@ -165,9 +165,12 @@ void place_subspheres_rigidly(World& w, size_t host_begin, size_t host_end) {
     const Vec2 X{h.x[i], h.y[i]};
     const Vec2 V{h.vx[i], h.vy[i]};
     const double om = h.omega[i];
-    const Rotation rot = host_rotation(h.angle[i]);
-    const size_t end = static_cast<size_t>(h.sub_begin[i] + h.sub_count[i]);
-    for (size_t m = static_cast<size_t>(h.sub_begin[i]); m < end; ++m) {
+    const size_t first = static_cast<size_t>(h.sub_begin[i]);
+    // one sub-sphere at the centroid (a disc, a spheropolygon's proxy) needs no rotation, so no libm call
+    const bool centred = h.sub_count[i] == 1 && b.ox[first] == 0.0 && b.oy[first] == 0.0;
+    const Rotation rot = centred ? Rotation{1.0, 0.0} : host_rotation(h.angle[i]);
+    const size_t end = first + static_cast<size_t>(h.sub_count[i]);
+    for (size_t m = first; m < end; ++m) {
       const Vec2 r = rotate(Vec2{b.ox[m], b.oy[m]}, rot.cos, rot.sin);
       const Vec2 v = V + cross(om, r);
       b.x[m] = X.x + r.x;
