@@ -60,7 +60,9 @@ void lay_out_cores(const World& w, WorldCores& out) {
 
 void place_cores(const World& w, const HostRotations& rot, WorldCores& out) {
   const Hosts& h = w.hosts;
-  if (out.layout_shape != h.shape || out.placed.size() != out.reach.size()) lay_out_cores(w, out);
+  const bool laid_out =
+      out.piece_begin.size() == h.size() + 1 && out.layout_shape == h.shape && out.placed.size() == out.reach.size();
+  if (!laid_out) lay_out_cores(w, out);
   const bool outline = !out.outline.empty();
   const long nl = static_cast<long>(h.size());
 #pragma omp parallel for schedule(static)
@@ -104,7 +106,8 @@ void place_cores(const World& w, const HostRotations& rot, WorldCores& out) {
     for (size_t q = 0; q + 1 < sp.piece_begin.size(); ++q) {
       const int32_t b = sp.piece_begin[q], e = sp.piece_begin[q + 1];
       out.centre[p0 + q] = X + rotate(sp.piece_centre[q], c, s);
-      out.placed[p0 + q] = PlacedCore{v + b, normal + b, e - b, sp.rounding, sp.piece_inradius[q], vertex_mean(v + b, e - b)};
+      out.placed[p0 + q] =
+          PlacedCore{v + b, normal + b, e - b, sp.rounding, sp.piece_inradius[q], vertex_mean(v + b, e - b)};
       for (int32_t k = b; k < e; ++k) {
         const int32_t cv = sp.piece_core_vertex[static_cast<size_t>(k)];
         const int32_t cn = sp.piece_core_vertex[static_cast<size_t>(k + 1 < e ? k + 1 : b)];
@@ -326,7 +329,8 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
           points = host_manifolds(cores, a, b, found, &m.gap);
         } else {
           const PlacedCore& core_j = placed_piece(cores, static_cast<size_t>(cores.piece_begin[hj]));
-          m = i_is_a ? collide_spheropolygons(core_i, core_j, rec.axis) : collide_spheropolygons(core_j, core_i, rec.axis);
+          m = i_is_a ? collide_spheropolygons(core_i, core_j, rec.axis)
+                     : collide_spheropolygons(core_j, core_i, rec.axis);
           points = m.count;
         }
         if (points == 0) {

@@ -52,7 +52,7 @@ struct PlacedPieces : std::vector<PlacedCore> {
 // piece): host i's pieces are piece_begin[i] .. piece_begin[i + 1] - 1, piece p's vertices
 // vertex[begin[p]] .. vertex[begin[p + 1] - 1], counter-clockwise.
 struct WorldCores {
-  std::vector<int32_t> layout_shape; // n_host: the host shapes that the layout below (to `reach`) is of
+  std::vector<int32_t> layout_shape; // n_host: the host shapes that piece_begin .. reach were laid out for
   std::vector<int32_t> piece_begin;  // n_host + 1
   std::vector<int32_t> begin;        // n_piece + 1
   std::vector<Vec2> vertex;          // m
@@ -94,7 +94,8 @@ struct PieceManifold {
 int host_manifolds(const WorldCores& c, size_t a, size_t b, std::vector<PieceManifold>& found, double* gap = nullptr);
 
 // Places every host's core at X_i + R(phi_i) v and turns its edge normals by R(phi_i) (`rot`
-// the rotations of the current angles).
+// the rotations of the current angles), with each piece's PlacedCore. Where the pieces and
+// vertices lie is laid out anew only when the host shapes have changed.
 void place_cores(const World& w, const HostRotations& rot, WorldCores& out);
 
 // Computes the contact forces of every listed host pair and host-wall pair at the
