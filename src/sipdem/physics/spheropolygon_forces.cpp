@@ -287,6 +287,24 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
   const double two_zeta_wall_sqrt_k = 2.0 * model.zeta_wall * std::sqrt(model.k_n);
   const long n_hosts = static_cast<long>(h.size());
   const auto several_pieces = [&](size_t i) { return cores.piece_begin[i + 1] - cores.piece_begin[i] > 1; };
+  // Each wall as a two-vertex core of its radius (0 for a segment), its edges facing either way
+  // (core_edge_normals); a disc wall as a point core of its radius.
+  const size_t n_walls = w.walls.size();
+  std::vector<Vec2> wall_ends(2 * n_walls), wall_normals(2 * n_walls);
+  std::vector<PlacedCore> wall_cores;
+  wall_cores.reserve(n_walls);
+  for (size_t k = 0; k < n_walls; ++k) {
+    const Wall& wl = w.walls[k];
+    Vec2* end = wall_ends.data() + 2 * k;
+    Vec2* normal = wall_normals.data() + 2 * k;
+    const bool disc = wl.a.x == wl.b.x && wl.a.y == wl.b.y;
+    const Vec2 e = wl.b - wl.a;
+    const Vec2 n = disc ? Vec2{} : Vec2{e.y, -e.x} * (1.0 / norm(e));
+    end[0] = wl.a, end[1] = wl.b;
+    normal[0] = n, normal[1] = -n;
+    const int ends = disc ? 1 : 2;
+    wall_cores.push_back({end, normal, ends, wl.radius, 0.0, vertex_mean(end, ends)});
+  }
 
   int64_t contacts = 0, wall_contacts = 0;
   double max_overlap = 0.0;
@@ -375,15 +393,7 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
         Manifold m;
         int points = 0;
         if (wl.active) {
-          // the wall as a two-vertex core of its radius (0 for a segment), its edges facing either
-          // way (core_edge_normals)
-          const Vec2 segment[2] = {wl.a, wl.b};
-          const bool disc = wl.a.x == wl.b.x && wl.a.y == wl.b.y;  // a disc wall is a point core of its radius
-          const Vec2 e = wl.b - wl.a;
-          const Vec2 n = disc ? Vec2{} : Vec2{e.y, -e.x} * (1.0 / norm(e));
-          const Vec2 wall_normal[2] = {n, -n};
-          const int ends = disc ? 1 : 2;
-          const PlacedCore wall_core{segment, wall_normal, ends, wl.radius, 0.0, vertex_mean(segment, ends)};
+          const PlacedCore& wall_core = wall_cores[static_cast<size_t>(list.wall[sk])];
           if (pieces_i) {
             found.clear();
             double least = HUGE_VAL;
