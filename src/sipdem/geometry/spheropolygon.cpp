@@ -346,17 +346,18 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
   // Work relative to A's first vertex, so separations carry round-off of the bodies' size,
   // not of their distance from the world origin.
   const Vec2 origin = core_a.vertex[0];
+  const RelativePoints a{core_a.vertex, origin}, b{core_b.vertex, origin};
   // The last step's separating axis first: a pair it still clears needs nothing else.
   FaceSeparation hinted;
   const bool hint_on_b = (axis & kReferenceOnBBit) != 0;
   const int guess_a = facing_guess(axis, kFacingAShift), guess_b = facing_guess(axis, kFacingBShift);
   if (axis >= 0) {
     const PlacedCore& ref = hint_on_b ? core_b : core_a;
-    const PlacedCore& other = hint_on_b ? core_a : core_b;
+    const RelativePoints ref_points = hint_on_b ? b : a, other_points = hint_on_b ? a : b;
     const int edge = axis & 0xff;
     if (ref.n > 1 && edge < ref.n) {
-      hinted = separation_across(ref.normal[edge], ref.vertex[edge] - origin, edge, other.n,
-                                 hint_on_b ? guess_a : guess_b, [&](int j) { return other.vertex[j] - origin; });
+      hinted = separation_across(ref.normal[edge], ref_points[edge], edge, hint_on_b ? na : nb,
+                                 hint_on_b ? guess_a : guess_b, [&](int j) { return other_points[j]; });
       if (hinted.separation > r) {
         // the other core's vertex nearest the edge stands in for its facing edge while that is not known
         if (!hint_on_b && guess_b < 0) axis = pair_cache(axis & kSeparatingAxisBits, guess_a, hinted.vertex);
@@ -365,7 +366,6 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
       }
     }
   }
-  const RelativePoints a{core_a.vertex, origin}, b{core_b.vertex, origin};
   if (na == 1 && nb == 1) {
     axis = -1;
     return vertex_vertex(a[0], b[0], 0, 0, ra, rb, origin);
