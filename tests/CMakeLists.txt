@@ -122,6 +122,16 @@ add_test(NAME cli.bench_compare_threads COMMAND sipdem bench --ratio-case ${PROJ
   --set output.frame_interval=0 --slice 500)
 set_tests_properties(cli.bench_compare_threads PROPERTIES RUN_SERIAL TRUE
   PASS_REGULAR_EXPRESSION "the two runs end bit for bit alike\nwall time per simulated second, 2 threads / 1 thread")
+# `--against KEY=VALUE` compares the case with itself plus that override, here a wider
+# neighbour skin; it cannot stand beside --compare.
+add_test(NAME cli.bench_against COMMAND sh -c
+  "out=$($<TARGET_FILE:sipdem> bench --ratio-case ${PROJECT_SOURCE_DIR}/examples/small_hopper.toml \
+     --set particles.count=30 --set simulation.end_time=0.05 --set output.frame_interval=0 --set simulation.threads=1 \
+     --against simulation.skin=3e-4 --slice 500 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 0 ] &&
+   echo \"$out\" | grep -q '^against: the case with --set simulation.skin=3e-4$' &&
+   echo \"$out\" | grep -q 'wall time per simulated second, against / case, whole runs, 1 thread(s)' &&
+   out=$($<TARGET_FILE:sipdem> bench --ratio-case ${E2E_CASE} --compare threads --against simulation.skin=3e-4 2>&1);
+   rc=$?; echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q 'excludes'")
 # `sipdem bench --ratio` times both models in one process, slice by slice in turn, and
 # prints the median ratio; a malformed COUNT:THREADS is refused with exit code 2.
 add_test(NAME cli.bench_ratio COMMAND sipdem bench --ratio 2000:1 --warmup 20 --steps 10)
@@ -141,7 +151,7 @@ add_test(NAME cli.bench_ratio_case COMMAND sh -c
    echo \"$out\" | grep -q 'whole runs, 1 thread(s), slices in turn: [0-9.]* (median of [1-9][0-9]* slice pairs'")
 add_test(NAME cli.bench_ratio_case_refuses COMMAND sh -c
   "out=$($<TARGET_FILE:sipdem> bench --ratio-case ${E2E_CASE} --set subspheres.model=siphpm 2>&1); rc=$?;
-   echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q 'on each side itself' &&
+   echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q 'on a side itself' &&
    out=$($<TARGET_FILE:sipdem> bench --set particles.count=60 2>&1); rc=$?;
    echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q 'requires --ratio-case' &&
    out=$($<TARGET_FILE:sipdem> bench --ratio-case ${E2E_CASE} --compare threads --set simulation.threads=1 2>&1); rc=$?;

@@ -91,6 +91,8 @@ const std::vector<BadCase>& bad_cases() {
       {"orifice_zero", "[hopper]\norifice = 0\n", "hopper.orifice", 2, "> 0"},
       {"end_time_zero", "[simulation]\nend_time = 0.0\n", "simulation.end_time", 2, "> 0"},
       {"dt_negative", "[simulation]\ndt = -1e-6\n", "simulation.dt", 2, "> 0"},
+      {"skin_zero", "[simulation]\nskin = 0.0\n", "simulation.skin", 2, "a neighbour skin in m > 0"},
+      {"skin_word", "[simulation]\nskin = \"wide\"\n", "simulation.skin", 2, "or \"auto\""},
       {"stiffness_zero", "[contact]\nstiffness = 0\n", "contact.stiffness", 2, "> 0"},
       {"restitution_zero", "[contact]\nrestitution = 0.0\n", "contact.restitution", 2, "in (0, 1]"},
       {"restitution_above_1", "[contact]\nrestitution = 1.5\n", "contact.restitution", 2, "in (0, 1]"},
@@ -173,6 +175,8 @@ const std::vector<BadCase>& bad_cases() {
       {"count_cannot_fit", "[particles]\ncount = 1000000\n", "particles.count", 2, "cannot fit"},
       {"dt_above_stability", "[simulation]\ndt = 1e-2\n[contact]\nstiffness = 4000.0\n", "simulation.dt", 2,
        "stability limit: expected dt <="},
+      {"skin_wider_than_a_particle", "[simulation]\nskin = 0.01\n", "simulation.skin", 2,
+       "wider than the largest particle's bounding diameter"},
       // [[species]]: every key of a species table, and the rules between them.
       {"species_unknown_key", "[[species]]\nfraction = 1.0\nsidez = 6\n", "species[1].sidez", 3, "did you mean sides?"},
       {"species_not_tables", "species = 3\n", "species", 1, "expected [[species]] tables"},
@@ -362,6 +366,25 @@ TEST(CaseFile, SetOverrideChangesValues) {
   EXPECT_EQ(c.def.particles.shape, sipdem::ShapeKind::circle);
   EXPECT_FALSE(c.def.simulation.dt.has_value());
   EXPECT_DOUBLE_EQ(c.resolved.def.hopper.base_angle, 65.0);
+}
+
+// The neighbour skin: "auto" is half a sub-sphere diameter, one rounding for spheropolygons
+// (docs/benchmarks.md); a set one is the stepper's, and `check` prints either with its reason.
+TEST(CaseFile, SkinIsAutoOrAsSetAndReachesTheStepper) {
+  const std::string text = read_text(example_path);
+  const LoadedCase subspheres = parse_case(text, "case.toml");
+  ASSERT_TRUE(subspheres.ok()) << all_errors(subspheres);
+  EXPECT_DOUBLE_EQ(subspheres.resolved.skin, 0.5 * subspheres.def.subspheres.diameter);
+  const LoadedCase rounded = parse_case(text, "case.toml", {"particles.representation=spheropolygon"});
+  ASSERT_TRUE(rounded.ok()) << all_errors(rounded);
+  EXPECT_DOUBLE_EQ(rounded.resolved.skin, 1.0 * rounded.resolved.spheropolygon.rounding);
+  EXPECT_NE(sipdem::describe_resolved(rounded.resolved).find("# auto: 1 spheropolygon roundings"), std::string::npos);
+  const LoadedCase set = parse_case(text, "case.toml", {"simulation.skin=2.5e-4"});
+  ASSERT_TRUE(set.ok()) << all_errors(set);
+  EXPECT_EQ(sipdem::case_stepper(set.resolved).neighbor.skin, 2.5e-4);
+  EXPECT_NE(sipdem::describe_resolved(set.resolved).find("skin = 0.00025            # set in the case file"),
+            std::string::npos);
+  EXPECT_NE(sipdem::case_fingerprint(set.resolved), sipdem::case_fingerprint(subspheres.resolved));
 }
 
 TEST(CaseFile, SetOverrideAddsAMissingSection) {

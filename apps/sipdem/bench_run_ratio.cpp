@@ -9,6 +9,7 @@
 #include <optional>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "commands.hpp"
 #include "sipdem/io/checkpoint.hpp"
@@ -49,10 +50,12 @@ Slice timed_slice(RunState& st, const ResolvedCase& c, int steps) {
           st.result.steps - n0};
 }
 
-// The two sides compared: rigid sub-spheres against siphpm or against spheropolygons, or the
-// case on one thread against its own threads.
-std::array<Side, 2> compared_sides(Compared compared) {
+// The two sides compared: rigid sub-spheres against siphpm or against spheropolygons, the
+// case on one thread against its own threads, or the case against itself with `against`.
+std::array<Side, 2> compared_sides(Compared compared, const std::vector<std::string>& against) {
   switch (compared) {
+    case Compared::overrides:
+      return {Side{"case", {}}, Side{"against", against}};
     case Compared::representation:
       return {Side{"rigid", {"particles.representation=subspheres", "subspheres.model=rigid"}},
               Side{"spheropolygon", {"particles.representation=spheropolygon"}}};
@@ -72,15 +75,17 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-int run_ratio_case(const std::string& path, const std::vector<std::string>& sets, int slice_steps, Compared compared) {
-  std::array<Side, 2> models = compared_sides(compared);
+int run_ratio_case(const std::string& path, const std::vector<std::string>& sets, int slice_steps, Compared compared,
+                   const std::vector<std::string>& against) {
+  std::array<Side, 2> models = compared_sides(compared, against);
   for (const std::string& s : sets)
-    for (const std::string& side_set : models[0].sets)
-      if (s.rfind(side_set.substr(0, side_set.find('=')), 0) == 0) {
-        fmt::print(stderr, "error: --set {}: --ratio-case sets {} on each side itself; drop that --set\nnothing "
-                           "was written.\n", s, side_set.substr(0, side_set.find('=')));
-        return exit_bad_input;
-      }
+    for (const Side& side : models)
+      for (const std::string& side_set : side.sets)
+        if (s.rfind(side_set.substr(0, side_set.find('=')), 0) == 0) {
+          fmt::print(stderr, "error: --set {}: --ratio-case sets {} on a side itself; drop that --set\nnothing "
+                             "was written.\n", s, side_set.substr(0, side_set.find('=')));
+          return exit_bad_input;
+        }
   std::array<ResolvedCase, 2> c;
   for (size_t m = 0; m < models.size(); ++m) {
     std::vector<std::string> with_model = sets;
@@ -106,6 +111,7 @@ int run_ratio_case(const std::string& path, const std::vector<std::string>& sets
   fmt::print("sipdem bench --ratio-case {}: {} particles{}; {} and {} run to their ends in one "
              "process, slices of {} steps in turn (dt {:.4g} s and {:.4g} s)\n",
              path, c[0].def.particles.count, thread_words, a, b, slice_steps, c[0].dt, c[1].dt);
+  if (compared == Compared::overrides) fmt::print("against: the case with --set {}\n", fmt::join(against, " --set "));
   std::fflush(stdout);  // before the progress lines on stderr
 
   std::array<std::optional<RunState>, 2> st;

@@ -280,7 +280,7 @@ void add_bench_command(CLI::App& app, int& rc) {
   struct Options {
     std::string counts = "2000,8000,32000", threads = "1,2", one_case, ratio, ratio_case, lammps_data;
     std::string compare = "model";
-    std::vector<std::string> models = {"rigid", "siphpm"}, sets;
+    std::vector<std::string> models = {"rigid", "siphpm"}, sets, against;
     int warmup = 16000, steps = 1000, slice = 2000;
   };
   auto o = std::make_shared<Options>();
@@ -306,12 +306,18 @@ void add_bench_command(CLI::App& app, int& rc) {
           ->excludes("--ratio");
   bench->add_option("--set", o->sets, "with --ratio-case: override a case key, e.g. --set particles.count=500")
       ->needs(ratio_case);
-  bench->add_option("--compare", o->compare,
-                    "with --ratio-case: what the two runs differ in: model (rigid, siphpm), representation (rigid "
-                    "sub-spheres, spheropolygon) or threads (1, simulation.threads or all cores)")
-      ->check(CLI::IsMember({"model", "representation", "threads"}))
+  auto* compare =
+      bench->add_option("--compare", o->compare,
+                        "with --ratio-case: what the two runs differ in: model (rigid, siphpm), representation (rigid "
+                        "sub-spheres, spheropolygon) or threads (1, simulation.threads or all cores)")
+          ->check(CLI::IsMember({"model", "representation", "threads"}))
+          ->needs(ratio_case)
+          ->capture_default_str();
+  bench->add_option("--against", o->against,
+                    "with --ratio-case: compare the case with itself plus this override of a case key, e.g. "
+                    "--against simulation.skin=5e-4 (repeatable; in place of --compare)")
       ->needs(ratio_case)
-      ->capture_default_str();
+      ->excludes(compare);
   bench->add_option("--slice", o->slice, "with --ratio-case: steps per timed slice")
       ->check(CLI::Range(1, 1000000000))
       ->needs(ratio_case)
@@ -324,9 +330,11 @@ void add_bench_command(CLI::App& app, int& rc) {
     else if (!o->one_case.empty()) rc = run_one(o->one_case, o->warmup, o->steps);
     else if (!o->ratio.empty()) rc = run_ratio(o->ratio, o->warmup, o->steps);
     else if (!o->ratio_case.empty()) rc = run_ratio_case(o->ratio_case, o->sets, o->slice,
-                          o->compare == "representation" ? Compared::representation
+                          !o->against.empty()            ? Compared::overrides
+                          : o->compare == "representation" ? Compared::representation
                           : o->compare == "threads"      ? Compared::threads
-                                                         : Compared::model);
+                                                         : Compared::model,
+                          o->against);
     else rc = run_table(o->counts, o->threads, o->models, o->warmup, o->steps);
   });
 }

@@ -119,6 +119,7 @@ PYBIND11_MODULE(_sipdem, m) {
       .def_property_readonly("fingerprint", [](const ResolvedCase& r) { return case_fingerprint(r); })
       .def_readonly("dt", &ResolvedCase::dt)
       .def_readonly("dt_reason", &ResolvedCase::dt_reason)
+      .def_readonly("skin_reason", &ResolvedCase::skin_reason)
       .def_readonly("k_c", &ResolvedCase::k_c)
       .def_readonly("k_c_reason", &ResolvedCase::k_c_reason)
       .def_readonly("k_r_reason", &ResolvedCase::k_r_reason)

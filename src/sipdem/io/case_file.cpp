@@ -65,7 +65,7 @@ std::string node_text(const toml::node& n) {
 // The schema: for each section, its keys in the order they are documented.
 const std::vector<std::pair<std::string, std::vector<std::string>>>& schema() {
   static const std::vector<std::pair<std::string, std::vector<std::string>>> s = {
-      {"simulation", {"seed", "dt", "end_time", "threads"}},
+      {"simulation", {"seed", "dt", "end_time", "threads", "skin"}},
       {"particles", {"shape", "sides", "aspect_ratio", "vertices", "vertices_file", "area", "count", "density", "thickness",
                      "representation", "rounding"}},
       {"subspheres", {"model", "diameter", "placement", "circle", "spacing", "mass_fraction", "restoring_stiffness", "restoring_damping",
@@ -580,6 +580,7 @@ HopperCase read_case(Reader& rd) {
   s.dt = rd.number("simulation", "dt", std::nullopt, positive, "a time step in seconds > 0", "\"auto\"", true);
   s.end_time = rd.number_or("simulation", "end_time", s.end_time, positive, "a time in seconds > 0", "20.0");
   s.threads = static_cast<int>(rd.integer("simulation", "threads", 0, 0, 1024, "0"));
+  s.skin = rd.number("simulation", "skin", std::nullopt, positive, "a neighbour skin in m > 0", "\"auto\"", true);
 
   auto& p = c.particles;
   read_shape(rd, "particles", p);
@@ -869,6 +870,11 @@ void check_consistency(Reader& rd, const HopperCase& c, std::vector<CaseError>& 
         fmt::format("dt = {:.3g} s is above the stability limit: expected dt <= {:.3g} s, the bound of {} "
                     "(k_c = {:.4g} N/m); use dt = \"auto\" ({:.3g} s) or a value below the limit",
                     *c.simulation.dt, r.limits.stability_limit, r.limits.stability_mode, r.k_c, r.limits.dt));
+  if (c.simulation.skin && *c.simulation.skin > 2.0 * r.largest_reach)
+    rd.error_near("simulation.skin", {{"simulation", "skin"}},
+                  fmt::format("skin = {:.3g} m is wider than the largest particle's bounding diameter {:.3g} m, "
+                              "which would list pairs far apart; expected at most that, or \"auto\"",
+                              *c.simulation.skin, 2.0 * r.largest_reach));
 }
 
 // Applies "a.b=value" to the table; the value is parsed as TOML, or taken as a bare string.
@@ -1036,6 +1042,7 @@ std::string describe_resolved(const ResolvedCase& r) {
   append_line(s, "dt = {:.6g}            # {}", r.dt, r.dt_reason);
   append_line(s, "end_time = {}", c.simulation.end_time);
   append_line(s, "threads = {}", c.simulation.threads);
+  append_line(s, "skin = {:.6g}            # {}", r.skin, r.skin_reason);
   for (const SpeciesDef& sp : r.species) {
     if (c.species.empty()) break;
     append_line(s, "\n[[species]]");

@@ -553,6 +553,7 @@ uint64_t case_fingerprint(const ResolvedCase& c) {
   w.u64(d.simulation.seed);
   w.f64(c.dt);
   w.f64(d.simulation.end_time);
+  if (d.simulation.skin) w.f64(*d.simulation.skin);  // "auto" follows from the rest
   w.u8(static_cast<uint8_t>(d.particles.shape));
   w.i32(d.particles.sides);
   w.vec(c.shape.outline, [&](Vec2 v) { put_vec2(w, v); });

@@ -41,7 +41,7 @@ nlohmann::json resolved_inputs_json(const ResolvedCase& r) {
   const HopperCase& c = r.def;
   nlohmann::json j;
   j["simulation"] = {{"seed", c.simulation.seed}, {"dt", r.dt}, {"end_time", c.simulation.end_time},
-                     {"threads", c.simulation.threads}};
+                     {"threads", c.simulation.threads}, {"skin", r.skin}};
   j["particles"] = {{"shape", to_string(c.particles.shape)}, {"sides", r.shape.sides},
                     {"area", c.particles.area}, {"count", c.particles.count}, {"density", c.particles.density},
                     {"thickness", c.particles.thickness}};
@@ -209,6 +209,7 @@ nlohmann::json summary_json(const ResolvedCase& r, const RunResult& res, const R
   j["representation"] = to_string(r.def.particles.representation);
   j["dt"] = r.dt;
   j["dt_reason"] = r.dt_reason;
+  j["skin_reason"] = r.skin_reason;
   j["dt_limits"] = {{"contact_time", r.limits.contact_time}, {"contact_limit", r.limits.contact_limit},
                     {"stiffest_mode_limit", r.limits.stiffest_limit}, {"damped_limit", r.limits.damped_limit},
                     {"stability_limit", r.limits.stability_limit}, {"stability_mode", r.limits.stability_mode}};

@@ -209,6 +209,26 @@ void set_first_particle(const HopperCase& c, const ParticlesDef& first, Resolved
   r.inertia = host.inertia;
 }
 
+// simulation.skin, or "auto": half a sub-sphere diameter, the fastest whole discharge of the
+// default case among a quarter, a half and a whole diameter (docs/benchmarks.md, "A whole
+// discharge"); a spheropolygon's is kSpheropolygonSkinRoundings roundings, the same by
+// default. A mixture takes its smallest.
+constexpr int kSpheropolygonSkinRoundings = 1;
+void set_case_skin(ResolvedCase& r) {
+  if (r.def.simulation.skin) {
+    r.skin = *r.def.simulation.skin;
+    r.skin_reason = "set in the case file";
+    return;
+  }
+  const bool spheropolygon = r.def.particles.representation == Representation::spheropolygon;
+  r.skin = HUGE_VAL;
+  for (const HostShape& h : r.shapes)
+    r.skin = std::min(r.skin, spheropolygon ? kSpheropolygonSkinRoundings * h.spheropolygon.rounding
+                                            : h.decoration.subspheres.front().radius);
+  r.skin_reason = spheropolygon ? fmt::format("auto: {} spheropolygon roundings", kSpheropolygonSkinRoundings)
+                                : "auto: half a sub-sphere diameter";
+}
+
 }  // namespace
 
 ResolvedCase species_view(const ResolvedCase& c, size_t k) {
@@ -223,6 +243,7 @@ ResolvedCase species_view(const ResolvedCase& c, size_t k) {
   r.shapes = {particle_shape(c.def, s.particles)};
   r.charge.assign(static_cast<size_t>(s.count), 0);
   if (!c.species_springs.empty()) r.species_springs = r.siphpm.springs = {c.species_springs[k]};
+  set_case_skin(r);
   return r;
 }
 
@@ -320,6 +341,7 @@ ResolvedCase resolve(const HopperCase& c) {
     r.dt = r.limits.dt;
     r.dt_reason = "auto: " + r.limits.reason;
   }
+  set_case_skin(r);
   return r;
 }
 
@@ -336,14 +358,7 @@ Stepper case_stepper(const ResolvedCase& c) {
       for (size_t b = 0; b < n; ++b) s.contact.pair_mu.push_back(mixed_friction(c.species[a].friction, c.species[b].friction));
   }
   s.siphpm = c.siphpm;
-  // Half a sub-sphere diameter: the fastest whole discharge of the default case among a
-  // quarter, a half and a whole diameter (docs/benchmarks.md, "A whole discharge"). A
-  // spheropolygon takes its rounding, the same by default; a mixture its smallest.
-  s.neighbor.skin = HUGE_VAL;
-  for (const HostShape& h : c.shapes)
-    s.neighbor.skin = std::min(s.neighbor.skin, c.def.particles.representation == Representation::spheropolygon
-                                                    ? h.spheropolygon.rounding
-                                                    : h.decoration.subspheres.front().radius);
+  s.neighbor.skin = c.skin;
   return s;
 }
 

@@ -21,6 +21,7 @@ struct SimulationDef {
   std::optional<double> dt;   // s; empty = "auto"
   double end_time = 20.0;     // s of simulated time since the start of filling
   int threads = 0;            // 0: one thread or all cores, chosen by timing (thread_choice.hpp)
+  std::optional<double> skin; // m: the neighbour list's margin beyond touching; empty = "auto"
 };
 
 // particles.shape: a regular polygon of `sides`, a circle, a rectangle of `aspect_ratio`,
@@ -186,6 +187,8 @@ struct ResolvedCase {
   TimeStepLimits limits;
   double dt = 0.0;
   std::string dt_reason;
+  double skin = 0.0;       // m: the neighbour list's skin (case_skin)
+  std::string skin_reason;
   std::string case_text;   // the case as loaded, overrides applied (a run's case.toml); "" if not from a file
 };
 
