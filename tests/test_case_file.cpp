@@ -368,7 +368,7 @@ TEST(CaseFile, SetOverrideChangesValues) {
   EXPECT_DOUBLE_EQ(c.resolved.def.hopper.base_angle, 65.0);
 }
 
-// The neighbour skin: "auto" is half a sub-sphere diameter, one rounding for spheropolygons
+// The neighbour skin: "auto" is half a sub-sphere diameter, three roundings for spheropolygons
 // (docs/benchmarks.md); a set one is the stepper's, and `check` prints either with its reason.
 TEST(CaseFile, SkinIsAutoOrAsSetAndReachesTheStepper) {
   const std::string text = read_text(example_path);
@@ -377,8 +377,8 @@ TEST(CaseFile, SkinIsAutoOrAsSetAndReachesTheStepper) {
   EXPECT_DOUBLE_EQ(subspheres.resolved.skin, 0.5 * subspheres.def.subspheres.diameter);
   const LoadedCase rounded = parse_case(text, "case.toml", {"particles.representation=spheropolygon"});
   ASSERT_TRUE(rounded.ok()) << all_errors(rounded);
-  EXPECT_DOUBLE_EQ(rounded.resolved.skin, 1.0 * rounded.resolved.spheropolygon.rounding);
-  EXPECT_NE(sipdem::describe_resolved(rounded.resolved).find("# auto: 1 spheropolygon roundings"), std::string::npos);
+  EXPECT_DOUBLE_EQ(rounded.resolved.skin, 3.0 * rounded.resolved.spheropolygon.rounding);
+  EXPECT_NE(sipdem::describe_resolved(rounded.resolved).find("# auto: 3 spheropolygon roundings"), std::string::npos);
   const LoadedCase set = parse_case(text, "case.toml", {"simulation.skin=2.5e-4"});
   ASSERT_TRUE(set.ok()) << all_errors(set);
   EXPECT_EQ(sipdem::case_stepper(set.resolved).neighbor.skin, 2.5e-4);

@@ -77,8 +77,9 @@ def test_contacts_after_settling(case):
 
 def test_contacts_between_cores(case):
     """Under the spheropolygon representation a row is a host pair with its 1 or 2 manifold
-    points: repulsive, at most k_c per point per overlap, Coulomb-bounded, and its contact
-    point between the two centroids along the normal."""
+    points: repulsive, at most each point's spring k_c delta and dashpot eta / sqrt(points)
+    |v_n| (eq. 1, damping per host pair), Coulomb-bounded, and its contact point between the
+    two centroids along the normal."""
     sim = sipdem.Simulation(sipdem.load_case(CASE, overrides=dict(SETS, **{"particles.representation": "spheropolygon"})),
                             threads=1)
     sim.advance_to(0.15)
@@ -87,9 +88,18 @@ def test_contacts_between_cores(case):
     assert len(c["i"]) > 0
     assert set(np.unique(c["points"])) <= {1, 2} and 2 in c["points"]
     assert np.all(c["overlap"] > 0) and np.all(c["host_i"] != c["host_j"])
-    k_c, mu = sim.summary["stiffness"], sim.case.resolved()["inputs"]["contact"]["friction"]
+    resolved = sim.case.resolved()
+    k_c, mu = sim.summary["stiffness"], resolved["inputs"]["contact"]["friction"]
     assert np.all(c["normal_force"] > 0)
-    assert np.all(c["normal_force"] <= c["points"] * k_c * c["overlap"] * 1.5)
+    # |v_n| at a point is at most the centroids' relative speed plus each turn times its lever;
+    # a point lies within one d_eq of the points' mean
+    eta = 2 * sim.summary["damping_ratio"] * np.sqrt(k_c * resolved["mass"] / 2)
+    d_eq = np.sqrt(4 * resolved["inputs"]["particles"]["area"] / np.pi)
+    i, j = c["host_i"], c["host_j"]
+    lever = lambda h: np.hypot(c["px"] - p.x[h], c["py"] - p.y[h]) + d_eq
+    v_max = np.hypot(p.vx[i] - p.vx[j], p.vy[i] - p.vy[j]) + np.abs(p.omega[i]) * lever(i) + np.abs(p.omega[j]) * lever(j)
+    law = c["points"] * k_c * c["overlap"] + np.sqrt(c["points"]) * eta * v_max
+    assert np.all(c["normal_force"] <= law * (1 + 1e-9))
     assert np.all(np.abs(c["tangential_force"]) <= mu * c["normal_force"] * (1 + 1e-9) + 1e-12)
     # the normal from i to j: the contact point lies beyond i's centroid and short of j's
     n = np.stack([c["fx"], c["fy"]], axis=1)
@@ -109,7 +119,7 @@ def test_contacts_of_concave_cores():
                             overrides={"particles.representation": "spheropolygon", "particles.count": 150,
                                        "output.frame_interval": 0.0})
     sim = sipdem.Simulation(case, threads=1)
-    sim.advance_to(0.3)
+    sim.advance_to(0.2)  # while most of the charge is still in the hopper
     c = sim.contacts()
     assert len(c["i"]) > 20
     assert len(set(zip(c["host_i"], c["host_j"]))) == len(c["i"])

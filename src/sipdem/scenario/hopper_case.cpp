@@ -210,10 +210,10 @@ void set_first_particle(const HopperCase& c, const ParticlesDef& first, Resolved
 }
 
 // simulation.skin, or "auto": half a sub-sphere diameter, the fastest whole discharge of the
-// default case among a quarter, a half and a whole diameter (docs/benchmarks.md, "A whole
-// discharge"); a spheropolygon's is kSpheropolygonSkinRoundings roundings, the same by
-// default. A mixture takes its smallest.
-constexpr int kSpheropolygonSkinRoundings = 1;
+// default case among a quarter, a half and a whole diameter; a spheropolygon's is
+// kSpheropolygonSkinRoundings roundings, the fastest among one to four (docs/benchmarks.md,
+// "A whole discharge"). A mixture takes its smallest.
+constexpr int kSpheropolygonSkinRoundings = 3;
 void set_case_skin(ResolvedCase& r) {
   if (r.def.simulation.skin) {
     r.skin = *r.def.simulation.skin;
