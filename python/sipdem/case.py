@@ -78,7 +78,8 @@ class Case:
         `inputs`, `dt`, `stiffness`, the skin's reason and the limits of summary.json."""
         r = self._r
         d = {"inputs": r.inputs(), "representation": r.representation, "dt": r.dt, "dt_reason": r.dt_reason,
-             "dt_limits": r.dt_limits, "skin_reason": r.skin_reason, "stiffness": r.k_c, "stiffness_reason": r.k_c_reason, "damping_ratio": r.zeta,
+             "dt_limits": r.dt_limits, "skin_reason": r.skin_reason, "stiffness": r.k_c,
+             "stiffness_reason": r.k_c_reason, "damping_ratio": r.zeta,
              "mass": r.mass, "inertia": r.inertia, "bed_height": r.bed_height,
              "fingerprint": f"{r.fingerprint:016x}"}
         if r.k_r_reason:

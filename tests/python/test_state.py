@@ -97,7 +97,8 @@ def test_contacts_between_cores(case):
     d_eq = np.sqrt(4 * resolved["inputs"]["particles"]["area"] / np.pi)
     i, j = c["host_i"], c["host_j"]
     lever = lambda h: np.hypot(c["px"] - p.x[h], c["py"] - p.y[h]) + d_eq
-    v_max = np.hypot(p.vx[i] - p.vx[j], p.vy[i] - p.vy[j]) + np.abs(p.omega[i]) * lever(i) + np.abs(p.omega[j]) * lever(j)
+    v_max = (np.hypot(p.vx[i] - p.vx[j], p.vy[i] - p.vy[j])
+             + np.abs(p.omega[i]) * lever(i) + np.abs(p.omega[j]) * lever(j))
     law = c["points"] * k_c * c["overlap"] + np.sqrt(c["points"]) * eta * v_max
     assert np.all(c["normal_force"] <= law * (1 + 1e-9))
     assert np.all(np.abs(c["tangential_force"]) <= mu * c["normal_force"] * (1 + 1e-9) + 1e-12)
