@@ -339,18 +339,22 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
         const size_t a = i_is_a ? hi : hj, b = i_is_a ? hj : hi;
         const bool pieces = pieces_i || several_pieces(hj);
         // the bounding discs first: most listed pairs are apart
-        Manifold m;
         int points = 0;
-        if (const double dd = dot(d, d); !(dd < reach * reach)) {
-          m.gap = std::sqrt(dd) - reach;
-        } else if (pieces) {
-          points = host_manifolds(cores, a, b, found, &m.gap);
-        } else {
+        const Manifold m = [&] {  // the collision's result in place, not copied
+          Manifold no_contact;  // no points; its gap as found
+          if (const double dd = dot(d, d); !(dd < reach * reach)) {
+            no_contact.gap = std::sqrt(dd) - reach;
+            return no_contact;
+          }
+          if (pieces) {
+            points = host_manifolds(cores, a, b, found, &no_contact.gap);
+            return no_contact;
+          }
           const PlacedCore& core_j = placed_piece(cores, static_cast<size_t>(cores.piece_begin[hj]));
-          m = i_is_a ? collide_spheropolygons(core_i, core_j, rec.axis)
-                     : collide_spheropolygons(core_j, core_i, rec.axis);
-          points = m.count;
-        }
+          return i_is_a ? collide_spheropolygons(core_i, core_j, rec.axis)
+                        : collide_spheropolygons(core_j, core_i, rec.axis);
+        }();
+        if (!pieces) points = m.count;
         if (points == 0) {
           list.pair_clearance[sk] = travel + m.gap - kClearanceSlack * reach;
           out.active[sk] = 0;
@@ -365,17 +369,17 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
         // m_eff from the inverse masses, so a fixed host (inv_mass 0) acts as a wall
         const double eta = two_zeta_sqrt_k / std::sqrt(h.inv_mass[hi] + h.inv_mass[hj]);
         const double mu = pair_friction(model, w, hi, hj);
-        PairResult r;
         if (pieces) {
           for (const PieceManifold& f : found)
             for (int q = 0; q < f.m.count; ++q) max_overlap = std::max(max_overlap, f.m.points[q].overlap);
-          r = piece_forces(h, found, points, a, static_cast<long>(b), model.k_n, model.k_t, eta, mu, dt,
-                           list.piece_history[sk]);
         } else {
           for (int q = 0; q < m.count; ++q) max_overlap = std::max(max_overlap, m.points[q].overlap);
-          r = manifold_forces(h, m, a, static_cast<long>(b), model.k_n, model.k_t, eta, mu, dt, rec, m.count);
-          keep_springs(rec, r.rec);
         }
+        const PairResult r = pieces ? piece_forces(h, found, points, a, static_cast<long>(b), model.k_n, model.k_t,
+                                                   eta, mu, dt, list.piece_history[sk])
+                                    : manifold_forces(h, m, a, static_cast<long>(b), model.k_n, model.k_t, eta, mu,
+                                                      dt, rec, m.count);
+        if (!pieces) keep_springs(rec, r.rec);
         const Vec2 f_i = i_is_a ? r.force : r.force * -1.0;
         f_host += f_i;
         t_host += i_is_a ? r.torque_a : r.torque_b;
@@ -390,27 +394,26 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
         if (travel < list.wall_clearance[sk]) continue;
         const Wall& wl = w.walls[static_cast<size_t>(list.wall[sk])];
         ManifoldHistory& rec = list.wall_manifold_history[sk];
-        Manifold m;
         int points = 0;
-        if (wl.active) {
+        const Manifold m = [&] {  // the collision's result in place, not copied
+          Manifold no_contact;  // no points; its gap as found
+          if (!wl.active) return no_contact;
           const PlacedCore& wall_core = wall_cores[static_cast<size_t>(list.wall[sk])];
-          if (pieces_i) {
-            found.clear();
-            double least = HUGE_VAL;
-            for (int32_t p = cores.piece_begin[hi]; p < cores.piece_begin[hi + 1]; ++p) {
-              Manifold mp = collide_spheropolygons(placed_piece(cores, static_cast<size_t>(p)), wall_core);
-              least = std::min(least, mp.count == 0 ? mp.gap : 0.0);
-              keep_outline_points(cores, mp, p, -1);
-              if (mp.count == 0) continue;
-              found.push_back({p - cores.piece_begin[hi], 0, mp});
-              points += mp.count;
-            }
-            m.gap = points == 0 ? least : 0.0;
-          } else {
-            m = collide_spheropolygons(core_i, wall_core, rec.axis);
-            points = m.count;
+          if (!pieces_i) return collide_spheropolygons(core_i, wall_core, rec.axis);
+          found.clear();
+          double least = HUGE_VAL;
+          for (int32_t p = cores.piece_begin[hi]; p < cores.piece_begin[hi + 1]; ++p) {
+            Manifold mp = collide_spheropolygons(placed_piece(cores, static_cast<size_t>(p)), wall_core);
+            least = std::min(least, mp.count == 0 ? mp.gap : 0.0);
+            keep_outline_points(cores, mp, p, -1);
+            if (mp.count == 0) continue;
+            found.push_back({p - cores.piece_begin[hi], 0, mp});
+            points += mp.count;
           }
-        }
+          no_contact.gap = points == 0 ? least : 0.0;
+          return no_contact;
+        }();
+        if (!pieces_i) points = m.count;
         if (points == 0) {
           list.wall_clearance[sk] = travel + m.gap - kClearanceSlack * h.reach[hi];
           if (pieces_i) {
@@ -422,17 +425,17 @@ ContactStats compute_spheropolygon_forces(World& w, NeighborList& list, const Wo
         }
         wall_contacts += points;
         const double eta = two_zeta_wall_sqrt_k / std::sqrt(h.inv_mass[hi]);
-        PairResult r;
         if (pieces_i) {
           for (const PieceManifold& f : found)
             for (int q = 0; q < f.m.count; ++q) max_overlap = std::max(max_overlap, f.m.points[q].overlap);
-          r = piece_forces(h, found, points, hi, -1, model.k_n, model.k_t, eta, wl.friction, dt,
-                           list.wall_piece_history[sk]);
         } else {
           for (int q = 0; q < m.count; ++q) max_overlap = std::max(max_overlap, m.points[q].overlap);
-          r = manifold_forces(h, m, hi, -1, model.k_n, model.k_t, eta, wl.friction, dt, rec, m.count);
-          keep_springs(rec, r.rec);
         }
+        const PairResult r = pieces_i ? piece_forces(h, found, points, hi, -1, model.k_n, model.k_t, eta, wl.friction,
+                                                     dt, list.wall_piece_history[sk])
+                                      : manifold_forces(h, m, hi, -1, model.k_n, model.k_t, eta, wl.friction, dt, rec,
+                                                        m.count);
+        if (!pieces_i) keep_springs(rec, r.rec);
         f_host += r.force;
         t_host += r.torque_a;
       }
