@@ -206,28 +206,19 @@ struct SegmentClosest {
   return {dot(d, d), -1};
 }
 
-// No contact: the cores clear each other across an edge by `gap` more than the roundings.
-Manifold apart(double gap) {
-  Manifold m;
-  m.gap = gap;
-  return m;
-}
-
-// One point between vertex ia of A (at va) and ib of B (at vb), normal along the line between
-// them; coincident vertices (two concentric discs) take +y.
-Manifold vertex_vertex(Vec2 va, Vec2 vb, int ia, int ib, double ra, double rb, Vec2 origin) {
-  Manifold m;
+// Into m (of no points), one point between vertex ia of A (at va) and ib of B (at vb), normal
+// along the line between them; coincident vertices (two concentric discs) take +y.
+void vertex_vertex(Vec2 va, Vec2 vb, int ia, int ib, double ra, double rb, Vec2 origin, Manifold& m) {
   const Vec2 d = va - vb;
   const double dist = norm(d);
   m.normal = dist > 0.0 ? d * (1.0 / dist) : Vec2{0.0, 1.0};
   if (!(dist < ra + rb)) {
     m.gap = dist - (ra + rb);
-    return m;
+    return;
   }
   m.count = 1;
   m.points[0] = {origin + (va + vb) * 0.5 + m.normal * (0.5 * (rb - ra)), ra + rb - dist,
                  vertex_vertex_feature(ia, ib)};
-  return m;
 }
 }  // namespace
 
@@ -347,6 +338,9 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
   // not of their distance from the world origin.
   const Vec2 origin = core_a.vertex[0];
   const RelativePoints a{core_a.vertex, origin}, b{core_b.vertex, origin};
+  // Every return below returns m, so it is built in the caller's result. A pair that the cores
+  // clear across an edge by `gap` more than the roundings is m with no point and that gap.
+  Manifold m;
   // The last step's separating axis first: a pair it still clears needs nothing else.
   FaceSeparation hinted;
   const bool hint_on_b = (axis & kReferenceOnBBit) != 0;
@@ -362,13 +356,15 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
         // the other core's vertex nearest the edge stands in for its facing edge while that is not known
         if (!hint_on_b && guess_b < 0) axis = pair_cache(axis & kSeparatingAxisBits, guess_a, hinted.vertex);
         if (hint_on_b && guess_a < 0) axis = pair_cache(axis & kSeparatingAxisBits, hinted.vertex, guess_b);
-        return apart(hinted.separation - r);
+        m.gap = hinted.separation - r;
+        return m;
       }
     }
   }
   if (na == 1 && nb == 1) {
     axis = -1;
-    return vertex_vertex(a[0], b[0], 0, 0, ra, rb, origin);
+    vertex_vertex(a[0], b[0], 0, 0, ra, rb, origin, m);
+    return m;
   }
 
   // Most pairs whose bounding discs overlap are cleared across the edge of one core that faces
@@ -385,7 +381,8 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
              : separation_across(normal_a[fa.edge], a[fa.edge], fa.edge, nb, guess_b, [&](int j) { return b[j]; });
     if (sa.separation > r) {
       axis = pair_cache(separating_axis(false, sa.edge), fa.edge, guess_b >= 0 ? guess_b : sa.vertex);
-      return apart(sa.separation - r);
+      m.gap = sa.separation - r;
+      return m;
     }
   }
   const int facing_a = edges_a > 0 ? fa.edge : -1;
@@ -396,7 +393,8 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
              : separation_across(normal_b[fb.edge], b[fb.edge], fb.edge, na, facing_a, [&](int j) { return a[j]; });
     if (sb.separation > r) {
       axis = pair_cache(separating_axis(true, sb.edge), facing_a, fb.edge);
-      return apart(sb.separation - r);
+      m.gap = sb.separation - r;
+      return m;
     }
   }
   const int facing_b = edges_b > 0 ? fb.edge : -1;
@@ -407,8 +405,10 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
   axis = pair_cache(sb.separation > sa.separation ? separating_axis(true, sb.edge) : separating_axis(false, sa.edge),
                     facing_a, facing_b);
   const double separation = std::max(sa.separation, sb.separation);
-  if (separation > r) return apart(separation - r);
-  Manifold m;
+  if (separation > r) {
+    m.gap = separation - r;
+    return m;
+  }
 
   // An edge's direction is its outward normal turned by +90 degrees.
   const double length_a = edges_a > 0 ? dot(a[next(sa.edge, na)] - a[sa.edge], perp(normal_a[sa.edge])) : 0.0;
@@ -465,7 +465,8 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
     if (best->c.end >= 0) {
       const int ia = flip ? best->inc_vertex : best->ref_vertex;
       const int ib = flip ? best->ref_vertex : best->inc_vertex;
-      return vertex_vertex(a[ia], b[ib], ia, ib, ra, rb, origin);
+      vertex_vertex(a[ia], b[ib], ia, ib, ra, rb, origin, m);
+      return m;
     }
   }
 
