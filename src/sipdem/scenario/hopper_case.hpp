@@ -187,7 +187,7 @@ struct ResolvedCase {
   TimeStepLimits limits;
   double dt = 0.0;
   std::string dt_reason;
-  double skin = 0.0;       // m: the neighbour list's skin (case_skin)
+  double skin = 0.0;       // m: the neighbour list's skin, simulation.skin or its auto rule
   std::string skin_reason;
   std::string case_text;   // the case as loaded, overrides applied (a run's case.toml); "" if not from a file
 };
