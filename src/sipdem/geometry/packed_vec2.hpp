@@ -1,6 +1,7 @@
 #pragma once
 // PackedVec2: a Vec2's (x, y) in one SIMD register (GCC / Clang vector extensions), so one
-// instruction does both components in the per-sub-sphere loops of the siphpm update. Each
+// instruction does both components in the hot loops: the siphpm update of the sub-spheres, the
+// placing and the collision of spheropolygon cores, the velocities at their contacts. Each
 // lane does the scalar arithmetic (no fused multiply-add, -ffp-contract=off): a kernel on
 // PackedVec2 gives the bits of its Vec2 form when it keeps the operations in order.
 #include <cstring>
@@ -26,6 +27,8 @@ inline void store(Vec2& to, PackedVec2 v) { std::memcpy(static_cast<void*>(&to),
 // cross(omega, r) = (-omega, omega) * swapped(r).
 inline PackedVec2 swapped(PackedVec2 v) { return __builtin_shufflevector(v, v, 1, 0); }
 inline PackedVec2 perp_factor(double a) { return PackedVec2{-a, a}; }
+// perp(v) of vec2.hpp: v turned by +90 degrees.
+inline PackedVec2 perp(PackedVec2 v) { return PackedVec2{-v[1], v[0]}; }
 // rotate(v, c, s) of vec2.hpp, lane by lane the same operations.
 inline PackedVec2 rotated(PackedVec2 v, double c, double s) { return v * c + swapped(v) * perp_factor(s); }
 inline double dot(PackedVec2 a, PackedVec2 b) {

@@ -11,6 +11,7 @@
 
 #include "sipdem/geometry/convex_pieces.hpp"
 #include "sipdem/geometry/decoration.hpp"
+#include "sipdem/geometry/packed_vec2.hpp"
 #include "sipdem/geometry/simple_polygon.hpp"
 
 namespace sipdem {
@@ -66,11 +67,12 @@ int32_t pair_cache(int32_t separating, int facing_a, int facing_b) {
 }
 constexpr int32_t kSeparatingAxisBits = (1 << kFacingAShift) - 1;
 
-// A placed core's vertices relative to `origin`, each worked out where it is read.
+// A placed core's vertices relative to `origin`, each worked out where it is read. The
+// collision works on PackedVec2 (packed_vec2.hpp), with the bits of its Vec2 form.
 struct RelativePoints {
   const Vec2* vertex;
-  Vec2 origin;
-  Vec2 operator[](int k) const { return vertex[k] - origin; }
+  PackedVec2 origin;
+  PackedVec2 operator[](int k) const { return packed(vertex[k]) - origin; }
 };
 
 // The edge (of `edges` >= 2) whose outward normal most faces direction d (the first of equal
@@ -85,16 +87,17 @@ struct Facing {
 // `guess` (the pair's facing edge of the last step, -1: none) is tried first: around a convex
 // core the normals turn once, so their dot products with d rise to one peak and fall, and an edge
 // beating both neighbours is the facing edge, the better neighbour the runner-up.
-[[gnu::always_inline]] inline Facing facing_edge(const Vec2* normal, int edges, Vec2 d, int guess) {
+[[gnu::always_inline]] inline Facing facing_edge(const Vec2* normal, int edges, PackedVec2 d, int guess) {
   if (guess >= 0 && guess < edges) {
-    const double along = dot(normal[guess], d);
-    const double before = dot(normal[guess > 0 ? guess - 1 : edges - 1], d), after = dot(normal[next(guess, edges)], d);
+    const double along = dot(packed(normal[guess]), d);
+    const double before = dot(packed(normal[guess > 0 ? guess - 1 : edges - 1]), d);
+    const double after = dot(packed(normal[next(guess, edges)]), d);
     if (along > before && along > after) return {guess, std::max(before, after)};
   }
   Facing f;
-  double most = dot(normal[0], d);
+  double most = dot(packed(normal[0]), d);
   for (int k = 1; k < edges; ++k) {
-    const double along = dot(normal[k], d);
+    const double along = dot(packed(normal[k]), d);
     f.runner_up = std::max(f.runner_up, std::min(most, along));
     f.edge = along > most ? k : f.edge;
     most = std::max(most, along);
@@ -104,12 +107,14 @@ struct Facing {
 
 // The search of max_separation past the edge facing the other core.
 FaceSeparation search_separation(RelativePoints core, const Vec2* normal, int edges, RelativePoints other, int m,
-                                 Vec2 d, double inradii, double slack, FaceSeparation facing) {
+                                 PackedVec2 d, double inradii, double slack, FaceSeparation facing) {
   FaceSeparation best = facing;
   for (int k = 0; k < edges; ++k) {
-    if (k == facing.edge || dot(normal[k], d) - inradii + slack < best.separation) continue;
+    const PackedVec2 n = packed(normal[k]);
+    if (k == facing.edge || dot(n, d) - inradii + slack < best.separation) continue;
+    const PackedVec2 base = core[k];
     double s = std::numeric_limits<double>::infinity();
-    for (int j = 0; j < m && s >= best.separation; ++j) s = std::min(s, dot(normal[k], other[j] - core[k]));
+    for (int j = 0; j < m && s >= best.separation; ++j) s = std::min(s, dot(n, other[j] - base));
     if (s > best.separation || (s == best.separation && k < best.edge)) best = {s, k};
   }
   return best;
@@ -123,7 +128,7 @@ FaceSeparation search_separation(RelativePoints core, const Vec2* normal, int ed
 // `slack` for round-off, misses the best so far is skipped, and all others at once when the
 // runner-up's does (facing_edge).
 [[gnu::always_inline]] inline FaceSeparation max_separation(RelativePoints core, const Vec2* normal, int edges,
-                                                            RelativePoints other, int m, Vec2 d, double runner_up,
+                                                            RelativePoints other, int m, PackedVec2 d, double runner_up,
                                                             double inradii, double slack, FaceSeparation facing) {
   if (runner_up - inradii + slack < facing.separation) return facing;
   return search_separation(core, normal, edges, other, m, d, inradii, slack, facing);
@@ -136,7 +141,7 @@ FaceSeparation search_separation(RelativePoints core, const Vec2* normal, int ed
 // the last step's or this one's) a descent finds it; with m <= 3 or no start (-1) every vertex is
 // tried. A lower bound of what max_separation finds.
 template <class Point>
-FaceSeparation separation_across(Vec2 n, Vec2 base, int k, int m, int start, Point point) {
+FaceSeparation separation_across(PackedVec2 n, PackedVec2 base, int k, int m, int start, Point point) {
   const auto along = [&](int j) { return dot(n, point(j) - base); };
   if (m <= 3 || start < 0 || start >= m) {
     FaceSeparation s{std::numeric_limits<double>::infinity(), k, 0};
@@ -167,11 +172,11 @@ FaceSeparation separation_across(Vec2 n, Vec2 base, int k, int m, int start, Poi
 
 // The incident edge: the one of `core` whose normal is most anti-parallel to the reference
 // normal (0 for a point core, whose "edge" is its vertex; the first of equal ones).
-int incident_edge(const Vec2* normal, int edges, Vec2 reference_normal) {
+int incident_edge(const Vec2* normal, int edges, PackedVec2 reference_normal) {
   int best = 0;
   double least = std::numeric_limits<double>::infinity();
   for (int k = 0; k < edges; ++k) {
-    const double d = dot(normal[k], reference_normal);
+    const double d = dot(packed(normal[k]), reference_normal);
     best = d < least ? k : best;
     least = std::min(d, least);
   }
@@ -181,10 +186,11 @@ int incident_edge(const Vec2* normal, int edges, Vec2 reference_normal) {
 // incident_edge when the incident core's vertex nearest the reference edge is known: that
 // vertex's normal cone holds the reference normal reversed, so the edge is one of the two
 // that meet there.
-int incident_edge_at(const Vec2* normal, int edges, Vec2 reference_normal, int vertex) {
+int incident_edge_at(const Vec2* normal, int edges, PackedVec2 reference_normal, int vertex) {
   if (edges == 0) return 0;
   const int before = vertex > 0 ? vertex - 1 : edges - 1;
-  const double d_before = dot(normal[before], reference_normal), d_at = dot(normal[vertex], reference_normal);
+  const double d_before = dot(packed(normal[before]), reference_normal);
+  const double d_at = dot(packed(normal[vertex]), reference_normal);
   return d_before < d_at || (d_before == d_at && before < vertex) ? before : vertex;
 }
 
@@ -196,28 +202,31 @@ struct SegmentClosest {
   double distance2;
   int end;
 };
-[[gnu::always_inline]] inline SegmentClosest closest_on_segment(Vec2 x, Vec2 p, Vec2 q, double margin) {
-  const Vec2 e = q - p;
+[[gnu::always_inline]] inline SegmentClosest closest_on_segment(PackedVec2 x, PackedVec2 p, PackedVec2 q,
+                                                                double margin) {
+  const PackedVec2 e = q - p;
   const double ee = dot(e, e);
   const double t = dot(x - p, e);
   if (t < -margin) return {dot(x - p, x - p), 0};
   if (t > ee + margin) return {dot(x - q, x - q), 1};
-  const Vec2 d = x - (p + e * (std::clamp(t, 0.0, ee) / ee));
+  const PackedVec2 d = x - (p + e * (std::clamp(t, 0.0, ee) / ee));
   return {dot(d, d), -1};
 }
 
 // Into m (of no points), one point between vertex ia of A (at va) and ib of B (at vb), normal
 // along the line between them; coincident vertices (two concentric discs) take +y.
-void vertex_vertex(Vec2 va, Vec2 vb, int ia, int ib, double ra, double rb, Vec2 origin, Manifold& m) {
-  const Vec2 d = va - vb;
-  const double dist = norm(d);
-  m.normal = dist > 0.0 ? d * (1.0 / dist) : Vec2{0.0, 1.0};
+void vertex_vertex(PackedVec2 va, PackedVec2 vb, int ia, int ib, double ra, double rb, PackedVec2 origin,
+                   Manifold& m) {
+  const PackedVec2 d = va - vb;
+  const double dist = std::sqrt(dot(d, d));
+  const PackedVec2 normal = dist > 0.0 ? d * (1.0 / dist) : PackedVec2{0.0, 1.0};
+  m.normal = vec2(normal);
   if (!(dist < ra + rb)) {
     m.gap = dist - (ra + rb);
     return;
   }
   m.count = 1;
-  m.points[0] = {origin + (va + vb) * 0.5 + m.normal * (0.5 * (rb - ra)), ra + rb - dist,
+  m.points[0] = {vec2(origin + (va + vb) * 0.5 + normal * (0.5 * (rb - ra))), ra + rb - dist,
                  vertex_vertex_feature(ia, ib)};
 }
 }  // namespace
@@ -336,7 +345,7 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
   const double r = ra + rb;
   // Work relative to A's first vertex, so separations carry round-off of the bodies' size,
   // not of their distance from the world origin.
-  const Vec2 origin = core_a.vertex[0];
+  const PackedVec2 origin = packed(core_a.vertex[0]);
   const RelativePoints a{core_a.vertex, origin}, b{core_b.vertex, origin};
   // Every return below returns m, so it is built in the caller's result. A pair that the cores
   // clear across an edge by `gap` more than the roundings is m with no point and that gap.
@@ -350,7 +359,7 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
     const RelativePoints ref_points = hint_on_b ? b : a, other_points = hint_on_b ? a : b;
     const int edge = axis & 0xff;
     if (ref.n > 1 && edge < ref.n) {
-      hinted = separation_across(ref.normal[edge], ref_points[edge], edge, hint_on_b ? na : nb,
+      hinted = separation_across(packed(ref.normal[edge]), ref_points[edge], edge, hint_on_b ? na : nb,
                                  hint_on_b ? guess_a : guess_b, [&](int j) { return other_points[j]; });
       if (hinted.separation > r) {
         // the other core's vertex nearest the edge stands in for its facing edge while that is not known
@@ -371,14 +380,15 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
   // the other; the search below would find a separation at least as large, so returns the same.
   const Vec2 *normal_a = core_a.normal, *normal_b = core_b.normal;
   const int edges_a = na > 1 ? na : 0, edges_b = nb > 1 ? nb : 0;
-  const Vec2 d = core_b.mean - core_a.mean;
+  const PackedVec2 d = packed(core_b.mean) - packed(core_a.mean);
   Facing fa, fb;
   FaceSeparation sa, sb;  // across the edges facing the other core, then the most
   if (edges_a > 0) {
     fa = facing_edge(normal_a, edges_a, d, guess_a);
     sa = !hint_on_b && hinted.edge == fa.edge
              ? hinted
-             : separation_across(normal_a[fa.edge], a[fa.edge], fa.edge, nb, guess_b, [&](int j) { return b[j]; });
+             : separation_across(packed(normal_a[fa.edge]), a[fa.edge], fa.edge, nb, guess_b,
+                                 [&](int j) { return b[j]; });
     if (sa.separation > r) {
       axis = pair_cache(separating_axis(false, sa.edge), fa.edge, guess_b >= 0 ? guess_b : sa.vertex);
       m.gap = sa.separation - r;
@@ -390,7 +400,8 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
     fb = facing_edge(normal_b, edges_b, -d, guess_b);
     sb = hint_on_b && hinted.edge == fb.edge
              ? hinted
-             : separation_across(normal_b[fb.edge], b[fb.edge], fb.edge, na, facing_a, [&](int j) { return a[j]; });
+             : separation_across(packed(normal_b[fb.edge]), b[fb.edge], fb.edge, na, facing_a,
+                                 [&](int j) { return a[j]; });
     if (sb.separation > r) {
       axis = pair_cache(separating_axis(true, sb.edge), facing_a, fb.edge);
       m.gap = sb.separation - r;
@@ -399,7 +410,7 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
   }
   const int facing_b = edges_b > 0 ? fb.edge : -1;
   const double inradii = core_a.inradius + core_b.inradius;
-  const double slack = kBoundSlack * (r + std::abs(d.x) + std::abs(d.y));
+  const double slack = kBoundSlack * (r + std::abs(d[0]) + std::abs(d[1]));
   if (edges_a > 0) sa = max_separation(a, normal_a, edges_a, b, nb, d, fa.runner_up, inradii, slack, sa);
   if (edges_b > 0) sb = max_separation(b, normal_b, edges_b, a, na, -d, fb.runner_up, inradii, slack, sb);
   axis = pair_cache(sb.separation > sa.separation ? separating_axis(true, sb.edge) : separating_axis(false, sa.edge),
@@ -411,7 +422,7 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
   }
 
   // An edge's direction is its outward normal turned by +90 degrees.
-  const double length_a = edges_a > 0 ? dot(a[next(sa.edge, na)] - a[sa.edge], perp(normal_a[sa.edge])) : 0.0;
+  const double length_a = edges_a > 0 ? dot(a[next(sa.edge, na)] - a[sa.edge], perp(packed(normal_a[sa.edge]))) : 0.0;
   const double tolerance = kReferenceTolerance * (r + length_a);
   const bool flip = sb.separation > sa.separation + tolerance;  // B's edge is the reference
   const RelativePoints ref = flip ? b : a;
@@ -419,16 +430,16 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
   const int n_ref = flip ? nb : na, n_inc = flip ? na : nb;
   const double r_ref = flip ? rb : ra, r_inc = flip ? ra : rb;
   const FaceSeparation face = flip ? sb : sa;
-  const Vec2 n = flip ? normal_b[sb.edge] : normal_a[sa.edge];
+  const PackedVec2 n = packed(flip ? normal_b[sb.edge] : normal_a[sa.edge]);
   const Vec2* normal_inc = flip ? normal_a : normal_b;
   const int edges_inc = flip ? edges_a : edges_b;
   const int ie = face.vertex >= 0 ? incident_edge_at(normal_inc, edges_inc, n, face.vertex)
                                   : incident_edge(normal_inc, edges_inc, n);
-  const Vec2 t = perp(n);  // the reference edge's direction
+  const PackedVec2 t = perp(n);  // the reference edge's direction
 
   const int i1 = face.edge, i2 = next(face.edge, n_ref);  // reference edge v1 -> v2
   const int j1 = ie, j2 = next(ie, n_inc);                // incident edge w1 -> w2 (w1 == w2 for a point)
-  const Vec2 v1 = ref[i1], v2 = ref[i2], w1 = inc[j1], w2 = inc[j2];
+  const PackedVec2 v1 = ref[i1], v2 = ref[i2], w1 = inc[j1], w2 = inc[j2];
   const double length = dot(v2 - v1, t);
   const double x1 = dot(w1 - v1, t), x2 = dot(w2 - v1, t);  // the incident edge's ends along the reference edge
 
@@ -448,7 +459,7 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
     SegmentClosest c = closest_on_segment(w1, v1, v2, margin_ref);
     cand[count++] = {c, c.end == 1 ? i2 : i1, j1};
     if (n_inc > 1) {
-      const double margin_inc = tolerance * dot(w2 - w1, perp(normal_inc[ie]));
+      const double margin_inc = tolerance * dot(w2 - w1, perp(packed(normal_inc[ie])));
       c = closest_on_segment(w2, v1, v2, margin_ref);
       cand[count++] = {c, c.end == 1 ? i2 : i1, j2};
       c = closest_on_segment(v1, w1, w2, margin_inc);
@@ -472,7 +483,7 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
 
   // Face contact: clip the incident edge to the reference edge's extent 0 <= x <= L along its
   // tangent; each end keeps its separation y along the reference normal.
-  m.normal = flip ? n : -n;
+  m.normal = vec2(flip ? n : -n);
   double lo = 0.0, hi = 1.0;
   if (x1 != x2) {
     const double l0 = -x1 / (x2 - x1), l1 = (length - x1) / (x2 - x1);
@@ -481,7 +492,7 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
   } else if (x1 < 0.0 || x1 > length) {
     lo = 1.0, hi = 0.0;
   }
-  Vec2 ends[2];
+  PackedVec2 ends[2];
   int vertex[2];
   int n_ends = 0;
   if (lo > hi) {  // incident edge beyond the reference edge's ends (cores interpenetrating): its deeper end
@@ -496,7 +507,7 @@ Manifold collide_spheropolygons(const PlacedCore& core_a, const PlacedCore& core
     const double overlap = r - y;
     if (!(overlap > 0.0)) continue;
     // Midway between the reference surface (y = r_ref) and the incident one (y - r_inc).
-    m.points[m.count++] = {origin + ends[k] + n * (0.5 * (r_ref - r_inc - y)), overlap,
+    m.points[m.count++] = {vec2(origin + ends[k] + n * (0.5 * (r_ref - r_inc - y))), overlap,
                            face_feature(flip, i1, vertex[k])};
   }
   return m;
