@@ -164,9 +164,10 @@ void keep_springs(ManifoldHistory& rec, const ManifoldHistory& next) {
 }
 void forget_springs(ManifoldHistory& rec) { keep_springs(rec, ManifoldHistory{}); }
 
-// The rigid-body velocity of host i at world point p: V_i + Omega_i x (p - X_i).
-Vec2 host_velocity(const Hosts& h, size_t i, Vec2 p) {
-  return Vec2{h.vx[i], h.vy[i]} + cross(h.omega[i], p - Vec2{h.x[i], h.y[i]});
+// The rigid-body velocity of host i at world point p: V_i + Omega_i x (p - X_i), both
+// components at once (packed_vec2.hpp).
+PackedVec2 host_velocity(const Hosts& h, size_t i, PackedVec2 p) {
+  return packed(h.vx[i], h.vy[i]) + swapped(p - packed(h.x[i], h.y[i])) * perp_factor(h.omega[i]);
 }
 
 // What one manifold exerts on side A: the force and A's and B's torques about their
@@ -180,18 +181,19 @@ struct PairResult {
 // eq. 1-3 at each point of m (normal from B to A), with the dashpot eta / sqrt(points), points
 // the host contact's count (m.count, or more for a concave host's pieces): A is host a; B is
 // host b, or a wall (b < 0: it does not move).
-PairResult manifold_forces(const Hosts& h, const Manifold& m, size_t a, long b, double k_n, double k_t, double eta,
-                           double mu, double dt, const ManifoldHistory& old, int points) {
+[[gnu::always_inline]] inline PairResult manifold_forces(const Hosts& h, const Manifold& m, size_t a, long b,
+                                                        double k_n, double k_t, double eta, double mu, double dt,
+                                                        const ManifoldHistory& old, int points) {
   PairResult r;
   const double eta_n = points == 1 ? eta : eta / std::sqrt(static_cast<double>(points));
   const ContactCoefficients c{k_n, k_t, eta_n, eta_n, mu};
   const Vec2 Xa{h.x[a], h.y[a]};
   for (int q = 0; q < m.count; ++q) {
     const ManifoldPoint& p = m.points[q];
-    Vec2 v_rel = host_velocity(h, a, p.point);
-    if (b >= 0) v_rel -= host_velocity(h, static_cast<size_t>(b), p.point);
+    PackedVec2 v_rel = host_velocity(h, a, packed(p.point));
+    if (b >= 0) v_rel -= host_velocity(h, static_cast<size_t>(b), packed(p.point));
     double xi = spring_of(old, p.feature);
-    const ContactForce f = contact_force(c, m.normal, p.overlap, v_rel, dt, xi);
+    const ContactForce f = contact_force(c, m.normal, p.overlap, vec2(v_rel), dt, xi);
     r.rec.feature[q] = p.feature;
     r.rec.xi[q] = xi;
     r.force += f.force;
