@@ -78,19 +78,19 @@ void place_cores(const World& w, const HostRotations& rot, WorldCores& out) {
     const int count = whole ? static_cast<int>(sp.core.size()) : sp.piece_begin.back();
     const size_t first = static_cast<size_t>(out.begin[p0]);
     // X + R v and R n in both lanes at once (packed_vec2.hpp: the bits of the Vec2 form), with
-    // the sum of vertex_mean
+    // the sum of vertex_mean; a core has an edge from each vertex, or none (a point)
     Vec2* v = out.vertex.data() + first;
+    const Vec2* body_normal = whole ? sp.normal.data() : sp.piece_normal.data();
+    const int edges = whole ? static_cast<int>(sp.normal.size()) : count;
+    Vec2* normal = out.normal.data() + first;
     const PackedVec2 X_packed = packed(X);
     PackedVec2 sum = splat(0.0);
     for (int k = 0; k < count; ++k) {
       const PackedVec2 world_vertex = X_packed + rotated(packed(body[k]), c, s);
       store(v[k], world_vertex);
       sum += world_vertex;
+      if (k < edges) store(normal[k], rotated(packed(body_normal[k]), c, s));
     }
-    const Vec2* body_normal = whole ? sp.normal.data() : sp.piece_normal.data();
-    const int edges = whole ? static_cast<int>(sp.normal.size()) : count;
-    Vec2* normal = out.normal.data() + first;
-    for (int k = 0; k < edges; ++k) store(normal[k], rotated(packed(body_normal[k]), c, s));
     if (whole) {
       out.centre[p0] = X;
       out.placed[p0] = PlacedCore{v, normal, count, sp.rounding, sp.inradius, vec2(sum * (1.0 / count))};
